@@ -1,0 +1,72 @@
+cmake_minimum_required(VERSION 3.25)
+project(sdlc VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+
+option(SDLC_WERROR "Treat warnings as errors" OFF)
+option(SDLC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SDLC_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+option(SDLC_TESTS "Build the tests" ON)
+option(SDLC_BENCH "Build the benchmarks" ON)
+
+find_package(Boost 1.74 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(Threads REQUIRED)
+
+# Every target of the project gets the same warnings; third-party headers are SYSTEM.
+add_library(sdlc_warnings INTERFACE)
+target_compile_options(sdlc_warnings INTERFACE -Wall -Wextra -Wpedantic)
+if(SDLC_WERROR)
+  target_compile_options(sdlc_warnings INTERFACE -Werror)
+endif()
+if(SDLC_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(SDLC_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# One library per top-level folder; sources are globbed so a new pass is one new file.
+function(sdlc_library name dir)
+  file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+  add_library(${name} STATIC ${_srcs})
+  target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE sdlc_warnings)
+endfunction()
+
+sdlc_library(sdl_runtime runtime)
+target_link_libraries(sdl_runtime PUBLIC Boost::headers fmt::fmt Threads::Threads)
+
+sdlc_library(sdl_grammar grammar)
+target_link_libraries(sdl_grammar PUBLIC sdl_runtime)
+
+sdlc_library(sdl_passes passes)
+target_link_libraries(sdl_passes PUBLIC sdl_grammar sdl_runtime)
+
+file(GLOB _compiler_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/compiler/*.cpp)
+list(FILTER _compiler_srcs EXCLUDE REGEX "/main\\.cpp$")
+add_library(sdl_compiler STATIC ${_compiler_srcs})
+target_include_directories(sdl_compiler PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sdl_compiler PUBLIC sdl_passes PRIVATE sdlc_warnings)
+
+add_executable(sdlc compiler/main.cpp)
+target_link_libraries(sdlc PRIVATE sdl_compiler sdlc_warnings)
+
+if(SDLC_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SDLC_BENCH)
+  add_subdirectory(bench)
+endif()
+if(SDLC_FUZZ)
+  add_subdirectory(fuzz)
+endif()

@@ -1,0 +1,84 @@
+// The SDL syntax tree. Every node carries its source span (byte offsets into
+// the SourceFile it was parsed from) so later passes point at the user's
+// tokens. Spans are ignored by equivalent(); everything else is compared.
+#pragma once
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "runtime/source.hpp"
+
+namespace sdl::ast {
+
+struct Name {
+  std::string text;
+  Span span;
+};
+
+struct Count {
+  std::uint64_t value = 0;
+  Span span;
+};
+
+struct Point {
+  double x = 0, y = 0, z = 0;
+  Span span;  // from '{' to '}'
+};
+
+// `{ C1 7 8 }`: bridge to contour C1, from point 7 of this contour to point 8 of C1.
+// `{ C1 }` (ext): the compiler chooses the points.
+struct Bridge {
+  Name contour;
+  std::optional<Count> from;
+  std::optional<Count> to;
+  Span span;
+};
+
+enum class AdjacencyKind : std::uint8_t { Next, Prev };
+
+struct Adjacency {
+  AdjacencyKind kind = AdjacencyKind::Next;
+  std::vector<Bridge> bridges;
+  // Number of points of the contour written before this item: it stands
+  // between point position-1 and point position. Carries no meaning, kept so
+  // that printing preserves the author's layout and comments.
+  std::uint32_t position = 0;
+  Span keyword;  // ADJNEXT / ADJPREV
+  Span span;
+};
+
+struct Contour {
+  Name name;
+  std::optional<Count> count;
+  std::vector<Point> points;
+  std::vector<Adjacency> adjacencies;  // in file order, positions non-decreasing
+  Span keyword;  // CONTOUR
+  Span span;     // from '{' to '}'
+};
+
+struct Section {
+  Name name;
+  std::optional<Count> count;
+  std::vector<Contour> contours;
+  Span keyword;  // SECTION
+  Span span;
+};
+
+// A `%` comment, text without the '%' and without the line end.
+struct Comment {
+  std::string text;
+  Span span;
+  bool own_line = true;  // nothing but white space before it on its line
+};
+
+struct File {
+  std::vector<Section> sections;
+  std::vector<Comment> comments;  // in file order
+};
+
+// Structural equality ignoring spans (and comment placement details that the
+// printer normalises): the round-trip law is equivalent(parse(print(f)), f).
+bool equivalent(const File& a, const File& b);
+
+}  // namespace sdl::ast

@@ -1,0 +1,41 @@
+// What every pass sees: the unit being compiled (syntax tree and IR), the
+// options, and the diagnostics engine. Each pass is one file in passes/ with
+// one entry point of type PassFn, listed in passes/registry.def.
+#pragma once
+#include <cstdint>
+#include <string>
+
+#include "grammar/ast.hpp"
+#include "runtime/diagnostics.hpp"
+#include "runtime/ir.hpp"
+#include "runtime/tiling.hpp"
+
+namespace sdl {
+
+enum class CapMode : std::uint8_t { Flat, None };
+
+struct CompileOptions {
+  TilingOptions tiling;
+  CapMode caps = CapMode::Flat;
+  bool verify_each = false;
+  unsigned threads = 0;  // 0 = hardware concurrency
+};
+
+struct Unit {
+  const SourceFile* source = nullptr;
+  ast::File ast;
+  ir::Stack stack;
+};
+
+using PassFn = void (*)(Unit&, const CompileOptions&, DiagnosticEngine&);
+
+// Entry points (one per pass file).
+void run_check(Unit&, const CompileOptions&, DiagnosticEngine&);
+void run_lower_to_ir(Unit&, const CompileOptions&, DiagnosticEngine&);
+void run_normalize(Unit&, const CompileOptions&, DiagnosticEngine&);
+void run_link_contours(Unit&, const CompileOptions&, DiagnosticEngine&);
+void run_tile_contours(Unit&, const CompileOptions&, DiagnosticEngine&);
+void run_cap_ends(Unit&, const CompileOptions&, DiagnosticEngine&);
+void run_verify_mesh(Unit&, const CompileOptions&, DiagnosticEngine&);
+
+}  // namespace sdl

@@ -1,0 +1,86 @@
+// The contour IR every pass after the front end speaks: sections of contours
+// as point arrays with their origins, the bridges and links the passes
+// decide, and the mesh they build. Passes add to it; none goes back to text.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "runtime/mesh.hpp"
+#include "runtime/source.hpp"
+#include "runtime/vec.hpp"
+
+namespace sdl::ir {
+
+enum class Direction : std::uint8_t { Next, Prev };
+
+// A least-squares plane: origin on the plane, unit normal, and an
+// orthonormal in-plane basis (u, v) with cross(u, v) == normal.
+struct Plane {
+  Vec3 origin;
+  Vec3 normal{0, 0, 1};
+  Vec3 u{1, 0, 0};
+  Vec3 v{0, 1, 0};
+  Vec2 project(Vec3 p) const { return {dot(p - origin, u), dot(p - origin, v)}; }
+  double distance(Vec3 p) const { return dot(p - origin, normal); }
+};
+
+struct Contour {
+  std::string name;
+  std::vector<Vec3> points;
+  // For each point, its 0-based index as written in the file (points may have
+  // been dropped, e.g. a repeated closing point, or reversed by orientation).
+  std::vector<std::uint32_t> file_index;
+  // Source offset of each point as written (parallel to points).
+  std::vector<std::uint32_t> point_offsets;
+  SourceRange range;       // the whole CONTOUR block
+  SourceRange name_range;  // the contour's name
+  bool reversed = false;   // orientation was flipped by normalisation
+  int depth = 0;           // nesting depth in its section: odd = hole
+  int parent = -1;         // enclosing contour (index in the section), -1 if none
+  // First mesh vertex of this contour's points (vertex = first_vertex + i).
+  std::uint32_t first_vertex = 0;
+  // The tube (index into Mesh::tube_names) this contour belongs to.
+  std::uint32_t tube = 0;
+};
+
+// A bridge joins point a_point of contour a to point b_point of contour b in
+// the same section, for tiling toward the next or previous section.
+struct Bridge {
+  Direction direction = Direction::Next;
+  std::uint32_t a = 0, a_point = 0;  // contour index, point index (IR, after normalisation)
+  std::uint32_t b = 0, b_point = 0;
+  bool automatic = false;  // chosen by the compiler; `why` says how
+  bool has_points = true;  // false for `{ ADJNEXT { C1 } }` until a pass chooses
+  std::string why;
+  SourceRange range;
+};
+
+struct Section {
+  std::string name;
+  std::vector<Contour> contours;
+  std::vector<Bridge> bridges;
+  Plane plane;
+  SourceRange range;
+  SourceRange name_range;
+};
+
+// Between sections k and k+1: a group of contours of k tiled to a group of k+1.
+struct Link {
+  std::uint32_t lower_section = 0;
+  std::vector<std::uint32_t> lower;  // contour indices in section k
+  std::vector<std::uint32_t> upper;  // contour indices in section k+1
+  std::uint32_t tube = 0;            // index into Mesh::tube_names
+};
+
+struct Stack {
+  const SourceFile* source = nullptr;
+  std::vector<Section> sections;
+  // Unit vector from the first section toward the last: contours are
+  // counter-clockwise seen from the tip of `up` after normalisation.
+  Vec3 up{0, 0, 1};
+  std::vector<Link> links;
+  Mesh mesh;
+};
+
+}  // namespace sdl::ir

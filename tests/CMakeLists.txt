@@ -1,0 +1,33 @@
+# Catch2 v2 (Debian's catch2 package): one object with the test main, compiled once.
+find_path(CATCH2_INCLUDE_DIR catch2/catch.hpp REQUIRED)
+add_library(sdlc_catch_main OBJECT catch_main.cpp)
+target_include_directories(sdlc_catch_main SYSTEM PUBLIC ${CATCH2_INCLUDE_DIR})
+
+# tests/<folder>/*.cpp mirror the source folders; one executable each.
+function(sdlc_test_suite folder)
+  file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  if(NOT _srcs)
+    return()
+  endif()
+  set(_exe sdlc_${folder}_tests)
+  add_executable(${_exe} ${_srcs} $<TARGET_OBJECTS:sdlc_catch_main>)
+  target_include_directories(${_exe} SYSTEM PRIVATE ${CATCH2_INCLUDE_DIR})
+  target_include_directories(${_exe} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${_exe} PRIVATE sdl_compiler sdlc_warnings)
+  target_compile_definitions(${_exe} PRIVATE
+    SDLC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    SDLC_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+  add_test(NAME ${folder} COMMAND ${_exe} --order rand --warn NoAssertions)
+  set_tests_properties(${folder} PROPERTIES TIMEOUT 900)
+endfunction()
+
+foreach(folder runtime grammar passes compiler)
+  sdlc_test_suite(${folder})
+endforeach()
+
+# Golden files: every tests/golden/**/*.sdl runs through sdlc and is compared byte for byte.
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME golden
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/golden/run.py
+          --sdlc $<TARGET_FILE:sdlc> --root ${CMAKE_CURRENT_SOURCE_DIR}/golden)
+set_tests_properties(golden PROPERTIES TIMEOUT 900)
