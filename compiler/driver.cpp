@@ -1,13 +1,429 @@
+// The sdlc command line. `sdlc FILE -o OUT` compiles; `lint`, `fmt` and
+// `check-mesh` are the other front doors. Every mode parses its own options,
+// collects diagnostics in one engine and prints them once, at the end.
 #include "compiler/driver.hpp"
 
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <filesystem>
+#include <map>
+#include <memory>
 #include <ostream>
+#include <sstream>
+#include <unistd.h>
+
+#include "compiler/files.hpp"
+#include "compiler/pipeline.hpp"
+#include "grammar/parser.hpp"
+#include "grammar/printer.hpp"
+#include "passes/registry.hpp"
+#include "runtime/mesh_check.hpp"
+#include "runtime/mesh_io.hpp"
 
 namespace sdl {
+namespace {
 
-int run_driver(const std::vector<std::string>& args, std::istream&, std::ostream& out, std::ostream& err) {
-  (void)out;
-  err << "sdlc: driver not built yet (" << args.size() << " arguments)\n";
-  return 1;
+constexpr std::string_view kVersion = "sdlc 0.1.0";
+
+// Options every mode shares: diagnostics and their rendering.
+struct CommonOptions {
+  std::string diagnostics_format = "text";
+  std::string color = "auto";
+  std::size_t error_limit = 100;
+  DiagnosticOptions diag;
+};
+
+// -W<code>, -Wno-<code> and -Werror are taken out before CLI11 sees the
+// arguments: they are a family of flags, not one option.
+bool take_warning_flags(std::vector<std::string>& args, CommonOptions& common, std::ostream& err) {
+  std::vector<std::string> rest;
+  bool ok = true;
+  bool after_dashdash = false;
+  for (auto& a : args) {
+    if (after_dashdash || a.size() < 3 || a.rfind("-W", 0) != 0) {
+      if (a == "--") after_dashdash = true;
+      rest.push_back(a);
+      continue;
+    }
+    std::string_view flag(a);
+    flag.remove_prefix(2);
+    if (flag == "error") {
+      common.diag.warnings_as_errors = true;
+      continue;
+    }
+    bool on = true;
+    if (flag.rfind("no-", 0) == 0) {
+      on = false;
+      flag.remove_prefix(3);
+    }
+    auto kind = diag_kind_from_code(flag);
+    if (!kind) {
+      err << "sdlc: error: unknown warning option '" << a << "'; see 'sdlc --list-diagnostics'\n";
+      ok = false;
+      continue;
+    }
+    if (diag_info(*kind).default_severity == Severity::Error) {
+      err << "sdlc: error: '" << a << "': " << flag << " is an error and cannot be turned off\n";
+      ok = false;
+      continue;
+    }
+    common.diag.overrides.emplace_back(*kind, on);
+  }
+  args = std::move(rest);
+  return ok;
+}
+
+void add_common(CLI::App& app, CommonOptions& c) {
+  app.add_option("--diagnostics-format", c.diagnostics_format, "text (default) or json")
+      ->check(CLI::IsMember({"text", "json"}));
+  app.add_option("--color", c.color, "colour diagnostics: auto, always, never")
+      ->check(CLI::IsMember({"auto", "always", "never"}));
+  app.add_option("--error-limit", c.error_limit, "stop after N errors (0: no limit; default 100)");
+}
+
+// Prints what the engine holds, in the chosen format, then a summary line.
+void flush_diagnostics(const DiagnosticEngine& diags, const CommonOptions& c, std::ostream& err) {
+  if (c.diagnostics_format == "json") {
+    print_json(err, diags.diagnostics());
+    return;
+  }
+  TextPrinterOptions p;
+  p.color = c.color == "always" || (c.color == "auto" && &err == &std::cerr && ::isatty(2));
+  print_text(err, diags.diagnostics(), p);
+  auto summary = summary_line(diags);
+  if (!summary.empty()) err << summary << '\n';
+}
+
+int cli_error(CLI::App& app, const CLI::Error& e, std::ostream& out, std::ostream& err) {
+  if (e.get_exit_code() == 0) {  // --help
+    out << app.help();
+    return 0;
+  }
+  err << "sdlc: error: " << e.what() << "\n";
+  return 2;
+}
+
+// Parses a file into `unit`; returns false when it cannot be read at all.
+struct LoadedFile {
+  std::unique_ptr<SourceFile> source;
+  Unit unit;
+};
+
+bool load(const std::string& path, std::istream& in, DiagnosticEngine& diags, LoadedFile& lf) {
+  std::string error;
+  auto text = read_input(path, in, error);
+  if (!text) {
+    diags.report(DiagKind::IoError, SourceRange{}, "{}", error);
+    return false;
+  }
+  if (text->size() >= 0xFFFFFFFFull) {
+    diags.report(DiagKind::InputTooLarge, SourceRange{}, "'{}' is {} bytes; sdlc reads files below 4 GiB", path,
+                 text->size());
+    return false;
+  }
+  lf.source = std::make_unique<SourceFile>(path == "-" ? "<stdin>" : path, std::move(*text));
+  lf.unit.source = lf.source.get();
+  lf.unit.ast = parse_sdl(*lf.source, diags);
+  return true;
+}
+
+// ---------------------------------------------------------------- lint
+
+int run_lint(std::vector<std::string> args, std::istream& in, std::ostream& out, std::ostream& err) {
+  CommonOptions common;
+  if (!take_warning_flags(args, common, err)) return 2;
+  CLI::App app{"sdlc lint: check SDL files and report every problem", "sdlc lint"};
+  std::vector<std::string> files;
+  add_common(app, common);
+  app.add_option("files", files, "SDL files ('-' for standard input)")->required();
+  try {
+    std::reverse(args.begin(), args.end());
+    app.parse(args);
+  } catch (const CLI::Error& e) {
+    return cli_error(app, e, out, err);
+  }
+  common.diag.error_limit = common.error_limit;
+  DiagnosticEngine diags(common.diag);
+  std::vector<LoadedFile> loaded(files.size());
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    std::size_t before = diags.error_count();
+    if (!load(files[i], in, diags, loaded[i])) continue;
+    if (diags.error_count() == before) run_check(loaded[i].unit, CompileOptions{}, diags);
+  }
+  flush_diagnostics(diags, common, err);
+  return diags.has_errors() ? 1 : 0;
+}
+
+// ---------------------------------------------------------------- fmt
+
+int run_fmt(std::vector<std::string> args, std::istream& in, std::ostream& out, std::ostream& err) {
+  CommonOptions common;
+  if (!take_warning_flags(args, common, err)) return 2;
+  CLI::App app{"sdlc fmt: print SDL files in canonical form", "sdlc fmt"};
+  std::vector<std::string> files;
+  bool in_place = false, check = false;
+  add_common(app, common);
+  app.add_flag("-i,--in-place", in_place, "rewrite each file in place (atomically)");
+  app.add_flag("--check", check, "list files that are not in canonical form; exit 1 if any");
+  app.add_option("files", files, "SDL files ('-' for standard input)")->required();
+  try {
+    std::reverse(args.begin(), args.end());
+    app.parse(args);
+  } catch (const CLI::Error& e) {
+    return cli_error(app, e, out, err);
+  }
+  common.diag.error_limit = common.error_limit;
+  DiagnosticEngine diags(common.diag);
+  bool not_canonical = false;
+  std::vector<LoadedFile> loaded(files.size());
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    std::size_t before = diags.error_count();
+    if (!load(files[i], in, diags, loaded[i]) || diags.error_count() != before) continue;
+    std::string text = print_sdl(loaded[i].unit.ast);
+    if (check) {
+      if (text != loaded[i].source->text()) {
+        out << files[i] << '\n';
+        not_canonical = true;
+      }
+    } else if (in_place && files[i] != "-") {
+      if (text == loaded[i].source->text()) continue;
+      std::string error;
+      if (!write_output(files[i], text, out, error)) diags.report(DiagKind::IoError, SourceRange{}, "{}", error);
+    } else {
+      out << text;
+    }
+  }
+  flush_diagnostics(diags, common, err);
+  if (diags.has_errors()) return 1;
+  return not_canonical ? 1 : 0;
+}
+
+// ---------------------------------------------------------------- check-mesh
+
+int run_check_mesh(std::vector<std::string> args, std::istream& in, std::ostream& out, std::ostream& err) {
+  CLI::App app{"sdlc check-mesh: verify a PLY or OBJ mesh (watertight, manifold, oriented, no self-intersections)",
+               "sdlc check-mesh"};
+  std::string file, format;
+  bool open = false, no_intersections = false;
+  app.add_option("file", file, "mesh file (.ply or .obj; '-' for standard input with --format)")->required();
+  app.add_option("--format", format, "ply or obj (default: from the extension)")
+      ->check(CLI::IsMember({"ply", "obj"}));
+  app.add_flag("--open", open, "accept boundary loops (meshes compiled with --caps=none)");
+  app.add_flag("--no-self-intersections", no_intersections, "skip the self-intersection test");
+  try {
+    std::reverse(args.begin(), args.end());
+    app.parse(args);
+  } catch (const CLI::Error& e) {
+    return cli_error(app, e, out, err);
+  }
+  if (format.empty()) {
+    auto ext = std::filesystem::path(file).extension().string();
+    if (ext == ".ply" || ext == ".obj") format = ext.substr(1);
+  }
+  if (format.empty()) {
+    err << "sdlc: error: cannot tell the format of '" << file << "'; use --format=ply|obj [unknown-format]\n";
+    return 1;
+  }
+  std::string error;
+  auto bytes = read_input(file, in, error);
+  if (!bytes) {
+    err << "sdlc: error: " << error << " [io-error]\n";
+    return 1;
+  }
+  auto mesh = format == "ply" ? read_ply(*bytes, error) : read_obj(*bytes, error);
+  if (!mesh) {
+    err << (file == "-" ? "<stdin>" : file) << ": error: " << error << " [io-error]\n";
+    return 1;
+  }
+  MeshCheckOptions opt;
+  opt.require_closed = !open;
+  opt.check_self_intersections = !no_intersections;
+  opt.allow_added_vertices = true;  // a file carries no vertex origins
+  auto report = check_mesh(*mesh, opt);
+  out << format_report(report);
+  return report.ok() ? 0 : 1;
+}
+
+// ---------------------------------------------------------------- compile
+
+struct EmitChoice {
+  std::string kind;  // obj, ply, sdl, ir, none
+};
+
+std::string kind_from_extension(const std::string& path) {
+  auto ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (ext == ".obj") return "obj";
+  if (ext == ".ply") return "ply";
+  if (ext == ".sdl") return "sdl";
+  return {};
+}
+
+std::string pass_list() {
+  std::string s;
+  for (const auto& p : all_passes()) s += fmt::format("  {:<14} {}\n", p.name, p.summary);
+  return s;
+}
+
+int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& out, std::ostream& err) {
+  CommonOptions common;
+  if (!take_warning_flags(args, common, err)) return 2;
+  CLI::App app{"sdlc: compile stacks of planar contours (SDL) into closed triangle meshes\n\n"
+               "usage: sdlc [options] FILE.sdl -o OUT.{ply,obj,sdl}\n"
+               "       sdlc lint FILE...        check SDL files\n"
+               "       sdlc fmt [-i|--check] FILE...  canonical formatting\n"
+               "       sdlc check-mesh FILE.{ply,obj}  verify a mesh\n",
+               "sdlc"};
+  app.footer("Passes, in order (for --stop-after / --dump-after):\n" + pass_list() +
+             "\nTiling costs: --search=exact finds the optimum over all tilings in O(mn log m) per contour pair;\n"
+             "--search=fixed-start runs one O(mn) search from the closest pair of points (faster, may be worse).\n"
+             "Warnings: -W<code> enables, -Wno-<code> disables, -Werror makes them errors (sdlc --list-diagnostics).");
+  std::string input, output, emit, metric = "area", search = "exact", caps = "flat", stop_after;
+  std::string ply_encoding = "binary";
+  std::vector<std::string> dump_after;
+  bool verify_each = false, stats = false, ply_float = false, obj_normals = false, version = false;
+  bool list_passes = false, list_diags = false;
+  unsigned threads = 0;
+  add_common(app, common);
+  app.add_option("input", input, "SDL file to compile ('-' for standard input)");
+  app.add_option("-o,--output", output, "output file ('-' for standard output; format from the extension)");
+  app.add_option("--emit", emit, "output kind: ply, obj, sdl (annotated SDL), ir (IR dump), none")
+      ->check(CLI::IsMember({"ply", "obj", "sdl", "ir", "none"}));
+  app.add_option("--metric", metric, "tiling cost: area (default, minimum surface area), span (minimum span "
+                                     "length), volume (maximum enclosed volume)")
+      ->check(CLI::IsMember({"area", "span", "volume"}));
+  app.add_option("--search", search, "tiling search: exact (default) or fixed-start")
+      ->check(CLI::IsMember({"exact", "fixed-start"}));
+  app.add_option("--caps", caps, "tube ends: flat (default, triangulated end contours) or none (open surface)")
+      ->check(CLI::IsMember({"flat", "none"}));
+  app.add_option("--ply-encoding", ply_encoding, "PLY encoding: binary (little-endian, default) or ascii")
+      ->check(CLI::IsMember({"binary", "ascii"}));
+  app.add_flag("--ply-float", ply_float, "PLY positions as float32 (default float64)");
+  app.add_flag("--obj-normals", obj_normals, "write per-vertex normals in OBJ");
+  app.add_option("--stop-after", stop_after, "stop after this pass (see the list below)");
+  app.add_option("--dump-after", dump_after, "dump the IR to standard error after this pass ('all' for every pass)")
+      ->delimiter(',');
+  app.add_flag("--verify-each", verify_each, "check the IR's invariants after every pass");
+  app.add_flag("--stats", stats, "print the mesh checker's report (counts, area, volume, genus, per tube)");
+  app.add_option("-j,--threads", threads, "threads for tiling (default: all cores)");
+  app.add_flag("--version", version, "print the version");
+  app.add_flag("--list-passes", list_passes, "list the passes and exit");
+  app.add_flag("--list-diagnostics", list_diags, "list every diagnostic code and exit");
+  try {
+    std::reverse(args.begin(), args.end());
+    app.parse(args);
+  } catch (const CLI::Error& e) {
+    return cli_error(app, e, out, err);
+  }
+  if (version) {
+    out << kVersion << '\n';
+    return 0;
+  }
+  if (list_passes) {
+    out << pass_list();
+    return 0;
+  }
+  if (list_diags) {
+    for (const auto& k : all_diag_kinds())
+      out << fmt::format("{:<26} {:<8} {}\n", k.code, severity_name(k.default_severity), k.summary);
+    return 0;
+  }
+  if (input.empty()) {
+    err << "sdlc: error: no input file; try 'sdlc --help'\n";
+    return 2;
+  }
+  if (!stop_after.empty() && !find_pass(stop_after)) {
+    err << "sdlc: error: --stop-after: no pass named '" << stop_after << "'; try 'sdlc --list-passes'\n";
+    return 2;
+  }
+  for (const auto& d : dump_after)
+    if (d != "all" && !find_pass(d)) {
+      err << "sdlc: error: --dump-after: no pass named '" << d << "'; try 'sdlc --list-passes'\n";
+      return 2;
+    }
+  common.diag.error_limit = common.error_limit;
+  DiagnosticEngine diags(common.diag);
+
+  if (output.empty() && emit != "none" && emit != "ir") {
+    if (input == "-") {
+      err << "sdlc: error: reading standard input: name the output with -o FILE or -o -\n";
+      return 2;
+    }
+    output = std::filesystem::path(input).stem().string() + "." + (emit.empty() ? "ply" : emit);
+  }
+  if (emit.empty()) emit = kind_from_extension(output);
+  if (emit.empty()) {
+    diags.report(DiagKind::UnknownFormat, SourceRange{},
+                 "cannot tell the output format of '{}'; use a .ply, .obj or .sdl name or --emit=ply|obj|sdl",
+                 output);
+    flush_diagnostics(diags, common, err);
+    return 1;
+  }
+
+  CompileOptions copt;
+  copt.tiling.metric = metric == "span" ? TilingMetric::SpanLength
+                       : metric == "volume" ? TilingMetric::Volume
+                                            : TilingMetric::Area;
+  copt.tiling.search = search == "fixed-start" ? TilingSearch::FixedStart : TilingSearch::Exact;
+  copt.caps = caps == "none" ? CapMode::None : CapMode::Flat;
+  copt.verify_each = verify_each;
+  copt.threads = threads;
+  PipelineOptions pipe;
+  pipe.stop_after = stop_after;
+  pipe.dump_after = dump_after;
+  pipe.verify_each = verify_each;
+
+  LoadedFile lf;
+  std::size_t before = diags.error_count();
+  if (load(input, in, diags, lf) && diags.error_count() == before) {
+    // The annotated-SDL back end needs only the front end's checks.
+    if (emit == "sdl" && stop_after.empty()) pipe.stop_after = "check";
+    run_pipeline(lf.unit, copt, pipe, diags, err);
+  }
+  if (!diags.has_errors()) {
+    std::string bytes;
+    if (emit == "obj") {
+      ObjOptions o;
+      o.normals = obj_normals;
+      bytes = write_obj(lf.unit.stack.mesh, o);
+    } else if (emit == "ply") {
+      PlyOptions o;
+      o.encoding = ply_encoding == "ascii" ? PlyEncoding::Ascii : PlyEncoding::BinaryLittleEndian;
+      o.double_precision = !ply_float;
+      bytes = write_ply(lf.unit.stack.mesh, o);
+    } else if (emit == "sdl") {
+      bytes = print_sdl(lf.unit.ast);
+    } else if (emit == "ir") {
+      std::ostringstream ss;
+      dump_ir(ss, lf.unit, stop_after.empty() ? "verify-mesh" : stop_after);
+      bytes = ss.str();
+      if (output.empty()) output = "-";
+    }
+    std::string error;
+    if (emit != "none" && !write_output(output, bytes, out, error))
+      diags.report(DiagKind::IoError, SourceRange{}, "{}", error);
+    if (stats && lf.source) (output == "-" ? err : out) << format_report(lf.unit.mesh_report);
+  }
+  flush_diagnostics(diags, common, err);
+  return diags.has_errors() ? 1 : 0;
+}
+
+}  // namespace
+
+int run_driver(const std::vector<std::string>& args_in, std::istream& in, std::ostream& out, std::ostream& err) {
+  std::vector<std::string> args = args_in;
+  std::string mode = args.empty() ? "" : args.front();
+  try {
+    if (mode == "lint") return run_lint({args.begin() + 1, args.end()}, in, out, err);
+    if (mode == "fmt") return run_fmt({args.begin() + 1, args.end()}, in, out, err);
+    if (mode == "check-mesh") return run_check_mesh({args.begin() + 1, args.end()}, in, out, err);
+    return run_compile(args, in, out, err);
+  } catch (const std::bad_alloc&) {
+    err << "sdlc: error: out of memory\n";
+  } catch (const std::exception& e) {
+    err << "sdlc: internal error: " << e.what() << "\n";
+  }
+  return 70;  // EX_SOFTWARE
 }
 
 }  // namespace sdl

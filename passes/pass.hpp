@@ -8,6 +8,7 @@
 #include "grammar/ast.hpp"
 #include "runtime/diagnostics.hpp"
 #include "runtime/ir.hpp"
+#include "runtime/mesh_check.hpp"
 #include "runtime/tiling.hpp"
 
 namespace sdl {
@@ -25,7 +26,13 @@ struct Unit {
   const SourceFile* source = nullptr;
   ast::File ast;
   ir::Stack stack;
+  MeshReport mesh_report;  // written by verify-mesh
 };
+
+// Structural invariants of the IR that every pass must keep (indices in
+// range, one vertex per data point, links between consecutive sections).
+// Returns an empty string when they hold, else what is broken.
+std::string verify_ir(const Unit& unit);
 
 using PassFn = void (*)(Unit&, const CompileOptions&, DiagnosticEngine&);
 

@@ -14,6 +14,9 @@ namespace sdl::ir {
 
 enum class Direction : std::uint8_t { Next, Prev };
 
+// Contour::tube of a contour that belongs to no tube (linked to nothing).
+inline constexpr std::uint32_t kNoTube = 0xFFFFFFFFu;
+
 // A least-squares plane: origin on the plane, unit normal, and an
 // orthonormal in-plane basis (u, v) with cross(u, v) == normal.
 struct Plane {
@@ -40,7 +43,8 @@ struct Contour {
   int parent = -1;         // enclosing contour (index in the section), -1 if none
   // First mesh vertex of this contour's points (vertex = first_vertex + i).
   std::uint32_t first_vertex = 0;
-  // The tube (index into Mesh::tube_names) this contour belongs to.
+  // The tube (index into Mesh::tube_names) this contour belongs to, or
+  // kNoTube when it is linked to nothing and makes no surface.
   std::uint32_t tube = 0;
 };
 

@@ -1,0 +1,83 @@
+#include "compiler/pipeline.hpp"
+
+#include <algorithm>
+#include <ostream>
+
+#include "passes/registry.hpp"
+
+namespace sdl {
+namespace {
+
+std::string vec(Vec3 v) { return fmt::format("({:.6g}, {:.6g}, {:.6g})", v.x, v.y, v.z); }
+
+}  // namespace
+
+void dump_ir(std::ostream& out, const Unit& unit, const std::string& after) {
+  const auto& st = unit.stack;
+  const auto& mesh = st.mesh;
+  out << "; IR after " << after << '\n';
+  out << fmt::format("stack up={} sections={} links={} tubes={} vertices={} triangles={}\n", vec(st.up),
+                     st.sections.size(), st.links.size(), mesh.tube_names.size(), mesh.positions.size(),
+                     mesh.triangles.size());
+  for (const auto& sec : st.sections) {
+    out << fmt::format("section {} contours={} plane origin={} normal={}\n", sec.name, sec.contours.size(),
+                       vec(sec.plane.origin), vec(sec.plane.normal));
+    for (const auto& c : sec.contours) {
+      std::string tube = c.tube == ir::kNoTube ? "none"
+                         : c.tube < mesh.tube_names.size() ? mesh.tube_names[c.tube]
+                                                          : std::to_string(c.tube);
+      out << fmt::format("  contour {} points={} first_vertex={} tube={} depth={}{}\n", c.name, c.points.size(),
+                         c.first_vertex, tube, c.depth, c.reversed ? " reversed" : "");
+    }
+    for (const auto& b : sec.bridges) {
+      out << fmt::format("  bridge {} {}", b.direction == ir::Direction::Next ? "next" : "prev",
+                         sec.contours[b.a].name);
+      if (b.has_points) out << ':' << b.a_point;
+      out << " -- " << sec.contours[b.b].name;
+      if (b.has_points) out << ':' << b.b_point;
+      out << (b.automatic ? " automatic" : "") << '\n';
+    }
+  }
+  for (const auto& l : st.links) {
+    const auto& lo = st.sections[l.lower_section];
+    const auto& hi = st.sections[l.lower_section + 1];
+    auto names = [](const ir::Section& s, const std::vector<std::uint32_t>& g) {
+      std::string r;
+      for (auto c : g) r += (r.empty() ? "" : " ") + s.contours[c].name;
+      return r;
+    };
+    out << fmt::format("link {} [{}] -> {} [{}] tube={}\n", lo.name, names(lo, l.lower), hi.name,
+                       names(hi, l.upper), l.tube < mesh.tube_names.size() ? mesh.tube_names[l.tube] : "?");
+  }
+  std::size_t counts[4] = {0, 0, 0, 0};
+  for (const auto& o : mesh.triangle_origins) ++counts[static_cast<int>(o.pass)];
+  out << fmt::format("mesh vertices={} added={} triangles={} (tile={} cap={} canyon={} other={})\n",
+                     mesh.positions.size(), mesh.added_vertex_count(), mesh.triangles.size(), counts[0], counts[1],
+                     counts[2], counts[3]);
+}
+
+std::string run_pipeline(Unit& unit, const CompileOptions& options, const PipelineOptions& pipeline,
+                         DiagnosticEngine& diags, std::ostream& dump) {
+  std::string last;
+  auto wants_dump = [&](std::string_view name) {
+    return std::any_of(pipeline.dump_after.begin(), pipeline.dump_after.end(),
+                       [&](const std::string& d) { return d == name || d == "all"; });
+  };
+  for (const auto& pass : all_passes()) {
+    pass.run(unit, options, diags);
+    last = std::string(pass.name);
+    if (pipeline.verify_each || options.verify_each) {
+      std::string broken = verify_ir(unit);
+      if (!broken.empty()) {
+        diags.report(DiagKind::MeshInvalid, SourceRange{},
+                     "internal error: the IR is invalid after pass '{}': {}", pass.name, broken);
+        break;
+      }
+    }
+    if (wants_dump(pass.name)) dump_ir(dump, unit, last);
+    if (diags.has_errors() || pass.name == pipeline.stop_after) break;
+  }
+  return last;
+}
+
+}  // namespace sdl

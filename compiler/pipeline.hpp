@@ -1,0 +1,26 @@
+// Running passes by name: the pipeline of registry.def in order, with
+// --stop-after, --dump-after and --verify-each.
+#pragma once
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "passes/pass.hpp"
+
+namespace sdl {
+
+struct PipelineOptions {
+  std::string stop_after;               // empty: run every pass
+  std::vector<std::string> dump_after;  // pass names, or "all"
+  bool verify_each = false;
+};
+
+// Runs the passes after parsing. Stops at the first pass that leaves errors.
+// Returns the name of the last pass that ran.
+std::string run_pipeline(Unit& unit, const CompileOptions& options, const PipelineOptions& pipeline,
+                         DiagnosticEngine& diags, std::ostream& dump);
+
+// A readable dump of the IR (what --dump-after and --emit=ir print).
+void dump_ir(std::ostream& out, const Unit& unit, const std::string& after);
+
+}  // namespace sdl

@@ -1,0 +1,396 @@
+// check: the linter. Reads the syntax tree and reports everything that would
+// make the stack meaningless or the surface wrong, each pointing at the
+// offending token: counts, names, bridges, polygon validity, planarity,
+// section order and crossing, nesting. It reports every problem it finds and
+// changes nothing; lower-to-ir relies on a tree that passed it.
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+#include <vector>
+
+#include "passes/pass.hpp"
+#include "runtime/polygon.hpp"
+
+namespace sdl {
+namespace {
+
+// Relative tolerance for planarity: a deviation above this fraction of the
+// contour's (or section's) extent is reported.
+constexpr double kPlanarityTolerance = 1e-3;
+
+struct Checker {
+  const SourceFile* file;
+  DiagnosticEngine& diags;
+
+  SourceRange at(Span s) const { return {file, s}; }
+
+  static std::string label(const ast::Section& s, const ast::Contour& c) {
+    return s.name.text + "/" + c.name.text;
+  }
+
+  static std::string fmt_point(Vec3 p) { return fmt::format("({:.6g}, {:.6g}, {:.6g})", p.x, p.y, p.z); }
+
+  // The points of a contour as the compiler will use them: consecutive
+  // repeats and a repeated closing point dropped.
+  static std::vector<Vec3> effective_points(const ast::Contour& c) {
+    std::vector<Vec3> pts;
+    pts.reserve(c.points.size());
+    for (const auto& p : c.points) {
+      Vec3 v{p.x, p.y, p.z};
+      if (pts.empty() || !(pts.back() == v)) pts.push_back(v);
+    }
+    while (pts.size() > 1 && pts.front() == pts.back()) pts.pop_back();
+    return pts;
+  }
+
+  void check_counts(const ast::Section& s) {
+    if (s.count && s.count->value != s.contours.size()) {
+      diags.report(DiagKind::CountMismatch, at(s.name.span),
+                   "section {} has {} contour{} but declares {}", s.name.text, s.contours.size(),
+                   s.contours.size() == 1 ? "" : "s", s.count->value)
+          .note(at(s.count->span), "count declared here");
+    }
+    for (const auto& c : s.contours) {
+      if (c.count && c.count->value != c.points.size()) {
+        diags.report(DiagKind::CountMismatch, at(c.name.span),
+                     "contour {} has {} point{} but declares {}", label(s, c), c.points.size(),
+                     c.points.size() == 1 ? "" : "s", c.count->value)
+            .note(at(c.count->span), "count declared here");
+      }
+    }
+  }
+
+  void check_contour_names(const ast::Section& s) {
+    std::unordered_map<std::string_view, const ast::Contour*> seen;
+    for (const auto& c : s.contours) {
+      auto [it, fresh] = seen.emplace(c.name.text, &c);
+      if (!fresh)
+        diags.report(DiagKind::DuplicateContour, at(c.name.span), "section {} has two contours named {}",
+                     s.name.text, c.name.text)
+            .note(at(it->second->name.span), "{} first defined here", label(s, *it->second));
+    }
+  }
+
+  void check_bridges(const ast::Section& s, std::size_t index, std::size_t nsections) {
+    for (const auto& c : s.contours) {
+      for (const auto& adj : c.adjacencies) {
+        bool next = adj.kind == ast::AdjacencyKind::Next;
+        if (next && index + 1 == nsections)
+          diags.report(DiagKind::DanglingAdjacency, at(adj.keyword),
+                       "ADJNEXT in {}, but {} is the last section; the bridge is never used", label(s, c),
+                       s.name.text);
+        if (!next && index == 0)
+          diags.report(DiagKind::DanglingAdjacency, at(adj.keyword),
+                       "ADJPREV in {}, but {} is the first section; the bridge is never used", label(s, c),
+                       s.name.text);
+        for (const auto& b : adj.bridges) {
+          if (b.contour.text == c.name.text) {
+            diags.report(DiagKind::SelfBridge, at(b.contour.span), "bridge joins {} to itself", label(s, c));
+            continue;
+          }
+          auto other = std::find_if(s.contours.begin(), s.contours.end(),
+                                    [&](const ast::Contour& o) { return o.name.text == b.contour.text; });
+          if (other == s.contours.end()) {
+            auto d = diags.report(DiagKind::UnknownBridgeContour, at(b.contour.span),
+                                  "bridge from {} names contour {}, which is not in section {}", label(s, c),
+                                  b.contour.text, s.name.text);
+            d.note(at(s.name.span), "section {} declared here", s.name.text);
+            continue;
+          }
+          if (b.from && b.from->value >= c.points.size())
+            diags.report(DiagKind::BridgeIndexRange, at(b.from->span),
+                         "bridge point {} is out of range for {} ({} points, indices 0 to {})", b.from->value,
+                         label(s, c), c.points.size(), c.points.empty() ? 0 : c.points.size() - 1);
+          if (b.to && b.to->value >= other->points.size())
+            diags.report(DiagKind::BridgeIndexRange, at(b.to->span),
+                         "bridge point {} is out of range for {} ({} points, indices 0 to {})", b.to->value,
+                         label(s, *other), other->points.size(),
+                         other->points.empty() ? 0 : other->points.size() - 1)
+                .note(at(other->name.span), "{} declared here", label(s, *other));
+        }
+      }
+    }
+  }
+
+  // Per-contour polygon checks. Returns the effective points projected onto
+  // the contour's plane when the contour is a valid polygon, for nesting.
+  bool check_polygon(const ast::Section& s, const ast::Contour& c, std::vector<Vec2>& ring2d,
+                     std::vector<Vec3>& pts, ir::Plane& plane) {
+    for (std::size_t i = 1; i < c.points.size(); ++i) {
+      const auto& p = c.points[i - 1];
+      const auto& q = c.points[i];
+      if (p.x == q.x && p.y == q.y && p.z == q.z)
+        diags.report(DiagKind::RepeatedPoint, at(q.span), "point {} of {} repeats point {}; the repeat is dropped",
+                     i, label(s, c), i - 1);
+    }
+    if (c.points.size() >= 2) {
+      const auto& f = c.points.front();
+      const auto& l = c.points.back();
+      if (f.x == l.x && f.y == l.y && f.z == l.z && c.points.size() > 2)
+        diags.report(DiagKind::ClosingPoint, at(l.span),
+                     "the last point of {} repeats the first; it is dropped (the closing edge is implied)",
+                     label(s, c))
+            .note(at(f.span), "first point here");
+    }
+    pts = effective_points(c);
+    if (pts.size() < 3) {
+      diags.report(DiagKind::TooFewPoints, at(c.name.span),
+                   "contour {} has {} distinct point{}; a contour needs at least 3", label(s, c), pts.size(),
+                   pts.size() == 1 ? "" : "s");
+      return false;
+    }
+    PlaneFit fit = fit_plane(pts);
+    plane = fit.plane;
+    ring2d = project(plane, pts);
+    double area = std::fabs(signed_area(ring2d));
+    if (!(area > 0) || area <= 1e-12 * fit.extent * fit.extent) {
+      diags.report(DiagKind::DegenerateContour, at(c.name.span),
+                   "contour {} encloses no area: its points are collinear", label(s, c));
+      return false;
+    }
+    if (fit.max_deviation > kPlanarityTolerance * fit.extent) {
+      std::size_t worst = 0;
+      double dev = 0;
+      for (std::size_t i = 0; i < c.points.size(); ++i) {
+        double d = std::fabs(plane.distance({c.points[i].x, c.points[i].y, c.points[i].z}));
+        if (d > dev) dev = d, worst = i;
+      }
+      diags.report(DiagKind::NonPlanarContour, at(c.points[worst].span),
+                   "contour {} is not planar: point {} lies {:.3g} from the contour's least-squares plane "
+                   "(tolerance {:.3g}, {:g}% of its extent {:.3g})",
+                   label(s, c), worst, dev, kPlanarityTolerance * fit.extent, kPlanarityTolerance * 100,
+                   fit.extent);
+    }
+    auto crossings = find_self_intersections(ring2d, 8);
+    if (!crossings.empty()) {
+      // Map effective indices back to written points for the spans.
+      std::vector<std::size_t> written = written_indices(c, pts.size());
+      for (const auto& x : crossings) {
+        std::size_t n = pts.size();
+        std::size_t a0 = written[x.edge_a], a1 = written[(x.edge_a + 1) % n];
+        std::size_t b0 = written[x.edge_b], b1 = written[(x.edge_b + 1) % n];
+        Vec3 where = plane.origin + x.where.x * plane.u + x.where.y * plane.v;
+        diags.report(DiagKind::SelfIntersection, at(c.points[a0].span),
+                     "contour {} intersects itself: edge {}-{} crosses edge {}-{} at {}", label(s, c), a0, a1, b0,
+                     b1, fmt_point(where))
+            .note(at(c.points[b0].span), "edge {}-{} starts here", b0, b1);
+      }
+      return false;
+    }
+    return true;
+  }
+
+  // For each effective point, the index of the written point it came from.
+  static std::vector<std::size_t> written_indices(const ast::Contour& c, std::size_t count) {
+    std::vector<std::size_t> out;
+    out.reserve(count);
+    for (std::size_t i = 0; i < c.points.size() && out.size() < count; ++i) {
+      const auto& p = c.points[i];
+      if (i > 0) {
+        const auto& q = c.points[i - 1];
+        if (p.x == q.x && p.y == q.y && p.z == q.z) continue;
+      }
+      out.push_back(i);
+    }
+    return out;
+  }
+
+  struct ContourGeom {
+    const ast::Contour* contour = nullptr;
+    std::vector<Vec3> points;
+    bool valid = false;
+  };
+
+  void check_section_geometry(const ast::Section& s, std::vector<ContourGeom>& geoms, PlaneFit& section_fit,
+                              bool& section_ok) {
+    std::vector<Vec3> all;
+    for (auto& g : geoms)
+      if (g.valid) all.insert(all.end(), g.points.begin(), g.points.end());
+    section_ok = !all.empty();
+    if (!section_ok) return;
+    section_fit = fit_plane(all);
+    const auto& plane = section_fit.plane;
+    if (geoms.size() > 1 && section_fit.max_deviation > kPlanarityTolerance * section_fit.extent) {
+      const ast::Contour* worst_c = nullptr;
+      std::size_t worst = 0;
+      double dev = 0;
+      for (auto& g : geoms) {
+        if (!g.valid) continue;
+        for (std::size_t i = 0; i < g.contour->points.size(); ++i) {
+          const auto& p = g.contour->points[i];
+          double d = std::fabs(plane.distance({p.x, p.y, p.z}));
+          if (d > dev) dev = d, worst = i, worst_c = g.contour;
+        }
+      }
+      if (worst_c)
+        diags.report(DiagKind::NonPlanarSection, at(worst_c->points[worst].span),
+                     "section {} is not planar: point {} of {} lies {:.3g} from the section's least-squares plane "
+                     "(tolerance {:.3g}, {:g}% of its extent {:.3g})",
+                     s.name.text, worst, label(s, *worst_c), dev, kPlanarityTolerance * section_fit.extent,
+                     kPlanarityTolerance * 100, section_fit.extent);
+    }
+    // Nesting and crossings between contours, in the section's plane.
+    std::vector<std::vector<Vec2>> rings(geoms.size());
+    std::vector<std::array<double, 4>> boxes(geoms.size());
+    for (std::size_t i = 0; i < geoms.size(); ++i) {
+      if (!geoms[i].valid) continue;
+      rings[i] = project(plane, geoms[i].points);
+      auto& b = boxes[i];
+      b = {INFINITY, INFINITY, -INFINITY, -INFINITY};
+      for (auto p : rings[i]) b = {std::min(b[0], p.x), std::min(b[1], p.y), std::max(b[2], p.x), std::max(b[3], p.y)};
+    }
+    for (std::size_t i = 0; i < geoms.size(); ++i) {
+      for (std::size_t j = i + 1; j < geoms.size(); ++j) {
+        if (!geoms[i].valid || !geoms[j].valid) continue;
+        const auto &bi = boxes[i], &bj = boxes[j];
+        if (bi[2] < bj[0] || bj[2] < bi[0] || bi[3] < bj[1] || bj[3] < bi[1]) continue;
+        const auto& ci = *geoms[i].contour;
+        const auto& cj = *geoms[j].contour;
+        auto crossings = find_crossings(rings[i], rings[j], 1);
+        if (!crossings.empty()) {
+          Vec2 w = crossings.front().where;
+          Vec3 where = plane.origin + w.x * plane.u + w.y * plane.v;
+          diags.report(DiagKind::ContoursOverlap, at(cj.name.span), "contours {} and {} cross each other near {}",
+                       label(s, ci), label(s, cj), fmt_point(where))
+              .note(at(ci.name.span), "{} declared here", label(s, ci));
+          continue;
+        }
+        const ast::Contour* inner = nullptr;
+        const ast::Contour* outer = nullptr;
+        if (ring_inside(rings[j], rings[i])) inner = &cj, outer = &ci;
+        else if (ring_inside(rings[i], rings[j])) inner = &ci, outer = &cj;
+        if (inner)
+          diags.report(DiagKind::NestedContour, at(inner->name.span), "contour {} lies inside {}: it is a hole of it",
+                       label(s, *inner), label(s, *outer))
+              .note(at(outer->name.span), "{} declared here", label(s, *outer));
+      }
+    }
+  }
+
+  struct SectionGeom {
+    const ast::Section* section = nullptr;
+    PlaneFit fit;
+    Vec3 centroid;
+    std::vector<const ast::Contour*> contours;  // valid ones
+  };
+
+  // Consecutive sections must lie strictly on one side of each other, in
+  // the direction the stack goes from first to last.
+  void check_stack(const std::vector<SectionGeom>& secs) {
+    if (secs.size() < 2) return;
+    Vec3 up = secs.back().centroid - secs.front().centroid;
+    Vec3 mean_normal{};
+    for (const auto& s : secs) {
+      Vec3 n = s.fit.plane.normal;
+      if (dot(n, up) < 0 || (dot(n, up) == 0 && dot(n, mean_normal) < 0)) n = -n;
+      mean_normal += n;
+    }
+    if (norm(up) == 0) up = mean_normal;
+    up = normalized(up);
+    for (std::size_t k = 0; k + 1 < secs.size(); ++k) {
+      const auto& lo = secs[k];
+      const auto& hi = secs[k + 1];
+      Vec3 n = lo.fit.plane.normal;
+      if (dot(n, up) < 0) n = -n;
+      double scale = std::max(lo.fit.extent, hi.fit.extent);
+      double tol = 1e-9 * scale;
+      std::size_t below = 0, total = 0;
+      const ast::Contour* worst_c = nullptr;
+      std::size_t worst_i = 0;
+      double worst = INFINITY;
+      for (const auto* c : hi.contours) {
+        for (std::size_t i = 0; i < c->points.size(); ++i) {
+          const auto& p = c->points[i];
+          double d = dot(Vec3{p.x, p.y, p.z} - lo.fit.plane.origin, n);
+          ++total;
+          if (d <= tol) ++below;
+          if (d < worst) worst = d, worst_c = c, worst_i = i;
+        }
+      }
+      if (!worst_c || below == 0) continue;
+      const auto& ls = *lo.section;
+      const auto& hs = *hi.section;
+      if (below == total) {
+        diags.report(DiagKind::SectionOrder, at(hs.name.span),
+                     "section {} is not stacked after {}: it lies {} the plane of {} while the stack runs the other way",
+                     hs.name.text, ls.name.text, worst < -tol ? "below" : "in", ls.name.text)
+            .note(at(ls.name.span), "{} declared here", ls.name.text);
+      } else {
+        diags.report(DiagKind::CrossingSections, at(worst_c->points[worst_i].span),
+                     "sections {} and {} cross inside the contours: point {} of {} lies {:.3g} on the wrong side of "
+                     "the plane of {}",
+                     ls.name.text, hs.name.text, worst_i, label(hs, *worst_c), -worst, ls.name.text)
+            .note(at(ls.name.span), "{} declared here", ls.name.text);
+      }
+    }
+  }
+
+  void check_name_gaps(const ast::File& f) {
+    auto names = [](const ast::Section& s) {
+      std::set<std::string_view> out;
+      for (const auto& c : s.contours) out.insert(c.name.text);
+      return out;
+    };
+    for (std::size_t k = 0; k + 2 < f.sections.size(); ++k) {
+      auto a = names(f.sections[k]);
+      auto b = names(f.sections[k + 1]);
+      const auto& sc = f.sections[k + 2];
+      for (const auto& c : sc.contours) {
+        if (a.count(c.name.text) && !b.count(c.name.text)) {
+          const auto& s0 = f.sections[k];
+          auto first = std::find_if(s0.contours.begin(), s0.contours.end(),
+                                    [&](const ast::Contour& x) { return x.name.text == c.name.text; });
+          diags.report(DiagKind::NameGap, at(c.name.span),
+                       "contour name {} appears in {} and {} but not in {}: they are two separate tubes",
+                       c.name.text, s0.name.text, sc.name.text, f.sections[k + 1].name.text)
+              .note(at(first->name.span), "{} here", label(s0, *first));
+        }
+      }
+    }
+  }
+
+  void run(const ast::File& f) {
+    std::unordered_map<std::string_view, const ast::Section*> section_names;
+    std::vector<SectionGeom> stack;
+    for (std::size_t k = 0; k < f.sections.size(); ++k) {
+      const auto& s = f.sections[k];
+      auto [it, fresh] = section_names.emplace(s.name.text, &s);
+      if (!fresh)
+        diags.report(DiagKind::DuplicateSection, at(s.name.span), "two sections are named {}", s.name.text)
+            .note(at(it->second->name.span), "{} first defined here", s.name.text);
+      check_counts(s);
+      check_contour_names(s);
+      check_bridges(s, k, f.sections.size());
+      std::vector<ContourGeom> geoms(s.contours.size());
+      for (std::size_t i = 0; i < s.contours.size(); ++i) {
+        std::vector<Vec2> ring;
+        ir::Plane plane;
+        geoms[i].contour = &s.contours[i];
+        geoms[i].valid = check_polygon(s, s.contours[i], ring, geoms[i].points, plane);
+      }
+      SectionGeom sg;
+      sg.section = &s;
+      bool ok = false;
+      check_section_geometry(s, geoms, sg.fit, ok);
+      if (!ok) continue;
+      sg.centroid = sg.fit.plane.origin;
+      for (auto& g : geoms)
+        if (g.valid) sg.contours.push_back(g.contour);
+      stack.push_back(std::move(sg));
+    }
+    check_stack(stack);
+    check_name_gaps(f);
+  }
+};
+
+}  // namespace
+
+void run_check(Unit& unit, const CompileOptions&, DiagnosticEngine& diags) {
+  Checker{unit.source, diags}.run(unit.ast);
+}
+
+}  // namespace sdl

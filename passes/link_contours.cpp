@@ -1,0 +1,161 @@
+// link-contours: the linking rule of the language reference. Between
+// sections k and k+1, contours of k are grouped by their ADJNEXT bridges and
+// contours of k+1 by their ADJPREV bridges (connected components; a contour
+// without bridges is its own group). A group of k is linked to a group of
+// k+1 when they share a contour name; each linked pair is tiled composite to
+// composite. A group linked to several groups that no bridge joins is an
+// error naming the contours. Linked contours form tubes, numbered here.
+#include <algorithm>
+#include <map>
+#include <numeric>
+#include <string>
+
+#include "passes/pass.hpp"
+
+namespace sdl {
+namespace {
+
+struct UnionFind {
+  std::vector<std::uint32_t> parent;
+  explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
+  std::uint32_t find(std::uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  }
+  void unite(std::uint32_t a, std::uint32_t b) { parent[find(a)] = find(b); }
+};
+
+// Groups of one section's contours under the bridges of one direction, each
+// group sorted, groups ordered by their first contour.
+std::vector<std::vector<std::uint32_t>> groups_of(const ir::Section& s, ir::Direction dir) {
+  UnionFind uf(s.contours.size());
+  for (const auto& b : s.bridges)
+    if (b.direction == dir) uf.unite(b.a, b.b);
+  std::map<std::uint32_t, std::vector<std::uint32_t>> by_root;
+  for (std::uint32_t i = 0; i < s.contours.size(); ++i) by_root[uf.find(i)].push_back(i);
+  std::vector<std::vector<std::uint32_t>> out;
+  for (auto& [root, members] : by_root) out.push_back(std::move(members));
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::string names(const ir::Section& s, const std::vector<std::uint32_t>& group) {
+  std::string out;
+  for (std::size_t i = 0; i < group.size(); ++i) {
+    if (i) out += i + 1 == group.size() ? " and " : ", ";
+    out += s.name + "/" + s.contours[group[i]].name;
+  }
+  return out;
+}
+
+}  // namespace
+
+void run_link_contours(Unit& unit, const CompileOptions&, DiagnosticEngine& diags) {
+  ir::Stack& stack = unit.stack;
+  stack.links.clear();
+  const auto nsec = stack.sections.size();
+  // Global contour numbering for tube assignment.
+  std::vector<std::uint32_t> base(nsec + 1, 0);
+  for (std::size_t k = 0; k < nsec; ++k)
+    base[k + 1] = base[k] + static_cast<std::uint32_t>(stack.sections[k].contours.size());
+  UnionFind tubes(base[nsec]);
+  std::vector<std::uint8_t> linked(base[nsec], 0);
+
+  for (std::uint32_t k = 0; k + 1 < nsec; ++k) {
+    const auto& lo = stack.sections[k];
+    const auto& hi = stack.sections[k + 1];
+    auto gl = groups_of(lo, ir::Direction::Next);
+    auto gh = groups_of(hi, ir::Direction::Prev);
+    std::map<std::string_view, std::size_t> hi_group_of_name;
+    for (std::size_t h = 0; h < gh.size(); ++h)
+      for (auto c : gh[h]) hi_group_of_name.emplace(hi.contours[c].name, h);
+    // Bipartite edges between groups.
+    std::vector<std::vector<std::size_t>> up(gl.size()), down(gh.size());
+    for (std::size_t g = 0; g < gl.size(); ++g) {
+      for (auto c : gl[g]) {
+        auto it = hi_group_of_name.find(lo.contours[c].name);
+        if (it == hi_group_of_name.end()) continue;
+        if (std::find(up[g].begin(), up[g].end(), it->second) == up[g].end()) {
+          up[g].push_back(it->second);
+          down[it->second].push_back(g);
+        }
+      }
+    }
+    bool bad = false;
+    for (std::size_t g = 0; g < gl.size(); ++g) {
+      if (up[g].size() < 2) continue;
+      bad = true;
+      std::vector<std::uint32_t> others;
+      for (auto h : up[g]) others.insert(others.end(), gh[h].begin(), gh[h].end());
+      std::sort(others.begin(), others.end());
+      const auto& first = hi.contours[gh[up[g][0]].front()];
+      const auto& second = hi.contours[gh[up[g][1]].front()];
+      diags.report(DiagKind::AmbiguousLink, lo.contours[gl[g].front()].name_range,
+                   "{} (joined by ADJNEXT) link to {} in {}, which no ADJPREV bridge joins", names(lo, gl[g]),
+                   names(hi, others), hi.name)
+          .note(first.name_range, "add {{ ADJPREV {{ {} }} }} to {}/{} to join them", second.name, hi.name,
+                first.name);
+    }
+    for (std::size_t h = 0; h < gh.size(); ++h) {
+      if (down[h].size() < 2) continue;
+      bad = true;
+      std::vector<std::uint32_t> others;
+      for (auto g : down[h]) others.insert(others.end(), gl[g].begin(), gl[g].end());
+      std::sort(others.begin(), others.end());
+      const auto& first = lo.contours[gl[down[h][0]].front()];
+      const auto& second = lo.contours[gl[down[h][1]].front()];
+      diags.report(DiagKind::AmbiguousLink, hi.contours[gh[h].front()].name_range,
+                   "{} (joined by ADJPREV) link to {} in {}, which no ADJNEXT bridge joins", names(hi, gh[h]),
+                   names(lo, others), lo.name)
+          .note(first.name_range, "add {{ ADJNEXT {{ {} }} }} to {}/{} to join them", second.name, lo.name,
+                first.name);
+    }
+    if (bad) continue;
+    for (std::size_t g = 0; g < gl.size(); ++g) {
+      if (up[g].empty()) continue;
+      ir::Link link;
+      link.lower_section = k;
+      link.lower = gl[g];
+      link.upper = gh[up[g][0]];
+      for (auto c : link.lower) linked[base[k] + c] = 1;
+      for (auto c : link.upper) linked[base[k + 1] + c] = 1;
+      for (auto c : link.lower) tubes.unite(base[k] + c, base[k + 1] + link.upper[0]);
+      for (auto c : link.upper) tubes.unite(base[k + 1] + c, base[k + 1] + link.upper[0]);
+      if (link.lower.size() > 1 || link.upper.size() > 1)
+        diags.report(DiagKind::NotImplemented, lo.contours[link.lower.front()].name_range,
+                     "branching between {} and {} needs composite contours, which this version cannot tile yet",
+                     names(lo, link.lower), names(hi, link.upper));
+      stack.links.push_back(std::move(link));
+    }
+  }
+
+  // Number tubes in order of first appearance; a name used by two tubes
+  // (a tube that ends and a later one that starts) gets a suffix.
+  std::map<std::uint32_t, std::uint32_t> tube_of_root;
+  std::map<std::string, int> uses;
+  auto& tube_names = stack.mesh.tube_names;
+  tube_names.clear();
+  for (std::uint32_t k = 0; k < nsec; ++k) {
+    auto& sec = stack.sections[k];
+    for (std::uint32_t i = 0; i < sec.contours.size(); ++i) {
+      auto& c = sec.contours[i];
+      std::uint32_t id = base[k] + i;
+      if (!linked[id]) {
+        diags.report(DiagKind::IsolatedContour, c.name_range,
+                     "{}/{} has no same-named contour in a neighbouring section; it makes no surface", sec.name,
+                     c.name);
+        c.tube = ir::kNoTube;
+        continue;
+      }
+      auto [it, fresh] = tube_of_root.emplace(tubes.find(id), static_cast<std::uint32_t>(tube_names.size()));
+      if (fresh) {
+        int n = ++uses[c.name];
+        tube_names.push_back(n == 1 ? c.name : fmt::format("{}#{}", c.name, n));
+      }
+      c.tube = it->second;
+    }
+  }
+  for (auto& l : stack.links) l.tube = stack.sections[l.lower_section].contours[l.lower.front()].tube;
+}
+
+}  // namespace sdl

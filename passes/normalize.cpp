@@ -1,0 +1,71 @@
+// normalize: gives the IR the orientation every later pass assumes. Fits each
+// section's least-squares plane, decides which way the stack runs (`up`, from
+// the first section toward the last), turns every plane's normal toward `up`
+// and every contour counter-clockwise in its plane's (u, v) projection, and
+// lays out one mesh vertex per data point. Either input orientation is
+// accepted; tiling and caps then face outward without case analysis.
+#include <algorithm>
+
+#include "passes/pass.hpp"
+#include "runtime/polygon.hpp"
+
+namespace sdl {
+namespace {
+
+void reverse_contour(ir::Contour& c, std::vector<ir::Bridge>& bridges, std::uint32_t index) {
+  std::reverse(c.points.begin(), c.points.end());
+  std::reverse(c.file_index.begin(), c.file_index.end());
+  std::reverse(c.point_offsets.begin(), c.point_offsets.end());
+  c.reversed = !c.reversed;
+  auto n = static_cast<std::uint32_t>(c.points.size());
+  for (auto& b : bridges) {
+    if (!b.has_points) continue;
+    if (b.a == index) b.a_point = n - 1 - b.a_point;
+    if (b.b == index) b.b_point = n - 1 - b.b_point;
+  }
+}
+
+}  // namespace
+
+void run_normalize(Unit& unit, const CompileOptions&, DiagnosticEngine&) {
+  ir::Stack& stack = unit.stack;
+  std::vector<Vec3> centroids;
+  for (auto& sec : stack.sections) {
+    std::vector<Vec3> all;
+    for (const auto& c : sec.contours) all.insert(all.end(), c.points.begin(), c.points.end());
+    if (all.empty()) continue;
+    sec.plane = fit_plane(all).plane;
+    Vec3 centroid{};
+    for (auto p : all) centroid += p;
+    centroids.push_back((1.0 / static_cast<double>(all.size())) * centroid);
+  }
+  Vec3 up{0, 0, 1};
+  if (centroids.size() >= 2 && norm(centroids.back() - centroids.front()) > 0) {
+    up = normalized(centroids.back() - centroids.front());
+  } else {
+    for (const auto& sec : stack.sections)
+      if (!sec.contours.empty()) {
+        up = sec.plane.normal;
+        break;
+      }
+  }
+  stack.up = up;
+  stack.mesh = Mesh{};
+  for (std::uint32_t k = 0; k < stack.sections.size(); ++k) {
+    auto& sec = stack.sections[k];
+    auto& pl = sec.plane;
+    if (dot(pl.normal, up) < 0) {
+      pl.normal = -pl.normal;
+      std::swap(pl.u, pl.v);  // keeps cross(u, v) == normal
+    }
+    for (std::uint32_t i = 0; i < sec.contours.size(); ++i) {
+      auto& c = sec.contours[i];
+      if (signed_area(project(pl, c.points)) < 0) reverse_contour(c, sec.bridges, i);
+      c.first_vertex = static_cast<std::uint32_t>(stack.mesh.positions.size());
+      for (std::size_t j = 0; j < c.points.size(); ++j)
+        stack.mesh.add_vertex(c.points[j], VertexOrigin{k, i, c.file_index[j]});
+    }
+  }
+}
+
+}  // namespace sdl

@@ -1,0 +1,19 @@
+// verify-mesh: the last pass of every compilation. Runs the project's mesh
+// checker on what the passes built, so that no mesh leaves sdlc unverified:
+// watertight (unless caps were turned off), manifold, outward, data points only.
+#include "passes/pass.hpp"
+
+namespace sdl {
+
+void run_verify_mesh(Unit& unit, const CompileOptions& options, DiagnosticEngine& diags) {
+  MeshCheckOptions check;
+  check.require_closed = options.caps != CapMode::None;
+  unit.mesh_report = check_mesh(unit.stack.mesh, check);
+  if (unit.mesh_report.ok()) return;
+  auto d = diags.report(DiagKind::MeshInvalid, SourceRange{unit.source, {}},
+                        "the mesh built from {} fails the mesh check",
+                        unit.source ? unit.source->name() : std::string("the input"));
+  for (const auto& p : unit.mesh_report.problems) d.note(SourceRange{}, p);
+}
+
+}  // namespace sdl

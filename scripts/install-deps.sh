@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Installs, with apt-get, whichever of sdlc's Debian packages are missing.
+# Idempotent: a no-op when all are present. `--fuzz` adds clang for libFuzzer.
+set -euo pipefail
+pkgs=(cmake make g++ python3 libboost-dev libfmt-dev catch2 libcli11-dev libbenchmark-dev)
+for arg in "$@"; do
+  case "$arg" in
+    --fuzz) pkgs+=(clang libclang-rt-14-dev) ;;
+    *) echo "install-deps.sh: unknown option $arg" >&2; exit 2 ;;
+  esac
+done
+missing=()
+for p in "${pkgs[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+echo "install-deps.sh: installing ${missing[*]}"
+SUDO=""
+[ "$(id -u)" -ne 0 ] && SUDO="sudo"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
