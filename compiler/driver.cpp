@@ -261,7 +261,7 @@ std::string kind_from_extension(const std::string& path) {
 
 std::string pass_list() {
   std::string s;
-  for (const auto& p : all_passes()) s += fmt::format("  {:<14} {}\n", p.name, p.summary);
+  for (const auto& p : all_passes()) s += fmt::format("  {:<20} {}\n", p.name, p.summary);
   return s;
 }
 
@@ -279,7 +279,7 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
              "--search=fixed-start runs one O(mn) search from the closest pair of points (faster, may be worse).\n"
              "Warnings: -W<code> enables, -Wno-<code> disables, -Werror makes them errors (sdlc --list-diagnostics).");
   std::string input, output, emit, metric = "area", search = "exact", caps = "flat", stop_after;
-  std::string ply_encoding = "binary";
+  std::string ply_encoding = "binary", canyon_score = "delaunay";
   std::vector<std::string> dump_after;
   bool verify_each = false, stats = false, ply_float = false, obj_normals = false, version = false;
   bool list_passes = false, list_diags = false;
@@ -296,6 +296,10 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
       ->check(CLI::IsMember({"exact", "fixed-start"}));
   app.add_option("--caps", caps, "tube ends: flat (default, triangulated end contours) or none (open surface)")
       ->check(CLI::IsMember({"flat", "none"}));
+  app.add_option("--canyon-score", canyon_score,
+                 "edge-flip evaluation for canyons: delaunay (default, larger circumradius) or cross-canyon "
+                 "(also penalises triangles with all corners on one wall)")
+      ->check(CLI::IsMember({"delaunay", "cross-canyon"}));
   app.add_option("--ply-encoding", ply_encoding, "PLY encoding: binary (little-endian, default) or ascii")
       ->check(CLI::IsMember({"binary", "ascii"}));
   app.add_flag("--ply-float", ply_float, "PLY positions as float32 (default float64)");
@@ -366,6 +370,7 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
                                             : TilingMetric::Area;
   copt.tiling.search = search == "fixed-start" ? TilingSearch::FixedStart : TilingSearch::Exact;
   copt.caps = caps == "none" ? CapMode::None : CapMode::Flat;
+  copt.canyon_score = canyon_score == "cross-canyon" ? CanyonScore::CrossCanyon : CanyonScore::Delaunay;
   copt.verify_each = verify_each;
   copt.threads = threads;
   PipelineOptions pipe;

@@ -121,10 +121,6 @@ void run_link_contours(Unit& unit, const CompileOptions&, DiagnosticEngine& diag
       for (auto c : link.upper) linked[base[k + 1] + c] = 1;
       for (auto c : link.lower) tubes.unite(base[k] + c, base[k + 1] + link.upper[0]);
       for (auto c : link.upper) tubes.unite(base[k + 1] + c, base[k + 1] + link.upper[0]);
-      if (link.lower.size() > 1 || link.upper.size() > 1)
-        diags.report(DiagKind::NotImplemented, lo.contours[link.lower.front()].name_range,
-                     "branching between {} and {} needs composite contours, which this version cannot tile yet",
-                     names(lo, link.lower), names(hi, link.upper));
       stack.links.push_back(std::move(link));
     }
   }

@@ -15,9 +15,16 @@ namespace sdl {
 
 enum class CapMode : std::uint8_t { Flat, None };
 
+// The evaluation function that edge flips minimise in canyon triangulations.
+enum class CanyonScore : std::uint8_t {
+  Delaunay,     // the larger circumradius of the two triangles
+  CrossCanyon,  // the same, tripled for a triangle with all corners on one wall
+};
+
 struct CompileOptions {
   TilingOptions tiling;
   CapMode caps = CapMode::Flat;
+  CanyonScore canyon_score = CanyonScore::Delaunay;
   bool verify_each = false;
   unsigned threads = 0;  // 0 = hardware concurrency
 };
@@ -41,7 +48,9 @@ void run_check(Unit&, const CompileOptions&, DiagnosticEngine&);
 void run_lower_to_ir(Unit&, const CompileOptions&, DiagnosticEngine&);
 void run_normalize(Unit&, const CompileOptions&, DiagnosticEngine&);
 void run_link_contours(Unit&, const CompileOptions&, DiagnosticEngine&);
+void run_lower_branches(Unit&, const CompileOptions&, DiagnosticEngine&);
 void run_tile_contours(Unit&, const CompileOptions&, DiagnosticEngine&);
+void run_triangulate_canyons(Unit&, const CompileOptions&, DiagnosticEngine&);
 void run_cap_ends(Unit&, const CompileOptions&, DiagnosticEngine&);
 void run_verify_mesh(Unit&, const CompileOptions&, DiagnosticEngine&);
 

@@ -75,6 +75,21 @@ struct Link {
   std::vector<std::uint32_t> lower;  // contour indices in section k
   std::vector<std::uint32_t> upper;  // contour indices in section k+1
   std::uint32_t tube = 0;            // index into Mesh::tube_names
+  // Composite rings written by lower-branches for a side with several
+  // contours: mesh vertex ids, counter-clockwise in the section's plane; a
+  // vertex at a single bridge appears twice. Empty for a one-contour side.
+  std::vector<std::uint32_t> lower_ring;
+  std::vector<std::uint32_t> upper_ring;
+};
+
+// The planar polygon between two bridged contours (paper, Figure 4): it is
+// not part of the composite and is triangulated in its section's plane.
+struct Canyon {
+  std::uint32_t section = 0;
+  std::uint32_t link = 0;              // the link whose composite skips it
+  std::vector<std::uint32_t> ring;     // mesh vertex ids, counter-clockwise in the plane
+  bool faces_up = false;               // the surface lies below it (an ADJPREV composite)
+  std::uint32_t tube = 0;
 };
 
 struct Stack {
@@ -84,6 +99,7 @@ struct Stack {
   // counter-clockwise seen from the tip of `up` after normalisation.
   Vec3 up{0, 0, 1};
   std::vector<Link> links;
+  std::vector<Canyon> canyons;
   Mesh mesh;
 };
 

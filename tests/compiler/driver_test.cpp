@@ -1,0 +1,118 @@
+// The driver as a user meets it: exit codes, where output goes, and that a
+// failing run never leaves an output file behind.
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "compiler/driver.hpp"
+#include "tests/support.hpp"
+
+using namespace sdl;
+namespace fs = std::filesystem;
+
+TEST_CASE("compiling the shipped tube writes a checked PLY", "[driver]") {
+  TempDir dir;
+  auto out = dir.path / "tube.ply";
+  auto r = run_sdlc({test::example("tube.sdl"), "-o", out.string(), "--stats"});
+  CHECK(r.code == 0);
+  CHECK(r.err.empty());
+  REQUIRE(fs::exists(out));
+  CHECK(r.out.find("mesh check: ok") != std::string::npos);
+  auto again = run_sdlc({"check-mesh", out.string()});
+  CHECK(again.code == 0);
+}
+
+TEST_CASE("a file with errors exits 1 and writes nothing", "[driver]") {
+  TempDir dir;
+  auto in = dir.write("bad.sdl", "{ SECTION S0 1 { CONTOUR C0 3 { 0 0 0 } { 1 0 0 } } }\n");
+  auto out = dir.path / "bad.ply";
+  auto r = run_sdlc({in, "-o", out.string()});
+  CHECK(r.code == 1);
+  CHECK(r.err.find("error:") != std::string::npos);
+  CHECK_FALSE(fs::exists(out));
+  for (const auto& e : fs::directory_iterator(dir.path)) CHECK(e.path().filename().string().find(".tmp.") == std::string::npos);
+}
+
+TEST_CASE("diagnostics are GNU-style with a code, a source line and a caret", "[driver]") {
+  TempDir dir;
+  auto in = dir.write("count.sdl", "{ SECTION S0 2\n  { CONTOUR C0 3 { 0 0 0 } { 1 0 0 } { 0 1 0 } }\n}\n");
+  auto r = run_sdlc({"lint", in});
+  CHECK(r.code == 1);
+  CHECK_THAT(r.err, Catch::StartsWith(in + ":1:11: error: section S0 has 1 contour but declares 2 [count-mismatch]\n"
+                                          "{ SECTION S0 2\n"
+                                          "          ^~\n"));
+  CHECK_THAT(r.err, Catch::Contains(in + ":1:14: note: count declared here\n"));
+}
+
+TEST_CASE("JSON diagnostics carry code, severity, location and notes", "[driver]") {
+  TempDir dir;
+  auto in = dir.write("count.sdl", "{ SECTION S0 2\n  { CONTOUR C0 3 { 0 0 0 } { 1 0 0 } { 0 1 0 } }\n}\n");
+  auto r = run_sdlc({"lint", "--diagnostics-format=json", in});
+  CHECK(r.code == 1);
+  CHECK_THAT(r.err, Catch::Contains("\"code\":\"count-mismatch\""));
+  CHECK_THAT(r.err, Catch::Contains("\"line\":1,\"column\":11"));
+  CHECK_THAT(r.err, Catch::Contains("\"notes\":[{\"message\":\"count declared here\""));
+}
+
+TEST_CASE("-Wno-<code> silences a warning and -Werror promotes it", "[driver]") {
+  TempDir dir;
+  auto in = dir.write("closing.sdl",
+                      "{ SECTION S0 1 { CONTOUR C0 4 { 0 0 0 } { 1 0 0 } { 0 1 0 } { 0 0 0 } } }\n");
+  auto plain = run_sdlc({"lint", in});
+  CHECK(plain.code == 0);
+  CHECK_THAT(plain.err, Catch::Contains("warning:") && Catch::Contains("[closing-point]"));
+  auto quiet = run_sdlc({"lint", "-Wno-closing-point", in});
+  CHECK(quiet.code == 0);
+  CHECK_THAT(quiet.err, !Catch::Contains("[closing-point]"));
+  auto strict = run_sdlc({"lint", "-Werror", in});
+  CHECK(strict.code == 1);
+  CHECK_THAT(strict.err, Catch::Contains("error:") && Catch::Contains("[closing-point]"));
+  auto wrong = run_sdlc({"lint", "-Wno-count-mismatch", in});
+  CHECK(wrong.code == 2);
+}
+
+TEST_CASE("a missing input is an io-error, not a crash", "[driver]") {
+  auto r = run_sdlc({"lint", "/nonexistent/x.sdl"});
+  CHECK(r.code == 1);
+  CHECK_THAT(r.err, Catch::Contains("cannot open '/nonexistent/x.sdl'") && Catch::Contains("[io-error]"));
+}
+
+TEST_CASE("standard input and output are '-'", "[driver]") {
+  std::string text = test::read_file(test::example("tube.sdl"));
+  auto r = run_sdlc({"-", "-o", "-", "--emit=obj"}, text);
+  CHECK(r.code == 0);
+  CHECK_THAT(r.out, Catch::Contains("\nf "));
+  auto no_out = run_sdlc({"-"}, text);
+  CHECK(no_out.code == 2);
+}
+
+TEST_CASE("an unknown output extension is reported", "[driver]") {
+  auto r = run_sdlc({test::example("tube.sdl"), "-o", "tube.stl"});
+  CHECK(r.code == 1);
+  CHECK_THAT(r.err, Catch::Contains("[unknown-format]"));
+}
+
+TEST_CASE("--stop-after and --dump-after show the IR between passes", "[driver]") {
+  auto r = run_sdlc({test::example("tube.sdl"), "--emit=ir", "--stop-after=link-contours", "--verify-each"});
+  CHECK(r.code == 0);
+  CHECK_THAT(r.out, Catch::StartsWith("; IR after link-contours\n"));
+  CHECK_THAT(r.out, Catch::Contains("link S0 [vessel] -> S1 [vessel] tube=vessel"));
+  CHECK_THAT(r.out, Catch::Contains("triangles=0"));
+  auto bad = run_sdlc({test::example("tube.sdl"), "--stop-after=nope"});
+  CHECK(bad.code == 2);
+}
+
+TEST_CASE("fmt --check lists files that are not canonical", "[driver][fmt]") {
+  TempDir dir;
+  auto messy = dir.write("messy.sdl", "{SECTION S0 {CONTOUR C0 {0 0 0}{1 0 0}{0 1 0}}}\n");
+  auto r = run_sdlc({"fmt", "--check", messy});
+  CHECK(r.code == 1);
+  CHECK(r.out == messy + "\n");
+  auto fix = run_sdlc({"fmt", "-i", messy});
+  CHECK(fix.code == 0);
+  auto again = run_sdlc({"fmt", "--check", messy});
+  CHECK(again.code == 0);
+  CHECK(again.out.empty());
+  CHECK_THAT(test::read_file(messy), Catch::StartsWith("{ SECTION S0 1\n  { CONTOUR C0 3\n    { 0 0 0 }\n"));
+}
