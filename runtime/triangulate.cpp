@@ -137,10 +137,16 @@ std::vector<Tri> triangulate_polygon(std::span<const Vec2> ring) {
 }
 
 double circumradius_score(Vec2 a, Vec2 b, Vec2 c) {
-  const double twice_area = std::abs(cross(b - a, c - a));
+  const Vec2 ab = b - a, bc = c - b, ca = a - c;
+  const double lab = norm(ab), lbc = norm(bc), lca = norm(ca);
+  // The area from the two shorter edges: most accurate for slivers, and the
+  // same whichever vertex the triangle is listed from.
+  const double twice_area = lab >= lbc && lab >= lca ? std::abs(cross(bc, ca))
+                            : lbc >= lca             ? std::abs(cross(ca, ab))
+                                                     : std::abs(cross(ab, bc));
   if (!(twice_area > 0)) return std::numeric_limits<double>::infinity();
   // R = |ab| |bc| |ca| / (4 area)
-  return norm(b - a) * norm(c - b) * norm(a - c) / (2 * twice_area);
+  return lab * lbc * lca / (2 * twice_area);
 }
 
 namespace {
@@ -224,7 +230,9 @@ std::size_t improve_by_flips(std::span<const Vec2> points, std::vector<Tri>& tri
     const double s1 = tri_score(n1), s2 = tri_score(n2);
     const double before = std::max(scores[t1], scores[t2]);
     const double after = std::max(s1, s2);
-    if (!(after < before - kFlipMargin * std::abs(before))) continue;  // also false for NaN
+    // An infinite score (a sliver) is beaten by any finite one.
+    const double bar = std::isinf(before) ? before : before - kFlipMargin * std::abs(before);
+    if (!(after < bar)) continue;  // also false for NaN
 
     const std::uint32_t ca = twin[3 * t1 + (k1 + 2) % 3], bc = twin[3 * t1 + (k1 + 1) % 3];
     const std::uint32_t ad = twin[3 * t2 + (k2 + 1) % 3], db = twin[3 * t2 + (k2 + 2) % 3];

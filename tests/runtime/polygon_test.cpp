@@ -314,10 +314,10 @@ TEST_CASE("self-intersection check scales to thousands of points", "[polygon][si
     std::size_t found = 1;
     const double ms = millis([&] { found = find_self_intersections(*ring).size(); });
     CHECK(found == 0);
-    CHECK(ms < 10);
+    CHECK(ms < 10 * test::kTimingSlack);
   }
   // A spiky random star is the bad case for box pruning (long edges overlap
   // in x); it is still far from all-pairs.
   const auto star = random_star(5000, 3);
-  CHECK(millis([&] { CHECK(find_self_intersections(star).empty()); }) < 100);
+  CHECK(millis([&] { CHECK(find_self_intersections(star).empty()); }) < 100 * test::kTimingSlack);
 }

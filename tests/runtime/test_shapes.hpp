@@ -4,6 +4,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <string>
 #include <numbers>
 #include <random>
 #include <vector>
@@ -11,6 +15,13 @@
 #include "runtime/vec.hpp"
 
 namespace sdl::test {
+
+// Timing bounds are for optimised builds; sanitizers and -O0 get slack.
+#if defined(__SANITIZE_ADDRESS__) || !defined(NDEBUG)
+inline constexpr double kTimingSlack = 20;
+#else
+inline constexpr double kTimingSlack = 1;
+#endif
 
 inline std::vector<Vec2> regular_polygon(std::size_t n, double r = 1) {
   std::vector<Vec2> ring;
@@ -87,6 +98,35 @@ inline std::vector<Vec2> transformed(std::vector<Vec2> ring, double scale, doubl
 inline std::vector<Vec2> reversed(std::vector<Vec2> ring) {
   std::reverse(ring.begin(), ring.end());
   return ring;
+}
+
+// Contour point lists of a DICOM RT Structure Set, found as the long runs of
+// backslash-separated decimal strings that ContourData (3006,0050) holds.
+// Enough for geometry tests; not a DICOM reader.
+inline std::vector<std::vector<Vec3>> rtstruct_contours(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  auto numeric = [](char c) {
+    return (c >= '0' && c <= '9') || c == '-' || c == '+' || c == '.' || c == 'e' || c == 'E' ||
+           c == '\\' || c == ' ';
+  };
+  std::vector<std::vector<Vec3>> out;
+  for (std::size_t i = 0; i < bytes.size();) {
+    std::size_t j = i;
+    while (j < bytes.size() && numeric(bytes[j])) ++j;
+    if (j - i >= 200) {
+      std::string run = bytes.substr(i, j - i);
+      std::replace(run.begin(), run.end(), '\\', ' ');
+      std::istringstream in(run);
+      std::vector<double> v;
+      for (double x; in >> x;) v.push_back(x);
+      std::vector<Vec3> c;
+      for (std::size_t k = 0; k + 2 < v.size(); k += 3) c.push_back({v[k], v[k + 1], v[k + 2]});
+      out.push_back(std::move(c));
+    }
+    i = j + 1;
+  }
+  return out;
 }
 
 }  // namespace sdl::test

@@ -182,6 +182,13 @@ TEST_CASE("improve_by_flips picks the better diagonal of a quad", "[triangulate]
   CHECK(improve_by_flips(rhombus, tris) == 1);
   CHECK(triangulation_problem(rhombus, tris, true) == "");
   for (const Tri& t : tris) CHECK(((t[0] == 1 || t[1] == 1 || t[2] == 1) && (t[0] == 3 || t[1] == 3 || t[2] == 3)));
+  // An infinite score (a sliver whose rounded area is 0) loses to any finite one.
+  const FlipScore long_diagonal_is_infinite = [](Vec2 a, Vec2 b, Vec2 c) {
+    const auto has = [&](Vec2 p) { return a == p || b == p || c == p; };
+    return has({-1, 0}) && has({1, 0}) ? std::numeric_limits<double>::infinity() : 1.0;
+  };
+  std::vector<Tri> inf_tris{{0, 1, 2}, {0, 2, 3}};
+  CHECK(improve_by_flips(rhombus, inf_tris, long_diagonal_is_infinite) == 1);
   // A square is a tie: no flip either way.
   const std::vector<Vec2> square{{0, 0}, {1, 0}, {1, 1}, {0, 1}};
   std::vector<Tri> sq{{0, 1, 2}, {0, 2, 3}};
@@ -246,11 +253,34 @@ TEST_CASE("triangulation and flips are fast on contour-sized input", "[triangula
     std::vector<Tri> tris;
     const double ms = millis([&] { tris = triangulate_polygon(ring); });
     CHECK(tris.size() == ring.size() - 2);
-    CHECK(ms < 50);
+    CHECK(ms < 50 * test::kTimingSlack);
     const double flip_ms = millis([&] {
       auto t = tris;
       improve_by_flips(ring, t);
     });
-    CHECK(flip_ms < 100);
+    CHECK(flip_ms < 100 * test::kTimingSlack);
   }
+}
+
+TEST_CASE("every contour of the RT phantom triangulates and flips cleanly", "[triangulate][realdata]") {
+  const auto contours = sdl::test::rtstruct_contours(
+      SDLC_SHARED_DIR "/realdata/RS.1.2.246.352.71.4.2088656855.2404649.20110920153449.dcm");
+  REQUIRE(contours.size() == 210);  // BODY 92, bladder 21, rectum 40, PTV 20, femoral heads 18 + 19
+  double ms = 0;
+  for (std::size_t i = 0; i < contours.size(); ++i) {
+    INFO("contour " << i << " (" << contours[i].size() << " points)");
+    const PlaneFit fit = fit_plane(contours[i]);
+    CHECK(std::abs(fit.plane.normal.z) == 1);  // axial slices
+    CHECK(fit.max_deviation <= 1e-12 * fit.extent);
+    const auto ring = project(fit.plane, contours[i]);
+    CHECK(signed_area(ring) > 0);
+    std::vector<Tri> tris;
+    ms += millis([&] {
+      tris = triangulate_polygon(ring);
+      improve_by_flips(ring, tris);
+    }, 1);
+    CHECK(triangulation_problem(ring, tris, false) == "");
+    for (const Quad& q : interior_quads(tris)) CHECK(!flip_would_improve(ring, q, circumradius_score));
+  }
+  CHECK(ms < 1000 * test::kTimingSlack);  // about 80 ms measured for all 210 (482-602 points for BODY)
 }
