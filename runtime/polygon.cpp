@@ -283,10 +283,15 @@ void sweep_pairs(std::vector<Seg>& segs, Test&& test) {
   }
 }
 
+bool finite(Vec2 p) { return std::isfinite(p.x) && std::isfinite(p.y); }
+
+// Edges with a non-finite end cannot be judged (and would break the sort); they are left out.
 void add_ring(std::vector<Seg>& segs, std::span<const Vec2> ring, std::uint32_t tag) {
   const std::size_t n = ring.size();
-  for (std::size_t i = 0; i < n; ++i)
-    segs.push_back({ring[i], ring[(i + 1) % n], tag, static_cast<std::uint32_t>(i)});
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 a = ring[i], b = ring[(i + 1) % n];
+    if (finite(a) && finite(b)) segs.push_back({a, b, tag, static_cast<std::uint32_t>(i)});
+  }
 }
 
 bool by_edges(const EdgeCrossing& p, const EdgeCrossing& q) {

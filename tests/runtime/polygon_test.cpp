@@ -217,6 +217,10 @@ TEST_CASE("find_self_intersections reports crossings, touches and overlaps", "[p
     const std::vector<Vec2> closing_fold{{1, 0}, {2, 0}, {2, 1}, {3, 0}};
     CHECK(pairs_of(find_self_intersections(closing_fold, 0)) == Pairs{{0, 3}, {1, 3}});
   }
+  SECTION("edges with a non-finite end are skipped, not a crash") {
+    const std::vector<Vec2> ring{{0, 0}, {1, 1}, {1, 0}, {0, 1}, {NAN, 0}, {INFINITY, 2}};
+    CHECK(pairs_of(find_self_intersections(ring, 0)) == Pairs{{0, 2}});
+  }
   SECTION("max_reports caps the answer; 0 means all") {
     const std::vector<Vec2> ring{{0, 0}, {4, 0}, {4, 1}, {3, 1}, {3, 0}, {1, 0}, {1, 1}, {0, 1}};
     CHECK(find_self_intersections(ring, 1).size() == 1);
