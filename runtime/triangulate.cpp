@@ -40,6 +40,7 @@ class EarClipper {
     std::sort(blockers_.begin(), blockers_.end(), [&](std::uint32_t a, std::uint32_t b) {
       return at(a).x < at(b).x;
     });
+    spent_ = 0;
   }
 
   // The triangles, or empty when no ear can be found (the ring is not simple).
@@ -58,6 +59,7 @@ class EarClipper {
         --remaining;
         update_turn(p);
         update_turn(q);
+        compact_blockers();
         // Moving on past q rather than clipping p or q next avoids long fans.
         cur = next_[q];
         misses = 0;
@@ -76,7 +78,17 @@ class EarClipper {
   Vec2 at(std::uint32_t k) const { return ring_[order_[k]]; }
 
   void update_turn(std::uint32_t k) {
+    const auto before = turn_[k];
     turn_[k] = static_cast<std::int8_t>(orient2d(at(prev_[k]), at(k), at(next_[k])));
+    if (before <= 0 && turn_[k] > 0) ++spent_;
+  }
+
+  // Blockers that turned convex stay in the array until they are half of
+  // it; then one pass drops them, so scans cost what the live ones cost.
+  void compact_blockers() {
+    if (2 * spent_ <= blockers_.size()) return;
+    std::erase_if(blockers_, [&](std::uint32_t w) { return turn_[w] > 0; });
+    spent_ = 0;
   }
 
   // Convex, and no remaining reflex or flat vertex in the closed triangle. A
@@ -109,6 +121,7 @@ class EarClipper {
   std::vector<std::uint32_t> prev_, next_;
   std::vector<std::int8_t> turn_;         // orient2d(prev, k, next)
   std::vector<std::uint32_t> blockers_;  // reflex or flat at the start, by x
+  std::size_t spent_ = 0;                // blockers that have turned convex
 };
 
 }  // namespace
