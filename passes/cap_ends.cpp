@@ -66,6 +66,8 @@ void run_cap_ends(Unit& unit, const CompileOptions& options, DiagnosticEngine& d
       const bool top = !linked_up[k][ci], bottom = !linked_down[k][ci];
       if (!top && !bottom) continue;
       const ir::Contour& contour = section.contours[ci];
+      // Linked to nothing: a lone contour would cap to a zero-volume sheet.
+      if (contour.tube == ir::kNoTube) continue;
       const std::size_t n = contour.points.size();
       if (contour.first_vertex + n > mesh.positions.size()) {
         diags.report(DiagKind::MeshInvalid, contour.range,

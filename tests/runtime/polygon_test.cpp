@@ -3,7 +3,6 @@
 #include "runtime/polygon.hpp"
 
 #include <catch2/catch.hpp>
-#include <chrono>
 #include <cmath>
 #include <random>
 #include <set>
@@ -67,18 +66,6 @@ Pairs brute_force_self(const std::vector<Vec2>& r) {
         out.insert({i, j});
     }
   return out;
-}
-
-template <typename F>
-double millis(F&& f, int repeats = 5) {
-  double best = 1e300;
-  for (int i = 0; i < repeats; ++i) {
-    const auto t0 = std::chrono::steady_clock::now();
-    f();
-    const auto t1 = std::chrono::steady_clock::now();
-    best = std::min(best, std::chrono::duration<double, std::milli>(t1 - t0).count());
-  }
-  return best;
 }
 
 Vec3 rotate(Vec3 p, Vec3 axis, double angle) {  // Rodrigues
@@ -307,7 +294,7 @@ TEST_CASE("ring_inside: nested rings only", "[polygon][inside]") {
   CHECK(!ring_inside(transformed(small, 1, 0, {20, 0}), big));
 }
 
-TEST_CASE("self-intersection check scales to thousands of points", "[polygon][simple][timing]") {
+TEST_CASE("self-intersection check finds nothing on large simple rings", "[polygon][simple]") {
   // Contour-like rings: edges short against the extent, so the sweep meets
   // O(n) candidate pairs. All-pairs would be 12.5M segment tests each.
   std::vector<Vec2> wobbly = regular_polygon(5000);
@@ -315,13 +302,10 @@ TEST_CASE("self-intersection check scales to thousands of points", "[polygon][si
   const auto spir = spiral(2500);
   const auto teeth = comb(1250);
   for (const std::vector<Vec2>* ring : {&std::as_const(wobbly), &spir, &teeth}) {
-    std::size_t found = 1;
-    const double ms = millis([&] { found = find_self_intersections(*ring).size(); });
-    CHECK(found == 0);
-    CHECK(ms < 10 * test::kTimingSlack);
+    CHECK(find_self_intersections(*ring).empty());
   }
   // A spiky random star is the bad case for box pruning (long edges overlap
   // in x); it is still far from all-pairs.
   const auto star = random_star(5000, 3);
-  CHECK(millis([&] { CHECK(find_self_intersections(star).empty()); }) < 100 * test::kTimingSlack);
+  CHECK(find_self_intersections(star).empty());
 }

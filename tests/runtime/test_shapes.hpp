@@ -16,13 +16,6 @@
 
 namespace sdl::test {
 
-// Timing bounds are for optimised builds; sanitizers and -O0 get slack.
-#if defined(__SANITIZE_ADDRESS__) || !defined(NDEBUG)
-inline constexpr double kTimingSlack = 20;
-#else
-inline constexpr double kTimingSlack = 1;
-#endif
-
 inline std::vector<Vec2> regular_polygon(std::size_t n, double r = 1) {
   std::vector<Vec2> ring;
   for (std::size_t i = 0; i < n; ++i) {

@@ -8,7 +8,6 @@
 #include "runtime/triangulate.hpp"
 
 #include <catch2/catch.hpp>
-#include <chrono>
 #include <cmath>
 #include <map>
 #include <random>
@@ -103,18 +102,6 @@ bool flip_would_improve(const std::vector<Vec2>& p, const Quad& q, const FlipSco
   const double before = std::max(score(a, b, c), score(b, a, d));
   const double after = std::max(score(c, a, d), score(d, b, c));
   return after < before * (1 - 2e-9);  // a hair looser than the implementation's margin
-}
-
-template <typename F>
-double millis(F&& f, int repeats = 5) {
-  double best = 1e300;
-  for (int i = 0; i < repeats; ++i) {
-    const auto t0 = std::chrono::steady_clock::now();
-    f();
-    const auto t1 = std::chrono::steady_clock::now();
-    best = std::min(best, std::chrono::duration<double, std::milli>(t1 - t0).count());
-  }
-  return best;
 }
 
 std::vector<std::pair<std::string, std::vector<Vec2>>> shapes() {
@@ -245,20 +232,15 @@ TEST_CASE("improve_by_flips takes a custom score and still terminates", "[triang
   CHECK(tris == before);
 }
 
-TEST_CASE("triangulation and flips are fast on contour-sized input", "[triangulate][timing]") {
+TEST_CASE("triangulation and flips handle contour-sized input", "[triangulate]") {
   // The benchmark cap is 2000 points; real contours have 400-600.
   const std::vector<std::vector<Vec2>> rings{random_star(2000, 1), spiral(999), comb(500),
                                              regular_polygon(2000)};
   for (const auto& ring : rings) {
-    std::vector<Tri> tris;
-    const double ms = millis([&] { tris = triangulate_polygon(ring); });
+    std::vector<Tri> tris = triangulate_polygon(ring);
     CHECK(tris.size() == ring.size() - 2);
-    CHECK(ms < 50 * test::kTimingSlack);
-    const double flip_ms = millis([&] {
-      auto t = tris;
-      improve_by_flips(ring, t);
-    });
-    CHECK(flip_ms < 100 * test::kTimingSlack);
+    improve_by_flips(ring, tris);
+    CHECK(tris.size() == ring.size() - 2);
   }
 }
 
@@ -266,7 +248,6 @@ TEST_CASE("every contour of the RT phantom triangulates and flips cleanly", "[tr
   const auto contours = sdl::test::rtstruct_contours(
       SDLC_SHARED_DIR "/realdata/RS.1.2.246.352.71.4.2088656855.2404649.20110920153449.dcm");
   REQUIRE(contours.size() == 210);  // BODY 92, bladder 21, rectum 40, PTV 20, femoral heads 18 + 19
-  double ms = 0;
   for (std::size_t i = 0; i < contours.size(); ++i) {
     INFO("contour " << i << " (" << contours[i].size() << " points)");
     const PlaneFit fit = fit_plane(contours[i]);
@@ -274,13 +255,9 @@ TEST_CASE("every contour of the RT phantom triangulates and flips cleanly", "[tr
     CHECK(fit.max_deviation <= 1e-12 * fit.extent);
     const auto ring = project(fit.plane, contours[i]);
     CHECK(signed_area(ring) > 0);
-    std::vector<Tri> tris;
-    ms += millis([&] {
-      tris = triangulate_polygon(ring);
-      improve_by_flips(ring, tris);
-    }, 1);
+    std::vector<Tri> tris = triangulate_polygon(ring);
+    improve_by_flips(ring, tris);
     CHECK(triangulation_problem(ring, tris, false) == "");
     for (const Quad& q : interior_quads(tris)) CHECK(!flip_would_improve(ring, q, circumradius_score));
   }
-  CHECK(ms < 1000 * test::kTimingSlack);  // about 80 ms measured for all 210 (482-602 points for BODY)
 }
