@@ -12,15 +12,29 @@
 
 namespace sdl {
 
+// Every metric is a sum of per-triangle costs, computed in the costing frame
+// (see TilingOptions::normalize) and minimised.
 enum class TilingMetric : std::uint8_t {
-  Area,        // minimum total triangle area (default, as in the paper)
-  SpanLength,  // minimum total length of the spans
-  Volume,      // maximum enclosed volume
+  Area,        // total 3D triangle area (default, as in the paper)
+  SpanLength,  // total length of the m + n spans the tiling uses
+  // Maximum enclosed volume: each triangle costs minus the signed volume of
+  // the tetrahedron it makes with a reference point (the vertex centroid of
+  // both contours in the costing frame), positive for an outward triangle
+  // seen from a point inside. The band plus the two contour faces is closed,
+  // so the choice of reference point shifts every tiling's cost by the same
+  // amount: it changes Tiling::cost, never the tiling.
+  Volume,
 };
 
 enum class TilingSearch : std::uint8_t {
-  Exact,       // the global optimum over all tilings, O(mn log m)
-  FixedStart,  // one DP from the best starting span (closest pair), O(mn)
+  // The global optimum over all tilings (Fuchs, Kedem & Uselton divide and
+  // conquer over the starts along the smaller contour): O(mn log min(m, n))
+  // time; about 20 bytes per grid cell (tabulated arc costs, 1 byte of
+  // back-pointer), e.g. 3 MB for 400 x 400.
+  Exact,
+  // One DP from the span joining the closest pair of points (in the costing
+  // frame; first pair in index order on ties): O(mn) time, same memory.
+  FixedStart,
 };
 
 struct TilingOptions {
@@ -28,6 +42,13 @@ struct TilingOptions {
   TilingSearch search = TilingSearch::Exact;
   // Normalise both contours for translation and scale (not rotation) before
   // costing, as the paper does. Triangles always use the original points.
+  // The costing frame is then: each contour translated so its vertex
+  // centroid c is at the origin and divided by its mean radius (mean distance
+  // of its points to c; 1 when that is 0), and Q lifted by h * axis, where
+  // axis is the unit sum of both contours' vector areas (Newell; falling back
+  // to c_Q - c_P, then +z) and h = dot(c_Q - c_P, axis) / mean of the two radii.
+  // So the lateral offset and the sizes drop out, the stack spacing relative
+  // to size stays. Without it the costing frame is the input itself.
   bool normalize = true;
 };
 
@@ -40,6 +61,15 @@ struct Tiling {
 // P and Q are closed rings with the same orientation (counter-clockwise seen
 // from the side Q lies on, i.e. P below, Q above). The triangles then face
 // outward: counter-clockwise seen from outside the tube.
+//
+// Each triangle has one contour edge: (P_i, P_i+1, Q_j) or (P_i, Q_j+1, Q_j);
+// every edge of P and of Q is used exactly once, and the triangles come in
+// order around the band, starting with the one on edge P_0 P_1. Coordinates must be finite. Degenerate sizes: when
+// m or n is 0 the tiling is empty (cost 0); when m (or n) is 1 the band is a
+// fan of n (or m) triangles around the single point (the degenerate triangle
+// over the one-point "edge" is left out; its cost, 0 for Area and Volume,
+// stays in Tiling::cost); m or n == 2 gives m + n triangles as usual.
+// Deterministic: same input, same output. Thread-safe (no shared state).
 Tiling tile_contours(std::span<const Vec3> P, std::span<const Vec3> Q,
                      const TilingOptions& options = {});
 

@@ -1,0 +1,317 @@
+// tile_contours against an independent brute force, plus the band's
+// invariants: size, edge use, orientation, invariance, degenerate input.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <random>
+#include <utility>
+
+#include "runtime/tiling.hpp"
+
+using namespace sdl;
+
+namespace {
+
+constexpr TilingMetric kMetrics[] = {TilingMetric::Area, TilingMetric::SpanLength, TilingMetric::Volume};
+
+// A random planar ring, counter-clockwise seen from +z: star-shaped (random
+// radii) or convex (an ellipse), random centre, size and height.
+std::vector<Vec3> random_ring(std::mt19937& rng, int n, bool convex, Vec3 centre, double size) {
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<double> angles(static_cast<std::size_t>(n));
+  for (double& a : angles) a = 2 * std::numbers::pi * u(rng);
+  std::sort(angles.begin(), angles.end());
+  const double ex = 0.5 + u(rng), ey = 0.5 + u(rng), rot = 2 * std::numbers::pi * u(rng);
+  std::vector<Vec3> ring;
+  for (double a : angles) {
+    const double r = convex ? 1.0 : 0.4 + u(rng);
+    const double x = ex * r * std::cos(a), y = ey * r * std::sin(a);
+    ring.push_back({centre.x + size * (x * std::cos(rot) - y * std::sin(rot)),
+                    centre.y + size * (x * std::sin(rot) + y * std::cos(rot)), centre.z});
+  }
+  return ring;
+}
+
+std::vector<Vec3> circle(int n, double radius, double z, double phase = 0) {
+  std::vector<Vec3> ring;
+  for (int i = 0; i < n; ++i) {
+    const double a = phase + 2 * std::numbers::pi * i / n;
+    ring.push_back({radius * std::cos(a), radius * std::sin(a), z});
+  }
+  return ring;
+}
+
+// The costing frame, written again from the header's contract.
+struct Frame {
+  std::vector<Vec3> p, q;
+  Vec3 ref;
+};
+
+Frame frame(const std::vector<Vec3>& P, const std::vector<Vec3>& Q, bool normalize) {
+  Frame f{P, Q, {}};
+  if (normalize) {
+    auto mean = [](const std::vector<Vec3>& v) {
+      Vec3 c;
+      for (auto p : v) c += p;
+      return (1.0 / static_cast<double>(v.size())) * c;
+    };
+    auto radius = [](const std::vector<Vec3>& v, Vec3 c) {
+      double s = 0;
+      for (auto p : v) s += norm(p - c);
+      s /= static_cast<double>(v.size());
+      return s > 0 ? s : 1.0;
+    };
+    auto newell = [](const std::vector<Vec3>& v) {
+      Vec3 a;
+      for (std::size_t i = 0; i < v.size(); ++i) a += cross(v[i], v[(i + 1) % v.size()]);
+      return a;
+    };
+    const Vec3 cp = mean(P), cq = mean(Q);
+    const double sp = radius(P, cp), sq = radius(Q, cq);
+    Vec3 axis = normalized(newell(P) + newell(Q));
+    if (norm(axis) == 0) axis = normalized(cq - cp);
+    if (norm(axis) == 0) axis = {0, 0, 1};
+    const double h = dot(cq - cp, axis) / ((sp + sq) / 2);
+    for (auto& p : f.p) p = (1 / sp) * (p - cp);
+    for (auto& q : f.q) q = (1 / sq) * (q - cq) + h * axis;
+  }
+  Vec3 c;
+  for (auto p : f.p) c += p;
+  for (auto q : f.q) c += q;
+  f.ref = (1.0 / static_cast<double>(f.p.size() + f.q.size())) * c;
+  return f;
+}
+
+// Cost of one tile: H is (P_i, P_i+1, Q_j), adding span P_i+1-Q_j; V is
+// (P_i, Q_j+1, Q_j), adding span P_i-Q_j+1.
+double tile_cost(const Frame& f, TilingMetric metric, bool h, std::size_t i, std::size_t j) {
+  const std::size_t m = f.p.size(), n = f.q.size();
+  const Vec3 a = f.p[i % m];
+  const Vec3 b = h ? f.p[(i + 1) % m] : f.q[(j + 1) % n];
+  const Vec3 c = f.q[j % n];
+  switch (metric) {
+    case TilingMetric::Area: return 0.5 * norm(cross(b - a, c - a));
+    case TilingMetric::SpanLength: return h ? norm(b - c) : norm(a - b);
+    case TilingMetric::Volume: return -dot(a - f.ref, cross(b - f.ref, c - f.ref)) / 6;
+  }
+  return 0;
+}
+
+// Every tiling is a monotone lattice path from some (s, t) to (s + m, t + n);
+// try every start with a plain DP over the whole (m + 1) x (n + 1) grid.
+double brute_force(const Frame& f, TilingMetric metric) {
+  const std::size_t m = f.p.size(), n = f.q.size();
+  double best = INFINITY;
+  for (std::size_t s = 0; s < m; ++s)
+    for (std::size_t t = 0; t < n; ++t) {
+      std::vector<double> D((m + 1) * (n + 1), INFINITY);
+      D[0] = 0;
+      for (std::size_t i = 0; i <= m; ++i)
+        for (std::size_t j = 0; j <= n; ++j) {
+          double& d = D[i * (n + 1) + j];
+          if (i > 0) d = std::min(d, D[(i - 1) * (n + 1) + j] + tile_cost(f, metric, true, s + i - 1, t + j));
+          if (j > 0) d = std::min(d, D[i * (n + 1) + j - 1] + tile_cost(f, metric, false, s + i, t + j - 1));
+        }
+      best = std::min(best, D.back());
+    }
+  return best;
+}
+
+// The cost of the triangles as given, recomputed from their vertices.
+double cost_of(const Frame& f, TilingMetric metric, const std::vector<Triangle>& tris) {
+  const std::uint32_t m = static_cast<std::uint32_t>(f.p.size());
+  double c = 0;
+  for (const auto& t : tris) {
+    if (t[1] < m) c += tile_cost(f, metric, true, t[0], t[2] - m);  // (P_i, P_i+1, Q_j)
+    else c += tile_cost(f, metric, false, t[0], t[2] - m);          // (P_i, Q_j+1, Q_j)
+  }
+  return c;
+}
+
+// Band structure: m + n triangles; each is (P_i, P_i+1, Q_j) or (P_i, Q_j+1, Q_j);
+// each contour edge once; each span used as often in one direction as in the
+// other (twice each way when the cycle fans one point to a whole contour).
+void check_band(const std::vector<Triangle>& tris, std::uint32_t m, std::uint32_t n) {
+  REQUIRE(tris.size() == m + n);
+  std::map<std::pair<std::uint32_t, std::uint32_t>, int> directed;
+  std::vector<int> p_edges(m), q_edges(n);
+  for (const auto& t : tris) {
+    REQUIRE(t[0] < m);
+    REQUIRE(t[2] >= m);
+    REQUIRE(t[2] < m + n);
+    if (t[1] < m) {
+      REQUIRE(t[1] == (t[0] + 1) % m);
+      ++p_edges[t[0]];
+    } else {
+      REQUIRE(t[1] < m + n);
+      REQUIRE(t[1] - m == (t[2] - m + 1) % n);
+      ++q_edges[t[2] - m];
+    }
+    for (int e = 0; e < 3; ++e) ++directed[{t[e], t[(e + 1) % 3]}];
+  }
+  for (int c : p_edges) REQUIRE(c == 1);
+  for (int c : q_edges) REQUIRE(c == 1);
+  for (auto [e, c] : directed) {
+    const bool p_edge = e.first < m && e.second < m;
+    const bool q_edge = e.first >= m && e.second >= m;
+    if (p_edge || q_edge) REQUIRE(c == 1);
+    else REQUIRE(directed[{e.second, e.first}] == c);
+  }
+}
+
+double tolerance(double reference) { return 1e-9 * (1 + std::abs(reference)); }
+
+}  // namespace
+
+TEST_CASE("exact tiling equals the brute-force optimum on random small pairs", "[tiling]") {
+  std::mt19937 rng(12345);
+  std::uniform_int_distribution<int> size(3, 7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int cases = 0;
+  for (int trial = 0; trial < 1500; ++trial) {
+    const int m = size(rng), n = size(rng);
+    const double s = std::exp2(4 * u(rng));
+    const Vec3 c{5 * u(rng), 5 * u(rng), 3 * u(rng)};
+    const auto P = random_ring(rng, m, trial % 3 == 0, c, s);
+    const auto Q = random_ring(rng, n, trial % 5 == 0, c + Vec3{u(rng) * s, u(rng) * s, s * (0.2 + u(rng) + 1)},
+                               s * std::exp2(u(rng)));
+    const bool normalize = trial % 4 != 3;
+    const Frame f = frame(P, Q, normalize);
+    for (TilingMetric metric : kMetrics) {
+      INFO("trial " << trial << " m " << m << " n " << n << " metric " << metric_name(metric)
+                    << " normalize " << normalize);
+      const double brute = brute_force(f, metric);
+      TilingOptions opt{metric, TilingSearch::Exact, normalize};
+      const Tiling exact = tile_contours(P, Q, opt);
+      check_band(exact.triangles, static_cast<std::uint32_t>(m), static_cast<std::uint32_t>(n));
+      REQUIRE(exact.cost == Approx(brute).margin(tolerance(brute)));
+      REQUIRE(cost_of(f, metric, exact.triangles) == Approx(exact.cost).margin(tolerance(brute)));
+
+      opt.search = TilingSearch::FixedStart;
+      const Tiling fixed = tile_contours(P, Q, opt);
+      check_band(fixed.triangles, static_cast<std::uint32_t>(m), static_cast<std::uint32_t>(n));
+      REQUIRE(fixed.cost >= brute - tolerance(brute));
+      REQUIRE(cost_of(f, metric, fixed.triangles) == Approx(fixed.cost).margin(tolerance(brute)));
+      ++cases;
+    }
+  }
+  CHECK(cases == 4500);
+}
+
+TEST_CASE("exact tiling matches an all-starts DP on medium pairs", "[tiling]") {
+  // Deep recursion and both orientations of the cut (m < n, m > n).
+  std::mt19937 rng(777);
+  std::uniform_int_distribution<int> size(8, 40);
+  for (int trial = 0; trial < 60; ++trial) {
+    const int m = size(rng), n = size(rng);
+    const auto P = random_ring(rng, m, false, {0, 0, 0}, 1);
+    const auto Q = random_ring(rng, n, trial % 2 == 0, {0.3, -0.2, 0.7}, 1.3);
+    const Frame f = frame(P, Q, true);
+    for (TilingMetric metric : kMetrics) {
+      INFO("trial " << trial << " m " << m << " n " << n << " metric " << metric_name(metric));
+      const double brute = brute_force(f, metric);
+      const Tiling exact = tile_contours(P, Q, {metric, TilingSearch::Exact, true});
+      check_band(exact.triangles, static_cast<std::uint32_t>(m), static_cast<std::uint32_t>(n));
+      REQUIRE(exact.cost == Approx(brute).margin(tolerance(brute)));
+    }
+  }
+}
+
+TEST_CASE("tiling of concentric circles faces outward", "[tiling]") {
+  for (auto [m, n] : {std::pair{12, 12}, {7, 19}, {30, 5}, {3, 3}}) {
+    const auto P = circle(m, 1.0, 0.0, 0.1);
+    const auto Q = circle(n, 1.5, 1.0, 0.37);
+    for (TilingMetric metric : kMetrics)
+      for (TilingSearch search : {TilingSearch::Exact, TilingSearch::FixedStart}) {
+        INFO("m " << m << " n " << n << " " << metric_name(metric) << " " << search_name(search));
+        const Tiling t = tile_contours(P, Q, {metric, search, true});
+        check_band(t.triangles, static_cast<std::uint32_t>(m), static_cast<std::uint32_t>(n));
+        auto at = [&](std::uint32_t v) {
+          return v < static_cast<std::uint32_t>(m) ? P[v] : Q[v - static_cast<std::uint32_t>(m)];
+        };
+        for (const auto& tri : t.triangles) {
+          const Vec3 a = at(tri[0]), b = at(tri[1]), c = at(tri[2]);
+          const Vec3 normal = cross(b - a, c - a);
+          const Vec3 mid = (1.0 / 3) * (a + b + c);
+          REQUIRE(normal.x * mid.x + normal.y * mid.y > 0);
+        }
+      }
+  }
+}
+
+TEST_CASE("the chosen tiling is invariant under translation and scaling of both contours", "[tiling]") {
+  std::mt19937 rng(99);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int trial = 0; trial < 200; ++trial) {
+    const int m = 5 + trial % 40, n = 5 + (trial * 7) % 37;
+    auto P = random_ring(rng, m, false, {0, 0, 0}, 1);
+    auto Q = random_ring(rng, n, false, {0.2, 0.1, 1.0}, 1.2);
+    const double s = trial % 2 ? 1e-6 * (1 + std::abs(u(rng))) : 1e6 * (1 + std::abs(u(rng)));
+    const Vec3 shift = s * Vec3{10 * u(rng), 10 * u(rng), 10 * u(rng)};
+    std::vector<Vec3> P2, Q2;
+    for (auto p : P) P2.push_back(s * p + shift);
+    for (auto q : Q) Q2.push_back(s * q + shift);
+    for (TilingMetric metric : kMetrics)
+      for (TilingSearch search : {TilingSearch::Exact, TilingSearch::FixedStart})
+        for (bool normalize : {true, false}) {
+          INFO("trial " << trial << " " << metric_name(metric) << " " << search_name(search) << " normalize "
+                        << normalize);
+          const Tiling a = tile_contours(P, Q, {metric, search, normalize});
+          const Tiling b = tile_contours(P2, Q2, {metric, search, normalize});
+          REQUIRE(a.triangles == b.triangles);
+          REQUIRE(a.triangles.front()[0] == 0);
+          REQUIRE(a.triangles.front()[1] == 1);
+        }
+  }
+}
+
+TEST_CASE("degenerate contour sizes do not crash", "[tiling]") {
+  const auto ring5 = circle(5, 1, 1);
+  const std::vector<Vec3> one{{0, 0, 0}};
+  const auto two = circle(2, 1, 0);
+  for (TilingMetric metric : kMetrics)
+    for (TilingSearch search : {TilingSearch::Exact, TilingSearch::FixedStart}) {
+      const TilingOptions opt{metric, search, true};
+      CHECK(tile_contours({}, ring5, opt).triangles.empty());
+      CHECK(tile_contours(ring5, {}, opt).triangles.empty());
+      // A single point: a fan over the other ring's edges.
+      const Tiling fan = tile_contours(one, ring5, opt);
+      REQUIRE(fan.triangles.size() == 5);
+      for (const auto& t : fan.triangles) CHECK(t[0] == 0);
+      CHECK(tile_contours(ring5, std::span(one), opt).triangles.size() == 5);
+      CHECK(tile_contours(one, std::span(one), opt).triangles.empty());
+      // Two points: two back-to-back triangles over the "edges" 0-1 and 1-0.
+      check_band(tile_contours(two, ring5, opt).triangles, 2, 5);
+      check_band(tile_contours(ring5, two, opt).triangles, 5, 2);
+      // Coincident points everywhere: no crash, a band all the same.
+      const std::vector<Vec3> flat(4, Vec3{1, 1, 1});
+      check_band(tile_contours(flat, flat, opt).triangles, 4, 4);
+    }
+}
+
+TEST_CASE("fixed start is never better than exact on larger wavy pairs", "[tiling]") {
+  std::mt19937 rng(2024);
+  for (int trial = 0; trial < 20; ++trial) {
+    const int m = 60 + 13 * trial, n = 300 - 9 * trial;
+    const auto P = random_ring(rng, m, false, {0, 0, 0}, 1);
+    const auto Q = random_ring(rng, n, false, {0.1, 0, 0.5}, 1);
+    for (TilingMetric metric : kMetrics) {
+      const Tiling e = tile_contours(P, Q, {metric, TilingSearch::Exact, true});
+      const Tiling f = tile_contours(P, Q, {metric, TilingSearch::FixedStart, true});
+      check_band(e.triangles, static_cast<std::uint32_t>(m), static_cast<std::uint32_t>(n));
+      check_band(f.triangles, static_cast<std::uint32_t>(m), static_cast<std::uint32_t>(n));
+      REQUIRE(f.cost >= e.cost - tolerance(e.cost));
+    }
+  }
+}
+
+TEST_CASE("metric and search names", "[tiling]") {
+  CHECK(metric_name(TilingMetric::Area) == "area");
+  CHECK(metric_name(TilingMetric::SpanLength) == "span-length");
+  CHECK(metric_name(TilingMetric::Volume) == "volume");
+  CHECK(search_name(TilingSearch::Exact) == "exact");
+  CHECK(search_name(TilingSearch::FixedStart) == "fixed-start");
+}
