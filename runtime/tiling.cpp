@@ -11,6 +11,9 @@
 #include <cassert>
 #include <cstddef>
 #include <limits>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace sdl {
 namespace {
@@ -61,110 +64,168 @@ Frame make_frame(std::span<const Vec3> P, std::span<const Vec3> Q, bool normaliz
   return f;
 }
 
-double area(Vec3 a, Vec3 b, Vec3 c) { return 0.5 * norm(cross(b - a, c - a)); }
-// Signed volume of the tetrahedron (o, a, b, c): positive when a, b, c turn
-// counter-clockwise seen from outside, o inside.
-double volume(Vec3 o, Vec3 a, Vec3 b, Vec3 c) { return dot(a - o, cross(b - o, c - o)) / 6.0; }
+// Square roots in place. SSE2 by hand: std::sqrt does not vectorise while it
+// may set errno.
+void sqrt_in_place(double* v, int n) {
+  int i = 0;
+#if defined(__SSE2__)
+  for (; i + 2 <= n; i += 2) _mm_storeu_pd(v + i, _mm_sqrt_pd(_mm_loadu_pd(v + i)));
+#endif
+  for (; i < n; ++i) v[i] = std::sqrt(v[i]);
+}
 
-// One search: the grid, its arc costs and the DP buffers. Arc costs are
-// tabulated once (each is read about log M times by Exact), doubled along
-// the columns so no band ever wraps; column index is shifted by one so the
-// cell left of column 0 exists.
+// S[0] = 0, S[i + 1] = c[0] + ... + c[i]: four interleaved running sums, so
+// the adds do not wait on each other.
+void prefix_sum(const double* c, double* S, int n) {
+  S[0] = 0;
+  const int q = n / 4;
+  if (q < 8) {
+    for (int i = 0; i < n; ++i) S[i + 1] = S[i] + c[i];
+    return;
+  }
+  double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+  for (int i = 0; i < q; ++i) {
+    s0 += c[i];
+    S[i + 1] = s0;
+    s1 += c[q + i];
+    S[q + i + 1] = s1;
+    s2 += c[2 * q + i];
+    S[2 * q + i + 1] = s2;
+    s3 += c[3 * q + i];
+    S[3 * q + i + 1] = s3;
+  }
+  for (int i = 4 * q; i < n; ++i) {
+    s3 += c[i];
+    S[i + 1] = s3;
+  }
+  for (int part = 1; part < 4; ++part) {
+    const double base = S[part * q];
+    const int e = part == 3 ? n : (part + 1) * q;
+    for (int i = part * q + 1; i <= e; ++i) S[i] += base;
+  }
+}
+
+// Buffers reused by every search on this thread: the tables are large and
+// would otherwise be allocated and faulted in on each call.
+struct Workspace {
+  std::vector<double> soa;   // per-column precomputations, structure of arrays
+  std::vector<double> S;     // (N + 1) rows of M + 1: running sums of column-arc costs
+  std::vector<double> R;     // N rows of M: row-arc costs
+  std::vector<double> tmp;   // one row
+  std::vector<double> D;     // distances in the current row, 2M + 1
+  std::vector<std::uint8_t> bp;  // (N + 1) rows of 2M + 1: 1 = reached from the left
+  std::vector<int> paths;
+  std::vector<double> costs;
+};
+
+// The grid for one search. Columns a in [0, 2M] walk X (index a mod M), rows
+// r in [0, N] walk Y (index (r + shift) mod N). The arc (a, r) -> (a + 1, r)
+// costs S_r(a + 1) - S_r(a), the arc (a, r) -> (a, r + 1) costs R_r(a).
+// Costs are tabulated once: Exact reads each about log M times.
 class Grid {
  public:
-  // X runs along the columns (doubled), Y along the rows, starting at Y
-  // index `shift`. `transposed`: X is Q (so the arcs' triangles swap roles).
-  Grid(const Frame& f, TilingMetric metric, bool transposed, std::size_t shift)
-      : x_(transposed ? f.q : f.p),
+  // `transposed`: X is Q, so each arc's triangle has the other orientation.
+  Grid(Workspace& ws, const Frame& f, TilingMetric metric, bool transposed, std::size_t shift)
+      : ws_(ws),
+        x_(transposed ? f.q : f.p),
         y_(transposed ? f.p : f.q),
         M_(static_cast<int>(x_.size())),
         N_(static_cast<int>(y_.size())),
-        W_(2 * M_ + 2),
         transposed_(transposed),
         shift_(shift) {
-    col_.assign(static_cast<std::size_t>(N_ + 1) * W_, 0.0);
-    row_.assign(static_cast<std::size_t>(N_) * W_, 0.0);
-    const double sgn = transposed ? -1.0 : 1.0;
-    const Vec3 o = f.reference;
-    for (int r = 0; r <= N_; ++r) {
-      const Vec3 y0 = Y(r), y1 = Y(r + 1);
-      double* col = &col_[static_cast<std::size_t>(r) * W_ + 1];
-      double* row = r < N_ ? &row_[static_cast<std::size_t>(r) * W_ + 1] : nullptr;
-      for (int a = 0; a < M_; ++a) {
-        const Vec3 x0 = x_[a], x1 = x_[(a + 1) % M_];
-        switch (metric) {
-          case TilingMetric::Area:
-            col[a] = area(x0, x1, y0);
-            if (row) row[a] = area(x0, y0, y1);
-            break;
-          case TilingMetric::SpanLength:
-            col[a] = norm(x1 - y0);
-            if (row) row[a] = norm(x0 - y1);
-            break;
-          case TilingMetric::Volume:
-            col[a] = -sgn * volume(o, x0, x1, y0);
-            if (row) row[a] = -sgn * volume(o, x0, y1, y0);
-            break;
-        }
-      }
-      std::copy(col, col + M_, col + M_);
-      if (row) {
-        std::copy(row, row + M_, row + M_);
-        row[2 * M_] = row[0];
-      }
+    const std::size_t M = static_cast<std::size_t>(M_), N = static_cast<std::size_t>(N_);
+    ws.S.resize((N + 1) * (M + 1));
+    ws.R.resize(N * M);
+    ws.tmp.resize(M);
+    ws.D.resize(2 * M + 1);
+    ws.bp.resize((N + 1) * (2 * M + 1));
+    switch (metric) {
+      case TilingMetric::Area: build_area(); break;
+      case TilingMetric::SpanLength: build_span(); break;
+      case TilingMetric::Volume: build_volume(f.reference, transposed ? -1.0 : 1.0); break;
     }
-    D_.assign(W_, kInf);
-    bp_.assign(static_cast<std::size_t>(N_ + 1) * W_, 0);
   }
 
   int M() const { return M_; }
   int N() const { return N_; }
 
-  // Shortest path from (k, 0) to (k + M, N) through cells with
-  // lo[r] <= a <= hi[r] in row r (both nondecreasing, lo[0] == k,
-  // hi[N] == k + M, lo[r] <= hi[r - 1]). Writes the path's last column in
-  // each row to right[0..N]. O(sum of band widths).
-  double shortest(int k, const int* lo, const int* hi, int* right) {
-    double* D = D_.data() + 1;
-    std::fill(D + k, D + k + M_ + 1, kInf);
-    std::uint8_t* bp0 = bp_.data() + 1;
+  // A monotone path: its start column and its last column in each row.
+  struct Path {
+    int start = 0;
+    const int* right = nullptr;  // null: no bound
+    int left(int r) const { return r == 0 ? start : right[r - 1]; }
+  };
+  struct Vertex {
+    int a = 0, r = 0;
+  };
+
+  // Shortest path from src (reached at cost d0) to dst among the paths of
+  // start k weakly right of `lo` and left of `hi`. Writes the path's last
+  // column of rows src.r .. dst.r - 1 to right[]. O(cells in the band).
+  double sweep(int k, Vertex src, double d0, Vertex dst, Path lo, Path hi, int* right) {
+    const int M = M_;
+    const std::size_t bstride = 2 * static_cast<std::size_t>(M) + 1;
+    auto first = [&](int r) { return lo.right ? std::max(k, lo.left(r)) : k; };
+    auto last = [&](int r) { return r == dst.r ? dst.a : hi.right ? std::min(k + M, hi.right[r]) : k + M; };
+    double* D = ws_.D.data();
+    std::fill(D + src.a, D + dst.a + 1, kInf);
     {
-      const double* col = &col_[1];
-      double x = 0;
-      D[k] = 0;
-      for (int a = k + 1; a <= hi[0]; ++a) {
-        x += col[a - 1];
-        D[a] = x;
-        bp0[a] = 1;
+      std::uint8_t* bp = &ws_.bp[static_cast<std::size_t>(src.r) * bstride];
+      const double base = d0 - S(src.r, src.a);
+      D[src.a] = d0;
+      for (int a = src.a + 1, e = last(src.r); a <= e; ++a) {
+        D[a] = base + S(src.r, a);
+        bp[a] = 1;
       }
     }
-    for (int r = 1; r <= N_; ++r) {
-      const double* col = &col_[static_cast<std::size_t>(r) * W_ + 1];
-      const double* row = &row_[static_cast<std::size_t>(r - 1) * W_ + 1];
-      std::uint8_t* bp = bp0 + static_cast<std::size_t>(r) * W_;
-      double x = kInf;
-      const int e = hi[r];
-      for (int a = lo[r]; a <= e; ++a) {
-        const double v = D[a] + row[a];
-        const double h = x + col[a - 1];
-        const bool left = h < v;
-        x = left ? h : v;
-        D[a] = x;
-        bp[a] = left;
+    for (int r = src.r + 1; r <= dst.r; ++r) {
+      const double* s = row_sums(r);
+      const double* rc = row_costs(r - 1);
+      std::uint8_t* bp = &ws_.bp[static_cast<std::size_t>(r) * bstride];
+      // y is D minus the running sum: one min per cell on the critical path.
+      double y = kInf;
+      int a = first(r);
+      const int e = last(r);
+      auto run = [&](int end, int turn) {
+        for (; a <= end; ++a) {
+          const double w = D[a] + rc[a - turn] - s[a - turn];
+          const bool left = y < w;
+          y = left ? y : w;
+          D[a] = y + s[a - turn];
+          bp[a] = left;
+        }
+      };
+      run(std::min(e, M - 1), 0);
+      if (a <= e) {  // past the seam: the same tables, one turn back
+        y += s[M];
+        run(e, M);
       }
     }
-    // Trace back: in each row walk left over horizontal arcs, then go down.
-    int a = k + M_;
-    right[N_] = a;
-    for (int r = N_; r >= 1; --r) {
-      const std::uint8_t* bp = bp0 + static_cast<std::size_t>(r) * W_;
-      while (a > lo[r] && bp[a]) --a;
+    int a = dst.a;
+    for (int r = dst.r; r > src.r; --r) {
+      const std::uint8_t* bp = &ws_.bp[static_cast<std::size_t>(r) * bstride];
+      const int l = first(r);
+      while (a > l && bp[a]) --a;
       right[r - 1] = a;
     }
-    return D[k + M_];
+    return D[dst.a];
   }
 
-  // The path's triangles in local P/Q indices, in path order.
+  // C[r] = cost of the path from its start to (right[r], r). O(N).
+  void path_costs(Path p, double* C) {
+    double c = -S(0, p.start);
+    for (int r = 0; r <= N_; ++r) {
+      if (r > 0) c += row_costs(r - 1)[wrap(p.right[r - 1])] - S(r, p.right[r - 1]);
+      c += S(r, p.right[r]);
+      C[r] = c;
+    }
+  }
+
+  // Cost of path p from its start to its vertex (a, r), given its costs C.
+  double cost_at(Path p, const double* C, Vertex v) { return C[v.r] - S(v.r, p.right[v.r]) + S(v.r, v.a); }
+
+  // The path's triangles in local P/Q indices, in path order from the one on
+  // edge P_0 P_1 (so one cycle reads the same from any start).
   std::vector<Triangle> triangles(int k, const int* right) const {
     const std::size_t m = transposed_ ? y_.size() : x_.size();
     const std::size_t n = transposed_ ? x_.size() : y_.size();
@@ -176,7 +237,6 @@ class Grid {
       Triangle t = along_p ? Triangle{P(i), P(i + 1), Q(j)} : Triangle{P(i), Q(j + 1), Q(j)};
       if (t[0] != t[1] && t[1] != t[2] && t[0] != t[2]) out.push_back(t);
     };
-    // Column arc at (a, r) advances X; row arc advances Y.
     auto arc = [&](int a, int r, bool along_x) {
       const std::size_t xi = static_cast<std::size_t>(a);
       const std::size_t yi = static_cast<std::size_t>(r) + shift_;
@@ -188,7 +248,6 @@ class Grid {
       for (; a < right[r]; ++a) arc(a, r, true);
       if (r < N_) arc(a, r, false);
     }
-    // Canonical start, so the same cycle reads the same from any start.
     const auto first = std::find_if(out.begin(), out.end(), [&](const Triangle& t) {
       return m >= 2 ? t[0] == 0 && t[1] == 1 : t[2] == m;
     });
@@ -198,76 +257,187 @@ class Grid {
 
  private:
   Vec3 Y(int r) const { return y_[(static_cast<std::size_t>(r) + shift_) % y_.size()]; }
+  double* row_sums(int r) { return &ws_.S[static_cast<std::size_t>(r) * (M_ + 1)]; }
+  double* row_costs(int r) { return &ws_.R[static_cast<std::size_t>(r) * M_]; }
+  int wrap(int a) const { return a < M_ ? a : a < 2 * M_ ? a - M_ : a - 2 * M_; }
+  // Running sum of row r at column a in [0, 2M].
+  double S(int r, int a) {
+    const double* s = row_sums(r);
+    return a <= M_ ? s[a] : s[a - M_] + s[M_];
+  }
+  // k arrays of M doubles in ws.soa.
+  double* soa(int k) {
+    ws_.soa.resize(static_cast<std::size_t>(k) * M_);
+    return ws_.soa.data();
+  }
 
+  // Area: the column arc at (t, r) is the triangle (X_t, X_t+1, Y_r), twice
+  // its area |e x (Y - X_t)| = |e x Y - e x X_t| with e the edge; the row arc
+  // (X_a, Y_r, Y_r+1) has |(Y_r - X_a) x (Y_r+1 - X_a)| = |Y_r x Y_r+1 - X_a x f|.
+  void build_area() {
+    const int M = M_;
+    double* b = soa(9);
+    double *ex = b, *ey = b + M, *ez = b + 2 * M, *cx = b + 3 * M, *cy = b + 4 * M, *cz = b + 5 * M;
+    double *px = b + 6 * M, *py = b + 7 * M, *pz = b + 8 * M;
+    for (int t = 0; t < M; ++t) {
+      const Vec3 x0 = x_[t], e = x_[(t + 1) % M] - x0, c = cross(e, x0);
+      ex[t] = e.x, ey[t] = e.y, ez[t] = e.z, cx[t] = c.x, cy[t] = c.y, cz[t] = c.z;
+      px[t] = x0.x, py[t] = x0.y, pz[t] = x0.z;
+    }
+    double* c = ws_.tmp.data();
+    for (int r = 0; r <= N_; ++r) {
+      const Vec3 y = Y(r);
+      for (int t = 0; t < M; ++t) {
+        const double vx = ey[t] * y.z - ez[t] * y.y - cx[t];
+        const double vy = ez[t] * y.x - ex[t] * y.z - cy[t];
+        const double vz = ex[t] * y.y - ey[t] * y.x - cz[t];
+        c[t] = 0.25 * (vx * vx + vy * vy + vz * vz);
+      }
+      sqrt_in_place(c, M);
+      prefix_sum(c, row_sums(r), M);
+      if (r == N_) break;
+      const Vec3 y1 = Y(r + 1), f = y1 - y, g = cross(y, y1);
+      double* rc = row_costs(r);
+      for (int a = 0; a < M; ++a) {
+        const double vx = g.x - (py[a] * f.z - pz[a] * f.y);
+        const double vy = g.y - (pz[a] * f.x - px[a] * f.z);
+        const double vz = g.z - (px[a] * f.y - py[a] * f.x);
+        rc[a] = 0.25 * (vx * vx + vy * vy + vz * vz);
+      }
+      sqrt_in_place(rc, M);
+    }
+  }
+
+  // Span length: an arc costs the span it ends on, |X_a - Y_r|; one row of
+  // distances serves the column arcs of row r and the row arcs into it.
+  void build_span() {
+    const int M = M_;
+    double* b = soa(3);
+    double *px = b, *py = b + M, *pz = b + 2 * M;
+    for (int t = 0; t < M; ++t) px[t] = x_[t].x, py[t] = x_[t].y, pz[t] = x_[t].z;
+    for (int r = 0; r <= N_; ++r) {
+      const Vec3 y = Y(r);
+      double* d = r == 0 ? ws_.tmp.data() : row_costs(r - 1);
+      for (int a = 0; a < M; ++a) {
+        const double dx = px[a] - y.x, dy = py[a] - y.y, dz = pz[a] - y.z;
+        d[a] = dx * dx + dy * dy + dz * dz;
+      }
+      sqrt_in_place(d, M);
+      double* s = row_sums(r);
+      s[0] = 0;
+      for (int t = 0; t + 1 < M; ++t) s[t + 1] = d[t + 1];
+      s[M] = d[0];
+      prefix_sum(s + 1, s, M);  // in place: reads s[i + 1] before writing it
+    }
+  }
+
+  // Volume: minus the signed volume with the reference point o, a linear
+  // function of the third vertex once the other two are fixed.
+  void build_volume(Vec3 o, double sign) {
+    const int M = M_;
+    const double w = -sign / 6.0;
+    double* b = soa(6);
+    double *hx = b, *hy = b + M, *hz = b + 2 * M, *px = b + 3 * M, *py = b + 4 * M, *pz = b + 5 * M;
+    for (int t = 0; t < M; ++t) {
+      const Vec3 x0 = x_[t] - o, h = cross(x0, x_[(t + 1) % M] - o);
+      hx[t] = w * h.x, hy[t] = w * h.y, hz[t] = w * h.z;
+      px[t] = w * x0.x, py[t] = w * x0.y, pz[t] = w * x0.z;
+    }
+    double* c = ws_.tmp.data();
+    for (int r = 0; r <= N_; ++r) {
+      const Vec3 y = Y(r) - o;
+      for (int t = 0; t < M; ++t) c[t] = hx[t] * y.x + hy[t] * y.y + hz[t] * y.z;
+      prefix_sum(c, row_sums(r), M);
+      if (r == N_) break;
+      const Vec3 kk = cross(Y(r + 1) - o, y);
+      double* rc = row_costs(r);
+      for (int a = 0; a < M; ++a) rc[a] = px[a] * kk.x + py[a] * kk.y + pz[a] * kk.z;
+    }
+  }
+
+  Workspace& ws_;
   const std::vector<Vec3>& x_;
   const std::vector<Vec3>& y_;
-  int M_, N_, W_;
+  int M_, N_;
   bool transposed_;
   std::size_t shift_;
-  std::vector<double> col_;  // (N + 1) rows: cost of arc (a, r) -> (a + 1, r)
-  std::vector<double> row_;  // N rows: cost of arc (a, r) -> (a, r + 1)
-  std::vector<double> D_;
-  std::vector<std::uint8_t> bp_;  // 1: reached from the left, 0: from below
 };
 
-// Fuchs-Kedem-Uselton over starts 0..M-1.
+// Fuchs-Kedem-Uselton over starts 0..M-1. Every path between the paths of
+// lo and hi passes through every vertex those two share, and between the
+// first and the last shared vertex may follow lo (optimal between them), so
+// only the parts before and after are searched.
 class Exact {
  public:
-  explicit Exact(Grid& g) : g_(g), M_(g.M()), N_(g.N()) {
-    const std::size_t rows = static_cast<std::size_t>(N_) + 1;
+  Exact(Workspace& ws, Grid& g)
+      : g_(g), M_(g.M()), N_(g.N()), rows_(static_cast<std::size_t>(N_) + 1), paths_(ws.paths), costs_(ws.costs) {
     int depth = 2;
     while ((1 << (depth - 2)) < M_) ++depth;
-    paths_.assign(static_cast<std::size_t>(depth + 1) * rows, 0);
-    lo_.resize(rows);
-    hi_.resize(rows);
-    best_right_.resize(rows);
+    paths_.resize(static_cast<std::size_t>(depth + 2) * rows_);
+    costs_.resize(paths_.size());
   }
 
   double run() {
-    const std::size_t rows = static_cast<std::size_t>(N_) + 1;
-    int* p0 = &paths_[0];
-    int* pM = &paths_[rows];
-    for (int r = 0; r <= N_; ++r) {
-      lo_[r] = 0;
-      hi_[r] = M_;
-    }
-    consider(0, g_.shortest(0, lo_.data(), hi_.data(), p0), p0);
-    for (int r = 0; r <= N_; ++r) pM[r] = p0[r] + M_;
-    solve(0, p0, M_, pM, 2);
+    int* p0 = path(0);
+    int* pM = path(1);
+    const Grid::Path none;
+    p0[N_] = M_;
+    consider(0, g_.sweep(0, {0, 0}, 0, {M_, N_}, none, none, p0), p0);
+    for (std::size_t r = 0; r < rows_; ++r) pM[r] = p0[r] + M_;
+    g_.path_costs({0, p0}, cost(0));  // slot 1 is only ever an upper bound: no costs
+    solve(0, M_, 0, 1, 3);
     return best_cost_;
   }
 
   int best_start() const { return best_k_; }
-  const int* best_right() const { return best_right_.data(); }
+  const int* best_right() { return path(2); }
 
  private:
-  // Starts strictly between lo and hi, given their paths.
-  void solve(int lo, const int* plo, int hi, const int* phi, int depth) {
+  int* path(int slot) { return &paths_[static_cast<std::size_t>(slot) * rows_]; }
+  double* cost(int slot) { return &costs_[static_cast<std::size_t>(slot) * rows_]; }
+
+  // Starts strictly between lo and hi, whose paths are in slots slo, shi.
+  void solve(int lo, int hi, int slo, int shi, int depth) {
     if (hi - lo < 2) return;
     const int k = lo + (hi - lo) / 2;
-    int* pk = &paths_[static_cast<std::size_t>(depth) * (N_ + 1)];
-    for (int r = 0; r <= N_; ++r) {
-      const int left_lo = r == 0 ? lo : plo[r - 1];
-      lo_[r] = std::max(left_lo, k);
-      hi_[r] = std::min(phi[r], k + M_);
+    const Grid::Path plo{lo, path(slo)}, phi{hi, path(shi)};
+    int* pk = path(depth);
+    pk[N_] = k + M_;
+    // Shared vertices: in row r the paths overlap on [left of hi, right of lo].
+    int r1 = 0;
+    while (r1 <= N_ && phi.left(r1) > plo.right[r1]) ++r1;
+    double c;
+    if (r1 > N_) {
+      c = g_.sweep(k, {k, 0}, 0, {k + M_, N_}, plo, phi, pk);
+    } else {
+      int r2 = N_;
+      while (phi.left(r2) > plo.right[r2]) --r2;
+      const Grid::Vertex v1{phi.left(r1), r1}, v2{plo.right[r2], r2};
+      c = g_.sweep(k, {k, 0}, 0, v1, plo, phi, pk);
+      std::copy(plo.right + r1, plo.right + r2, pk + r1);
+      c += g_.cost_at(plo, cost(slo), v2) - g_.cost_at(plo, cost(slo), v1);
+      c = g_.sweep(k, v2, c, {k + M_, N_}, plo, phi, pk);
     }
-    consider(k, g_.shortest(k, lo_.data(), hi_.data(), pk), pk);
-    solve(lo, plo, k, pk, depth + 1);
-    solve(k, pk, hi, phi, depth + 1);
+    g_.path_costs({k, pk}, cost(depth));
+    consider(k, c, pk);
+    solve(lo, k, slo, depth, depth + 1);
+    solve(k, hi, depth, shi, depth + 1);
   }
 
-  void consider(int k, double cost, const int* right) {
-    if (cost < best_cost_ || (cost == best_cost_ && k < best_k_)) {
-      best_cost_ = cost;
+  void consider(int k, double c, const int* right) {
+    if (c < best_cost_ || (c == best_cost_ && k < best_k_)) {
+      best_cost_ = c;
       best_k_ = k;
-      std::copy(right, right + N_ + 1, best_right_.begin());
+      std::copy(right, right + rows_, path(2));
     }
   }
 
   Grid& g_;
   int M_, N_;
-  std::vector<int> paths_;  // one path per recursion depth
-  std::vector<int> lo_, hi_, best_right_;
+  std::size_t rows_;
+  // Slot 0: start 0, 1: start M, 2: best so far, then one per depth.
+  std::vector<int>& paths_;
+  std::vector<double>& costs_;  // per slot: Grid::path_costs
   double best_cost_ = kInf;
   int best_k_ = 0;
 };
@@ -277,36 +447,40 @@ class Exact {
 Tiling tile_contours(std::span<const Vec3> P, std::span<const Vec3> Q, const TilingOptions& options) {
   Tiling out;
   if (P.empty() || Q.empty()) return out;
+  thread_local Workspace ws;
   const Frame f = make_frame(P, Q, options.normalize);
   const bool transposed = Q.size() < P.size();
 
   if (options.search == TilingSearch::Exact) {
-    Grid g(f, options.metric, transposed, 0);
-    Exact e(g);
+    Grid g(ws, f, options.metric, transposed, 0);
+    Exact e(ws, g);
     out.cost = e.run();
     out.triangles = g.triangles(e.best_start(), e.best_right());
     return out;
   }
 
-  // FixedStart: the closest pair of points in the normalised frame.
+  // FixedStart: the closest pair of points in the costing frame.
   std::size_t bi = 0, bj = 0;
   double bd = kInf;
-  for (std::size_t i = 0; i < f.p.size(); ++i)
-    for (std::size_t j = 0; j < f.q.size(); ++j) {
-      const Vec3 d = f.p[i] - f.q[j];
+  for (std::size_t j = 0; j < f.q.size(); ++j) {
+    const Vec3 q = f.q[j];
+    for (std::size_t i = 0; i < f.p.size(); ++i) {
+      const Vec3 d = f.p[i] - q;
       const double d2 = dot(d, d);
-      if (d2 < bd) {
+      if (d2 < bd || (d2 == bd && (i < bi || (i == bi && j < bj)))) {
         bd = d2;
         bi = i;
         bj = j;
       }
     }
+  }
   const std::size_t start_x = transposed ? bj : bi;
   const std::size_t shift = transposed ? bi : bj;
-  Grid g(f, options.metric, transposed, shift);
+  Grid g(ws, f, options.metric, transposed, shift);
   const int k = static_cast<int>(start_x);
-  std::vector<int> lo(static_cast<std::size_t>(g.N()) + 1, k), hi(lo.size(), k + g.M()), right(lo.size());
-  out.cost = g.shortest(k, lo.data(), hi.data(), right.data());
+  std::vector<int> right(static_cast<std::size_t>(g.N()) + 1);
+  right.back() = k + g.M();
+  out.cost = g.sweep(k, {k, 0}, 0, {k + g.M(), g.N()}, {}, {}, right.data());
   out.triangles = g.triangles(k, right.data());
   return out;
 }
