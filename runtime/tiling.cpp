@@ -462,12 +462,12 @@ Tiling tile_contours(std::span<const Vec3> P, std::span<const Vec3> Q, const Til
   // FixedStart: the closest pair of points in the costing frame.
   std::size_t bi = 0, bj = 0;
   double bd = kInf;
-  for (std::size_t j = 0; j < f.q.size(); ++j) {
-    const Vec3 q = f.q[j];
-    for (std::size_t i = 0; i < f.p.size(); ++i) {
-      const Vec3 d = f.p[i] - q;
+  for (std::size_t i = 0; i < f.p.size(); ++i) {
+    const Vec3 p = f.p[i];
+    for (std::size_t j = 0; j < f.q.size(); ++j) {
+      const Vec3 d = p - f.q[j];
       const double d2 = dot(d, d);
-      if (d2 < bd || (d2 == bd && (i < bi || (i == bi && j < bj)))) {
+      if (d2 < bd) {
         bd = d2;
         bi = i;
         bj = j;

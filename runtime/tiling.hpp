@@ -29,11 +29,14 @@ enum class TilingMetric : std::uint8_t {
 enum class TilingSearch : std::uint8_t {
   // The global optimum over all tilings (Fuchs, Kedem & Uselton divide and
   // conquer over the starts along the smaller contour): O(mn log min(m, n))
-  // time; about 20 bytes per grid cell (tabulated arc costs, 1 byte of
-  // back-pointer), e.g. 3 MB for 400 x 400.
+  // time, about 8 mn cell updates in practice (~3 ms for 400 x 400 on one
+  // 2.6 GHz core). Memory about 18 bytes per grid cell (tabulated arc costs
+  // and 1-byte back-pointers), e.g. 2.9 MB for 400 x 400, kept per thread
+  // between calls and freed when the thread ends.
   Exact,
   // One DP from the span joining the closest pair of points (in the costing
-  // frame; first pair in index order on ties): O(mn) time, same memory.
+  // frame; the first such pair by P index, then Q index): O(mn) time (~1 ms
+  // for 400 x 400), same memory.
   FixedStart,
 };
 
