@@ -1,7 +1,8 @@
-// tile-contours: the band of triangles between each simple link's two
-// contours, by the optimal toroidal-graph tiling (runtime/tiling.hpp).
-// Links with several contours on a side are composites and are left to the
-// pass that lowers them. Section pairs are independent, so links are tiled on
+// tile-contours: the band of triangles between each link's two rings, by the
+// optimal toroidal-graph tiling (runtime/tiling.hpp). A side with one contour
+// is that contour; a side with several is the composite ring lower-branches
+// built (a link whose composite could not be built is skipped: that pass
+// reported why). Section pairs are independent, so links are tiled on
 // worker threads and appended in link order: the output does not depend on
 // the thread count. Adds triangles only, never vertices.
 #include <algorithm>
@@ -16,35 +17,45 @@
 namespace sdl {
 namespace {
 
-bool is_simple(const ir::Link& link) { return link.lower.size() == 1 && link.upper.size() == 1; }
-
-const ir::Contour& lower_contour(const ir::Stack& s, const ir::Link& link) {
-  return s.sections[link.lower_section].contours[link.lower[0]];
-}
-const ir::Contour& upper_contour(const ir::Stack& s, const ir::Link& link) {
-  return s.sections[link.lower_section + 1].contours[link.upper[0]];
+// The mesh vertex ids of one side of a link, counter-clockwise; empty when
+// the side is a composite that was not built.
+std::vector<std::uint32_t> side_ring(const ir::Stack& s, std::uint32_t section, const std::vector<std::uint32_t>& group,
+                                     const std::vector<std::uint32_t>& composite) {
+  if (group.size() != 1) return composite;
+  assert(group[0] < s.sections[section].contours.size());
+  const ir::Contour& c = s.sections[section].contours[group[0]];
+  std::vector<std::uint32_t> ids(c.points.size());
+  for (std::uint32_t i = 0; i < ids.size(); ++i) ids[i] = c.first_vertex + i;
+  return ids;
 }
 
 }  // namespace
 
 void run_tile_contours(Unit& unit, const CompileOptions& options, DiagnosticEngine&) {
   ir::Stack& stack = unit.stack;
-  std::vector<std::size_t> work;
+  struct Work {
+    std::size_t link;
+    std::vector<std::uint32_t> lower, upper;  // vertex ids
+  };
+  std::vector<Work> work;
   for (std::size_t i = 0; i < stack.links.size(); ++i) {
     const ir::Link& link = stack.links[i];
-    if (!is_simple(link)) continue;
     assert(link.lower_section + 1 < stack.sections.size());
-    assert(link.lower[0] < stack.sections[link.lower_section].contours.size());
-    assert(link.upper[0] < stack.sections[link.lower_section + 1].contours.size());
-    work.push_back(i);
+    Work w{i, side_ring(stack, link.lower_section, link.lower, link.lower_ring),
+           side_ring(stack, link.lower_section + 1, link.upper, link.upper_ring)};
+    if (w.lower.empty() || w.upper.empty()) continue;
+    work.push_back(std::move(w));
   }
   if (work.empty()) return;
 
   std::vector<Tiling> tilings(work.size());
   auto tile = [&](std::size_t w) {
-    const ir::Link& link = stack.links[work[w]];
-    tilings[w] = tile_contours(lower_contour(stack, link).points, upper_contour(stack, link).points,
-                               options.tiling);
+    std::vector<Vec3> P, Q;
+    P.reserve(work[w].lower.size());
+    Q.reserve(work[w].upper.size());
+    for (auto v : work[w].lower) P.push_back(stack.mesh.positions[v]);
+    for (auto v : work[w].upper) Q.push_back(stack.mesh.positions[v]);
+    tilings[w] = tile_contours(P, Q, options.tiling);
   };
 
   unsigned threads = options.threads ? options.threads : std::thread::hardware_concurrency();
@@ -75,14 +86,14 @@ void run_tile_contours(Unit& unit, const CompileOptions& options, DiagnosticEngi
   stack.mesh.triangles.reserve(stack.mesh.triangles.size() + total);
   stack.mesh.triangle_origins.reserve(stack.mesh.triangle_origins.size() + total);
   for (std::size_t w = 0; w < work.size(); ++w) {
-    const ir::Link& link = stack.links[work[w]];
-    const std::uint32_t p0 = lower_contour(stack, link).first_vertex;
-    const std::uint32_t q0 = upper_contour(stack, link).first_vertex;
-    const auto m = static_cast<std::uint32_t>(lower_contour(stack, link).points.size());
+    const ir::Link& link = stack.links[work[w].link];
+    const auto& lo = work[w].lower;
+    const auto& hi = work[w].upper;
+    const auto m = static_cast<std::uint32_t>(lo.size());
     const TriangleOrigin origin{TrianglePass::Tile, link.tube, link.lower_section};
     for (const Triangle& t : tilings[w].triangles) {
       Triangle g;
-      for (int e = 0; e < 3; ++e) g[e] = t[e] < m ? p0 + t[e] : q0 + (t[e] - m);
+      for (int e = 0; e < 3; ++e) g[e] = t[e] < m ? lo[t[e]] : hi[t[e] - m];
       stack.mesh.add_triangle(g, origin);
     }
   }
