@@ -1,0 +1,207 @@
+// The lexical rules of SDL (language reference §1) as plain functions over a
+// byte range. The X3 token parsers, error recovery, comment collection and
+// the diagnostics all scan with these, so there is one definition of what a
+// token is.
+#pragma once
+#include <charconv>
+#include <cstdint>
+#include <cstring>
+#include <string_view>
+
+namespace sdl::grammar::lex {
+
+inline bool is_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
+inline bool is_digit(char c) { return c >= '0' && c <= '9'; }
+inline bool is_name_start(char c) {
+  return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || c == '_';
+}
+inline bool is_name_char(char c) {
+  return is_name_start(c) || is_digit(c) || c == '.' || c == ':' || c == '-';
+}
+// What may follow a name, number or integer: a token ends at white space,
+// a brace or a comment.
+inline bool is_boundary(char c) { return is_space(c) || c == '{' || c == '}' || c == '%'; }
+
+inline bool is_keyword(std::string_view w) {
+  return w == "SECTION" || w == "CONTOUR" || w == "ADJNEXT" || w == "ADJPREV";
+}
+
+inline const char* skip_comment(const char* p, const char* end) {
+  const void* nl = std::memchr(p, '\n', static_cast<std::size_t>(end - p));
+  return nl ? static_cast<const char*>(nl) + 1 : end;
+}
+
+// White space and comments.
+inline const char* skip_blank(const char* p, const char* end) {
+  while (p != end) {
+    if (is_space(*p)) ++p;
+    else if (*p == '%') p = skip_comment(p, end);
+    else break;
+  }
+  return p;
+}
+
+// The end of the "word" at p: what a user sees as one token when it is
+// not a brace. Used for messages and for rejecting run-together tokens.
+inline const char* word_end(const char* p, const char* end) {
+  while (p != end && !is_boundary(*p)) ++p;
+  return p;
+}
+
+// Keyword at p, not followed by a name character (SECTIONS is a name).
+inline bool keyword_at(const char* p, const char* end, std::string_view kw) {
+  auto n = static_cast<std::size_t>(end - p);
+  return n >= kw.size() && std::memcmp(p, kw.data(), kw.size()) == 0 &&
+         (n == kw.size() || !is_name_char(p[kw.size()]));
+}
+
+inline const char* skip_bom(const char* p, const char* end) {
+  return end - p >= 3 && std::memcmp(p, "\xEF\xBB\xBF", 3) == 0 ? p + 3 : p;
+}
+
+// The next `{ SECTION` at or after p, comments skipped; end if none.
+inline const char* next_section(const char* p, const char* end) {
+  while (p != end) {
+    if (*p == '%') {
+      p = skip_comment(p, end);
+    } else if (*p == '{' && keyword_at(skip_blank(p + 1, end), end, "SECTION")) {
+      return p;
+    } else {
+      ++p;
+    }
+  }
+  return end;
+}
+
+// Name: [A-Za-z_][A-Za-z0-9_.:-]*. `bad` is set to the first character that
+// runs into the name without a boundary (`C1+x`).
+struct NameScan {
+  const char* end = nullptr;  // null: not a name at all
+  const char* bad = nullptr;
+};
+inline NameScan scan_name(const char* p, const char* end) {
+  if (p == end || !is_name_start(*p)) return {};
+  const char* q = p + 1;
+  while (q != end && is_name_char(*q)) ++q;
+  return {q, q != end && !is_boundary(*q) ? q : nullptr};
+}
+
+enum class ScanStatus : std::uint8_t {
+  Ok,
+  None,       // nothing that looks like this token
+  Malformed,  // starts like one but is not
+  Overflow,   // integer above uint32, number above the double range
+  NonFinite,  // nan / inf
+};
+
+struct IntegerScan {
+  ScanStatus status = ScanStatus::None;
+  std::uint64_t value = 0;
+  const char* end = nullptr;  // end of the token (of the whole word when not Ok)
+};
+
+inline constexpr std::uint64_t max_integer = 0xFFFFFFFFu;
+
+// Integer: [0-9]+, at most 2^32-1.
+inline IntegerScan scan_integer(const char* p, const char* end) {
+  if (p == end || !is_digit(*p)) return {};
+  std::uint64_t v = 0;
+  bool overflow = false;
+  const char* q = p;
+  for (; q != end && is_digit(*q); ++q) {
+    v = v * 10 + static_cast<std::uint64_t>(*q - '0');
+    if (v > max_integer) {
+      overflow = true;
+      v = max_integer + 1;  // saturate: stays far from uint64 wrap-around
+    }
+  }
+  if (q != end && !is_boundary(*q)) return {ScanStatus::Malformed, 0, word_end(q, end)};
+  return {overflow ? ScanStatus::Overflow : ScanStatus::Ok, v, q};
+}
+
+struct NumberScan {
+  ScanStatus status = ScanStatus::None;
+  double value = 0;
+  const char* end = nullptr;
+};
+
+namespace detail {
+inline char lower(char c) { return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c; }
+inline bool iequals(const char* b, const char* e, std::string_view w) {
+  if (static_cast<std::size_t>(e - b) != w.size()) return false;
+  for (std::size_t i = 0; i < w.size(); ++i)
+    if (lower(b[i]) != w[i]) return false;
+  return true;
+}
+}  // namespace detail
+
+// The spellings strtod would take as non-finite; SDL rejects them by name.
+inline bool is_non_finite_word(const char* b, const char* e) {
+  if (b != e && (*b == '+' || *b == '-')) ++b;
+  const char* paren = b;
+  while (paren != e && *paren != '(') ++paren;
+  return detail::iequals(b, e, "inf") || detail::iequals(b, e, "infinity") ||
+         detail::iequals(b, paren, "nan");
+}
+
+// Number: [+-]? (digits ('.' digits?)? | '.' digits) ([eE] [+-]? digits)?
+// converted with from_chars, which rounds correctly, so the printer's
+// shortest form reads back to the same double. `1.` is a number.
+inline NumberScan scan_number(const char* p, const char* end) {
+  const char* word = word_end(p, end);
+  if (p == word) return {};
+  const char* q = p;
+  bool negative = false;
+  if (*q == '+' || *q == '-') negative = *q++ == '-';
+  const char* int_begin = q;
+  while (q != word && is_digit(*q)) ++q;
+  const char* int_end = q;
+  const char* frac_begin = q;
+  const char* frac_end = q;
+  if (q != word && *q == '.') {
+    frac_begin = ++q;
+    while (q != word && is_digit(*q)) ++q;
+    frac_end = q;
+  }
+  bool has_digits = int_end != int_begin || frac_end != frac_begin;
+  if (!has_digits) {
+    if (is_non_finite_word(p, word)) return {ScanStatus::NonFinite, 0, word};
+    // Only a sign or a point: the user tried to write a number.
+    bool looks_numeric = *p == '+' || *p == '-' || *p == '.';
+    return {looks_numeric ? ScanStatus::Malformed : ScanStatus::None, 0, word};
+  }
+  std::int64_t exponent = 0;
+  if (q != word && (*q == 'e' || *q == 'E')) {
+    ++q;
+    bool exp_negative = false;
+    if (q != word && (*q == '+' || *q == '-')) exp_negative = *q++ == '-';
+    const char* exp_begin = q;
+    for (; q != word && is_digit(*q); ++q)
+      if (exponent < 100000) exponent = exponent * 10 + (*q - '0');
+    if (q == exp_begin) return {ScanStatus::Malformed, 0, word};
+    if (exp_negative) exponent = -exponent;
+  }
+  if (q != word) return {ScanStatus::Malformed, 0, word};
+  double v = 0;
+  const char* from = *p == '+' ? p + 1 : p;
+  auto [ptr, ec] = std::from_chars(from, word, v);
+  if (ec == std::errc::result_out_of_range) {
+    // Decimal magnitude of the leading significant digit says which way it went.
+    std::int64_t magnitude = exponent;
+    const char* d = int_begin;
+    while (d != int_end && *d == '0') ++d;
+    if (d != int_end) {
+      magnitude += int_end - d - 1;
+    } else {
+      const char* f = frac_begin;
+      while (f != frac_end && *f == '0') ++f;
+      magnitude -= f - frac_begin + 1;
+    }
+    if (magnitude > 0) return {ScanStatus::Overflow, 0, word};
+    return {ScanStatus::Ok, negative ? -0.0 : 0.0, word};  // underflow reads as zero
+  }
+  if (ec != std::errc() || ptr != word) return {ScanStatus::Malformed, 0, word};
+  return {ScanStatus::Ok, v, word};
+}
+
+}  // namespace sdl::grammar::lex
