@@ -24,8 +24,10 @@ bool same(const Adjacency& a, const Adjacency& b) {
                     [](const Bridge& x, const Bridge& y) { return same(x, y); });
 }
 
+// Declared counts are not compared: the canonical printer writes the real
+// numbers, and a wrong declaration is the checker's error, not a tree difference.
 bool same(const Contour& a, const Contour& b) {
-  return a.name.text == b.name.text && same(a.count, b.count) &&
+  return a.name.text == b.name.text &&
          std::equal(a.points.begin(), a.points.end(), b.points.begin(), b.points.end(),
                     [](const Point& p, const Point& q) {
                       return same_number(p.x, q.x) && same_number(p.y, q.y) && same_number(p.z, q.z);
@@ -35,7 +37,7 @@ bool same(const Contour& a, const Contour& b) {
 }
 
 bool same(const Section& a, const Section& b) {
-  return a.name.text == b.name.text && same(a.count, b.count) &&
+  return a.name.text == b.name.text &&
          std::equal(a.contours.begin(), a.contours.end(), b.contours.begin(), b.contours.end(),
                     [](const Contour& x, const Contour& y) { return same(x, y); });
 }

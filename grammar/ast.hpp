@@ -1,6 +1,6 @@
 // The SDL syntax tree. Every node carries its source span (byte offsets into
 // the SourceFile it was parsed from) so later passes point at the user's
-// tokens. Spans are ignored by equivalent(); everything else is compared.
+// tokens. equivalent() ignores spans, declared counts and comment placement.
 #pragma once
 #include <cstdint>
 #include <optional>
@@ -77,8 +77,8 @@ struct File {
   std::vector<Comment> comments;  // in file order
 };
 
-// Structural equality ignoring spans (and comment placement details that the
-// printer normalises): the round-trip law is equivalent(parse(print(f)), f).
+// Structural equality ignoring spans, declared counts and comment placement
+// (what the printer normalises): the round-trip law is equivalent(parse(print(f)), f).
 bool equivalent(const File& a, const File& b);
 
 }  // namespace sdl::ast

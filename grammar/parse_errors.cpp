@@ -162,7 +162,7 @@ void report_not_a_section(ParseState& st, const char* where) {
   Found f = found_at(st, where);
   if (f.eof) return;
   if (f.raw == "}")
-    st.diags.report(DiagKind::SyntaxError, {&st.source, f.span}, "unmatched '}}'");
+    st.diags.report(DiagKind::SyntaxError, {&st.source, f.span}, "unmatched '}'");
   else
     st.diags.report(DiagKind::SyntaxError, {&st.source, f.span}, "expected '{{ SECTION', found {}", f.text);
 }
