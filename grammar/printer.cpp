@@ -109,10 +109,11 @@ class Printer {
   }
 
   void comment_text(const std::string& text) {
-    // A line break would end the comment early; trailing blanks would not read back.
+    // A line feed would end the comment early (only a pass can put one
+    // there); trailing blanks would not read back.
     std::size_t n = text.size();
     while (n > 0 && (text[n - 1] == ' ' || text[n - 1] == '\t' || text[n - 1] == '\r')) --n;
-    for (std::size_t i = 0; i < n; ++i) out_.push_back(text[i] == '\n' || text[i] == '\r' ? ' ' : text[i]);
+    for (std::size_t i = 0; i < n; ++i) out_.push_back(text[i] == '\n' ? ' ' : text[i]);
   }
 
   const std::vector<ast::Comment>& comments_;

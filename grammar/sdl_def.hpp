@@ -100,6 +100,7 @@ constexpr keyword_parser section{"SECTION"};
 constexpr keyword_parser contour{"CONTOUR"};
 constexpr keyword_parser adjnext{"ADJNEXT"};
 constexpr keyword_parser adjprev{"ADJPREV"};
+constexpr any_keyword_parser any_keyword{};
 constexpr name_parser name{};
 constexpr integer_parser count{false};
 constexpr integer_parser index{true};
@@ -164,12 +165,13 @@ const auto section_rule_def = tok::lbrace[act::open] > kw_section_rule[act::set_
 // `{ SECTION` ends the section instead: the driver reports the missing '}'.
 const auto contour_rule_def = (tok::lbrace[act::open] >> !tok::section) > kw_contour_rule[act::set_keyword] >
                               contour_name_rule[act::set_name] > -tok::count[act::set_contour_count] >
-                              *(adjacency_rule[act::push_adjacency] | point_rule[act::push_point]) >
+                              *(point_rule[act::push_point] | adjacency_rule[act::push_adjacency]) >
                               close_contour_rule[act::close];
 
 // point     := '{' number number number '}'
-// Not a point when a block keyword follows '{': the contour is then unclosed.
-const auto point_rule_def = (tok::lbrace >> !(tok::section | tok::contour)) > number_rule > number_rule >
+// Not a point when a keyword follows '{': an adjacency, or the contour is
+// unclosed. Tried first, as nearly every item is a point.
+const auto point_rule_def = (tok::lbrace >> !tok::any_keyword) > number_rule > number_rule >
                             number_rule > close_point_rule;
 
 // adjacency := '{' ('ADJNEXT' | 'ADJPREV') bridge+ '}'

@@ -145,46 +145,74 @@ inline bool is_non_finite_word(const char* b, const char* e) {
 }
 
 // Number: [+-]? (digits ('.' digits?)? | '.' digits) ([eE] [+-]? digits)?
-// converted with from_chars, which rounds correctly, so the printer's
-// shortest form reads back to the same double. `1.` is a number.
+// `1.` is a number. Conversion is correctly rounded, so the printer's
+// shortest form reads back to the same double: a short mantissa with a small
+// exponent is one exact IEEE operation (Clinger's fast path), anything else
+// goes to from_chars.
 inline NumberScan scan_number(const char* p, const char* end) {
-  const char* word = word_end(p, end);
-  if (p == word) return {};
+  if (p == end) return {};
   const char* q = p;
   bool negative = false;
   if (*q == '+' || *q == '-') negative = *q++ == '-';
+  std::uint64_t mantissa = 0;
+  int digits = 0;  // significant digits in mantissa, leading zeros skipped
+  int scale = 0;   // decimal exponent contributed by the point position
+  bool exact = true;
+  auto take = [&](char c) {
+    if (digits == 0 && c == '0') return;
+    if (digits < 19) {
+      mantissa = mantissa * 10 + static_cast<std::uint64_t>(c - '0');
+      ++digits;
+    } else {
+      exact = false;
+    }
+  };
   const char* int_begin = q;
-  while (q != word && is_digit(*q)) ++q;
+  while (q != end && is_digit(*q)) take(*q++);
   const char* int_end = q;
   const char* frac_begin = q;
   const char* frac_end = q;
-  if (q != word && *q == '.') {
+  if (q != end && *q == '.') {
     frac_begin = ++q;
-    while (q != word && is_digit(*q)) ++q;
+    while (q != end && is_digit(*q)) {
+      take(*q++);
+      if (exact) --scale;
+    }
     frac_end = q;
   }
-  bool has_digits = int_end != int_begin || frac_end != frac_begin;
-  if (!has_digits) {
+  if (int_end == int_begin && frac_end == frac_begin) {
+    const char* word = word_end(p, end);
     if (is_non_finite_word(p, word)) return {ScanStatus::NonFinite, 0, word};
     // Only a sign or a point: the user tried to write a number.
     bool looks_numeric = *p == '+' || *p == '-' || *p == '.';
     return {looks_numeric ? ScanStatus::Malformed : ScanStatus::None, 0, word};
   }
   std::int64_t exponent = 0;
-  if (q != word && (*q == 'e' || *q == 'E')) {
+  if (q != end && (*q == 'e' || *q == 'E')) {
     ++q;
     bool exp_negative = false;
-    if (q != word && (*q == '+' || *q == '-')) exp_negative = *q++ == '-';
+    if (q != end && (*q == '+' || *q == '-')) exp_negative = *q++ == '-';
     const char* exp_begin = q;
-    for (; q != word && is_digit(*q); ++q)
+    for (; q != end && is_digit(*q); ++q)
       if (exponent < 100000) exponent = exponent * 10 + (*q - '0');
-    if (q == exp_begin) return {ScanStatus::Malformed, 0, word};
+    if (q == exp_begin) return {ScanStatus::Malformed, 0, word_end(q, end)};
     if (exp_negative) exponent = -exponent;
   }
-  if (q != word) return {ScanStatus::Malformed, 0, word};
+  if (q != end && !is_boundary(*q)) return {ScanStatus::Malformed, 0, word_end(q, end)};
+
+  // Fast path: mantissa and power of ten both exact in a double.
+  static constexpr double pow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                     1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+  std::int64_t e10 = exponent + scale;
+  if (exact && mantissa < (std::uint64_t{1} << 53) && e10 >= -22 && e10 <= 22) {
+    double v = static_cast<double>(mantissa);
+    v = e10 < 0 ? v / pow10[-e10] : v * pow10[e10];
+    return {ScanStatus::Ok, negative ? -v : v, q};
+  }
+
   double v = 0;
   const char* from = *p == '+' ? p + 1 : p;
-  auto [ptr, ec] = std::from_chars(from, word, v);
+  auto [ptr, ec] = std::from_chars(from, q, v);
   if (ec == std::errc::result_out_of_range) {
     // Decimal magnitude of the leading significant digit says which way it went.
     std::int64_t magnitude = exponent;
@@ -197,11 +225,11 @@ inline NumberScan scan_number(const char* p, const char* end) {
       while (f != frac_end && *f == '0') ++f;
       magnitude -= f - frac_begin + 1;
     }
-    if (magnitude > 0) return {ScanStatus::Overflow, 0, word};
-    return {ScanStatus::Ok, negative ? -0.0 : 0.0, word};  // underflow reads as zero
+    if (magnitude > 0) return {ScanStatus::Overflow, 0, q};
+    return {ScanStatus::Ok, negative ? -0.0 : 0.0, q};  // underflow reads as zero
   }
-  if (ec != std::errc() || ptr != word) return {ScanStatus::Malformed, 0, word};
-  return {ScanStatus::Ok, v, word};
+  if (ec != std::errc() || ptr != q) return {ScanStatus::Malformed, 0, q};
+  return {ScanStatus::Ok, v, q};
 }
 
 }  // namespace sdl::grammar::lex

@@ -50,6 +50,24 @@ struct keyword_parser : x3::parser<keyword_parser> {
   }
 };
 
+// Any keyword, for lookahead only.
+struct any_keyword_parser : x3::parser<any_keyword_parser> {
+  using attribute_type = x3::unused_type;
+  static bool const has_attribute = false;
+
+  template <typename It, typename Ctx, typename RCtx, typename Attr>
+  bool parse(It& first, const It& last, const Ctx& ctx, RCtx&, Attr&) const {
+    x3::skip_over(first, last, ctx);
+    if (first == last || (*first != 'S' && *first != 'C' && *first != 'A')) return false;
+    for (std::string_view kw : {"SECTION", "CONTOUR", "ADJNEXT", "ADJPREV"})
+      if (lex::keyword_at(first, last, kw)) {
+        first += kw.size();
+        return true;
+      }
+    return false;
+  }
+};
+
 // A name that is not a keyword. A keyword fails quietly: the rule's
 // expectation reports it in the user's terms.
 struct name_parser : x3::parser<name_parser> {

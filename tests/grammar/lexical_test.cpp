@@ -1,8 +1,11 @@
 // The lexical rules of the language reference §1, one by one.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <charconv>
 #include <cstring>
+#include <random>
 
+#include "grammar/sdl_lexer.hpp"
 #include "tests/grammar/test_support.hpp"
 
 using sdl::test::parse;
@@ -194,4 +197,31 @@ TEST_CASE("columns count UTF-8 characters, not bytes", "[lexical][diagnostic]") 
   auto p = parse("% \xC3\xA9\xC3\xA9\n{ SECTION S0 }\n\xC3\xA9\xC3\xA9 x");
   REQUIRE(p->diags.diagnostics().size() == 1);
   CHECK(p->text(false) == "t.sdl:3:1: error: expected '{ SECTION', found '\xC3\xA9\xC3\xA9' [syntax]\n");
+}
+
+TEST_CASE("the number fast path agrees with from_chars", "[lexical][number][random]") {
+  // The fast path must round exactly as the general path does.
+  std::mt19937_64 rng(7);
+  auto digit = [&] { return static_cast<char>('0' + rng() % 10); };
+  for (int i = 0; i < 200000; ++i) {
+    std::string s;
+    if (rng() % 2) s += '-';
+    int n = 1 + static_cast<int>(rng() % 20);
+    int point = static_cast<int>(rng() % (n + 1));
+    for (int k = 0; k < n; ++k) {
+      if (k == point) s += '.';
+      s += digit();
+    }
+    if (rng() % 3 == 0) {
+      s += 'e';
+      s += std::to_string(static_cast<int>(rng() % 70) - 35);
+    }
+    INFO(s);
+    auto r = sdl::grammar::lex::scan_number(s.data(), s.data() + s.size());
+    REQUIRE(r.status == sdl::grammar::lex::ScanStatus::Ok);
+    REQUIRE(r.end == s.data() + s.size());
+    double expected = 0;
+    std::from_chars(s.data(), s.data() + s.size(), expected);
+    REQUIRE(same_bits(r.value, expected));
+  }
 }

@@ -85,11 +85,11 @@ class RandomAst {
   }
 
   std::string comment_text() {
-    static const char* pieces[] = {" note", "%", "{ SECTION S9 }", " ", "\t", "x", "é", "}", " 1e5 ", "--"};
+    static const char* pieces[] = {" note", "%", "{ SECTION S9 }", " ", "\t", "x", "é", "}", " 1e5 ", "a\rb"};
     std::string s;
     for (int i = 0, n = below(5); i < n; ++i) s += pieces[below(10)];
     // The parser drops trailing blanks; the generator makes what it reads.
-    while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.pop_back();
+    while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.pop_back();
     return s;
   }
 
