@@ -141,7 +141,8 @@ TEST_CASE("numbers: sign, digits, fraction, exponent", "[lexical][number]") {
                  {"0.1", 0.1}, {"2.2250738585072014e-308", 2.2250738585072014e-308},
                  {"4.9406564584124654e-324", 4.9406564584124654e-324},
                  {"1.7976931348623157e308", 1.7976931348623157e308},
-                 {"0.30000000000000004", 0.30000000000000004}}) {
+                 {"0.30000000000000004", 0.30000000000000004},
+                 {"123456789012345678901.", 123456789012345678901.0}, {"1.e-5", 1e-5}}) {
     INFO(c.text);
     One r = number(c.text);
     REQUIRE(r.ok);
@@ -166,7 +167,7 @@ TEST_CASE("a value below the double range reads as zero", "[lexical][number]") {
 
 TEST_CASE("malformed and non-finite numbers are errors", "[lexical][number]") {
   for (const char* bad : {"nan", "NaN", "-nan", "inf", "-inf", "+INF", "Infinity", "nan(0x7)", "1e999",
-                          "-1e400", "1.2.3", "1e", "1e+", "--1", "+-1", "1..2", ".", "-", "+", "-.", "1x",
+                          "-1e400", "1.e400", "1.2.3", "1e", "1e+", "--1", "+-1", "1..2", ".", "-", "+", "-.", "1x",
                           "0x10", "1,5", "1e5.5", "1_000"}) {
     INFO(bad);
     One r = number(bad);
