@@ -47,7 +47,7 @@ struct block_handler {
 };
 
 // A declared count is a hint for reserving, never trusted beyond what the
-// remaining text could hold (the shortest point, `{0 0 0}`, is 7 bytes).
+// remaining text could hold: nothing counted is shorter than `{0 0 0}`.
 inline std::size_t reservation(std::uint64_t declared, std::size_t remaining, std::size_t cap) {
   return static_cast<std::size_t>(std::min<std::uint64_t>({declared, remaining / 7 + 1, cap}));
 }
@@ -121,7 +121,7 @@ const auto set_section_count = [](auto& ctx) {
   ast::Section& s = _val(ctx);
   s.count = _attr(ctx);
   auto remaining = static_cast<std::size_t>(state_of(ctx).end - _where(ctx).begin());
-  s.contours.reserve(detail::reservation(s.count->value, remaining / 2, 1u << 12));
+  s.contours.reserve(detail::reservation(s.count->value, remaining, 1u << 12));
 };
 const auto set_contour_count = [](auto& ctx) {
   ast::Contour& c = _val(ctx);
