@@ -57,6 +57,12 @@ add_library(sdl_compiler STATIC ${_compiler_srcs})
 target_include_directories(sdl_compiler PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sdl_compiler PUBLIC sdl_passes PRIVATE sdlc_warnings)
 
+# Importers (compiler/import*): DCMTK for DICOM RTSTRUCT, nlohmann-json for
+# PyReconstruct and plain JSON; Reconstruct's XML goes through Boost.PropertyTree.
+find_package(DCMTK CONFIG REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+target_link_libraries(sdl_compiler PRIVATE DCMTK::dcmdata DCMTK::oflog DCMTK::ofstd nlohmann_json::nlohmann_json)
+
 add_executable(sdlc compiler/main.cpp)
 target_link_libraries(sdlc PRIVATE sdl_compiler sdlc_warnings)
 
