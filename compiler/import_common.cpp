@@ -5,6 +5,7 @@
 #include <cstring>
 #include <fstream>
 #include <numeric>
+#include <set>
 #include <sstream>
 
 #include "compiler/import_detail.hpp"
@@ -76,6 +77,19 @@ double signed_area_xy(const std::vector<ast::Point>& p) {
     a += q.x * r.y - r.x * q.y;
   }
   return a / 2;
+}
+
+std::string degenerate(const std::vector<ast::Point>& p) {
+  if (p.size() < 3) return fmt::format("{} distinct point{}", p.size(), p.size() == 1 ? "" : "s");
+  double lo_x = p[0].x, hi_x = p[0].x, lo_y = p[0].y, hi_y = p[0].y;
+  for (const auto& q : p) {
+    lo_x = std::min(lo_x, q.x), hi_x = std::max(hi_x, q.x);
+    lo_y = std::min(lo_y, q.y), hi_y = std::max(hi_y, q.y);
+  }
+  double extent = std::max(hi_x - lo_x, hi_y - lo_y);
+  // Relative to the extent, so that the test means the same in nm and in m.
+  if (std::abs(signed_area_xy(p)) <= 1e-12 * extent * extent) return "no area (its points are collinear)";
+  return {};
 }
 
 namespace {
@@ -193,10 +207,10 @@ bool StackBuilder::wanted(const std::string& name) const {
 }
 
 void StackBuilder::add(const std::string& name, double key, const std::string& section_name,
-                       std::vector<ast::Point> points) {
+                       std::vector<ast::Point> points, std::string contour_name) {
   auto& sec = structure(name).sections[key];
   if (sec.name.empty()) sec.name = section_name;
-  sec.contours.push_back(std::move(points));
+  sec.contours.emplace_back(std::move(contour_name), std::move(points));
 }
 
 std::vector<ImportedStructure> StackBuilder::build(Reporter& rep, std::string_view kind, const std::string& units) {
@@ -214,12 +228,22 @@ std::vector<ImportedStructure> StackBuilder::build(Reporter& rep, std::string_vi
       ast::Section as;
       as.name.text = sec.name;
       std::stable_sort(sec.contours.begin(), sec.contours.end(), [](const auto& p, const auto& q) {
-        return std::abs(signed_area_xy(p)) > std::abs(signed_area_xy(q));
+        return std::abs(signed_area_xy(p.second)) > std::abs(signed_area_xy(q.second));
       });
-      for (std::size_t i = 0; i < sec.contours.size(); ++i) {
+      // Given names first (a repeat gets _2, ...), then the rest after the structure.
+      std::set<std::string> used;
+      auto fresh = [&](const std::string& stem, std::size_t from) {
+        for (std::size_t k = from;; ++k) {
+          std::string n = k == 1 ? stem : fmt::format("{}_{}", stem, k);
+          if (used.insert(n).second) return n;
+        }
+      };
+      for (auto& [given, pts] : sec.contours)
+        if (!given.empty()) given = fresh(given, 1);
+      for (auto& [given, pts] : sec.contours) {
         ast::Contour c;
-        c.name.text = i == 0 ? base : fmt::format("{}_{}", base, i + 1);
-        c.points = std::move(sec.contours[i]);
+        c.name.text = given.empty() ? fresh(base, 1) : given;
+        c.points = std::move(pts);
         c.count = ast::Count{c.points.size(), {}};
         r.points += c.points.size();
         as.contours.push_back(std::move(c));

@@ -58,6 +58,9 @@ std::string section_name_index(long long n);
 // Drops consecutive repeats and a last point equal to the first; returns how many.
 std::size_t clean_polygon(std::vector<ast::Point>& points);
 double signed_area_xy(const std::vector<ast::Point>& points);
+// Why a cleaned polygon cannot be an SDL contour ("2 distinct points",
+// "no area"), or empty when it can.
+std::string degenerate(const std::vector<ast::Point>& points);
 
 // A keyhole contour (a hole joined to its outer contour by a zero-width
 // channel: the polygon runs along one segment twice, in opposite directions)
@@ -96,8 +99,9 @@ class StackBuilder {
   void declare(const std::string& structure);
   // Whether --roi/--object lets this structure through.
   bool wanted(const std::string& structure) const;
+  // A contour named by the file keeps its name; the others are named by area.
   void add(const std::string& structure, double key, const std::string& section_name,
-           std::vector<ast::Point> points);
+           std::vector<ast::Point> points, std::string contour_name = {});
 
   // kind is what the file calls a structure ("ROI", "object"); `units` goes to every result.
   // Reports an unmatched selection (error) and structures without contours (warning).
@@ -106,7 +110,7 @@ class StackBuilder {
  private:
   struct Section {
     std::string name;
-    std::vector<std::vector<ast::Point>> contours;
+    std::vector<std::pair<std::string, std::vector<ast::Point>>> contours;  // given name (or empty), points
   };
   struct Structure {
     std::string name;

@@ -227,9 +227,8 @@ Result import_reconstruct(const std::string& input, const ImportOptions& options
         if (bad) continue;
         if (tf.dim != 0) stats[name].transformed = true;
         clean_polygon(pts);
-        if (pts.size() < 3) {
-          srep.skipped("{}: a closed trace with {} distinct point{} cannot be a contour", at, pts.size(),
-                       pts.size() == 1 ? "" : "s");
+        if (auto why = degenerate(pts); !why.empty()) {
+          srep.skipped("{}: a closed trace with {} cannot be a contour", at, why);
           continue;
         }
         builder.add(name, static_cast<double>(index), section_name_index(index), std::move(pts));

@@ -160,7 +160,12 @@ Result import_rtstruct(const std::string& path, const ImportOptions& options, Di
       auto loops = split_keyholes(pts, kKeyholeTolerance);
       if (loops.size() > 1) ++st.keyholes;
       if (loops.empty()) ++too_small;
-      for (auto& l : loops) planar.emplace_back(z, std::move(l));
+      for (auto& l : loops) {
+        if (degenerate(l).empty())
+          planar.emplace_back(z, std::move(l));
+        else
+          ++too_small;
+      }
     }
     for (auto& [type, n] : other_types)
       rep.skipped("ROI '{}': {} {} contour{} skipped; only CLOSED_PLANAR contours make surfaces", roi, n, type,
@@ -169,7 +174,7 @@ Result import_rtstruct(const std::string& path, const ImportOptions& options, Di
       rep.skipped("ROI '{}': {} contour{} not in a plane of constant z skipped", roi, not_axial,
                   not_axial == 1 ? "" : "s");
     if (too_small)
-      rep.skipped("ROI '{}': {} contour{} with fewer than 3 distinct points skipped", roi, too_small,
+      rep.skipped("ROI '{}': {} contour{} with fewer than 3 distinct points or no area skipped", roi, too_small,
                   too_small == 1 ? "" : "s");
     if (st.keyholes)
       rep.report(DiagKind::ImportKeyhole, "ROI '{}': {} keyhole contour{} split into outer contours and holes", roi,
