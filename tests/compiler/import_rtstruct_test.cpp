@@ -131,6 +131,7 @@ TEST_CASE("a synthetic RTSTRUCT: planes, several contours, skipped types", "[imp
   std::string keyhole = "0\\0\\0\\10\\0\\0\\10\\10\\0\\0\\10\\0\\0\\5\\0\\3\\5\\0\\3\\7\\0\\7\\7\\0\\7\\3\\0\\3\\3\\0\\3\\5\\0\\0\\5\\0";
   std::vector<SynthRoi> rois = {
       {1, "Organ A", {{"CLOSED_PLANAR", ring(2.5, 1, 20)}, {"CLOSED_PLANAR", ring(2.5, 3)},
+                      {"CLOSED_PLANAR", ring(2.505, 0.5, -20)},  // within the 0.01 mm plane tolerance
                       {"CLOSED_PLANAR", ring(0.004, 2)}, {"POINT", "1\\2\\3"}, {"OPEN_PLANAR", ring(5, 1)}}},
       {2, "Holey", {{"CLOSED_PLANAR", keyhole}}},
       {3, "Nothing", {}, false},
@@ -145,11 +146,13 @@ TEST_CASE("a synthetic RTSTRUCT: planes, several contours, skipped types", "[imp
   REQUIRE(a.sections == 2);
   CHECK(a.file.sections[0].name.text == "z0.004");
   CHECK(a.file.sections[1].name.text == "z2.5");
-  REQUIRE(a.file.sections[1].contours.size() == 2);
+  REQUIRE(a.file.sections[1].contours.size() == 3);
   // The larger ring takes the plain name.
   CHECK(a.file.sections[1].contours[0].name.text == "Organ_A");
   CHECK(a.file.sections[1].contours[0].points[0].x == Approx(3));
   CHECK(a.file.sections[1].contours[1].name.text == "Organ_A_2");
+  CHECK(a.file.sections[1].contours[2].name.text == "Organ_A_3");
+  CHECK(a.file.sections[1].contours[2].points[0].z == 2.505);
   CHECK(has_message(diags, DiagKind::ImportSkipped, "1 POINT contour skipped"));
   CHECK(has_message(diags, DiagKind::ImportSkipped, "1 OPEN_PLANAR contour skipped"));
   CHECK(has_message(diags, DiagKind::ImportSkipped, "ROI 'Nothing' has no usable contour"));
