@@ -114,6 +114,9 @@ std::optional<std::vector<ImportedStructure>> import_contours(const std::string&
     }
   } catch (const std::bad_alloc&) {
     diags.report(DiagKind::ImportError, SourceRange{}, "{}: out of memory while importing", path);
+  } catch (const std::exception& e) {
+    // A reader bug must not take the compiler down; say what happened instead.
+    diags.report(DiagKind::ImportError, SourceRange{}, "{}: cannot import: {}", path, e.what());
   }
   return std::nullopt;
 }
