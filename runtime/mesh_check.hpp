@@ -3,6 +3,7 @@
 // degenerate triangles, no self-intersections (exact predicates), made of
 // data points only; plus area, volume, components, Euler characteristic, genus.
 #pragma once
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -16,6 +17,7 @@ struct MeshCheckOptions {
   bool require_closed = true;           // false: boundary loops are reported, not failures
   bool check_self_intersections = true; // exact, for meshes up to ~1e5-1e6 triangles
   bool allow_added_vertices = false;
+  bool allow_unused_vertices = false;   // true: unused vertices are counted, not failures
 };
 
 struct TubeStats {
@@ -23,6 +25,16 @@ struct TubeStats {
   std::size_t triangles = 0;
   double area = 0;
   double volume = 0;  // signed contribution to the enclosed volume
+};
+
+// One connected component (triangles joined through shared edges).
+struct ComponentStats {
+  std::size_t triangles = 0;
+  std::uint32_t first_triangle = 0;
+  long euler = 0;     // V - E + F of the component alone
+  long genus = -1;    // -1 unless closed, manifold and orientable
+  double area = 0;
+  double volume = 0;  // signed; the inner wall of a hollow solid is negative
 };
 
 struct MeshReport {
@@ -38,20 +50,33 @@ struct MeshReport {
   std::size_t misoriented_edges = 0;    // neighbours traverse the shared edge the same way
   std::size_t degenerate_triangles = 0; // repeated index or zero area (exact)
   std::size_t self_intersections = 0;   // pairs of non-adjacent triangles that intersect
+  std::size_t invalid_triangles = 0;    // a vertex index out of range; ignored otherwise
+  std::size_t nonfinite_vertices = 0;   // referenced, with a NaN or infinite coordinate
+  bool self_intersections_checked = false;
+  // The first few intersecting pairs (smallest triangle indices first), each {i, j} with i < j.
+  std::vector<std::array<std::uint32_t, 2>> intersecting_pairs;
   std::size_t components = 0;
   long euler = 0;          // V - E + F
-  long genus = -1;         // per closed orientable surface; -1 when not closed
+  long genus = -1;         // sum over components; -1 unless each is closed, manifold, orientable
   double area = 0;
   double volume = 0;       // enclosed volume (divergence theorem); > 0 when outward
-  std::vector<TubeStats> tubes;
+  std::vector<ComponentStats> component_stats;  // ordered by first triangle
+  std::vector<TubeStats> tubes;  // one per tube name, plus "(no tube)" for out-of-range tube indices
   std::vector<std::string> problems;  // one human-readable line per failure kind
 
   bool ok() const { return problems.empty(); }
 };
 
+// Checks everything above. Topology is O(n log n) in the number of triangles
+// (a sort of the edges); self-intersections use a bounding-volume hierarchy and
+// exact predicates, O(n log n + k) for k pairs with overlapping boxes: about
+// a second for 1e5 triangles. Triangles with out-of-range indices are counted
+// and ignored; repeated-index triangles are degenerate and take no part in
+// topology; zero-area and non-finite triangles take no part in intersection tests.
 MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options = {});
 
-// Multi-line human-readable report (what `sdlc --stats` and `check-mesh` print).
+// Multi-line human-readable report (what `sdlc --stats` and `check-mesh` print),
+// ending with `mesh check: ok` or `mesh check: FAILED` and one line per problem. O(size).
 std::string format_report(const MeshReport& report);
 
 }  // namespace sdl

@@ -1,0 +1,616 @@
+// The mesh checker. Topology comes from one sorted list of undirected edges;
+// geometry sums against a reference point at the centre of the bounding box;
+// self-intersections are found by a bounding-volume hierarchy over triangle
+// boxes and decided by exact predicates (runtime/tri_intersect.hpp).
+#include "runtime/mesh_check.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <limits>
+#include <numeric>
+
+#include "runtime/tri_intersect.hpp"
+
+namespace sdl {
+namespace {
+
+constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+constexpr std::size_t kMaxPairsKept = 16;
+
+class UnionFind {
+ public:
+  explicit UnionFind(std::size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0u); }
+  std::uint32_t find(std::uint32_t x) {
+    while (parent_[x] != x) {
+      parent_[x] = parent_[parent_[x]];
+      x = parent_[x];
+    }
+    return x;
+  }
+  // The smaller index becomes the root, so roots are first members.
+  void unite(std::uint32_t a, std::uint32_t b) {
+    a = find(a);
+    b = find(b);
+    if (a < b) parent_[b] = a;
+    else if (b < a) parent_[a] = b;
+  }
+
+ private:
+  std::vector<std::uint32_t> parent_;
+};
+
+// Neumaier's compensated sum: volumes of large meshes cancel heavily.
+class Sum {
+ public:
+  void add(double x) {
+    double t = s_ + x;
+    c_ += std::fabs(s_) >= std::fabs(x) ? (s_ - t) + x : (x - t) + s_;
+    s_ = t;
+  }
+  double value() const { return s_ + c_; }
+
+ private:
+  double s_ = 0, c_ = 0;
+};
+
+struct Box {
+  double lo[3], hi[3];
+};
+
+bool overlap(const Box& a, const Box& b) {
+  for (int k = 0; k < 3; ++k)
+    if (a.hi[k] < b.lo[k] || b.hi[k] < a.lo[k]) return false;
+  return true;
+}
+
+Box box_of(const detail::TrianglePoints& t) {
+  Box b;
+  for (int k = 0; k < 3; ++k) {
+    double v0 = k == 0 ? t[0].x : k == 1 ? t[0].y : t[0].z;
+    double v1 = k == 0 ? t[1].x : k == 1 ? t[1].y : t[1].z;
+    double v2 = k == 0 ? t[2].x : k == 1 ? t[2].y : t[2].z;
+    b.lo[k] = std::min({v0, v1, v2});
+    b.hi[k] = std::max({v0, v1, v2});
+  }
+  return b;
+}
+
+// A binary tree of boxes, median split on the longest axis of the centres.
+class Bvh {
+ public:
+  struct Node {
+    Box box;
+    std::uint32_t first = 0, count = 0;  // leaf: items [first, first + count)
+    std::uint32_t left = 0;              // inner: children left and left + 1
+    bool leaf() const { return count > 0; }
+  };
+
+  Bvh(const std::vector<Box>& boxes, std::vector<std::uint32_t> items)
+      : boxes_(boxes), items_(std::move(items)) {
+    if (items_.empty()) return;
+    nodes_.reserve(2 * items_.size() / kLeafSize + 2);
+    nodes_.emplace_back();
+    build(0, 0, static_cast<std::uint32_t>(items_.size()));
+  }
+
+  // Calls f(i, j) once for every unordered pair of items whose boxes overlap.
+  template <class F>
+  void for_each_overlapping_pair(F&& f) const {
+    if (nodes_.empty()) return;
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> stack{{0, 0}};
+    while (!stack.empty()) {
+      auto [a, b] = stack.back();
+      stack.pop_back();
+      const Node& na = nodes_[a];
+      const Node& nb = nodes_[b];
+      if (a == b) {
+        if (na.leaf()) {
+          for (std::uint32_t i = na.first; i < na.first + na.count; ++i)
+            for (std::uint32_t j = i + 1; j < na.first + na.count; ++j) visit(items_[i], items_[j], f);
+        } else {
+          stack.push_back({na.left, na.left});
+          stack.push_back({na.left + 1, na.left + 1});
+          stack.push_back({na.left, na.left + 1});
+        }
+        continue;
+      }
+      if (!overlap(na.box, nb.box)) continue;
+      if (na.leaf() && nb.leaf()) {
+        for (std::uint32_t i = na.first; i < na.first + na.count; ++i)
+          for (std::uint32_t j = nb.first; j < nb.first + nb.count; ++j) visit(items_[i], items_[j], f);
+      } else if (na.leaf() || (!nb.leaf() && extent(nb.box) > extent(na.box))) {
+        stack.push_back({a, nb.left});
+        stack.push_back({a, nb.left + 1});
+      } else {
+        stack.push_back({na.left, b});
+        stack.push_back({na.left + 1, b});
+      }
+    }
+  }
+
+ private:
+  static constexpr std::uint32_t kLeafSize = 4;
+
+  template <class F>
+  void visit(std::uint32_t i, std::uint32_t j, F& f) const {
+    if (overlap(boxes_[i], boxes_[j])) f(std::min(i, j), std::max(i, j));
+  }
+
+  static double extent(const Box& b) {
+    return (b.hi[0] - b.lo[0]) + (b.hi[1] - b.lo[1]) + (b.hi[2] - b.lo[2]);
+  }
+
+  double centre(std::uint32_t item, int axis) const {
+    return 0.5 * boxes_[item].lo[axis] + 0.5 * boxes_[item].hi[axis];
+  }
+
+  void build(std::uint32_t node, std::uint32_t lo, std::uint32_t hi) {
+    Box box = boxes_[items_[lo]];
+    double clo[3], chi[3];
+    for (int k = 0; k < 3; ++k) clo[k] = chi[k] = centre(items_[lo], k);
+    for (std::uint32_t i = lo + 1; i < hi; ++i) {
+      const Box& b = boxes_[items_[i]];
+      for (int k = 0; k < 3; ++k) {
+        box.lo[k] = std::min(box.lo[k], b.lo[k]);
+        box.hi[k] = std::max(box.hi[k], b.hi[k]);
+        double c = centre(items_[i], k);
+        clo[k] = std::min(clo[k], c);
+        chi[k] = std::max(chi[k], c);
+      }
+    }
+    nodes_[node].box = box;
+    if (hi - lo <= kLeafSize) {
+      nodes_[node].first = lo;
+      nodes_[node].count = hi - lo;
+      return;
+    }
+    int axis = 0;
+    for (int k = 1; k < 3; ++k)
+      if (chi[k] - clo[k] > chi[axis] - clo[axis]) axis = k;
+    std::uint32_t mid = lo + (hi - lo) / 2;
+    std::nth_element(items_.begin() + lo, items_.begin() + mid, items_.begin() + hi,
+                     [&](std::uint32_t a, std::uint32_t b) { return centre(a, axis) < centre(b, axis); });
+    auto left = static_cast<std::uint32_t>(nodes_.size());
+    nodes_[node].left = left;
+    nodes_.emplace_back();
+    nodes_.emplace_back();
+    build(left, lo, mid);
+    build(left + 1, mid, hi);
+  }
+
+  const std::vector<Box>& boxes_;
+  std::vector<std::uint32_t> items_;
+  std::vector<Node> nodes_;
+};
+
+std::string plural(std::size_t n, const char* one, const char* many) {
+  return fmt::format("{} {}", n, n == 1 ? one : many);
+}
+
+bool finite(Vec3 p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
+
+// One side of an undirected edge: which triangle, which of its edges, which way.
+struct EdgeUse {
+  std::uint64_t key;  // (min vertex << 32) | max vertex
+  std::uint32_t tri;
+  std::uint8_t k;     // edge from corner k to corner k + 1
+  bool forward;       // traversed from the smaller vertex to the larger
+};
+
+enum class TriKind : std::uint8_t { Proper, Invalid, Repeated };
+
+struct ComponentWork {
+  std::size_t vertices = 0, edges = 0, boundary_edges = 0;
+  bool nonmanifold = false, nonorientable = false;
+  Sum area, det;
+};
+
+}  // namespace
+
+MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
+  MeshReport r;
+  const auto& pos = mesh.positions;
+  const auto& tris = mesh.triangles;
+  const std::size_t nv = pos.size(), nt = tris.size();
+  r.triangles = nt;
+
+  // Classify triangles and mark referenced vertices.
+  std::vector<TriKind> kind(nt, TriKind::Proper);
+  std::vector<std::uint8_t> used(nv, 0);
+  std::uint32_t first_invalid = kNone, first_degenerate = kNone;
+  for (std::size_t t = 0; t < nt; ++t) {
+    const Triangle& tr = tris[t];
+    if (tr[0] >= nv || tr[1] >= nv || tr[2] >= nv) {
+      kind[t] = TriKind::Invalid;
+      if (r.invalid_triangles++ == 0) first_invalid = static_cast<std::uint32_t>(t);
+      continue;
+    }
+    for (auto v : tr) used[v] = 1;
+    if (tr[0] == tr[1] || tr[1] == tr[2] || tr[2] == tr[0]) kind[t] = TriKind::Repeated;
+  }
+  std::uint32_t first_unused = kNone, first_nonfinite = kNone, first_added = kNone;
+  for (std::size_t v = 0; v < nv; ++v) {
+    if (!used[v]) {
+      if (r.unused_vertices++ == 0) first_unused = static_cast<std::uint32_t>(v);
+    } else {
+      ++r.vertices;
+      if (!finite(pos[v]) && r.nonfinite_vertices++ == 0) first_nonfinite = static_cast<std::uint32_t>(v);
+    }
+    if (v < mesh.added.size() && mesh.added[v] && r.added_vertices++ == 0)
+      first_added = static_cast<std::uint32_t>(v);
+  }
+
+  // Undirected edges of the proper triangles, sorted so that uses of one edge are adjacent.
+  std::vector<EdgeUse> uses;
+  uses.reserve(3 * nt);
+  for (std::size_t t = 0; t < nt; ++t) {
+    if (kind[t] != TriKind::Proper) continue;
+    for (std::uint8_t k = 0; k < 3; ++k) {
+      std::uint32_t a = tris[t][k], b = tris[t][(k + 1) % 3];
+      std::uint64_t key = (std::uint64_t{std::min(a, b)} << 32) | std::max(a, b);
+      uses.push_back({key, static_cast<std::uint32_t>(t), k, a < b});
+    }
+  }
+  std::sort(uses.begin(), uses.end(), [](const EdgeUse& x, const EdgeUse& y) {
+    return x.key != y.key ? x.key < y.key : x.tri < y.tri;
+  });
+
+  UnionFind tri_sets(nt);
+  UnionFind boundary_sets(nv);
+  std::vector<std::uint8_t> on_boundary(nv, 0);
+  // Across each manifold edge: the neighbour, and whether it runs the same way.
+  std::vector<std::uint32_t> neighbour(3 * nt, kNone);
+  std::vector<std::uint8_t> same_way(3 * nt, 0);
+  std::uint64_t first_boundary = 0, first_nonmanifold = 0, first_misoriented = 0;
+  for (std::size_t g = 0; g < uses.size();) {
+    std::size_t h = g;
+    while (h < uses.size() && uses[h].key == uses[g].key) ++h;
+    ++r.edges;
+    for (std::size_t i = g + 1; i < h; ++i) tri_sets.unite(uses[g].tri, uses[i].tri);
+    std::uint64_t key = uses[g].key;
+    if (h - g == 1) {
+      if (r.boundary_edges++ == 0) first_boundary = key;
+      auto a = static_cast<std::uint32_t>(key >> 32), b = static_cast<std::uint32_t>(key);
+      boundary_sets.unite(a, b);
+      on_boundary[a] = on_boundary[b] = 1;
+    } else if (h - g == 2) {
+      const EdgeUse& x = uses[g];
+      const EdgeUse& y = uses[g + 1];
+      bool same = x.forward == y.forward;
+      if (same && r.misoriented_edges++ == 0) first_misoriented = key;
+      neighbour[3 * x.tri + x.k] = y.tri;
+      neighbour[3 * y.tri + y.k] = x.tri;
+      same_way[3 * x.tri + x.k] = same_way[3 * y.tri + y.k] = same;
+    } else {
+      if (r.nonmanifold_edges++ == 0) first_nonmanifold = key;
+    }
+    g = h;
+  }
+  for (std::size_t v = 0; v < nv; ++v)
+    if (on_boundary[v] && boundary_sets.find(static_cast<std::uint32_t>(v)) == v) ++r.boundary_loops;
+
+  // Components, numbered in order of their first triangle.
+  std::vector<std::uint32_t> comp(nt, kNone);
+  std::vector<ComponentWork> work;
+  for (std::size_t t = 0; t < nt; ++t) {
+    if (kind[t] != TriKind::Proper) continue;
+    std::uint32_t root = tri_sets.find(static_cast<std::uint32_t>(t));
+    if (root == t) {
+      comp[t] = static_cast<std::uint32_t>(r.component_stats.size());
+      r.component_stats.push_back({});
+      r.component_stats.back().first_triangle = static_cast<std::uint32_t>(t);
+      work.emplace_back();
+    } else {
+      comp[t] = comp[root];
+    }
+    ++r.component_stats[comp[t]].triangles;
+  }
+  r.components = r.component_stats.size();
+  for (std::size_t g = 0; g < uses.size();) {
+    std::size_t h = g;
+    while (h < uses.size() && uses[h].key == uses[g].key) ++h;
+    ComponentWork& w = work[comp[uses[g].tri]];
+    ++w.edges;
+    if (h - g == 1) ++w.boundary_edges;
+    if (h - g > 2) w.nonmanifold = true;
+    g = h;
+  }
+
+  // Orientability: propagate a flip bit across manifold edges.
+  {
+    std::vector<std::int8_t> flip(nt, -1);
+    std::vector<std::uint32_t> queue;
+    for (std::size_t s = 0; s < nt; ++s) {
+      if (kind[s] != TriKind::Proper || flip[s] >= 0) continue;
+      flip[s] = 0;
+      queue.assign(1, static_cast<std::uint32_t>(s));
+      while (!queue.empty()) {
+        std::uint32_t t = queue.back();
+        queue.pop_back();
+        for (int k = 0; k < 3; ++k) {
+          std::uint32_t u = neighbour[3 * t + k];
+          if (u == kNone) continue;
+          auto want = static_cast<std::int8_t>(flip[t] ^ same_way[3 * t + k]);
+          if (flip[u] < 0) {
+            flip[u] = want;
+            queue.push_back(u);
+          } else if (flip[u] != want) {
+            work[comp[t]].nonorientable = true;
+          }
+        }
+      }
+    }
+  }
+
+  // Vertex fans: the link of each vertex (opposite edges of its triangles) must be connected.
+  std::uint32_t first_fan = kNone;
+  {
+    std::vector<std::uint32_t> start(nv + 1, 0), incident;
+    for (std::size_t t = 0; t < nt; ++t)
+      if (kind[t] == TriKind::Proper)
+        for (auto v : tris[t]) ++start[v + 1];
+    for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
+    incident.resize(start[nv]);
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t t = 0; t < nt; ++t)
+      if (kind[t] == TriKind::Proper)
+        for (auto v : tris[t]) incident[fill[v]++] = static_cast<std::uint32_t>(t);
+
+    std::vector<std::uint32_t> link, parent, comps;
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> fans;  // (component, fan root)
+    auto local = [&](std::uint32_t w) {
+      return static_cast<std::uint32_t>(std::lower_bound(link.begin(), link.end(), w) - link.begin());
+    };
+    auto root = [&](std::uint32_t x) {
+      while (parent[x] != x) x = parent[x] = parent[parent[x]];
+      return x;
+    };
+    auto far_corners = [&](std::uint32_t t, std::size_t v) {
+      const Triangle& tr = tris[t];
+      int c = tr[0] == v ? 0 : tr[1] == v ? 1 : 2;
+      return std::pair{tr[(c + 1) % 3], tr[(c + 2) % 3]};
+    };
+    for (std::size_t v = 0; v < nv; ++v) {
+      if (start[v] == start[v + 1]) continue;
+      link.clear();
+      comps.clear();
+      fans.clear();
+      for (std::uint32_t i = start[v]; i < start[v + 1]; ++i) {
+        auto [a, b] = far_corners(incident[i], v);
+        link.push_back(a);
+        link.push_back(b);
+        comps.push_back(comp[incident[i]]);
+      }
+      std::sort(link.begin(), link.end());
+      link.erase(std::unique(link.begin(), link.end()), link.end());
+      parent.resize(link.size());
+      std::iota(parent.begin(), parent.end(), 0u);
+      std::size_t pieces = link.size();
+      for (std::uint32_t i = start[v]; i < start[v + 1]; ++i) {
+        auto [a, b] = far_corners(incident[i], v);
+        std::uint32_t ra = root(local(a)), rb = root(local(b));
+        if (ra != rb) {
+          parent[ra] = rb;
+          --pieces;
+        }
+      }
+      std::sort(comps.begin(), comps.end());
+      comps.erase(std::unique(comps.begin(), comps.end()), comps.end());
+      for (auto c : comps) ++work[c].vertices;
+      if (pieces == 1) continue;
+      if (r.nonmanifold_vertices++ == 0) first_fan = static_cast<std::uint32_t>(v);
+      // Fans of one component meeting here pinch it; fans of different ones only touch.
+      for (std::uint32_t i = start[v]; i < start[v + 1]; ++i)
+        fans.push_back({comp[incident[i]], root(local(far_corners(incident[i], v).first))});
+      std::sort(fans.begin(), fans.end());
+      fans.erase(std::unique(fans.begin(), fans.end()), fans.end());
+      for (std::size_t i = 1; i < fans.size(); ++i)
+        if (fans[i].first == fans[i - 1].first) work[fans[i].first].nonmanifold = true;
+    }
+  }
+
+  // Euler characteristic and genus.
+  std::size_t proper = 0;
+  for (auto k : kind) proper += k == TriKind::Proper;
+  r.euler = static_cast<long>(r.vertices) - static_cast<long>(r.edges) + static_cast<long>(proper);
+  bool all_genus = !work.empty();
+  long genus_sum = 0;
+  for (std::size_t c = 0; c < work.size(); ++c) {
+    ComponentStats& cs = r.component_stats[c];
+    const ComponentWork& w = work[c];
+    cs.euler = static_cast<long>(w.vertices) - static_cast<long>(w.edges) + static_cast<long>(cs.triangles);
+    if (w.boundary_edges == 0 && !w.nonmanifold && !w.nonorientable && cs.euler % 2 == 0 && cs.euler <= 2)
+      cs.genus = (2 - cs.euler) / 2;
+    if (cs.genus < 0) all_genus = false;
+    else genus_sum += cs.genus;
+  }
+  r.genus = all_genus ? genus_sum : -1;
+
+  // Geometry: area and signed volume against the centre of the bounding box.
+  Vec3 lo{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+          std::numeric_limits<double>::infinity()};
+  Vec3 hi = -lo;
+  for (std::size_t v = 0; v < nv; ++v) {
+    if (!used[v] || !finite(pos[v])) continue;
+    lo = {std::min(lo.x, pos[v].x), std::min(lo.y, pos[v].y), std::min(lo.z, pos[v].z)};
+    hi = {std::max(hi.x, pos[v].x), std::max(hi.y, pos[v].y), std::max(hi.z, pos[v].z)};
+  }
+  Vec3 ref = lo.x <= hi.x ? 0.5 * lo + 0.5 * hi : Vec3{};
+
+  const bool with_tubes = !mesh.tube_names.empty();
+  std::vector<Sum> tube_area, tube_det;
+  if (with_tubes) {
+    r.tubes.resize(mesh.tube_names.size() + 1);
+    for (std::size_t i = 0; i < mesh.tube_names.size(); ++i) r.tubes[i].name = mesh.tube_names[i];
+    r.tubes.back().name = "(no tube)";
+    tube_area.resize(r.tubes.size());
+    tube_det.resize(r.tubes.size());
+  }
+  Sum total_area, total_det;
+  std::vector<std::uint8_t> testable(nt, 0);
+  for (std::size_t t = 0; t < nt; ++t) {
+    if (kind[t] == TriKind::Invalid) continue;
+    if (kind[t] == TriKind::Repeated) {
+      if (r.degenerate_triangles++ == 0) first_degenerate = static_cast<std::uint32_t>(t);
+      continue;
+    }
+    detail::TrianglePoints p{pos[tris[t][0]], pos[tris[t][1]], pos[tris[t][2]]};
+    if (!finite(p[0]) || !finite(p[1]) || !finite(p[2])) continue;
+    if (detail::is_collinear(p)) {
+      if (r.degenerate_triangles++ == 0) first_degenerate = static_cast<std::uint32_t>(t);
+    } else {
+      testable[t] = 1;
+    }
+    double area = 0.5 * norm(cross(p[1] - p[0], p[2] - p[0]));
+    double det = dot(p[0] - ref, cross(p[1] - ref, p[2] - ref));
+    total_area.add(area);
+    total_det.add(det);
+    work[comp[t]].area.add(area);
+    work[comp[t]].det.add(det);
+    if (with_tubes) {
+      std::size_t tube = t < mesh.triangle_origins.size() ? mesh.triangle_origins[t].tube : 0;
+      if (tube >= mesh.tube_names.size()) tube = mesh.tube_names.size();
+      ++r.tubes[tube].triangles;
+      tube_area[tube].add(area);
+      tube_det[tube].add(det);
+    }
+  }
+  r.area = total_area.value();
+  r.volume = total_det.value() / 6;
+  for (std::size_t c = 0; c < work.size(); ++c) {
+    r.component_stats[c].area = work[c].area.value();
+    r.component_stats[c].volume = work[c].det.value() / 6;
+  }
+  if (with_tubes) {
+    for (std::size_t i = 0; i < r.tubes.size(); ++i) {
+      r.tubes[i].area = tube_area[i].value();
+      r.tubes[i].volume = tube_det[i].value() / 6;
+    }
+    if (r.tubes.back().triangles == 0) r.tubes.pop_back();
+  }
+
+  // Self-intersections.
+  if (options.check_self_intersections) {
+    r.self_intersections_checked = true;
+    std::vector<Box> boxes(nt);
+    std::vector<std::uint32_t> items;
+    for (std::size_t t = 0; t < nt; ++t) {
+      if (!testable[t]) continue;
+      boxes[t] = box_of({pos[tris[t][0]], pos[tris[t][1]], pos[tris[t][2]]});
+      items.push_back(static_cast<std::uint32_t>(t));
+    }
+    Bvh bvh(boxes, std::move(items));
+    auto& kept = r.intersecting_pairs;
+    bvh.for_each_overlapping_pair([&](std::uint32_t i, std::uint32_t j) {
+      const Triangle& a = tris[i];
+      const Triangle& b = tris[j];
+      if (!detail::triangles_intersect_improperly({pos[a[0]], pos[a[1]], pos[a[2]]}, a,
+                                                  {pos[b[0]], pos[b[1]], pos[b[2]]}, b))
+        return;
+      ++r.self_intersections;
+      kept.push_back({i, j});
+      if (kept.size() >= 64 * kMaxPairsKept) {
+        std::sort(kept.begin(), kept.end());
+        kept.resize(kMaxPairsKept);
+      }
+    });
+    std::sort(kept.begin(), kept.end());
+    if (kept.size() > kMaxPairsKept) kept.resize(kMaxPairsKept);
+  }
+
+  // Problems, most fundamental first.
+  auto edge_name = [](std::uint64_t key) {
+    return fmt::format("vertices {} and {}", key >> 32, key & 0xffffffffu);
+  };
+  std::vector<std::string> problems;
+  if (nt == 0) problems.push_back("the mesh has no triangles");
+  if (r.invalid_triangles > 0)
+    problems.push_back(fmt::format("{} with vertex indices out of range (first: triangle {})",
+                                   plural(r.invalid_triangles, "triangle", "triangles"), first_invalid));
+  if (r.nonfinite_vertices > 0)
+    problems.push_back(fmt::format("{} with non-finite coordinates (first: vertex {})",
+                                   plural(r.nonfinite_vertices, "vertex", "vertices"), first_nonfinite));
+  if (options.require_closed && r.boundary_edges > 0)
+    problems.push_back(fmt::format("{} in {} (the surface is open; first: {})",
+                                   plural(r.boundary_edges, "boundary edge", "boundary edges"),
+                                   plural(r.boundary_loops, "loop", "loops"), edge_name(first_boundary)));
+  if (r.nonmanifold_edges > 0)
+    problems.push_back(fmt::format("{} in 3 or more triangles (first: {})",
+                                   plural(r.nonmanifold_edges, "non-manifold edge", "non-manifold edges"),
+                                   edge_name(first_nonmanifold)));
+  if (r.nonmanifold_vertices > 0)
+    problems.push_back(fmt::format(
+        "{} (the triangles around each form more than one fan; first: vertex {})",
+        plural(r.nonmanifold_vertices, "non-manifold vertex", "non-manifold vertices"), first_fan));
+  if (r.misoriented_edges > 0)
+    problems.push_back(fmt::format(
+        "{} (neighbouring triangles traverse them the same way; first: {})",
+        plural(r.misoriented_edges, "misoriented edge", "misoriented edges"), edge_name(first_misoriented)));
+  if (r.degenerate_triangles > 0)
+    problems.push_back(fmt::format("{} (first: triangle {})",
+                                   plural(r.degenerate_triangles, "degenerate triangle", "degenerate triangles"),
+                                   first_degenerate));
+  if (r.self_intersections > 0)
+    problems.push_back(fmt::format("{} (first: {} and {})",
+                                   plural(r.self_intersections, "self-intersecting triangle pair",
+                                          "self-intersecting triangle pairs"),
+                                   r.intersecting_pairs[0][0], r.intersecting_pairs[0][1]));
+  if (nt > 0 && r.boundary_edges == 0 && r.invalid_triangles == 0 && r.nonfinite_vertices == 0 &&
+      !(r.volume > 0))
+    problems.push_back(r.volume < 0
+                           ? fmt::format("enclosed volume is negative ({:.6g}): the triangles face inward", r.volume)
+                           : std::string("enclosed volume is zero"));
+  if (r.unused_vertices > 0 && !options.allow_unused_vertices)
+    problems.push_back(fmt::format("{} (first: vertex {})",
+                                   plural(r.unused_vertices, "unused vertex", "unused vertices"), first_unused));
+  if (r.added_vertices > 0 && !options.allow_added_vertices)
+    problems.push_back(fmt::format("{} not from the data (first: vertex {})",
+                                   plural(r.added_vertices, "added vertex", "added vertices"), first_added));
+  r.problems = std::move(problems);
+  return r;
+}
+
+std::string format_report(const MeshReport& r) {
+  auto num = [](double x) { return fmt::format("{:.6g}", x); };
+  auto genus = [](long g) { return g < 0 ? std::string("undefined") : fmt::format("{}", g); };
+  std::string s;
+  s += fmt::format("mesh: {} vertices, {} triangles, {} edges\n", r.vertices, r.triangles, r.edges);
+  s += fmt::format("  unused vertices {}, added vertices {}, invalid triangles {}\n", r.unused_vertices,
+                   r.added_vertices, r.invalid_triangles);
+  s += fmt::format("  boundary edges {} in {} loops\n", r.boundary_edges, r.boundary_loops);
+  s += fmt::format("  non-manifold edges {}, non-manifold vertices {}, misoriented edges {}\n",
+                   r.nonmanifold_edges, r.nonmanifold_vertices, r.misoriented_edges);
+  s += fmt::format("  degenerate triangles {}, self-intersecting pairs {}\n", r.degenerate_triangles,
+                   r.self_intersections_checked ? fmt::format("{}", r.self_intersections)
+                                                : std::string("not checked"));
+  s += fmt::format("topology: {}, Euler characteristic {}, genus {}\n",
+                   plural(r.components, "component", "components"), r.euler, genus(r.genus));
+  s += fmt::format("geometry: area {}, volume {}\n", num(r.area), num(r.volume));
+  if (r.component_stats.size() > 1) {
+    constexpr std::size_t kShown = 10;
+    s += "components:\n";
+    for (std::size_t c = 0; c < r.component_stats.size() && c < kShown; ++c) {
+      const auto& cs = r.component_stats[c];
+      s += fmt::format("  from triangle {}: {} triangles, area {}, volume {}, genus {}\n", cs.first_triangle,
+                       cs.triangles, num(cs.area), num(cs.volume), genus(cs.genus));
+    }
+    if (r.component_stats.size() > kShown)
+      s += fmt::format("  ... and {} more\n", r.component_stats.size() - kShown);
+  }
+  if (!r.tubes.empty()) {
+    s += "tubes:\n";
+    for (const auto& t : r.tubes)
+      s += fmt::format("  {}: {} triangles, area {}, volume {}\n", t.name, t.triangles, num(t.area),
+                       num(t.volume));
+  }
+  if (r.ok()) {
+    s += "mesh check: ok\n";
+  } else {
+    s += "mesh check: FAILED\n";
+    for (const auto& p : r.problems) s += fmt::format("  {}\n", p);
+  }
+  return s;
+}
+
+}  // namespace sdl

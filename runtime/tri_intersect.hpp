@@ -1,0 +1,31 @@
+// Exact intersection tests between closed triangles and segments in 3D, for
+// the mesh checker. Every answer is decided by the exact orient3d/orient2d
+// signs of the given doubles, so touching counts as meeting. Internal to
+// runtime/: the checker and its tests use it.
+#pragma once
+#include <array>
+
+#include "runtime/mesh.hpp"
+#include "runtime/vec.hpp"
+
+namespace sdl::detail {
+
+using TrianglePoints = std::array<Vec3, 3>;
+
+// True when all three 2D projections of the triangle are exactly collinear,
+// i.e. the triangle has zero area. O(1).
+bool is_collinear(const TrianglePoints& t);
+
+// The closed segment pq meets the closed, non-degenerate triangle t. O(1).
+bool segment_meets_triangle(Vec3 p, Vec3 q, const TrianglePoints& t);
+
+// The closed, non-degenerate triangles meet (any common point). O(1).
+bool triangles_meet(const TrianglePoints& t, const TrianglePoints& u);
+
+// Two mesh triangles (positions and vertex indices, both non-degenerate)
+// intersect other than along the edge or at the vertex whose indices they
+// share. A vertex shared by position but not by index is not shared. O(1).
+bool triangles_intersect_improperly(const TrianglePoints& t, const Triangle& ti,
+                                    const TrianglePoints& u, const Triangle& ui);
+
+}  // namespace sdl::detail

@@ -1,0 +1,431 @@
+#include "runtime/mesh_check.hpp"
+
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+
+#include "runtime/tri_intersect.hpp"
+#include "tests/runtime/mesh_test_shapes.hpp"
+
+using namespace sdl;
+using sdl::test::cube;
+using sdl::test::make_mesh;
+using sdl::test::tetrahedron;
+using sdl::test::torus;
+
+namespace {
+
+bool has_problem(const MeshReport& r, const std::string& text) {
+  for (const auto& p : r.problems)
+    if (p.find(text) != std::string::npos) return true;
+  return false;
+}
+
+// Appends b's vertices and triangles to a; vertex `glue_b` of b becomes `glue_a` of a.
+Mesh join(Mesh a, const Mesh& b, std::int64_t glue_a = -1, std::int64_t glue_b = -1) {
+  std::vector<std::uint32_t> map(b.positions.size());
+  for (std::size_t i = 0; i < b.positions.size(); ++i) {
+    if (static_cast<std::int64_t>(i) == glue_b) map[i] = static_cast<std::uint32_t>(glue_a);
+    else map[i] = a.add_vertex(b.positions[i], b.origins[i]);
+  }
+  for (const auto& t : b.triangles) a.add_triangle({map[t[0]], map[t[1]], map[t[2]]}, {});
+  return a;
+}
+
+Mesh flipped(Mesh m) {
+  for (auto& t : m.triangles) std::swap(t[1], t[2]);
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("tetrahedron is closed, genus 0, exact volume", "[mesh_check]") {
+  MeshReport r = check_mesh(tetrahedron());
+  INFO(format_report(r));
+  CHECK(r.ok());
+  CHECK(r.vertices == 4);
+  CHECK(r.edges == 6);
+  CHECK(r.euler == 2);
+  CHECK(r.genus == 0);
+  CHECK(r.components == 1);
+  CHECK(r.volume == 1.0 / 6);
+  CHECK(r.area == Approx(1.5 + std::sqrt(3.0) / 2));
+  CHECK(r.self_intersections_checked);
+  CHECK(r.self_intersections == 0);
+}
+
+TEST_CASE("cube is closed, genus 0, exact volume and area", "[mesh_check]") {
+  MeshReport r = check_mesh(cube());
+  INFO(format_report(r));
+  CHECK(r.ok());
+  CHECK(r.triangles == 12);
+  CHECK(r.edges == 18);
+  CHECK(r.euler == 2);
+  CHECK(r.genus == 0);
+  CHECK(r.volume == 1.0);
+  CHECK(r.area == 6.0);
+  CHECK(r.boundary_edges == 0);
+  CHECK(r.misoriented_edges == 0);
+  CHECK(format_report(r).find("mesh check: ok") != std::string::npos);
+}
+
+TEST_CASE("torus has genus 1", "[mesh_check]") {
+  Mesh m = torus(24, 12);
+  MeshReport r = check_mesh(m);
+  INFO(format_report(r));
+  CHECK(r.ok());
+  CHECK(r.euler == 0);
+  CHECK(r.genus == 1);
+  const double pi = std::acos(-1.0);
+  CHECK(r.volume == Approx(2 * pi * pi * 2).epsilon(0.1));  // inscribed polygons lose ~6%
+  CHECK(r.component_stats.size() == 1);
+  CHECK(r.component_stats[0].genus == 1);
+}
+
+TEST_CASE("an inverted mesh has negative volume", "[mesh_check]") {
+  MeshReport r = check_mesh(flipped(cube()));
+  CHECK(r.volume == -1.0);
+  CHECK(!r.ok());
+  CHECK(has_problem(r, "enclosed volume is negative"));
+  CHECK(r.misoriented_edges == 0);
+}
+
+TEST_CASE("a hole is a boundary loop, allowed when not required closed", "[mesh_check]") {
+  Mesh m = cube();
+  m.triangles.pop_back();
+  m.triangle_origins.pop_back();
+  MeshReport r = check_mesh(m);
+  INFO(format_report(r));
+  CHECK(r.boundary_edges == 3);
+  CHECK(r.boundary_loops == 1);
+  CHECK(r.genus == -1);
+  CHECK(has_problem(r, "3 boundary edges in 1 loop (the surface is open"));
+  CHECK(r.problems.size() == 1);
+
+  MeshCheckOptions open;
+  open.require_closed = false;
+  MeshReport r2 = check_mesh(m, open);
+  INFO(format_report(r2));
+  CHECK(r2.ok());
+  CHECK(r2.boundary_edges == 3);
+  CHECK(r2.boundary_loops == 1);
+  CHECK(r2.euler == 1);
+}
+
+TEST_CASE("two holes are two loops", "[mesh_check]") {
+  Mesh m = cube();
+  // Drop the whole bottom and top faces: an open tube.
+  m.triangles.erase(m.triangles.begin(), m.triangles.begin() + 4);
+  m.triangle_origins.resize(m.triangles.size());
+  MeshReport r = check_mesh(m);
+  CHECK(r.boundary_edges == 8);
+  CHECK(r.boundary_loops == 2);
+  CHECK(r.euler == 0);
+}
+
+TEST_CASE("two tetrahedra sharing an edge make a non-manifold edge", "[mesh_check]") {
+  Mesh m = tetrahedron();
+  m.add_vertex({0, -1, 0}, {});
+  m.add_vertex({0, 0, -1}, {});
+  // The first tetrahedron turned half a turn about the x axis, sharing edge 0-1.
+  for (Triangle t : std::vector<Triangle>{{0, 4, 1}, {0, 1, 5}, {0, 5, 4}, {1, 4, 5}}) m.add_triangle(t, {});
+  MeshReport r = check_mesh(m);
+  INFO(format_report(r));
+  CHECK(r.nonmanifold_edges == 1);
+  CHECK(r.nonmanifold_vertices == 0);
+  CHECK(r.self_intersections == 0);
+  CHECK(r.components == 1);
+  CHECK(r.genus == -1);
+  CHECK(has_problem(r, "1 non-manifold edge in 3 or more triangles (first: vertices 0 and 1)"));
+}
+
+TEST_CASE("two cubes touching at a vertex make a non-manifold vertex", "[mesh_check]") {
+  Mesh m = join(cube(), cube(1, {1, 1, 1}), 7, 0);
+  MeshReport r = check_mesh(m);
+  INFO(format_report(r));
+  CHECK(r.vertices == 15);
+  CHECK(r.nonmanifold_vertices == 1);
+  CHECK(r.nonmanifold_edges == 0);
+  CHECK(r.components == 2);
+  CHECK(r.self_intersections == 0);
+  CHECK(r.volume == 2.0);
+  CHECK(r.component_stats[0].genus == 0);
+  CHECK(r.component_stats[1].genus == 0);
+  CHECK(has_problem(r, "1 non-manifold vertex (the triangles around each form more than one fan; first: vertex 7)"));
+}
+
+TEST_CASE("a pinched surface is not a manifold component", "[mesh_check]") {
+  // A torus with one meridian ring collapsed to a point: one component, two fans there.
+  Mesh t = torus(8, 4);
+  for (auto& tri : t.triangles)
+    for (auto& v : tri)
+      if (v < 4) v = 0;
+  std::vector<Triangle> kept;
+  for (auto& tri : t.triangles)
+    if (tri[0] != tri[1] && tri[1] != tri[2] && tri[2] != tri[0]) kept.push_back(tri);
+  t.triangles = kept;
+  t.triangle_origins.assign(kept.size(), {});
+  MeshCheckOptions o;
+  o.allow_unused_vertices = true;
+  MeshReport r = check_mesh(t, o);
+  INFO(format_report(r));
+  CHECK(r.nonmanifold_vertices == 1);
+  CHECK(r.boundary_edges == 0);
+  CHECK(r.components == 1);
+  CHECK(r.component_stats[0].genus == -1);
+  CHECK(r.genus == -1);
+}
+
+TEST_CASE("a flipped triangle gives misoriented edges", "[mesh_check]") {
+  Mesh m = cube();
+  std::swap(m.triangles[3][1], m.triangles[3][2]);
+  MeshReport r = check_mesh(m);
+  INFO(format_report(r));
+  CHECK(r.misoriented_edges == 3);
+  CHECK(r.boundary_edges == 0);
+  CHECK(r.genus == 0);  // still orientable: flipping the triangle back fixes it
+  CHECK(has_problem(r, "3 misoriented edges"));
+}
+
+TEST_CASE("degenerate triangles: repeated index and exactly collinear", "[mesh_check]") {
+  // A tetrahedron whose edge 0-1 is split at 4, with the zero-area triangle 0-1-4 closing it.
+  Mesh m = make_mesh({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0.5, 0, 0}},
+                     {{0, 2, 1}, {0, 4, 3}, {4, 1, 3}, {0, 3, 2}, {1, 2, 3}, {0, 1, 4}});
+  MeshReport r = check_mesh(m);
+  INFO(format_report(r));
+  CHECK(r.degenerate_triangles == 1);
+  CHECK(r.boundary_edges == 0);
+  CHECK(r.euler == 2);
+  CHECK(r.volume == Approx(1.0 / 6));
+  CHECK(has_problem(r, "1 degenerate triangle (first: triangle 5)"));
+
+  Mesh c = cube();
+  c.add_triangle({0, 0, 1}, {});
+  MeshReport r2 = check_mesh(c);
+  CHECK(r2.degenerate_triangles == 1);
+  CHECK(r2.edges == 18);  // repeated-index triangles take no part in topology
+}
+
+TEST_CASE("collinear in 3D is decided exactly", "[mesh_check]") {
+  using detail::is_collinear;
+  CHECK(is_collinear({Vec3{0, 0, 0}, Vec3{1, 1, 1}, Vec3{2, 2, 2}}));
+  CHECK(is_collinear({Vec3{0.1, 0.2, 0.3}, Vec3{0.1, 0.2, 0.3}, Vec3{5, 6, 7}}));
+  CHECK(!is_collinear({Vec3{0, 0, 0}, Vec3{1, 1, 1}, Vec3{2, 2, std::nextafter(2.0, 3.0)}}));
+  CHECK(!is_collinear({Vec3{0, 0, 0}, Vec3{1, 0, 0}, Vec3{0, 1, 0}}));
+}
+
+TEST_CASE("interpenetrating tetrahedra self-intersect", "[mesh_check]") {
+  Mesh m = join(tetrahedron(), tetrahedron(1, {0.2, 0.2, 0.2}));
+  MeshReport r = check_mesh(m);
+  INFO(format_report(r));
+  CHECK(r.components == 2);
+  CHECK(r.self_intersections > 0);
+  REQUIRE(!r.intersecting_pairs.empty());
+  CHECK(r.intersecting_pairs[0][0] < r.intersecting_pairs[0][1]);
+  CHECK(has_problem(r, fmt::format("self-intersecting triangle pair")));
+  CHECK(has_problem(r, fmt::format("(first: {} and {})", r.intersecting_pairs[0][0], r.intersecting_pairs[0][1])));
+
+  MeshCheckOptions skip;
+  skip.check_self_intersections = false;
+  MeshReport r2 = check_mesh(m, skip);
+  CHECK(!r2.self_intersections_checked);
+  CHECK(r2.ok());
+  CHECK(format_report(r2).find("self-intersecting pairs not checked") != std::string::npos);
+}
+
+TEST_CASE("separate tetrahedra touching at a point intersect", "[mesh_check]") {
+  // Same point, different indices: the surfaces touch where no vertex is shared.
+  Mesh m = join(tetrahedron(), tetrahedron(1, {1, 0, 0}));
+  MeshReport r = check_mesh(m);
+  CHECK(r.self_intersections > 0);
+  Mesh apart = join(tetrahedron(), tetrahedron(1, {1.5, 0, 0}));
+  CHECK(check_mesh(apart).ok());
+}
+
+TEST_CASE("a fold over a shared edge self-intersects", "[mesh_check]") {
+  MeshCheckOptions open;
+  open.require_closed = false;
+  // Triangles 0-1-2 and 1-0-3 share edge 0-1 traversed oppositely, but 3 lies inside 0-1-2.
+  Mesh fold = make_mesh({{0, 0, 0}, {1, 0, 0}, {0.5, 1, 0}, {0.5, 0.5, 0}}, {{0, 1, 2}, {1, 0, 3}});
+  MeshReport r = check_mesh(fold, open);
+  INFO(format_report(r));
+  CHECK(r.misoriented_edges == 0);
+  CHECK(r.self_intersections == 1);
+  CHECK(has_problem(r, "1 self-intersecting triangle pair (first: 0 and 1)"));
+
+  Mesh flat = make_mesh({{0, 0, 0}, {1, 0, 0}, {0.5, 1, 0}, {0.5, -1, 0}}, {{0, 1, 2}, {1, 0, 3}});
+  CHECK(check_mesh(flat, open).ok());
+  Mesh bent = make_mesh({{0, 0, 0}, {1, 0, 0}, {0.5, 1, 0}, {0.5, 0.5, 1e-300}}, {{0, 1, 2}, {1, 0, 3}});
+  CHECK(check_mesh(bent, open).ok());  // a sharp but real dihedral angle
+}
+
+TEST_CASE("triangles sharing a vertex may still intersect elsewhere", "[mesh_check]") {
+  MeshCheckOptions open;
+  open.require_closed = false;
+  std::vector<Vec3> p = {{0, 0, 0}, {2, 0, 0}, {0, 2, 0}, {0.5, 0.5, -1}, {0.5, 0.5, 1}};
+  CHECK(check_mesh(make_mesh(p, {{0, 1, 2}, {0, 3, 4}}), open).self_intersections == 1);
+  // Touching T1's far edge counts too.
+  p[3] = {1, 1, -1};
+  p[4] = {1, 1, 1};
+  CHECK(check_mesh(make_mesh(p, {{0, 1, 2}, {0, 3, 4}}), open).self_intersections == 1);
+  // Leaning away, meeting only at the shared vertex.
+  p[3] = {-1, 0, 1};
+  p[4] = {0, -1, 1};
+  CHECK(check_mesh(make_mesh(p, {{0, 1, 2}, {0, 3, 4}}), open).self_intersections == 0);
+  // Coplanar, overlapping wedges at the shared vertex.
+  p[3] = {1, 0.2, 0};
+  p[4] = {0.2, 1, 0};
+  CHECK(check_mesh(make_mesh(p, {{0, 1, 2}, {0, 3, 4}}), open).self_intersections == 1);
+  // Coplanar, wedges apart.
+  p[3] = {-1, 0.2, 0};
+  p[4] = {-0.2, -1, 0};
+  CHECK(check_mesh(make_mesh(p, {{0, 1, 2}, {0, 3, 4}}), open).self_intersections == 0);
+}
+
+TEST_CASE("triangle predicates on touching and coplanar cases", "[mesh_check]") {
+  using detail::triangles_meet;
+  detail::TrianglePoints t{Vec3{0, 0, 0}, Vec3{1, 0, 0}, Vec3{0, 1, 0}};
+  CHECK(triangles_meet(t, {Vec3{0.2, 0.2, 0}, Vec3{0.3, 0.2, 0}, Vec3{0.2, 0.3, 0}}));   // inside, coplanar
+  CHECK(triangles_meet(t, {Vec3{1, 0, 0}, Vec3{2, 0, 0}, Vec3{2, 1, 0}}));               // vertex contact
+  CHECK(triangles_meet(t, {Vec3{0.5, 0.5, 0}, Vec3{1, 1, 1}, Vec3{1, 1, -1}}));          // on the hypotenuse
+  CHECK(!triangles_meet(t, {Vec3{0.6, 0.6, 0}, Vec3{1, 1, 1}, Vec3{1, 1, -1}}));
+  CHECK(triangles_meet(t, {Vec3{0.2, 0.2, -1}, Vec3{0.2, 0.2, 1}, Vec3{5, 5, 5}}));      // piercing edge
+  CHECK(!triangles_meet(t, {Vec3{0.2, 0.2, 1e-300}, Vec3{0.3, 0.2, 1}, Vec3{0.2, 0.3, 1}}));
+  CHECK(!triangles_meet(t, {Vec3{2, 2, 0}, Vec3{3, 2, 0}, Vec3{2, 3, 0}}));
+  CHECK(triangles_meet(t, {Vec3{-1, -1, 0}, Vec3{3, -1, 0}, Vec3{-1, 3, 0}}));           // contains t
+}
+
+TEST_CASE("added and unused vertices", "[mesh_check]") {
+  Mesh m = tetrahedron();
+  m.added[3] = 1;
+  MeshReport r = check_mesh(m);
+  CHECK(r.added_vertices == 1);
+  CHECK(has_problem(r, "1 added vertex not from the data (first: vertex 3)"));
+  MeshCheckOptions allow;
+  allow.allow_added_vertices = true;
+  CHECK(check_mesh(m, allow).ok());
+
+  Mesh u = tetrahedron();
+  u.add_vertex({9, 9, 9}, {});
+  MeshReport ru = check_mesh(u);
+  CHECK(ru.unused_vertices == 1);
+  CHECK(ru.vertices == 4);
+  CHECK(has_problem(ru, "1 unused vertex (first: vertex 4)"));
+  MeshCheckOptions allow_unused;
+  allow_unused.allow_unused_vertices = true;
+  CHECK(check_mesh(u, allow_unused).ok());
+}
+
+TEST_CASE("out-of-range indices and non-finite coordinates are reported, not crashed on", "[mesh_check]") {
+  Mesh m = tetrahedron();
+  m.add_triangle({0, 1, 99}, {});
+  MeshReport r = check_mesh(m);
+  CHECK(r.invalid_triangles == 1);
+  CHECK(has_problem(r, "1 triangle with vertex indices out of range (first: triangle 4)"));
+  CHECK(r.edges == 6);
+
+  Mesh n = tetrahedron();
+  n.positions[3].z = std::nan("");
+  MeshReport rn = check_mesh(n);
+  CHECK(rn.nonfinite_vertices == 1);
+  CHECK(!rn.ok());
+
+  MeshReport empty = check_mesh(Mesh{});
+  CHECK(has_problem(empty, "the mesh has no triangles"));
+  CHECK(empty.genus == -1);
+}
+
+TEST_CASE("per-tube and per-component statistics", "[mesh_check]") {
+  Mesh m = cube();
+  m.tube_names = {"left", "right"};
+  for (std::size_t i = 6; i < 12; ++i) m.triangle_origins[i].tube = 1;
+  MeshReport r = check_mesh(m);
+  REQUIRE(r.tubes.size() == 2);
+  CHECK(r.tubes[0].name == "left");
+  CHECK(r.tubes[0].triangles == 6);
+  CHECK(r.tubes[0].area == 3.0);
+  CHECK(r.tubes[0].volume + r.tubes[1].volume == Approx(1.0));
+  m.triangle_origins[0].tube = 7;
+  MeshReport r2 = check_mesh(m);
+  REQUIRE(r2.tubes.size() == 3);
+  CHECK(r2.tubes[2].name == "(no tube)");
+  CHECK(r2.tubes[2].triangles == 1);
+  std::string text = format_report(r2);
+  CHECK(text.find("left: 5 triangles") != std::string::npos);
+
+  // A hollow cube: the inner wall faces inward, the total is the shell's volume.
+  Mesh hollow = join(cube(3), flipped(cube(1, {1, 1, 1})));
+  MeshReport rh = check_mesh(hollow);
+  INFO(format_report(rh));
+  CHECK(rh.ok());
+  CHECK(rh.volume == 26.0);
+  CHECK(rh.components == 2);
+  CHECK(rh.component_stats[1].volume == -1.0);
+  CHECK(rh.genus == 0);
+}
+
+TEST_CASE("format_report lists counts and problems", "[mesh_check]") {
+  std::string ok = format_report(check_mesh(cube()));
+  CHECK(ok.find("mesh: 8 vertices, 12 triangles, 18 edges") != std::string::npos);
+  CHECK(ok.find("Euler characteristic 2, genus 0") != std::string::npos);
+  CHECK(ok.find("area 6, volume 1") != std::string::npos);
+  CHECK(ok.substr(ok.size() - 15) == "mesh check: ok\n");
+  Mesh m = cube();
+  m.triangles.pop_back();
+  std::string bad = format_report(check_mesh(m));
+  CHECK(bad.find("mesh check: FAILED\n  3 boundary edges in 1 loop") != std::string::npos);
+  CHECK(bad.find("genus undefined") != std::string::npos);
+}
+
+TEST_CASE("checks hold at extreme scales", "[mesh_check]") {
+  for (double s : {1e-6, 1e6}) {
+    INFO("scale " << s);
+    MeshReport c = check_mesh(cube(s, {s, -2 * s, 3 * s}));
+    INFO(format_report(c));
+    CHECK(c.ok());
+    CHECK(c.volume == Approx(s * s * s));
+    CHECK(c.area == Approx(6 * s * s));
+    MeshReport t = check_mesh(torus(16, 8, 2, 1, s));
+    CHECK(t.ok());
+    CHECK(t.genus == 1);
+    MeshReport x = check_mesh(join(tetrahedron(s), tetrahedron(s, {0.2 * s, 0.2 * s, 0.2 * s})));
+    CHECK(x.self_intersections > 0);
+    MeshReport inv = check_mesh(flipped(cube(s)));
+    CHECK(has_problem(inv, "negative"));
+  }
+}
+
+TEST_CASE("a rotated cube with exactly coplanar faces decided exactly", "[mesh_check]") {
+  // Rotating makes face triangles coplanar only up to rounding; the exact
+  // predicates see tiny folds or none, but never an intersection across faces.
+  Mesh m = cube();
+  const double a = 0.3, b = 0.7;
+  for (auto& p : m.positions) {
+    Vec3 q{std::cos(a) * p.x - std::sin(a) * p.y, std::sin(a) * p.x + std::cos(a) * p.y, p.z};
+    p = {q.x, std::cos(b) * q.y - std::sin(b) * q.z, std::sin(b) * q.y + std::cos(b) * q.z};
+  }
+  MeshReport r = check_mesh(m);
+  INFO(format_report(r));
+  CHECK(r.ok());
+  CHECK(r.volume == Approx(1.0));
+}
+
+TEST_CASE("self-intersection check on a large torus", "[mesh_check][.bench]") {
+  for (std::uint32_t n : {250u, 790u}) {
+    Mesh m = torus(n, n * 4 / 5);
+    auto t0 = std::chrono::steady_clock::now();
+    MeshReport r = check_mesh(m);
+    auto t1 = std::chrono::steady_clock::now();
+    MeshCheckOptions skip;
+    skip.check_self_intersections = false;
+    MeshReport r2 = check_mesh(m, skip);
+    auto t2 = std::chrono::steady_clock::now();
+    CHECK(r.ok());
+    CHECK(r.genus == 1);
+    WARN(fmt::format("{} triangles: check {:.3f} s, without self-intersections {:.3f} s", r.triangles,
+                     std::chrono::duration<double>(t1 - t0).count(),
+                     std::chrono::duration<double>(t2 - t1).count()));
+    (void)r2;
+  }
+}
