@@ -1,6 +1,9 @@
 #include "runtime/tri_intersect.hpp"
 
 #include <algorithm>
+#include <boost/multiprecision/cpp_int.hpp>
+#include <climits>
+#include <limits>
 #include <cmath>
 #include <utility>
 
@@ -8,6 +11,83 @@
 
 namespace sdl::detail {
 namespace {
+
+template <unsigned Bits>
+using FixedInt = boost::multiprecision::number<boost::multiprecision::cpp_int_backend<
+    Bits, Bits, boost::multiprecision::signed_magnitude, boost::multiprecision::unchecked, void>>;
+using Int256 = FixedInt<256>;
+using Int512 = FixedInt<512>;
+
+// The exact stage of orient3d_fast, fast where meshes need it most: points
+// exactly coplanar (extruded contours, flat caps), where the float filter
+// cannot decide and the rational fallback costs microseconds. When the
+// exponents span at most 100 binary orders, the doubles scaled to a common
+// exponent are integers below 2^154 and the determinant fits a fixed 512-bit
+// integer (256 bits for a spread up to 24): no allocation. Anything else goes
+// to sdl::orient3d.
+template <class Int>
+int fixed_orient3d(const double (&v)[12], int emin) {
+  Int n[12];
+  for (int i = 0; i < 12; ++i) {
+    if (v[i] == 0) continue;
+    int e = 0;
+    double f = std::frexp(v[i], &e);
+    auto m = static_cast<long long>(std::ldexp(f, 53));  // exact: the 53-bit significand
+    n[i] = Int(m) << (e - emin);
+  }
+  Int adx = n[0] - n[9], ady = n[1] - n[10], adz = n[2] - n[11];
+  Int bdx = n[3] - n[9], bdy = n[4] - n[10], bdz = n[5] - n[11];
+  Int cdx = n[6] - n[9], cdy = n[7] - n[10], cdz = n[8] - n[11];
+  Int det = adz * (bdx * cdy - cdx * bdy) + bdz * (cdx * ady - adx * cdy) + cdz * (adx * bdy - bdx * ady);
+  return det.sign();
+}
+
+int orient3d_exact(Vec3 a, Vec3 b, Vec3 c, Vec3 d) {
+  const double v[12] = {a.x, a.y, a.z, b.x, b.y, b.z, c.x, c.y, c.z, d.x, d.y, d.z};
+  int emin = INT_MAX, emax = INT_MIN;
+  for (double x : v) {
+    if (x == 0) continue;
+    if (!std::isfinite(x)) return sdl::orient3d(a, b, c, d);
+    int e = 0;
+    std::frexp(x, &e);
+    emin = std::min(emin, e);
+    emax = std::max(emax, e);
+  }
+  if (emin == INT_MAX) return 0;
+  // Scaled integers have 54 + spread bits with the sign, the determinant three times that plus 3.
+  if (emax - emin <= 24) return fixed_orient3d<Int256>(v, emin);
+  if (emax - emin <= 100) return fixed_orient3d<Int512>(v, emin);
+  return sdl::orient3d(a, b, c, d);
+}
+
+}  // namespace
+
+int orient3d_fast(Vec3 a, Vec3 b, Vec3 c, Vec3 d) {
+  // Shewchuk's stage-A filter, with the bound and safe range of predicates.cpp.
+  double adx = a.x - d.x, bdx = b.x - d.x, cdx = c.x - d.x;
+  double ady = a.y - d.y, bdy = b.y - d.y, cdy = c.y - d.y;
+  double adz = a.z - d.z, bdz = b.z - d.z, cdz = c.z - d.z;
+  double det = adz * (bdx * cdy - cdx * bdy) + bdz * (cdx * ady - adx * cdy) + cdz * (adx * bdy - bdx * ady);
+  double permanent = (std::fabs(bdx * cdy) + std::fabs(cdx * bdy)) * std::fabs(adz) +
+                     (std::fabs(cdx * ady) + std::fabs(adx * cdy)) * std::fabs(bdz) +
+                     (std::fabs(adx * bdy) + std::fabs(bdx * ady)) * std::fabs(cdz);
+  constexpr double eps = std::numeric_limits<double>::epsilon() / 2;
+  if (std::isfinite(permanent) && permanent > 1e-250 && permanent < 1e250) {
+    double bound = (7.0 + 60.0 * eps) * eps * permanent;
+    if (det > bound) return 1;
+    if (-det > bound) return -1;
+  } else if (permanent == 0) {
+    // Every product has an exactly zero factor, unless a product of tiny
+    // differences underflowed; differences themselves are zero only when exact.
+    bool tiny = false;
+    for (double x : {adx, bdx, cdx, ady, bdy, cdy, adz, bdz, cdz}) tiny |= x != 0 && std::fabs(x) < 1e-100;
+    if (!tiny) return 0;
+  }
+  return orient3d_exact(a, b, c, d);
+}
+
+namespace {
+
 
 // Dropping one coordinate maps the plane of a triangle onto a coordinate
 // plane without rounding; when the image is not collinear the map is a
@@ -65,14 +145,30 @@ bool coplanar_segment_meets_triangle(Vec3 p, Vec3 q, const TrianglePoints& t) {
          segments_meet_2d(p2, q2, c, a);
 }
 
+// u lies in the plane of t.
+bool coplanar_triangles_meet(const TrianglePoints& t, const TrianglePoints& u) {
+  int axis = projection_axis(t);
+  Vec2 a[3], b[3];
+  for (int i = 0; i < 3; ++i) {
+    a[i] = drop(t[i], axis);
+    b[i] = drop(u[i], axis);
+  }
+  for (int i = 0; i < 3; ++i)
+    if (point_in_triangle_2d(b[i], a[0], a[1], a[2]) || point_in_triangle_2d(a[i], b[0], b[1], b[2])) return true;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      if (segments_meet_2d(a[i], a[(i + 1) % 3], b[j], b[(j + 1) % 3])) return true;
+  return false;
+}
+
 // op, oq: orient3d of p and q against t's plane.
 bool segment_meets_triangle(Vec3 p, Vec3 q, int op, int oq, const TrianglePoints& t) {
   if (op == 0 && oq == 0) return coplanar_segment_meets_triangle(p, q, t);
   if (op * oq > 0) return false;
   // The line pq crosses the plane inside pq; it meets the closed triangle
   // exactly when it passes on no strictly opposite sides of two edges.
-  return !mixed(orient3d(p, q, t[0], t[1]), orient3d(p, q, t[1], t[2]),
-                orient3d(p, q, t[2], t[0]));
+  return !mixed(orient3d_fast(p, q, t[0], t[1]), orient3d_fast(p, q, t[1], t[2]),
+                orient3d_fast(p, q, t[2], t[0]));
 }
 
 bool same_strict_sign(const int o[3]) {
@@ -88,15 +184,16 @@ bool is_collinear(const TrianglePoints& t) {
 }
 
 bool segment_meets_triangle(Vec3 p, Vec3 q, const TrianglePoints& t) {
-  return segment_meets_triangle(p, q, orient3d(t[0], t[1], t[2], p),
-                                orient3d(t[0], t[1], t[2], q), t);
+  return segment_meets_triangle(p, q, orient3d_fast(t[0], t[1], t[2], p),
+                                orient3d_fast(t[0], t[1], t[2], q), t);
 }
 
 bool triangles_meet(const TrianglePoints& t, const TrianglePoints& u) {
   int ou[3], ot[3];
-  for (int i = 0; i < 3; ++i) ou[i] = orient3d(t[0], t[1], t[2], u[i]);
+  for (int i = 0; i < 3; ++i) ou[i] = orient3d_fast(t[0], t[1], t[2], u[i]);
   if (same_strict_sign(ou)) return false;
-  for (int i = 0; i < 3; ++i) ot[i] = orient3d(u[0], u[1], u[2], t[i]);
+  if (ou[0] == 0 && ou[1] == 0 && ou[2] == 0) return coplanar_triangles_meet(t, u);
+  for (int i = 0; i < 3; ++i) ot[i] = orient3d_fast(u[0], u[1], u[2], t[i]);
   if (same_strict_sign(ot)) return false;
   // A common point is on the boundary of the (convex) intersection, hence
   // on an edge of one triangle lying in the other.
@@ -124,12 +221,14 @@ bool triangles_intersect_improperly(const TrianglePoints& t, const Triangle& ti,
   if (shared == 2) {
     // Planes through a common edge meet only on its line, and each triangle
     // meets that line in the edge itself; only a flat fold can overlap.
+    // Sides first: in a smooth mesh neighbours lie on opposite sides, which
+    // settles it whatever the planes, and spares the (often exact) orient3d.
     Vec3 a = t[ts[0]], b = t[ts[1]];
     Vec3 p = t[3 - ts[0] - ts[1]], q = u[3 - us[0] - us[1]];
-    if (orient3d(a, b, p, q) != 0) return false;
     int axis = projection_axis(t);
     Vec2 a2 = drop(a, axis), b2 = drop(b, axis);
-    return orient2d(a2, b2, drop(p, axis)) * orient2d(a2, b2, drop(q, axis)) > 0;
+    if (orient2d(a2, b2, drop(p, axis)) * orient2d(a2, b2, drop(q, axis)) <= 0) return false;
+    return orient3d_fast(a, b, p, q) == 0;
   }
   // One shared vertex v. The intersection is convex and contains v; if it holds
   // another point x, the ray from v through x leaves one triangle first, on its
@@ -137,9 +236,11 @@ bool triangles_intersect_improperly(const TrianglePoints& t, const Triangle& ti,
   int i = ts[0], j = us[0];
   Vec3 p = t[(i + 1) % 3], q = t[(i + 2) % 3];
   Vec3 r = u[(j + 1) % 3], s = u[(j + 2) % 3];
-  int orr = orient3d(t[0], t[1], t[2], r), os = orient3d(t[0], t[1], t[2], s);
+  int orr = orient3d_fast(t[0], t[1], t[2], r), os = orient3d_fast(t[0], t[1], t[2], s);
   if (orr * os > 0) return false;  // u touches t's plane only at v
-  int op = orient3d(u[0], u[1], u[2], p), oq = orient3d(u[0], u[1], u[2], q);
+  if (orr == 0 && os == 0)  // coplanar: p and q lie in u's plane too
+    return segment_meets_triangle(r, s, 0, 0, t) || segment_meets_triangle(p, q, 0, 0, u);
+  int op = orient3d_fast(u[0], u[1], u[2], p), oq = orient3d_fast(u[0], u[1], u[2], q);
   if (op * oq > 0) return false;
   return segment_meets_triangle(r, s, orr, os, t) || segment_meets_triangle(p, q, op, oq, u);
 }

@@ -12,6 +12,10 @@ namespace sdl::detail {
 
 using TrianglePoints = std::array<Vec3, 3>;
 
+// The sign of sdl::orient3d, with a fixed-size integer exact stage that is
+// much faster on the exactly coplanar points meshes are full of. O(1).
+int orient3d_fast(Vec3 a, Vec3 b, Vec3 c, Vec3 d);
+
 // True when all three 2D projections of the triangle are exactly collinear,
 // i.e. the triangle has zero area. O(1).
 bool is_collinear(const TrianglePoints& t);

@@ -4,6 +4,9 @@
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
+#include <random>
+
+#include "runtime/predicates.hpp"
 
 #include "runtime/tri_intersect.hpp"
 #include "tests/runtime/mesh_test_shapes.hpp"
@@ -81,6 +84,22 @@ TEST_CASE("torus has genus 1", "[mesh_check]") {
   CHECK(r.volume == Approx(2 * pi * pi * 2).epsilon(0.1));  // inscribed polygons lose ~6%
   CHECK(r.component_stats.size() == 1);
   CHECK(r.component_stats[0].genus == 1);
+}
+
+TEST_CASE("an extruded polygon with fan caps is closed", "[mesh_check]") {
+  Mesh m = sdl::test::prism(40, 6);
+  m.tube_names = {"prism"};
+  MeshReport r = check_mesh(m);
+  INFO(format_report(r));
+  CHECK(r.ok());
+  CHECK(r.genus == 0);
+  const double pi = std::acos(-1.0);
+  CHECK(r.volume == Approx(0.5 * 40 * std::sin(2 * pi / 40) * 0.5));
+  // Push section 2 below section 1: the tiles on either side of 1 overlap in their planes.
+  for (std::uint32_t i = 0; i < 40; ++i) m.positions[2 * 40 + i].z = 0.05;
+  MeshReport flat = check_mesh(m);
+  CHECK(flat.degenerate_triangles == 0);
+  CHECK(flat.self_intersections > 0);
 }
 
 TEST_CASE("an inverted mesh has negative volume", "[mesh_check]") {
@@ -296,6 +315,34 @@ TEST_CASE("triangle predicates on touching and coplanar cases", "[mesh_check]") 
   CHECK(triangles_meet(t, {Vec3{-1, -1, 0}, Vec3{3, -1, 0}, Vec3{-1, 3, 0}}));           // contains t
 }
 
+TEST_CASE("orient3d_fast agrees with orient3d", "[mesh_check]") {
+  std::mt19937_64 rng(12345);
+  std::uniform_int_distribution<int> small(-8, 8);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  std::uniform_int_distribution<int> expo(-60, 60);
+  long zeros = 0;
+  for (int iter = 0; iter < 20000; ++iter) {
+    // Points on a lattice of a plane through a random origin: exactly coplanar
+    // before rounding, and often after; half get nudged by one ulp.
+    double scale = std::ldexp(1.0, expo(rng));
+    Vec3 o{unit(rng), unit(rng), unit(rng)};
+    Vec3 u{unit(rng), unit(rng), unit(rng)}, v{unit(rng), unit(rng), unit(rng)};
+    if (iter % 3 == 0) u = {1, 0.5, 0}, v = {0, 0.25, 1};  // dyadic: exact lattice
+    auto at = [&](int i, int j) { return scale * (o + static_cast<double>(i) * u + static_cast<double>(j) * v); };
+    Vec3 p[4] = {at(small(rng), small(rng)), at(small(rng), small(rng)), at(small(rng), small(rng)),
+                 at(small(rng), small(rng))};
+    if (iter % 2) p[3].x = std::nextafter(p[3].x, 10.0);
+    if (iter % 7 == 0) p[2].y = std::ldexp(p[2].y, 90);  // a wide spread of exponents
+    int want = orient3d(p[0], p[1], p[2], p[3]);
+    zeros += want == 0;
+    REQUIRE(detail::orient3d_fast(p[0], p[1], p[2], p[3]) == want);
+  }
+  CHECK(zeros > 300);
+  // Tiny but well-shaped: products underflow, the sign does not.
+  double s = 1e-120;
+  CHECK(detail::orient3d_fast({0, 0, 0}, {s, 0, 0}, {0, s, 0}, {0, 0, s}) == -1);
+}
+
 TEST_CASE("added and unused vertices", "[mesh_check]") {
   Mesh m = tetrahedron();
   m.added[3] = 1;
@@ -423,9 +470,18 @@ TEST_CASE("self-intersection check on a large torus", "[mesh_check][.bench]") {
     auto t2 = std::chrono::steady_clock::now();
     CHECK(r.ok());
     CHECK(r.genus == 1);
-    WARN(fmt::format("{} triangles: check {:.3f} s, without self-intersections {:.3f} s", r.triangles,
+    WARN(fmt::format("torus, {} triangles: check {:.3f} s, without self-intersections {:.3f} s", r.triangles,
                      std::chrono::duration<double>(t1 - t0).count(),
                      std::chrono::duration<double>(t2 - t1).count()));
     (void)r2;
+  }
+  for (std::uint32_t k : {101u, 1001u}) {
+    Mesh m = sdl::test::prism(500, k);
+    auto t0 = std::chrono::steady_clock::now();
+    MeshReport r = check_mesh(m);
+    auto t1 = std::chrono::steady_clock::now();
+    CHECK(r.ok());
+    WARN(fmt::format("extruded 500-gon with fan caps, {} triangles: check {:.3f} s", r.triangles,
+                     std::chrono::duration<double>(t1 - t0).count()));
   }
 }

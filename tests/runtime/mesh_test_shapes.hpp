@@ -56,4 +56,25 @@ inline Mesh torus(std::uint32_t n, std::uint32_t m, double big_r = 2, double sma
   return make_mesh(p, t);
 }
 
+// An n-gon extruded through k sections 0.1 apart, capped by fans from corner 0:
+// what a stack of identical contours gives, full of exactly coplanar points.
+inline Mesh prism(std::uint32_t n, std::uint32_t k) {
+  const double pi = std::acos(-1.0);
+  Mesh m;
+  for (std::uint32_t s = 0; s < k; ++s)
+    for (std::uint32_t i = 0; i < n; ++i)
+      m.add_vertex({std::cos(2 * pi * i / n), std::sin(2 * pi * i / n), 0.1 * s}, {s, 0, i});
+  auto id = [&](std::uint32_t s, std::uint32_t i) { return s * n + i % n; };
+  for (std::uint32_t s = 0; s + 1 < k; ++s)
+    for (std::uint32_t i = 0; i < n; ++i) {
+      m.add_triangle({id(s, i), id(s, i + 1), id(s + 1, i + 1)}, {TrianglePass::Tile, 0, s});
+      m.add_triangle({id(s, i), id(s + 1, i + 1), id(s + 1, i)}, {TrianglePass::Tile, 0, s});
+    }
+  for (std::uint32_t i = 1; i + 1 < n; ++i) {
+    m.add_triangle({id(0, 0), id(0, i + 1), id(0, i)}, {TrianglePass::Cap, 0, 0});
+    m.add_triangle({id(k - 1, 0), id(k - 1, i), id(k - 1, i + 1)}, {TrianglePass::Cap, 0, k - 1});
+  }
+  return m;
+}
+
 }  // namespace sdl::test
