@@ -70,7 +70,8 @@ struct MeshReport {
 // Checks everything above. Topology is O(n log n) in the number of triangles
 // (a sort of the edges); self-intersections use a bounding-volume hierarchy and
 // exact predicates, O(n log n + k) for k pairs with overlapping boxes: about
-// a second for 1e5 triangles. Triangles with out-of-range indices are counted
+// 0.1-0.6 s for 1e5 triangles and 1.5-5 s for 1e6 (the topology alone, 0.03
+// and 0.3 s). Fans of long thin triangles sharing a vertex give O(fan^2) pairs. Triangles with out-of-range indices are counted
 // and ignored; repeated-index triangles are degenerate and take no part in
 // topology; zero-area and non-finite triangles take no part in intersection tests.
 MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options = {});

@@ -90,6 +90,9 @@ def read_ply(data):
                 return int(text) if code in INTEGER_CODES else float(text)
             except ValueError:
                 raise ReadError("bad number %r" % text)
+
+        def values(code, n):
+            return [value(code) for _ in range(n)]
     else:
         order = "<" if fmt == "binary_little_endian" else ">"
         at = pos
@@ -103,6 +106,15 @@ def read_ply(data):
             at += size
             return v
 
+        def values(code, n):
+            nonlocal at
+            size = struct.calcsize(code) * n
+            if at + size > len(data):
+                raise ReadError("the file ends too early, at byte %d" % at)
+            items = list(struct.unpack_from("%s%d%s" % (order, n, code), data, at))
+            at += size
+            return items
+
     for name, count, props in elements:
         if name == "vertex":
             vertex_count = count
@@ -114,7 +126,7 @@ def read_ply(data):
                 n = value(count_code)
                 if n < 0:
                     raise ReadError("negative list length")
-                items = [value(code) for _ in range(n)]
+                items = values(code, n)
                 if name == "face" and prop_name in ("vertex_indices", "vertex_index"):
                     faces.append(items)
     rest = tokens[at:] if fmt == "ascii" else data[at:]
