@@ -473,7 +473,7 @@ TEST_CASE("self-intersection check on a large torus", "[mesh_check][.bench]") {
     WARN(fmt::format("torus, {} triangles: check {:.3f} s, without self-intersections {:.3f} s", r.triangles,
                      std::chrono::duration<double>(t1 - t0).count(),
                      std::chrono::duration<double>(t2 - t1).count()));
-    (void)r2;
+    CHECK(r2.ok());
   }
   for (std::uint32_t k : {101u, 1001u}) {
     Mesh m = sdl::test::prism(500, k);
