@@ -22,6 +22,10 @@ find_package(Threads REQUIRED)
 # Every target of the project gets the same warnings; third-party headers are SYSTEM.
 add_library(sdlc_warnings INTERFACE)
 target_compile_options(sdlc_warnings INTERFACE -Wall -Wextra -Wpedantic)
+# GCC 12 reports -Wrestrict on ordinary std::string concatenation (GCC bug 105329).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(sdlc_warnings INTERFACE -Wno-restrict)
+endif()
 if(SDLC_WERROR)
   target_compile_options(sdlc_warnings INTERFACE -Werror)
 endif()

@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "compiler/files.hpp"
+#include "compiler/import.hpp"
 #include "compiler/pipeline.hpp"
 #include "grammar/parser.hpp"
 #include "grammar/printer.hpp"
@@ -390,12 +391,12 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
     if (emit == "obj") {
       ObjOptions o;
       o.normals = obj_normals;
-      bytes = write_obj(lf.unit.stack.mesh, o);
+      bytes = write_obj(compact_mesh(lf.unit.stack.mesh), o);
     } else if (emit == "ply") {
       PlyOptions o;
       o.encoding = ply_encoding == "ascii" ? PlyEncoding::Ascii : PlyEncoding::BinaryLittleEndian;
       o.double_precision = !ply_float;
-      bytes = write_ply(lf.unit.stack.mesh, o);
+      bytes = write_ply(compact_mesh(lf.unit.stack.mesh), o);
     } else if (emit == "sdl") {
       bytes = print_sdl(lf.unit.ast);
     } else if (emit == "ir") {
@@ -422,6 +423,9 @@ int run_driver(const std::vector<std::string>& args_in, std::istream& in, std::o
     if (mode == "lint") return run_lint({args.begin() + 1, args.end()}, in, out, err);
     if (mode == "fmt") return run_fmt({args.begin() + 1, args.end()}, in, out, err);
     if (mode == "check-mesh") return run_check_mesh({args.begin() + 1, args.end()}, in, out, err);
+    if (mode == "import")
+      return run_import_command({args.begin() + 1, args.end()}, in, out, err,
+                                [](const ast::File& f) { return print_sdl(f); });
     return run_compile(args, in, out, err);
   } catch (const std::bad_alloc&) {
     err << "sdlc: error: out of memory\n";

@@ -14,6 +14,7 @@
 
 #include "passes/pass.hpp"
 #include "runtime/polygon.hpp"
+#include "runtime/predicates.hpp"
 
 namespace sdl {
 namespace {
@@ -146,8 +147,7 @@ struct Checker {
     PlaneFit fit = fit_plane(pts);
     plane = fit.plane;
     ring2d = project(plane, pts);
-    double area = std::fabs(signed_area(ring2d));
-    if (!(area > 0) || area <= 1e-12 * fit.extent * fit.extent) {
+    if (all_collinear(ring2d)) {
       diags.report(DiagKind::DegenerateContour, at(c.name.span),
                    "contour {} encloses no area: its points are collinear", label(s, c));
       return false;
@@ -181,6 +181,19 @@ struct Checker {
       }
       return false;
     }
+    return true;
+  }
+
+  // Exactly: every point on the line through the first point and the one
+  // farthest from it. (A zero signed area alone would also flag a bow tie.)
+  static bool all_collinear(const std::vector<Vec2>& r) {
+    std::size_t far = 0;
+    double best = -1;
+    for (std::size_t i = 1; i < r.size(); ++i)
+      if (double d = norm(r[i] - r[0]); d > best) best = d, far = i;
+    if (!(best > 0)) return true;
+    for (const auto& p : r)
+      if (orient2d(r[0], r[far], p) != 0) return false;
     return true;
   }
 

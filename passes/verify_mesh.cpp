@@ -8,9 +8,9 @@ namespace sdl {
 void run_verify_mesh(Unit& unit, const CompileOptions& options, DiagnosticEngine& diags) {
   MeshCheckOptions check;
   check.require_closed = options.caps != CapMode::None;
-  unit.mesh_report = check_mesh(unit.stack.mesh, check);
+  unit.mesh_report = check_mesh(compact_mesh(unit.stack.mesh), check);
   if (unit.mesh_report.ok()) return;
-  auto d = diags.report(DiagKind::MeshInvalid, SourceRange{unit.source, {}},
+  auto d = diags.report(DiagKind::MeshInvalid, SourceRange{},
                         "the mesh built from {} fails the mesh check",
                         unit.source ? unit.source->name() : std::string("the input"));
   for (const auto& p : unit.mesh_report.problems) d.note(SourceRange{}, p);

@@ -54,4 +54,9 @@ struct Mesh {
   }
 };
 
+// The mesh without the vertices no triangle uses (e.g. the points of a
+// contour that makes no surface), triangles renumbered; origins are kept.
+// This is what the back ends write and the checker judges. O(V + F).
+Mesh compact_mesh(const Mesh& mesh);
+
 }  // namespace sdl

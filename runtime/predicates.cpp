@@ -18,6 +18,14 @@ bool filter_usable(double permanent) {
 
 int sign_of(const Rational& r) { return r.sign(); }
 
+// A nonzero difference this small could make its products underflow, and the
+// filter would read an underflowed product as an exact zero.
+bool tiny(double d, double limit) { return d != 0 && std::fabs(d) < limit; }
+template <typename... D>
+bool any_tiny(double limit, D... d) {
+  return (tiny(d, limit) || ...);
+}
+
 }  // namespace
 
 int orient2d(Vec2 a, Vec2 b, Vec2 c) {
@@ -25,7 +33,7 @@ int orient2d(Vec2 a, Vec2 b, Vec2 c) {
   double r = (a.y - c.y) * (b.x - c.x);
   double det = l - r;
   double permanent = std::fabs(l) + std::fabs(r);
-  if (filter_usable(permanent)) {
+  if (!any_tiny(1e-150, a.x - c.x, b.y - c.y, a.y - c.y, b.x - c.x) && filter_usable(permanent)) {
     double bound = (3.0 + 17.0 * kEps) * kEps * permanent;
     if (det > bound) return 1;
     if (-det > bound) return -1;
@@ -44,7 +52,7 @@ int orient3d(Vec3 a, Vec3 b, Vec3 c, Vec3 d) {
   double permanent = (std::fabs(bdx * cdy) + std::fabs(cdx * bdy)) * std::fabs(adz) +
                      (std::fabs(cdx * ady) + std::fabs(adx * cdy)) * std::fabs(bdz) +
                      (std::fabs(adx * bdy) + std::fabs(bdx * ady)) * std::fabs(cdz);
-  if (filter_usable(permanent)) {
+  if (!any_tiny(1e-90, adx, bdx, cdx, ady, bdy, cdy, adz, bdz, cdz) && filter_usable(permanent)) {
     double bound = (7.0 + 60.0 * kEps) * kEps * permanent;
     if (det > bound) return 1;
     if (-det > bound) return -1;
@@ -69,7 +77,7 @@ int incircle(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
   double permanent = (std::fabs(bdx * cdy) + std::fabs(cdx * bdy)) * alift +
                      (std::fabs(cdx * ady) + std::fabs(adx * cdy)) * blift +
                      (std::fabs(adx * bdy) + std::fabs(bdx * ady)) * clift;
-  if (filter_usable(permanent)) {
+  if (!any_tiny(1e-60, adx, bdx, cdx, ady, bdy, cdy) && filter_usable(permanent)) {
     double bound = (10.0 + 100.0 * kEps) * kEps * permanent;
     if (det > bound) return 1;
     if (-det > bound) return -1;

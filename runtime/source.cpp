@@ -7,8 +7,10 @@ namespace sdl {
 SourceFile::SourceFile(std::string name, std::string text)
     : name_(std::move(name)), text_(std::move(text)) {
   line_starts_.push_back(0);
-  for (std::uint32_t i = 0; i < text_.size(); ++i)
-    if (text_[i] == '\n') line_starts_.push_back(i + 1);
+  // Offsets are 32-bit: the driver refuses larger files before they get here.
+  const std::size_t n = std::min<std::size_t>(text_.size(), 0xFFFFFFFFu);
+  for (std::size_t i = 0; i < n; ++i)
+    if (text_[i] == '\n') line_starts_.push_back(static_cast<std::uint32_t>(i + 1));
 }
 
 LineCol SourceFile::line_col(std::uint32_t offset) const {

@@ -143,8 +143,8 @@ TEST_CASE("cap-ends caps only the ends that links leave open", "[passes][cap]") 
         unit.stack.sections[0].contours[1].points[i];
   add_section(unit, "S1", {ring3(24, 1, 0.1)});
   add_section(unit, "S2", {ring3(18, 2, 0.1)});
-  unit.stack.links.push_back({0, {0}, {0}, 0});
-  unit.stack.links.push_back({1, {0}, {0}, 0});
+  unit.stack.links.push_back({0, {0}, {0}, 0, {}, {}});
+  unit.stack.links.push_back({1, {0}, {0}, 0, {}, {}});
   DiagnosticEngine diags;
   run_cap_ends(unit, CompileOptions{}, diags);
   CHECK(diags.diagnostics().empty());

@@ -63,9 +63,9 @@ Unit make_unit(const Rotation& rot = {}) {
   add_circle(s, 0, 5, 0.3, {3, 0, 0}, 0, 1, rot);
   add_circle(s, 0, 6, 0.3, {4, 0, 0}, 0, 1, rot);
   add_circle(s, 1, 7, 0.5, {3.5, 0, 0}, 1, 1, rot);
-  s.links.push_back({0, {0}, {0}, 0});
-  s.links.push_back({0, {1, 2}, {1}, 1});  // composite: skipped here
-  s.links.push_back({1, {0}, {0}, 0});
+  s.links.push_back({0, {0}, {0}, 0, {}, {}});
+  s.links.push_back({0, {1, 2}, {1}, 1, {}, {}});  // composite: skipped here
+  s.links.push_back({1, {0}, {0}, 0, {}, {}});
   return u;
 }
 
@@ -132,7 +132,7 @@ TEST_CASE("tile-contours output does not depend on the thread count", "[tile-con
     for (std::uint32_t k = 0; k < sections; ++k) {
       add_circle(s, k, 20 + static_cast<int>(k * 7 % 23), 1 + 0.1 * std::sin(k), {0.05 * k, 0, 0},
                  0.5 * k, 0, {});
-      if (k > 0) s.links.push_back({k - 1, {0}, {0}, 0});
+      if (k > 0) s.links.push_back({k - 1, {0}, {0}, 0, {}, {}});
     }
     return u;
   };

@@ -4,7 +4,7 @@
 Shares no code with sdlc's C++ readers, so a test that runs both on sdlc's
 output catches a writer and reader that agree on the same mistake.
 
-    meshread.py FILE [--check]
+    meshread.py FILE [--check]      (FILE may be - for standard input)
 
 prints `vertices N faces M`. With --check it also verifies that every face
 index is in range and every undirected edge is used by exactly two faces that
@@ -202,8 +202,11 @@ def main(argv):
                         help="verify indices and that the surface is closed and oriented")
     args = parser.parse_args(argv)
     try:
-        with open(args.file, "rb") as f:
-            data = f.read()
+        if args.file == "-":
+            data = sys.stdin.buffer.read()
+        else:
+            with open(args.file, "rb") as f:
+                data = f.read()
         if data.startswith(b"ply"):
             vertex_count, faces = read_ply(data)
         else:

@@ -1,0 +1,25 @@
+#include "runtime/mesh.hpp"
+
+namespace sdl {
+
+Mesh compact_mesh(const Mesh& mesh) {
+  constexpr std::uint32_t unused = 0xFFFFFFFFu;
+  std::vector<std::uint32_t> remap(mesh.positions.size(), unused);
+  for (const auto& t : mesh.triangles)
+    for (auto v : t)
+      if (v < remap.size()) remap[v] = 0;
+  Mesh out;
+  out.tube_names = mesh.tube_names;
+  for (std::uint32_t v = 0; v < remap.size(); ++v)
+    if (remap[v] != unused) remap[v] = out.add_vertex(mesh.positions[v], mesh.origins[v], mesh.added[v] != 0);
+  out.triangles.reserve(mesh.triangles.size());
+  out.triangle_origins = mesh.triangle_origins;
+  for (const auto& t : mesh.triangles) {
+    Triangle r = t;
+    for (auto& v : r) v = v < remap.size() ? remap[v] : v;
+    out.triangles.push_back(r);
+  }
+  return out;
+}
+
+}  // namespace sdl
