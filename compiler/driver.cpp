@@ -110,19 +110,44 @@ struct LoadedFile {
   Unit unit;
 };
 
-bool load(const std::string& path, std::istream& in, DiagnosticEngine& diags, LoadedFile& lf) {
+constexpr std::size_t kMaxInput = 0xFFFFFFFEull;  // offsets are 32-bit
+
+bool load(const std::string& path, std::istream& in, DiagnosticEngine& diags, LoadedFile& lf,
+          std::size_t max_bytes = kMaxInput) {
   std::string error;
   auto text = read_input(path, in, error);
   if (!text) {
     diags.report(DiagKind::IoError, SourceRange{}, "{}", error);
     return false;
   }
-  if (text->size() >= 0xFFFFFFFFull) {
-    diags.report(DiagKind::InputTooLarge, SourceRange{}, "'{}' is {} bytes; sdlc reads files below 4 GiB", path,
-                 text->size());
+  if (text->size() > std::min(max_bytes, kMaxInput)) {
+    diags.report(DiagKind::InputTooLarge, SourceRange{}, "'{}' is {} bytes; the limit is {} bytes", path,
+                 text->size(), std::min(max_bytes, kMaxInput));
     return false;
   }
   lf.source = std::make_unique<SourceFile>(path == "-" ? "<stdin>" : path, std::move(*text));
+  lf.unit.source = lf.source.get();
+  lf.unit.ast = parse_sdl(*lf.source, diags);
+  return true;
+}
+
+// A file from another tool: import one structure, then parse the SDL the
+// importer wrote, so every later diagnostic points into that text.
+bool load_imported(const std::string& path, const std::string& roi, DiagnosticEngine& diags, LoadedFile& lf) {
+  ImportOptions options;
+  options.select = roi;
+  auto structures = import_contours(path, ImportFormat::Auto, options, diags);
+  if (!structures) return false;
+  if (structures->size() != 1) {
+    std::string names;
+    for (const auto& s : *structures) names += (names.empty() ? "" : ", ") + ("'" + s.name + "'");
+    diags.report(DiagKind::ImportError, SourceRange{},
+                 "'{}' holds {} structures ({}); choose one with --roi NAME", path, structures->size(), names);
+    return false;
+  }
+  const auto& s = structures->front();
+  std::string text = render_imported(s, [](const ast::File& f) { return print_sdl(f); });
+  lf.source = std::make_unique<SourceFile>(path + "#" + s.name, std::move(text));
   lf.unit.source = lf.source.get();
   lf.unit.ast = parse_sdl(*lf.source, diags);
   return true;
@@ -135,7 +160,9 @@ int run_lint(std::vector<std::string> args, std::istream& in, std::ostream& out,
   if (!take_warning_flags(args, common, err)) return 2;
   CLI::App app{"sdlc lint: check SDL files and report every problem", "sdlc lint"};
   std::vector<std::string> files;
+  std::size_t max_bytes = kMaxInput;
   add_common(app, common);
+  app.add_option("--max-input-bytes", max_bytes, "refuse inputs larger than this (default and most: 4 GiB - 2)");
   app.add_option("files", files, "SDL files ('-' for standard input)")->required();
   try {
     std::reverse(args.begin(), args.end());
@@ -148,7 +175,7 @@ int run_lint(std::vector<std::string> args, std::istream& in, std::ostream& out,
   std::vector<LoadedFile> loaded(files.size());
   for (std::size_t i = 0; i < files.size(); ++i) {
     std::size_t before = diags.error_count();
-    if (!load(files[i], in, diags, loaded[i])) continue;
+    if (!load(files[i], in, diags, loaded[i], max_bytes)) continue;
     if (diags.error_count() == before) run_check(loaded[i].unit, CompileOptions{}, diags);
   }
   flush_diagnostics(diags, common, err);
@@ -242,7 +269,10 @@ int run_check_mesh(std::vector<std::string> args, std::istream& in, std::ostream
   opt.allow_added_vertices = true;  // a file carries no vertex origins
   auto report = check_mesh(*mesh, opt);
   out << format_report(report);
-  return report.ok() ? 0 : 1;
+  if (report.ok()) return 0;
+  err << (file == "-" ? "<stdin>" : file) << ": error: the mesh fails the mesh check (" << report.problems.size()
+      << (report.problems.size() == 1 ? " problem" : " problems") << ") [mesh-invalid]\n";
+  return 1;
 }
 
 // ---------------------------------------------------------------- compile
@@ -280,7 +310,8 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
              "--search=fixed-start runs one O(mn) search from the closest pair of points (faster, may be worse).\n"
              "Warnings: -W<code> enables, -Wno-<code> disables, -Werror makes them errors (sdlc --list-diagnostics).");
   std::string input, output, emit, metric = "area", search = "exact", caps = "flat", stop_after;
-  std::string ply_encoding = "binary", canyon_score = "delaunay";
+  std::string ply_encoding = "binary", canyon_score = "delaunay", roi;
+  std::size_t max_bytes = kMaxInput;
   std::vector<std::string> dump_after;
   bool verify_each = false, stats = false, ply_float = false, obj_normals = false, version = false;
   bool list_passes = false, list_diags = false;
@@ -288,6 +319,9 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
   add_common(app, common);
   app.add_option("input", input, "SDL file to compile ('-' for standard input)");
   app.add_option("-o,--output", output, "output file ('-' for standard output; format from the extension)");
+  app.add_option("--roi,--object", roi,
+                 "with an input from another tool (.dcm, .ser, .jser, .json, .csv): the structure to compile");
+  app.add_option("--max-input-bytes", max_bytes, "refuse inputs larger than this (default and most: 4 GiB - 2)");
   app.add_option("--emit", emit, "output kind: ply, obj, sdl (annotated SDL), ir (IR dump), none")
       ->check(CLI::IsMember({"ply", "obj", "sdl", "ir", "none"}));
   app.add_option("--metric", metric, "tiling cost: area (default, minimum surface area), span (minimum span "
@@ -381,7 +415,8 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
 
   LoadedFile lf;
   std::size_t before = diags.error_count();
-  if (load(input, in, diags, lf) && diags.error_count() == before) {
+  bool loaded = is_import_path(input) ? load_imported(input, roi, diags, lf) : load(input, in, diags, lf, max_bytes);
+  if (loaded && diags.error_count() == before) {
     // The annotated-SDL back end needs only the front end's checks.
     if (emit == "sdl" && stop_after.empty()) pipe.stop_after = "check";
     run_pipeline(lf.unit, copt, pipe, diags, err);

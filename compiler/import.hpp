@@ -42,6 +42,13 @@ std::optional<std::vector<ImportedStructure>> import_contours(const std::string&
                                                               const ImportOptions& options,
                                                               DiagnosticEngine& diags);
 
+// The SDL text of one imported structure: its `%` header, then print(file).
+std::string render_imported(const ImportedStructure& s, const std::function<std::string(const ast::File&)>& print);
+
+// True when the path names a file sdlc imports rather than parses as SDL
+// (by extension: .dcm .ser .jser .json .csv).
+bool is_import_path(const std::string& path);
+
 // `sdlc import FILE [-o OUT] [--roi NAME | --object NAME] [--list] [--format=F]`.
 // `print` turns a syntax tree into SDL text (the driver passes print_sdl).
 // Returns the exit status: 0 ok, 1 errors reported, 2 bad command line.

@@ -44,14 +44,6 @@ void list(std::ostream& out, const std::string& file, const std::vector<Imported
                        s.units.empty() ? "-" : s.units);
 }
 
-std::string render(const ImportedStructure& s, const std::function<std::string(const ast::File&)>& print) {
-  std::string text;
-  for (const auto& line : s.header) text += "% " + line + "\n";
-  text += fmt::format("% {} sections, {} contours, {} points\n", s.sections, s.contours, s.points);
-  text += print(s.file);
-  return text;
-}
-
 // Writes every output to its temporary file, then renames them all; on a
 // failure removes what it made and says why.
 bool write_all(std::vector<Output>& outs, std::ostream& out, std::string& error) {
@@ -182,7 +174,7 @@ int run_import_command(std::vector<std::string> args, std::istream& /*in*/, std:
         path = output;
       if (path == "-" || taken.insert(path).second) break;
     }
-    outs.push_back(Output{path, render(s, print), {}});
+    outs.push_back(Output{path, render_imported(s, print), {}});
   }
   if (to_dir && !fs::is_directory(output, ec)) {
     fs::create_directories(output, ec);
@@ -196,6 +188,24 @@ int run_import_command(std::vector<std::string> args, std::istream& /*in*/, std:
   if (!write_all(outs, out, error)) diags.report(DiagKind::IoError, SourceRange{}, "{}", error);
   flush(diags, err);
   return diags.has_errors() ? 1 : 0;
+}
+
+std::string render_imported(const ImportedStructure& s, const std::function<std::string(const ast::File&)>& print) {
+  std::string text;
+  for (const auto& line : s.header) text += "% " + line + "\n";
+  text += fmt::format("% {} sections, {} contours, {} points\n", s.sections, s.contours, s.points);
+  text += print(s.file);
+  return text;
+}
+
+}  // namespace sdl
+
+namespace sdl {
+
+bool is_import_path(const std::string& path) {
+  auto ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext == ".dcm" || ext == ".ser" || ext == ".jser" || ext == ".json" || ext == ".csv";
 }
 
 }  // namespace sdl

@@ -155,7 +155,10 @@ Result import_reconstruct(const std::string& input, const ImportOptions& options
   double z = 0;
   long long prev = 0;
   bool first = true;
-  for (const auto& [index, file] : files) {
+  for (const auto& entry : files) {
+    // Named, not structured bindings: clang 14 cannot capture those in lambdas.
+    const auto index = entry.first;
+    const auto& file = entry.second;
     if (rep.stop()) break;
     std::string leaf = file.filename().string();
     Reporter srep(diags, file.string());

@@ -1,12 +1,17 @@
-// libFuzzer target for the SDL front end. Any input: parse must not crash,
-// hang or throw. An input without errors must obey both printing laws:
-// print(parse(print(f))) == print(f) and equivalent(parse(print(f)), f).
+// libFuzzer target for the SDL front end and the compiler behind it. Any
+// input: parse must not crash, hang or throw. An input without errors must
+// obey both printing laws, print(parse(print(f))) == print(f) and
+// equivalent(parse(print(f)), f); then the checker and (for small inputs)
+// every pass up to the mesh checker must run without crashing.
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
 
+#include <sstream>
+
+#include "compiler/pipeline.hpp"
 #include "grammar/ast.hpp"
 #include "grammar/parser.hpp"
 #include "grammar/printer.hpp"
@@ -36,5 +41,19 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (diags2.has_errors()) violation("printed text parses", printed);
   if (!sdl::ast::equivalent(reparsed, file)) violation("equivalent(parse(print(f)), f)", printed);
   if (sdl::print_sdl(reparsed) != printed) violation("print(parse(print(f))) == print(f)", printed);
+
+  sdl::Unit unit;
+  unit.source = &source;
+  unit.ast = std::move(file);
+  sdl::CompileOptions options;
+  options.threads = 1;
+  options.verify_each = true;
+  sdl::DiagnosticEngine diags3(sdl::DiagnosticOptions{.error_limit = 0});
+  sdl::PipelineOptions pipeline;
+  if (size > 4096) pipeline.stop_after = "check";  // keep each run fast
+  std::ostringstream dump;
+  sdl::run_pipeline(unit, options, pipeline, diags3, dump);
+  for (const auto& d : diags3.diagnostics())
+    if (d.message.rfind("internal error", 0) == 0) violation("the IR stays valid after every pass", printed);
   return 0;
 }

@@ -61,6 +61,19 @@ void run_link_contours(Unit& unit, const CompileOptions&, DiagnosticEngine& diag
   UnionFind tubes(base[nsec]);
   std::vector<std::uint8_t> linked(base[nsec], 0);
 
+  bool holes = false;
+  for (const auto& sec : stack.sections)
+    for (const auto& c : sec.contours)
+      if (c.depth > 0) {
+        const auto& outer = sec.contours[static_cast<std::size_t>(c.parent)];
+        diags.report(DiagKind::NotImplemented, c.name_range,
+                     "{}/{} lies inside {}/{}: contours with holes cannot be compiled yet", sec.name, c.name,
+                     sec.name, outer.name)
+            .note(outer.name_range, "{}/{} declared here", sec.name, outer.name);
+        holes = true;
+      }
+  if (holes) return;
+
   for (std::uint32_t k = 0; k + 1 < nsec; ++k) {
     const auto& lo = stack.sections[k];
     const auto& hi = stack.sections[k + 1];
@@ -124,6 +137,8 @@ void run_link_contours(Unit& unit, const CompileOptions&, DiagnosticEngine& diag
       stack.links.push_back(std::move(link));
     }
   }
+
+  if (diags.has_errors()) return;  // an ambiguous link leaves no tubes to number
 
   // Number tubes in order of first appearance; a name used by two tubes
   // (a tube that ends and a later one that starts) gets a suffix.

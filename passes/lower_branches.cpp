@@ -158,6 +158,19 @@ bool segments_cross(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
   return o1 * o2 < 0 && o3 * o4 < 0;
 }
 
+// Crossing or touching (collinear overlap included), for segments that share
+// no endpoint.
+bool segments_meet(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
+  int o1 = orient2d(a, b, c), o2 = orient2d(a, b, d), o3 = orient2d(c, d, a), o4 = orient2d(c, d, b);
+  if (o1 == 0 && o2 == 0) {
+    auto overlap = [](double p, double q, double r, double t) {
+      return std::max(std::min(p, q), std::min(r, t)) <= std::min(std::max(p, q), std::max(r, t));
+    };
+    return overlap(a.x, b.x, c.x, d.x) && overlap(a.y, b.y, c.y, d.y);
+  }
+  return o1 * o2 <= 0 && o3 * o4 <= 0;
+}
+
 struct Builder {
   Unit& unit;
   DiagnosticEngine& diags;
@@ -224,10 +237,20 @@ struct Builder {
       for (auto c : group) {
         const auto n = static_cast<std::uint32_t>(sec.contours[c].points.size());
         for (std::uint32_t i = 0; i < n && !bad; ++i) {
-          if (segments_cross(p, q, P(c, i), P(c, (i + 1) % n))) {
+          std::uint32_t j = (i + 1) % n;
+          // Edges at the bridge's own ends meet it there by construction.
+          bool at_a = c == b.a && (i == b.a_point || j == b.a_point);
+          bool at_b = c == b.b && (i == b.b_point || j == b.b_point);
+          if (at_a || at_b) continue;
+          if (segments_meet(p, q, P(c, i), P(c, j))) {
+            // Point numbers as written in the file, not after normalisation.
+            auto written = [&](std::uint32_t contour, std::uint32_t point) {
+              return sec.contours[contour].file_index[point];
+            };
             diags.report(DiagKind::InvalidBridge, b.range,
                          "the bridge from {} point {} to {} point {} crosses edge {}-{} of {}", label(sec, b.a),
-                         b.a_point, label(sec, b.b), b.b_point, i, (i + 1) % n, label(sec, c));
+                         written(b.a, b.a_point), label(sec, b.b), written(b.b, b.b_point), written(c, i),
+                         written(c, j), label(sec, c));
             bad = true;
           }
         }

@@ -25,6 +25,24 @@ void reverse_contour(ir::Contour& c, std::vector<ir::Bridge>& bridges, std::uint
   }
 }
 
+// Nesting depth by containment (even/odd: odd depth is a hole); the parent
+// is the innermost enclosing contour.
+void assign_nesting(ir::Section& sec, const std::vector<std::vector<Vec2>>& rings) {
+  const auto n = sec.contours.size();
+  std::vector<double> area(n);
+  for (std::size_t i = 0; i < n; ++i) area[i] = signed_area(rings[i]);
+  for (std::size_t i = 0; i < n; ++i) {
+    auto& c = sec.contours[i];
+    c.depth = 0;
+    c.parent = -1;
+    for (std::size_t j = 0; j < n; ++j) {
+      if (i == j || area[j] <= area[i] || !ring_inside(rings[i], rings[j])) continue;
+      ++c.depth;
+      if (c.parent < 0 || area[j] < area[static_cast<std::size_t>(c.parent)]) c.parent = static_cast<int>(j);
+    }
+  }
+}
+
 }  // namespace
 
 void run_normalize(Unit& unit, const CompileOptions&, DiagnosticEngine&) {
@@ -58,13 +76,19 @@ void run_normalize(Unit& unit, const CompileOptions&, DiagnosticEngine&) {
       pl.normal = -pl.normal;
       std::swap(pl.u, pl.v);  // keeps cross(u, v) == normal
     }
+    std::vector<std::vector<Vec2>> rings;
     for (std::uint32_t i = 0; i < sec.contours.size(); ++i) {
       auto& c = sec.contours[i];
-      if (signed_area(project(pl, c.points)) < 0) reverse_contour(c, sec.bridges, i);
+      rings.push_back(project(pl, c.points));
+      if (signed_area(rings.back()) < 0) {
+        reverse_contour(c, sec.bridges, i);
+        std::reverse(rings.back().begin(), rings.back().end());
+      }
       c.first_vertex = static_cast<std::uint32_t>(stack.mesh.positions.size());
       for (std::size_t j = 0; j < c.points.size(); ++j)
         stack.mesh.add_vertex(c.points[j], VertexOrigin{k, i, c.file_index[j]});
     }
+    assign_nesting(sec, rings);
   }
 }
 

@@ -18,7 +18,7 @@ std::string_view severity_name(Severity s) {
 
 const std::vector<DiagKindInfo>& all_diag_kinds() {
   static const std::vector<DiagKindInfo> table = {
-#define DIAG(id, code, severity, summary) {DiagKind::id, code, Severity::severity, summary},
+#define DIAG(id, code, severity, summary) {DiagKind::id, #id, code, Severity::severity, summary},
 #include "runtime/diagnostics.def"
 #undef DIAG
   };

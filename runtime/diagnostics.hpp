@@ -27,6 +27,7 @@ enum class DiagKind : std::uint16_t {
 
 struct DiagKindInfo {
   DiagKind kind;
+  std::string_view id;  // the enumerator's name, e.g. "CountMismatch"
   std::string_view code;
   Severity default_severity;
   std::string_view summary;

@@ -578,7 +578,7 @@ std::string format_report(const MeshReport& r) {
   s += fmt::format("mesh: {} vertices, {} triangles, {} edges\n", r.vertices, r.triangles, r.edges);
   s += fmt::format("  unused vertices {}, added vertices {}, invalid triangles {}\n", r.unused_vertices,
                    r.added_vertices, r.invalid_triangles);
-  s += fmt::format("  boundary edges {} in {} loops\n", r.boundary_edges, r.boundary_loops);
+  s += fmt::format("  boundary edges {} in {}\n", r.boundary_edges, plural(r.boundary_loops, "loop", "loops"));
   s += fmt::format("  non-manifold edges {}, non-manifold vertices {}, misoriented edges {}\n",
                    r.nonmanifold_edges, r.nonmanifold_vertices, r.misoriented_edges);
   s += fmt::format("  degenerate triangles {}, self-intersecting pairs {}\n", r.degenerate_triangles,

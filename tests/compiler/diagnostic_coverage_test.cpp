@@ -1,8 +1,10 @@
 // Every diagnostic kind in runtime/diagnostics.def must be exercised by a
-// test: its `[code]` must appear in a golden expectation or in an assertion
-// of a C++ test. A new kind without a test fails here.
+// test: its `[code]` must appear in a golden expectation or a C++ test's
+// expected text, or a C++ test must name `DiagKind::Id` (tests that check the
+// engine's diagnostics by kind). A new kind without a test fails here.
 #include <catch2/catch.hpp>
 #include <filesystem>
+#include <cctype>
 #include <set>
 
 #include "runtime/diagnostics.hpp"
@@ -21,8 +23,14 @@ TEST_CASE("every diagnostic kind is exercised by some test", "[diagnostics]") {
   }
   std::vector<std::string> untested;
   for (const auto& k : all_diag_kinds()) {
-    std::string needle = "[" + std::string(k.code) + "]";
-    if (corpus.find(needle) == std::string::npos) untested.push_back(std::string(k.code));
+    std::string code = "[" + std::string(k.code) + "]";
+    std::string id = "DiagKind::" + std::string(k.id);
+    bool used = corpus.find(code) != std::string::npos;
+    for (std::size_t at = corpus.find(id); !used && at != std::string::npos; at = corpus.find(id, at + 1)) {
+      char next = at + id.size() < corpus.size() ? corpus[at + id.size()] : ' ';
+      used = !std::isalnum(static_cast<unsigned char>(next));  // not a longer name
+    }
+    if (!used) untested.push_back(std::string(k.code));
   }
   INFO("kinds exercised by no test: " << [&] {
     std::string s;

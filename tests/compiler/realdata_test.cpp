@@ -1,0 +1,80 @@
+// Real contours drawn by other people's tools (../shared/realdata): every
+// structure of the RT structure set compiles straight from the DICOM file
+// into a mesh that passes the checker, and its enclosed volume agrees with
+// the trapezoid estimate over its sections.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <map>
+#include <regex>
+
+#include "compiler/import.hpp"
+#include "runtime/polygon.hpp"
+#include "tests/support.hpp"
+
+using namespace sdl;
+
+namespace {
+
+const std::string kRtStruct = "realdata/RS.1.2.246.352.71.4.2088656855.2404649.20110920153449.dcm";
+
+// Sum over consecutive sections of the mean of their contour areas times
+// their spacing (holes subtracted by nesting depth).
+double trapezoid_volume(const ast::File& f) {
+  std::vector<std::pair<double, double>> z_area;
+  for (const auto& s : f.sections) {
+    std::vector<std::vector<Vec3>> rings;
+    std::vector<Vec3> all;
+    for (const auto& c : s.contours) {
+      std::vector<Vec3> r;
+      for (const auto& p : c.points) r.push_back({p.x, p.y, p.z});
+      all.insert(all.end(), r.begin(), r.end());
+      rings.push_back(std::move(r));
+    }
+    auto plane = fit_plane(all).plane;
+    double area = 0;
+    std::vector<std::vector<Vec2>> flat;
+    for (auto& r : rings) flat.push_back(project(plane, r));
+    for (std::size_t i = 0; i < flat.size(); ++i) {
+      int depth = 0;
+      for (std::size_t j = 0; j < flat.size(); ++j)
+        if (i != j && ring_inside(flat[i], flat[j])) ++depth;
+      area += (depth % 2 ? -1 : 1) * std::fabs(signed_area(flat[i]));
+    }
+    z_area.push_back({all.front().z, area});
+  }
+  double v = 0;
+  for (std::size_t k = 0; k + 1 < z_area.size(); ++k)
+    v += 0.5 * (z_area[k].second + z_area[k + 1].second) * std::fabs(z_area[k + 1].first - z_area[k].first);
+  return v;
+}
+
+double reported(const std::string& report, const std::string& what) {
+  std::smatch m;
+  std::regex re("geometry: area ([0-9.e+-]+), volume ([0-9.e+-]+)");
+  REQUIRE(std::regex_search(report, m, re));
+  return std::stod(m[what == "area" ? 1 : 2].str());
+}
+
+}  // namespace
+
+TEST_CASE("every RTSTRUCT structure compiles from the DICOM file into a checked mesh", "[realdata][rtstruct]") {
+  const std::string path = test::shared(kRtStruct);
+  DiagnosticEngine diags;
+  auto structures = import_contours(path, ImportFormat::Auto, {}, diags);
+  REQUIRE(structures);
+  REQUIRE(structures->size() == 6);
+  TempDir dir;
+  for (const auto& s : *structures) {
+    INFO("structure " << s.name);
+    auto out = (dir.path / "mesh.ply").string();
+    auto r = run_sdlc({path, "--roi", s.name, "-o", out, "--stats"});
+    CHECK(r.code == 0);
+    CHECK_THAT(r.out, Catch::Contains("mesh check: ok"));
+    CHECK_THAT(r.out, Catch::Contains("genus 0"));
+    if (s.sections >= 5) {
+      double expected = trapezoid_volume(s.file);
+      double got = reported(r.out, "volume");
+      CHECK(std::fabs(got - expected) <= 0.05 * expected);
+    }
+  }
+}
