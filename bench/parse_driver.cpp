@@ -23,6 +23,7 @@
 #include <fmt/format.h>
 
 #include "grammar/parser.hpp"
+#include "passes/pass.hpp"
 
 namespace {
 
@@ -107,11 +108,13 @@ int main(int argc, char** argv) {
   std::vector<double> seconds, cpu_seconds;
   std::size_t points_parsed = 0;
   double ast_peak = 0;
+  sdl::ast::File file;
   for (int r = 0; r < runs; ++r) {
     sdl::DiagnosticEngine diags;
+    file = {};
     auto t0 = std::chrono::steady_clock::now();
     double c0 = thread_cpu_seconds();
-    sdl::ast::File file = sdl::parse_sdl(source, diags);
+    file = sdl::parse_sdl(source, diags);
     double c1 = thread_cpu_seconds();
     auto t1 = std::chrono::steady_clock::now();
     seconds.push_back(std::chrono::duration<double>(t1 - t0).count());
@@ -125,6 +128,25 @@ int main(int argc, char** argv) {
     for (const auto& s : file.sections)
       for (const auto& c : s.contours) points_parsed += c.points.size();
   }
+  // The checker over the same tree: counts, names, polygons, planarity,
+  // self-intersections, nesting, section order.
+  std::vector<double> check_seconds, check_cpu;
+  std::size_t findings = 0;
+  sdl::Unit unit;
+  unit.source = &source;
+  unit.ast = std::move(file);
+  for (int r = 0; r < runs; ++r) {
+    sdl::DiagnosticEngine diags;
+    auto t0 = std::chrono::steady_clock::now();
+    double c0 = thread_cpu_seconds();
+    sdl::run_check(unit, sdl::CompileOptions{}, diags);
+    check_cpu.push_back(thread_cpu_seconds() - c0);
+    auto t1 = std::chrono::steady_clock::now();
+    check_seconds.push_back(std::chrono::duration<double>(t1 - t0).count());
+    findings = diags.diagnostics().size();
+  }
+  std::sort(check_seconds.begin(), check_seconds.end());
+  std::sort(check_cpu.begin(), check_cpu.end());
   std::sort(seconds.begin(), seconds.end());
   std::sort(cpu_seconds.begin(), cpu_seconds.end());
   const double mb = size / 1e6;
@@ -134,6 +156,10 @@ int main(int argc, char** argv) {
              mb / seconds.front(), mb / seconds[seconds.size() / 2], runs, seconds.front());
   fmt::print("parse CPU:   best {:.1f} MB/s, median {:.1f} MB/s of thread CPU time\n", mb / cpu_seconds.front(),
              mb / cpu_seconds[cpu_seconds.size() / 2]);
+  fmt::print("check:       best {:.1f} MB/s, median {:.1f} MB/s wall clock (best {:.3f} s, {} diagnostics)\n",
+             mb / check_seconds.front(), mb / check_seconds[check_seconds.size() / 2], check_seconds.front(),
+             findings);
+  fmt::print("check CPU:   best {:.1f} MB/s of thread CPU time\n", mb / check_cpu.front());
   fmt::print("peak RSS:    {:.1f} MB = {:.2f}x the file (whole process: text, tree, runtime)\n", peak / 1e6,
              peak / size);
   fmt::print("tree alone:  {:.1f} MB = {:.2f}x the file (RSS growth while the tree is alive)\n", ast_peak / 1e6,
