@@ -8,6 +8,7 @@
 #include "runtime/tiling.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -106,6 +107,12 @@ void prefix_sum(const double* c, double* S, int n) {
   }
 }
 
+double max_abs(const double* v, int n) {
+  double m = 0;
+  for (int i = 0; i < n; ++i) m = std::max(m, std::abs(v[i]));
+  return m;
+}
+
 // Buffers reused by every search on this thread: the tables are large and
 // would otherwise be allocated and faulted in on each call.
 struct Workspace {
@@ -160,16 +167,21 @@ class Grid {
     int a = 0, r = 0;
   };
 
-  // Shortest path from src (reached at cost d0) to dst among the paths of
-  // start k weakly right of `lo` and left of `hi`. Writes the path's last
-  // column of rows src.r .. dst.r - 1 to right[]. O(cells in the band).
-  double sweep(int k, Vertex src, double d0, Vertex dst, Path lo, Path hi, int* right) {
+  // Shortest path from src (reached at cost d0) to dst among the paths with a
+  // start in [klo, khi] weakly right of `lo` and left of `hi`. Writes the
+  // path's last column of rows src.r .. dst.r - 1 to right[]. With `open_end`
+  // the path may end anywhere in row dst.r (a column in [klo + M, khi + M]):
+  // returns the minimum of D - S(dst.r, .) + S(dst.r, M) there and writes the
+  // chosen end column to right[dst.r]. O(cells in the band).
+  double sweep(int klo, int khi, Vertex src, double d0, Vertex dst, bool open_end, Path lo, Path hi, int* right) {
     const int M = M_;
     const std::size_t bstride = 2 * static_cast<std::size_t>(M) + 1;
-    auto first = [&](int r) { return lo.right ? std::max(k, lo.left(r)) : k; };
-    auto last = [&](int r) { return r == dst.r ? dst.a : hi.right ? std::min(k + M, hi.right[r]) : k + M; };
+    auto first = [&](int r) { return lo.right ? std::max(klo, lo.left(r)) : klo; };
+    auto last = [&](int r) {
+      return r == dst.r && !open_end ? dst.a : hi.right ? std::min(khi + M, hi.right[r]) : khi + M;
+    };
     double* D = ws_.D.data();
-    std::fill(D + src.a, D + dst.a + 1, kInf);
+    std::fill(D + src.a, D + last(dst.r) + 1, kInf);
     {
       std::uint8_t* bp = &ws_.bp[static_cast<std::size_t>(src.r) * bstride];
       const double base = d0 - S(src.r, src.a);
@@ -203,13 +215,27 @@ class Grid {
       }
     }
     int a = dst.a;
+    double result = D[dst.a];
+    if (open_end) {
+      result = kInf;
+      for (int b = std::max(first(dst.r), klo + M), e = last(dst.r); b <= e; ++b) {
+        const double v = D[b] - S(dst.r, b);
+        if (v < result) result = v, a = b;
+      }
+      result += S(dst.r, M);
+      right[dst.r] = a;
+    }
     for (int r = dst.r; r > src.r; --r) {
       const std::uint8_t* bp = &ws_.bp[static_cast<std::size_t>(r) * bstride];
       const int l = first(r);
       while (a > l && bp[a]) --a;
       right[r - 1] = a;
     }
-    return D[dst.a];
+    return result;
+  }
+
+  double sweep(int k, Vertex src, double d0, Vertex dst, Path lo, Path hi, int* right) {
+    return sweep(k, k, src, d0, dst, false, lo, hi, right);
   }
 
   // C[r] = cost of the path from its start to (right[r], r). O(N).
@@ -221,6 +247,16 @@ class Grid {
       C[r] = c;
     }
   }
+
+  // Running sum of row r at column a in [0, 2M].
+  double S(int r, int a) {
+    const double* s = row_sums(r);
+    return a <= M_ ? s[a] : s[a - M_] + s[M_];
+  }
+
+  // An upper bound on the sum of |arc cost| along any path: for the rounding
+  // margin of the bounds.
+  double magnitude() const { return magnitude_; }
 
   // Cost of path p from its start to its vertex (a, r), given its costs C.
   double cost_at(Path p, const double* C, Vertex v) { return C[v.r] - S(v.r, p.right[v.r]) + S(v.r, v.a); }
@@ -261,11 +297,6 @@ class Grid {
   double* row_sums(int r) { return &ws_.S[static_cast<std::size_t>(r) * (M_ + 1)]; }
   double* row_costs(int r) { return &ws_.R[static_cast<std::size_t>(r) * M_]; }
   int wrap(int a) const { return a < M_ ? a : a < 2 * M_ ? a - M_ : a - 2 * M_; }
-  // Running sum of row r at column a in [0, 2M].
-  double S(int r, int a) {
-    const double* s = row_sums(r);
-    return a <= M_ ? s[a] : s[a - M_] + s[M_];
-  }
   // k arrays of M doubles in ws.soa.
   double* soa(int k) {
     ws_.soa.resize(static_cast<std::size_t>(k) * M_);
@@ -286,6 +317,7 @@ class Grid {
       px[t] = x0.x, py[t] = x0.y, pz[t] = x0.z;
     }
     double* c = ws_.tmp.data();
+    double row_max = 0, arc_max = 0;
     for (int r = 0; r <= N_; ++r) {
       const Vec3 y = Y(r);
       for (int t = 0; t < M; ++t) {
@@ -296,6 +328,7 @@ class Grid {
       }
       sqrt_in_place(c, M);
       prefix_sum(c, row_sums(r), M);
+      row_max = std::max(row_max, row_sums(r)[M]);
       if (r == N_) break;
       const Vec3 y1 = Y(r + 1), f = y1 - y, g = cross(y, y1);
       double* rc = row_costs(r);
@@ -306,7 +339,9 @@ class Grid {
         rc[a] = 0.25 * (vx * vx + vy * vy + vz * vz);
       }
       sqrt_in_place(rc, M);
+      arc_max += max_abs(rc, M);
     }
+    magnitude_ = row_max + arc_max;
   }
 
   // Span length: an arc costs the span it ends on, |X_a - Y_r|; one row of
@@ -316,6 +351,7 @@ class Grid {
     double* b = soa(3);
     double *px = b, *py = b + M, *pz = b + 2 * M;
     for (int t = 0; t < M; ++t) px[t] = x_[t].x, py[t] = x_[t].y, pz[t] = x_[t].z;
+    double row_max = 0, arc_max = 0;
     for (int r = 0; r <= N_; ++r) {
       const Vec3 y = Y(r);
       double* d = r == 0 ? ws_.tmp.data() : row_costs(r - 1);
@@ -329,7 +365,10 @@ class Grid {
       for (int t = 0; t + 1 < M; ++t) s[t + 1] = d[t + 1];
       s[M] = d[0];
       prefix_sum(s + 1, s, M);  // in place: reads s[i + 1] before writing it
+      row_max = std::max(row_max, s[M]);
+      if (r > 0) arc_max += max_abs(d, M);
     }
+    magnitude_ = row_max + arc_max;
   }
 
   // Volume: minus the signed volume with the reference point o, a linear
@@ -345,15 +384,23 @@ class Grid {
       px[t] = w * x0.x, py[t] = w * x0.y, pz[t] = w * x0.z;
     }
     double* c = ws_.tmp.data();
+    double row_max = 0, arc_max = 0;
     for (int r = 0; r <= N_; ++r) {
       const Vec3 y = Y(r) - o;
-      for (int t = 0; t < M; ++t) c[t] = hx[t] * y.x + hy[t] * y.y + hz[t] * y.z;
+      double abs_sum = 0;
+      for (int t = 0; t < M; ++t) {
+        c[t] = hx[t] * y.x + hy[t] * y.y + hz[t] * y.z;
+        abs_sum += std::abs(c[t]);
+      }
+      row_max = std::max(row_max, abs_sum);
       prefix_sum(c, row_sums(r), M);
       if (r == N_) break;
       const Vec3 kk = cross(Y(r + 1) - o, y);
       double* rc = row_costs(r);
       for (int a = 0; a < M; ++a) rc[a] = px[a] * kk.x + py[a] * kk.y + pz[a] * kk.z;
+      arc_max += max_abs(rc, M);
     }
+    magnitude_ = row_max + arc_max;
   }
 
   Workspace& ws_;
@@ -362,20 +409,41 @@ class Grid {
   int M_, N_;
   bool transposed_;
   std::size_t shift_;
+  double magnitude_ = 0;
 };
 
 // Fuchs-Kedem-Uselton over starts 0..M-1. Every path between the paths of
 // lo and hi passes through every vertex those two share, and between the
 // first and the last shared vertex may follow lo (optimal between them), so
 // only the parts before and after are searched.
+//
+// Branch and bound (`bound`): before a range (lo, hi) of starts is split, one
+// sweep over its band finds a lower bound on every cycle in it, the shortest
+// path from any start in the range to any end, relaxed with the potential of
+// the seam row: a path from (a, 0) to (b + M, N) costs its arcs plus
+// S_0(a) - S_0(b), which is its cycle cost when a == b. A range whose bound
+// exceeds the best cycle so far (plus a rounding margin) holds no better
+// cycle and is skipped; when the relaxed optimum closes into a cycle (its
+// stretches along the seam row overlap) that cycle is optimal for the whole
+// range, which is then done. Similar contours usually end the search at the
+// first bound: two sweeps in all.
 class Exact {
  public:
-  Exact(Workspace& ws, Grid& g)
-      : g_(g), M_(g.M()), N_(g.N()), rows_(static_cast<std::size_t>(N_) + 1), paths_(ws.paths), costs_(ws.costs) {
-    int depth = 2;
-    while ((1 << (depth - 2)) < M_) ++depth;
+  Exact(Workspace& ws, Grid& g, bool bound)
+      : g_(g),
+        M_(g.M()),
+        N_(g.N()),
+        rows_(static_cast<std::size_t>(N_) + 1),
+        paths_(ws.paths),
+        costs_(ws.costs),
+        bound_(bound) {
+    int depth = kFirstDepth;
+    while ((1 << (depth - kFirstDepth)) < M_) ++depth;
     paths_.resize(static_cast<std::size_t>(depth + 2) * rows_);
     costs_.resize(paths_.size());
+    // Rounding: every figure compared is a sum along a path of at most
+    // 2M + N arcs, each step a few operations on values within 4x magnitude.
+    margin_ = 32.0 * (2.0 * M_ + N_ + 2) * std::numeric_limits<double>::epsilon() * g.magnitude();
   }
 
   double run() {
@@ -386,7 +454,7 @@ class Exact {
     consider(0, g_.sweep(0, {0, 0}, 0, {M_, N_}, none, none, p0), p0);
     for (std::size_t r = 0; r < rows_; ++r) pM[r] = p0[r] + M_;
     g_.path_costs({0, p0}, cost(0));  // slot 1 is only ever an upper bound: no costs
-    solve(0, M_, 0, 1, 3);
+    if (examine(0, M_, 0, 1).open) solve(0, M_, 0, 1, kFirstDepth);
     return best_cost_;
   }
 
@@ -394,8 +462,66 @@ class Exact {
   const int* best_right() { return path(2); }
 
  private:
+  // Slots: 0 start 0, 1 start M, 2 best so far, 3 scratch, then one per depth.
+  static constexpr int kScratch = 3, kFirstDepth = 4;
+
   int* path(int slot) { return &paths_[static_cast<std::size_t>(slot) * rows_]; }
   double* cost(int slot) { return &costs_[static_cast<std::size_t>(slot) * rows_]; }
+
+  // Rows r1..r2 where the paths of lo and hi share vertices; r1 > N: none.
+  void shared(Grid::Path plo, Grid::Path phi, int& r1, int& r2) const {
+    r1 = 0;
+    while (r1 <= N_ && phi.left(r1) > plo.right[r1]) ++r1;
+    r2 = N_;
+    if (r1 <= N_)
+      while (phi.left(r2) > plo.right[r2]) --r2;
+  }
+
+  struct Range {
+    bool open = true;  // neither skipped nor solved by its bound
+    double bound = -kInf;
+  };
+
+  // The bound of the starts strictly between lo and hi (paths in slots slo,
+  // shi); records the cycle when the relaxed optimum is one.
+  Range examine(int lo, int hi, int slo, int shi) {
+    Range out;
+    if (!bound_ || hi - lo < 3) return out;  // one start: bounding costs as much as solving
+    const Grid::Path plo{lo, path(slo)}, phi{hi, path(shi)};
+    int* pk = path(kScratch);
+    int r1, r2;
+    shared(plo, phi, r1, r2);
+    const int klo = lo + 1, khi = hi - 1;
+    const Grid::Vertex src{klo, 0};
+    const double d0 = g_.S(0, klo);  // the potential of the start
+    double c;
+    if (r1 > N_) {
+      c = g_.sweep(klo, khi, src, d0, {0, N_}, true, plo, phi, pk);
+    } else {
+      const Grid::Vertex v1{phi.left(r1), r1}, v2{plo.right[r2], r2};
+      c = g_.sweep(klo, khi, src, d0, v1, false, plo, phi, pk);
+      std::copy(plo.right + r1, plo.right + r2, pk + r1);
+      c += g_.cost_at(plo, cost(slo), v2) - g_.cost_at(plo, cost(slo), v1);
+      c = g_.sweep(klo, khi, v2, c, {0, N_}, true, plo, phi, pk);
+    }
+    out.bound = c;
+    if (c > best_cost_ + margin_) {
+      out.open = false;
+      ++stats_.pruned;
+      return out;
+    }
+    // The relaxed path leaves the seam row at column pk[0] and reaches it
+    // again at pk[N - 1] - M: a cycle if some start in range lies between.
+    const int s = std::max(klo, pk[N_ - 1] - M_);
+    if (s <= std::min(khi, pk[0])) {
+      pk[N_] = s + M_;
+      g_.path_costs({s, pk}, cost(kScratch));
+      consider(s, cost(kScratch)[N_], pk);
+      out.open = false;
+      ++stats_.closed;
+    }
+    return out;
+  }
 
   // Starts strictly between lo and hi, whose paths are in slots slo, shi.
   void solve(int lo, int hi, int slo, int shi, int depth) {
@@ -405,14 +531,12 @@ class Exact {
     int* pk = path(depth);
     pk[N_] = k + M_;
     // Shared vertices: in row r the paths overlap on [left of hi, right of lo].
-    int r1 = 0;
-    while (r1 <= N_ && phi.left(r1) > plo.right[r1]) ++r1;
+    int r1, r2;
+    shared(plo, phi, r1, r2);
     double c;
     if (r1 > N_) {
       c = g_.sweep(k, {k, 0}, 0, {k + M_, N_}, plo, phi, pk);
     } else {
-      int r2 = N_;
-      while (phi.left(r2) > plo.right[r2]) --r2;
       const Grid::Vertex v1{phi.left(r1), r1}, v2{plo.right[r2], r2};
       c = g_.sweep(k, {k, 0}, 0, v1, plo, phi, pk);
       std::copy(plo.right + r1, plo.right + r2, pk + r1);
@@ -421,8 +545,16 @@ class Exact {
     }
     g_.path_costs({k, pk}, cost(depth));
     consider(k, c, pk);
-    solve(lo, k, slo, depth, depth + 1);
-    solve(k, hi, depth, shi, depth + 1);
+    ++stats_.solved;
+    // Both halves bounded first, the more promising searched first.
+    Range left = examine(lo, k, slo, depth), right = examine(k, hi, depth, shi);
+    if (right.open && right.bound < left.bound) {
+      solve(k, hi, depth, shi, depth + 1);
+      if (left.open && left.bound <= best_cost_ + margin_) solve(lo, k, slo, depth, depth + 1);
+    } else {
+      if (left.open) solve(lo, k, slo, depth, depth + 1);
+      if (right.open && right.bound <= best_cost_ + margin_) solve(k, hi, depth, shi, depth + 1);
+    }
   }
 
   void consider(int k, double c, const int* right) {
@@ -436,11 +568,17 @@ class Exact {
   Grid& g_;
   int M_, N_;
   std::size_t rows_;
-  // Slot 0: start 0, 1: start M, 2: best so far, then one per depth.
   std::vector<int>& paths_;
   std::vector<double>& costs_;  // per slot: Grid::path_costs
+  bool bound_;
+  double margin_ = 0;
   double best_cost_ = kInf;
   int best_k_ = 0;
+
+ public:
+  struct Stats {
+    int solved = 0, pruned = 0, closed = 0;
+  } stats_;
 };
 
 }  // namespace
@@ -454,7 +592,7 @@ Tiling tile_contours(std::span<const Vec3> P, std::span<const Vec3> Q, const Til
 
   if (options.search == TilingSearch::Exact) {
     Grid g(ws, f, options.metric, transposed, 0);
-    Exact e(ws, g);
+    Exact e(ws, g, options.bound);
     out.cost = e.run();
     out.triangles = g.triangles(e.best_start(), e.best_right());
     return out;

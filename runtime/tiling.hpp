@@ -53,6 +53,10 @@ struct TilingOptions {
   // So the lateral offset and the sizes drop out, the stack spacing relative
   // to size stays. Without it the costing frame is the input itself.
   bool normalize = true;
+  // Exact only: branch and bound over the ranges of starts (see tiling.cpp).
+  // The same optimum either way (up to ties within rounding); off only to
+  // test that, or to measure it.
+  bool bound = true;
 };
 
 // Local triangle indices: 0..m-1 are points of P, m..m+n-1 points of Q.

@@ -220,6 +220,32 @@ TEST_CASE("exact tiling matches an all-starts DP on medium pairs", "[tiling]") {
   }
 }
 
+TEST_CASE("branch and bound never cuts the optimum", "[tiling]") {
+  // Medium and larger pairs, similar (the bound closes early) and dissimilar
+  // (deep recursion), both cut orientations: the same cost as the plain
+  // divide and conquer, and a tiling of that cost.
+  std::mt19937 rng(4242);
+  std::uniform_int_distribution<int> size(10, 160);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int trial = 0; trial < 150; ++trial) {
+    const int m = size(rng), n = trial % 3 == 0 ? m : size(rng);
+    const auto P = random_ring(rng, m, trial % 4 == 0, {0, 0, 0}, 1);
+    const double spacing = trial % 2 ? 0.05 : 0.8;
+    const auto Q = random_ring(rng, n, trial % 5 == 0, {0.2 * u(rng), 0.2 * u(rng), spacing}, 1 + 0.3 * u(rng));
+    const Frame f = frame(P, Q, true);
+    for (TilingMetric metric : kMetrics) {
+      INFO("trial " << trial << " m " << m << " n " << n << " metric " << metric_name(metric));
+      TilingOptions opt{metric, TilingSearch::Exact, true};
+      const Tiling bounded = tile_contours(P, Q, opt);
+      opt.bound = false;
+      const Tiling plain = tile_contours(P, Q, opt);
+      check_band(bounded.triangles, static_cast<std::uint32_t>(m), static_cast<std::uint32_t>(n));
+      REQUIRE(bounded.cost == Approx(plain.cost).margin(1e-12 * (1 + std::abs(plain.cost))));
+      REQUIRE(cost_of(f, metric, bounded.triangles) == Approx(bounded.cost).margin(tolerance(plain.cost)));
+    }
+  }
+}
+
 TEST_CASE("tiling of concentric circles faces outward", "[tiling]") {
   for (auto [m, n] : {std::pair{12, 12}, {7, 19}, {30, 5}, {3, 3}}) {
     const auto P = circle(m, 1.0, 0.0, 0.1);

@@ -1,0 +1,174 @@
+// End-to-end time of one long tube: generates an SDL stack of S sections of
+// one P-point contour (a wavy outline whose radius, centre, lobes and phase
+// drift smoothly along the stack, with a slight twist and uneven sampling),
+// writes it to a temporary file and times sdl::run_driver in-process
+// (parse -> check -> passes -> mesh checker -> PLY write), once per search.
+// Cumulative runs with --stop-after give the phases; the mesh checker is also
+// timed alone on the written mesh, with and without its self-intersection test.
+//
+//   tube_driver [--sections N] [--points N] [--runs N] [--threads N]
+//
+// Target (2 cores): 2000 x 400 in <= 1 s with exact, <= 0.5 s with fixed-start.
+#include <time.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "compiler/driver.hpp"
+#include "runtime/mesh_check.hpp"
+#include "runtime/mesh_io.hpp"
+
+namespace {
+
+double wall_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+double process_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_nsec) * 1e-9;
+}
+
+std::string generate(int sections, int points) {
+  std::string out;
+  out.reserve(static_cast<std::size_t>(sections) * static_cast<std::size_t>(points) * 40);
+  constexpr double pi = std::numbers::pi;
+  for (int s = 0; s < sections; ++s) {
+    const double u = static_cast<double>(s) / sections;
+    const double z = 0.05 * s;                              // spacing small against size
+    const double radius = 10 * (1 + 0.3 * std::sin(2 * pi * 3 * u) + 0.1 * std::sin(2 * pi * 11 * u));
+    const double cx = 4 * std::sin(2 * pi * 2 * u), cy = 3 * std::cos(2 * pi * 1.5 * u);
+    const double twist = 0.002 * s;                         // slight twist per section
+    const double lobes = 0.2 + 0.05 * std::sin(2 * pi * 5 * u);
+    const double wob = 2 * pi * 7 * u;
+    fmt::format_to(std::back_inserter(out), "{{ SECTION S{} 1\n  {{ CONTOUR tube {}\n", s, points);
+    for (int i = 0; i < points; ++i) {
+      const double a = 2 * pi * i / points;
+      const double t = a + 0.1 * std::sin(3 * a + wob);    // uneven sampling
+      const double r = radius * (1 + lobes * std::sin(5 * t + wob) + 0.04 * std::sin(13 * t - wob));
+      fmt::format_to(std::back_inserter(out), "    {{ {:.7g} {:.7g} {:.7g} }}\n", cx + r * std::cos(t + twist),
+                     cy + 0.85 * r * std::sin(t + twist), z);
+    }
+    out += "  }\n}\n";
+  }
+  return out;
+}
+
+struct Timing {
+  double wall = 0, cpu = 0;
+  int rc = 0;
+};
+
+Timing run(std::vector<std::string> args, int runs) {
+  Timing best{1e300, 1e300, 0};
+  for (int i = 0; i < runs; ++i) {
+    std::istringstream in;
+    std::ostringstream out, err;
+    const double w0 = wall_seconds(), c0 = process_cpu_seconds();
+    const int rc = sdl::run_driver(args, in, out, err);
+    const double w = wall_seconds() - w0, c = process_cpu_seconds() - c0;
+    if (rc != 0) {
+      std::fprintf(stderr, "driver exit %d:\n%s%s", rc, out.str().c_str(), err.str().c_str());
+      std::exit(1);
+    }
+    best.wall = std::min(best.wall, w);
+    best.cpu = std::min(best.cpu, c);
+  }
+  return best;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int sections = 2000, points = 400, runs = 3;
+  std::string threads;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--sections")) sections = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--points")) points = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--runs")) runs = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--threads")) threads = argv[i + 1];
+    else {
+      std::fprintf(stderr, "usage: tube_driver [--sections N] [--points N] [--runs N] [--threads N]\n");
+      return 2;
+    }
+  }
+  const auto dir = std::filesystem::temp_directory_path() / fmt::format("sdlc_tube_driver_{}", ::getpid());
+  std::filesystem::create_directories(dir);
+  const std::string in = (dir / "in.sdl").string(), ply = (dir / "out.ply").string();
+  {
+    const std::string text = generate(sections, points);
+    std::ofstream(in, std::ios::binary) << text;
+    std::printf("tube: %d sections x %d points, %.1f MB of SDL; best of %d runs; wall s (process CPU s)\n", sections,
+                points, static_cast<double>(text.size()) / 1e6, runs);
+  }
+  for (const char* search : {"exact", "fixed-start"}) {
+    std::vector<std::string> base{in, "-o", ply, fmt::format("--search={}", search)};
+    if (!threads.empty()) base.push_back("--threads=" + threads);
+    auto with = [&](std::vector<std::string> extra) {
+      auto a = base;
+      a.insert(a.end(), extra.begin(), extra.end());
+      return a;
+    };
+    const Timing check = run(with({"--stop-after=check", "--emit=none"}), runs);
+    const Timing branches = run(with({"--stop-after=lower-branches", "--emit=none"}), runs);
+    const Timing tiled = run(with({"--stop-after=tile-contours", "--emit=none"}), runs);
+    const Timing capped = run(with({"--stop-after=cap-ends", "--emit=none"}), runs);
+    const Timing noemit = run(with({"--emit=none"}), runs);
+    const Timing full = run(base, runs);
+    std::printf("\n--search=%s\n", search);
+    std::printf("  end to end (parse .. PLY write) %7.3f s (%.3f)\n", full.wall, full.cpu);
+    std::printf("  phases from cumulative --stop-after runs:\n");
+    std::printf("    parse + check                 %7.3f s (%.3f)\n", check.wall, check.cpu);
+    std::printf("    lower-to-ir .. lower-branches %7.3f s (%.3f)\n", branches.wall - check.wall,
+                branches.cpu - check.cpu);
+    std::printf("    tile-contours                 %7.3f s (%.3f)\n", tiled.wall - branches.wall,
+                tiled.cpu - branches.cpu);
+    std::printf("    canyons + cap-ends            %7.3f s (%.3f)\n", capped.wall - tiled.wall, capped.cpu - tiled.cpu);
+    std::printf("    verify-mesh                   %7.3f s (%.3f)\n", noemit.wall - capped.wall,
+                noemit.cpu - capped.cpu);
+    std::printf("    PLY write                     %7.3f s (%.3f)\n", full.wall - noemit.wall, full.cpu - noemit.cpu);
+  }
+  // The mesh checker alone on the last mesh written, with and without the
+  // self-intersection test.
+  std::ifstream f(ply, std::ios::binary);
+  const std::string bytes{std::istreambuf_iterator<char>(f), {}};
+  std::string error;
+  const auto mesh = sdl::read_ply(bytes, error);
+  if (!mesh) {
+    std::fprintf(stderr, "reading %s: %s\n", ply.c_str(), error.c_str());
+    return 1;
+  }
+  for (bool si : {true, false}) {
+    sdl::MeshCheckOptions o;
+    o.check_self_intersections = si;
+    double best = 1e300;
+    std::size_t tris = 0, hits = 0;
+    for (int i = 0; i < runs; ++i) {
+      const double t0 = wall_seconds();
+      const sdl::MeshReport r = sdl::check_mesh(*mesh, o);
+      best = std::min(best, wall_seconds() - t0);
+      tris = r.triangles;
+      hits = r.self_intersections;
+    }
+    std::printf("\ncheck_mesh alone (%zu triangles, self-intersections %s): %.3f s%s", tris, si ? "on" : "off",
+                best, si ? fmt::format(", {} found", hits).c_str() : "");
+  }
+  std::printf("\n");
+  std::filesystem::remove_all(dir);
+  return 0;
+}
