@@ -11,10 +11,15 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <vector>
 #if defined(__SSE2__)
 #include <emmintrin.h>
+#endif
+#if defined(__GNUC__) && defined(__x86_64__)
+#include <immintrin.h>
+#define SDL_TILING_AVX2 1
 #endif
 
 namespace sdl {
@@ -106,6 +111,87 @@ void prefix_sum(const double* c, double* S, int n) {
     for (int i = part * q + 1; i <= e; ++i) S[i] += base;
   }
 }
+
+// One row of the DP over columns [a, e]: w = D + rc - s (the cell reached
+// from below, minus the running sum), y = prefix minimum of w (from y on
+// entry), D = y + s, bp = 1 where the minimum came from the left (y < w).
+// Returns y. A prefix-minimum scan: the SIMD versions take the minimum
+// inside a register in log steps and carry it between registers, so the
+// critical path is one min per register, not per cell. Same operations in the
+// same order on every path: bitwise the same results.
+double row_scan_scalar(double* D, const double* rc, const double* s, std::uint8_t* bp, int a, int e, double y) {
+  for (; a <= e; ++a) {
+    const double w = D[a] + rc[a] - s[a];
+    const bool left = y < w;
+    y = left ? y : w;
+    D[a] = y + s[a];
+    bp[a] = left;
+  }
+  return y;
+}
+
+#if defined(__SSE2__)
+double row_scan_sse2(double* D, const double* rc, const double* s, std::uint8_t* bp, int a, int e, double y) {
+  const __m128d inf = _mm_set1_pd(kInf);
+  __m128d carry = _mm_set1_pd(y);
+  for (; a + 1 <= e; a += 2) {
+    const __m128d sv = _mm_loadu_pd(s + a);
+    const __m128d w = _mm_sub_pd(_mm_add_pd(_mm_loadu_pd(D + a), _mm_loadu_pd(rc + a)), sv);
+    const __m128d p = _mm_min_pd(w, _mm_unpacklo_pd(inf, w));  // [w0, min(w0, w1)]
+    const __m128d P = _mm_min_pd(p, carry);
+    carry = _mm_min_pd(carry, _mm_unpackhi_pd(p, p));
+    const int m = _mm_movemask_pd(_mm_cmplt_pd(P, w));
+    bp[a] = static_cast<std::uint8_t>(m & 1);
+    bp[a + 1] = static_cast<std::uint8_t>(m >> 1);
+    _mm_storeu_pd(D + a, _mm_add_pd(P, sv));
+  }
+  return row_scan_scalar(D, rc, s, bp, a, e, _mm_cvtsd_f64(carry));
+}
+#endif
+
+#if SDL_TILING_AVX2
+// Byte i of kSpread[m] is bit i of m.
+constexpr std::uint32_t spread(unsigned m) {
+  return (m & 1u) | (m & 2u) << 7 | (m & 4u) << 14 | (m & 8u) << 21;
+}
+constexpr std::uint32_t kSpread[16] = {spread(0),  spread(1),  spread(2),  spread(3), spread(4),  spread(5),
+                                       spread(6),  spread(7),  spread(8),  spread(9), spread(10), spread(11),
+                                       spread(12), spread(13), spread(14), spread(15)};
+
+__attribute__((target("avx2"))) double row_scan_avx2(double* D, const double* rc, const double* s,
+                                                     std::uint8_t* bp, int a, int e, double y) {
+  const __m256d inf = _mm256_set1_pd(kInf);
+  __m256d carry = _mm256_set1_pd(y);
+  for (; a + 3 <= e; a += 4) {
+    const __m256d sv = _mm256_loadu_pd(s + a);
+    const __m256d w = _mm256_sub_pd(_mm256_add_pd(_mm256_loadu_pd(D + a), _mm256_loadu_pd(rc + a)), sv);
+    // [w0, w1, w2, w3] -> [w0, min w0..1, min w0..2, min w0..3]
+    __m256d p = _mm256_min_pd(w, _mm256_blend_pd(_mm256_permute4x64_pd(w, 0x90), inf, 0x1));
+    p = _mm256_min_pd(p, _mm256_blend_pd(_mm256_permute4x64_pd(p, 0x40), inf, 0x3));
+    const __m256d P = _mm256_min_pd(p, carry);
+    carry = _mm256_min_pd(carry, _mm256_permute4x64_pd(p, 0xFF));
+    const std::uint32_t bits = kSpread[_mm256_movemask_pd(_mm256_cmp_pd(P, w, _CMP_LT_OQ))];
+    std::memcpy(bp + a, &bits, 4);
+    _mm256_storeu_pd(D + a, _mm256_add_pd(P, sv));
+  }
+  return row_scan_scalar(D, rc, s, bp, a, e, _mm_cvtsd_f64(_mm256_castpd256_pd128(carry)));
+}
+#endif
+
+using RowScan = double (*)(double*, const double*, const double*, std::uint8_t*, int, int, double);
+
+RowScan pick_row_scan() {
+#if SDL_TILING_AVX2
+  if (__builtin_cpu_supports("avx2")) return row_scan_avx2;
+#endif
+#if defined(__SSE2__)
+  return row_scan_sse2;
+#else
+  return row_scan_scalar;
+#endif
+}
+
+const RowScan row_scan = pick_row_scan();
 
 double max_abs(const double* v, int n) {
   double m = 0;
@@ -199,19 +285,12 @@ class Grid {
       double y = kInf;
       int a = first(r);
       const int e = last(r);
-      auto run = [&](int end, int turn) {
-        for (; a <= end; ++a) {
-          const double w = D[a] + rc[a - turn] - s[a - turn];
-          const bool left = y < w;
-          y = left ? y : w;
-          D[a] = y + s[a - turn];
-          bp[a] = left;
-        }
-      };
-      run(std::min(e, M - 1), 0);
+      const int seam = std::min(e, M - 1);
+      if (a <= seam) y = row_scan(D, rc, s, bp, a, seam, y), a = seam + 1;
       if (a <= e) {  // past the seam: the same tables, one turn back
         y += s[M];
-        run(e, M);
+        // Shifted views: D and bp from column M, costs from column 0.
+        row_scan(D + M, rc, s, bp + M, a - M, e - M, y);
       }
     }
     int a = dst.a;
