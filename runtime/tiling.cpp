@@ -81,6 +81,68 @@ void sqrt_in_place(double* v, int n) {
   for (; i < n; ++i) v[i] = std::sqrt(v[i]);
 }
 
+// Area table rows (see Grid::build_area): twice-area squared, quartered,
+// then the square root. The arithmetic is written once (always inlined) and
+// compiled again for AVX2; no FMA, so both give bitwise the same tables.
+[[gnu::always_inline]] inline void area_col_body(const double* b, int M, Vec3 y, double* c) {
+  const double *ex = b, *ey = b + M, *ez = b + 2 * M, *cx = b + 3 * M, *cy = b + 4 * M, *cz = b + 5 * M;
+  for (int t = 0; t < M; ++t) {
+    const double vx = ey[t] * y.z - ez[t] * y.y - cx[t];
+    const double vy = ez[t] * y.x - ex[t] * y.z - cy[t];
+    const double vz = ex[t] * y.y - ey[t] * y.x - cz[t];
+    c[t] = 0.25 * (vx * vx + vy * vy + vz * vz);
+  }
+}
+
+[[gnu::always_inline]] inline void area_row_body(const double* b, int M, Vec3 f, Vec3 g, double* rc) {
+  const double *px = b + 6 * M, *py = b + 7 * M, *pz = b + 8 * M;
+  for (int a = 0; a < M; ++a) {
+    const double vx = g.x - (py[a] * f.z - pz[a] * f.y);
+    const double vy = g.y - (pz[a] * f.x - px[a] * f.z);
+    const double vz = g.z - (px[a] * f.y - py[a] * f.x);
+    rc[a] = 0.25 * (vx * vx + vy * vy + vz * vz);
+  }
+}
+
+void area_col_default(const double* b, int M, Vec3 y, double* c) {
+  area_col_body(b, M, y, c);
+  sqrt_in_place(c, M);
+}
+void area_row_default(const double* b, int M, Vec3 f, Vec3 g, double* rc) {
+  area_row_body(b, M, f, g, rc);
+  sqrt_in_place(rc, M);
+}
+
+#if SDL_TILING_AVX2
+__attribute__((target("avx2"))) void sqrt_in_place_avx2(double* v, int n) {
+  int i = 0;
+  for (; i + 4 <= n; i += 4) _mm256_storeu_pd(v + i, _mm256_sqrt_pd(_mm256_loadu_pd(v + i)));
+  for (; i < n; ++i) v[i] = _mm_cvtsd_f64(_mm_sqrt_sd(_mm_setzero_pd(), _mm_set_sd(v[i])));
+}
+__attribute__((target("avx2"))) void area_col_avx2(const double* b, int M, Vec3 y, double* c) {
+  area_col_body(b, M, y, c);
+  sqrt_in_place_avx2(c, M);
+}
+__attribute__((target("avx2"))) void area_row_avx2(const double* b, int M, Vec3 f, Vec3 g, double* rc) {
+  area_row_body(b, M, f, g, rc);
+  sqrt_in_place_avx2(rc, M);
+}
+#endif
+
+struct AreaKernels {
+  void (*col)(const double*, int, Vec3, double*);
+  void (*row)(const double*, int, Vec3, Vec3, double*);
+};
+
+AreaKernels pick_area_kernels() {
+#if SDL_TILING_AVX2
+  if (__builtin_cpu_supports("avx2")) return {area_col_avx2, area_row_avx2};
+#endif
+  return {area_col_default, area_row_default};
+}
+
+const AreaKernels area_kernels = pick_area_kernels();
+
 // S[0] = 0, S[i + 1] = c[0] + ... + c[i]: four interleaved running sums, so
 // the adds do not wait on each other.
 void prefix_sum(const double* c, double* S, int n) {
@@ -391,7 +453,8 @@ class Grid {
     double *ex = b, *ey = b + M, *ez = b + 2 * M, *cx = b + 3 * M, *cy = b + 4 * M, *cz = b + 5 * M;
     double *px = b + 6 * M, *py = b + 7 * M, *pz = b + 8 * M;
     for (int t = 0; t < M; ++t) {
-      const Vec3 x0 = x_[t], e = x_[(t + 1) % M] - x0, c = cross(e, x0);
+      const Vec3 x0 = x_[static_cast<std::size_t>(t)], e = x_[static_cast<std::size_t>((t + 1) % M)] - x0;
+      const Vec3 c = cross(e, x0);
       ex[t] = e.x, ey[t] = e.y, ez[t] = e.z, cx[t] = c.x, cy[t] = c.y, cz[t] = c.z;
       px[t] = x0.x, py[t] = x0.y, pz[t] = x0.z;
     }
@@ -399,25 +462,13 @@ class Grid {
     double row_max = 0, arc_max = 0;
     for (int r = 0; r <= N_; ++r) {
       const Vec3 y = Y(r);
-      for (int t = 0; t < M; ++t) {
-        const double vx = ey[t] * y.z - ez[t] * y.y - cx[t];
-        const double vy = ez[t] * y.x - ex[t] * y.z - cy[t];
-        const double vz = ex[t] * y.y - ey[t] * y.x - cz[t];
-        c[t] = 0.25 * (vx * vx + vy * vy + vz * vz);
-      }
-      sqrt_in_place(c, M);
+      area_kernels.col(b, M, y, c);
       prefix_sum(c, row_sums(r), M);
       row_max = std::max(row_max, row_sums(r)[M]);
       if (r == N_) break;
       const Vec3 y1 = Y(r + 1), f = y1 - y, g = cross(y, y1);
       double* rc = row_costs(r);
-      for (int a = 0; a < M; ++a) {
-        const double vx = g.x - (py[a] * f.z - pz[a] * f.y);
-        const double vy = g.y - (pz[a] * f.x - px[a] * f.z);
-        const double vz = g.z - (px[a] * f.y - py[a] * f.x);
-        rc[a] = 0.25 * (vx * vx + vy * vy + vz * vz);
-      }
-      sqrt_in_place(rc, M);
+      area_kernels.row(b, M, f, g, rc);
       arc_max += max_abs(rc, M);
     }
     magnitude_ = row_max + arc_max;
