@@ -28,15 +28,17 @@ enum class TilingMetric : std::uint8_t {
 
 enum class TilingSearch : std::uint8_t {
   // The global optimum over all tilings (Fuchs, Kedem & Uselton divide and
-  // conquer over the starts along the smaller contour): O(mn log min(m, n))
-  // time, about 8 mn cell updates in practice (~3 ms for 400 x 400 on one
-  // 2.6 GHz core). Memory about 18 bytes per grid cell (tabulated arc costs
-  // and 1-byte back-pointers), e.g. 2.9 MB for 400 x 400, kept per thread
+  // conquer over the starts along the smaller contour, with branch and bound,
+  // see TilingOptions::bound): O(mn log min(m, n)) time in the worst case;
+  // similar contours usually take 2-4 band sweeps after the arc-cost tables
+  // (~1.2 ms CPU for 400 x 400 on one core of the dev machine, mostly the
+  // tables). Memory about 18 bytes per grid cell (tabulated arc costs and
+  // 1-byte back-pointers), e.g. 2.9 MB for 400 x 400, kept per thread
   // between calls and freed when the thread ends.
   Exact,
   // One DP from the span joining the closest pair of points (in the costing
-  // frame; the first such pair by P index, then Q index): O(mn) time (~1 ms
-  // for 400 x 400), same memory.
+  // frame; the first such pair by P index, then Q index): O(mn) time (~1.1 ms
+  // for 400 x 400, mostly the tables and the closest-pair scan), same memory.
   FixedStart,
 };
 
