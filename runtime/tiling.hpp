@@ -28,15 +28,17 @@ enum class TilingMetric : std::uint8_t {
 
 enum class TilingSearch : std::uint8_t {
   // The global optimum over all tilings (Fuchs, Kedem & Uselton divide and
-  // conquer over the starts along the smaller contour): O(mn log min(m, n))
-  // time, about 8 mn cell updates in practice (~3 ms for 400 x 400 on one
-  // 2.6 GHz core). Memory about 18 bytes per grid cell (tabulated arc costs
-  // and 1-byte back-pointers), e.g. 2.9 MB for 400 x 400, kept per thread
+  // conquer over the starts along the smaller contour, with branch and bound,
+  // see TilingOptions::bound): O(mn log min(m, n)) time in the worst case;
+  // similar contours usually take 2-4 band sweeps after the arc-cost tables
+  // (~1.2 ms CPU for 400 x 400 on one core of the dev machine, mostly the
+  // tables). Memory about 18 bytes per grid cell (tabulated arc costs and
+  // 1-byte back-pointers), e.g. 2.9 MB for 400 x 400, kept per thread
   // between calls and freed when the thread ends.
   Exact,
   // One DP from the span joining the closest pair of points (in the costing
-  // frame; the first such pair by P index, then Q index): O(mn) time (~1 ms
-  // for 400 x 400), same memory.
+  // frame; the first such pair by P index, then Q index): O(mn) time (~1.1 ms
+  // for 400 x 400, mostly the tables and the closest-pair scan), same memory.
   FixedStart,
 };
 
@@ -53,6 +55,10 @@ struct TilingOptions {
   // So the lateral offset and the sizes drop out, the stack spacing relative
   // to size stays. Without it the costing frame is the input itself.
   bool normalize = true;
+  // Exact only: branch and bound over the ranges of starts (see tiling.cpp).
+  // The same optimum either way (up to ties within rounding); off only to
+  // test that, or to measure it.
+  bool bound = true;
 };
 
 // Local triangle indices: 0..m-1 are points of P, m..m+n-1 points of Q.
