@@ -273,14 +273,15 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
                "usage: sdlc [options] FILE.sdl -o OUT.{ply,obj,sdl}\n"
                "       sdlc lint FILE...        check SDL files\n"
                "       sdlc fmt [-i|--check] FILE...  canonical formatting\n"
-               "       sdlc check-mesh FILE.{ply,obj}  verify a mesh\n",
+               "       sdlc check-mesh FILE.{ply,obj}  verify a mesh\n"
+               "       sdlc infer FILE [--method=M] -o OUT.sdl  infer correspondence, write annotated SDL\n",
                "sdlc"};
   app.footer("Passes, in order (for --stop-after / --dump-after):\n" + pass_list() +
              "\nTiling costs: --search=exact finds the optimum over all tilings in O(mn log m) per contour pair;\n"
              "--search=fixed-start runs one O(mn) search from the closest pair of points (faster, may be worse).\n"
              "Warnings: -W<code> enables, -Wno-<code> disables, -Werror makes them errors (sdlc --list-diagnostics).");
   std::string input, output, emit, metric = "area", search = "exact", caps = "flat", stop_after;
-  std::string ply_encoding = "binary", canyon_score = "delaunay";
+  std::string ply_encoding = "binary", canyon_score = "delaunay", infer = "name";
   std::vector<std::string> dump_after;
   bool verify_each = false, stats = false, ply_float = false, obj_normals = false, version = false;
   bool list_passes = false, list_diags = false;
@@ -301,6 +302,9 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
                  "edge-flip evaluation for canyons: delaunay (default, larger circumradius) or cross-canyon "
                  "(also penalises triangles with all corners on one wall)")
       ->check(CLI::IsMember({"delaunay", "cross-canyon"}));
+  app.add_option("--infer", infer,
+                 "correspondence: name (default, as written), mst, cylinders, overlap or auto (see 'sdlc infer')")
+      ->check(CLI::IsMember({"name", "mst", "cylinders", "overlap", "auto"}));
   app.add_option("--ply-encoding", ply_encoding, "PLY encoding: binary (little-endian, default) or ascii")
       ->check(CLI::IsMember({"binary", "ascii"}));
   app.add_flag("--ply-float", ply_float, "PLY positions as float32 (default float64)");
@@ -374,6 +378,7 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
   copt.canyon_score = canyon_score == "cross-canyon" ? CanyonScore::CrossCanyon : CanyonScore::Delaunay;
   copt.verify_each = verify_each;
   copt.threads = threads;
+  copt.infer = *infer_method_from_name(infer);
   PipelineOptions pipe;
   pipe.stop_after = stop_after;
   pipe.dump_after = dump_after;
@@ -383,7 +388,8 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
   std::size_t before = diags.error_count();
   if (load(input, in, diags, lf) && diags.error_count() == before) {
     // The annotated-SDL back end needs only the front end's checks.
-    if (emit == "sdl" && stop_after.empty()) pipe.stop_after = "check";
+    if (emit == "sdl" && stop_after.empty())
+      pipe.stop_after = copt.infer == InferMethod::Name ? "check" : "infer-correspondence";
     run_pipeline(lf.unit, copt, pipe, diags, err);
   }
   if (!diags.has_errors()) {
@@ -414,6 +420,45 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
   return diags.has_errors() ? 1 : 0;
 }
 
+// ---------------------------------------------------------------- infer
+
+// `sdlc infer FILE --method=M -o OUT.sdl`: the front end and the
+// infer-correspondence pass, then the tree as annotated SDL.
+int run_infer(std::vector<std::string> args, std::istream& in, std::ostream& out, std::ostream& err) {
+  CommonOptions common;
+  if (!take_warning_flags(args, common, err)) return 2;
+  CLI::App app{"sdlc infer: decide which contours correspond and write annotated SDL (names, bridges, comments)",
+               "sdlc infer"};
+  std::string input, output = "-", method = "auto";
+  add_common(app, common);
+  app.add_option("input", input, "SDL file ('-' for standard input)")->required();
+  app.add_option("-o,--output", output, "annotated SDL file (default: standard output)");
+  app.add_option("--method", method, "mst, cylinders, overlap or auto (default)")
+      ->check(CLI::IsMember({"mst", "cylinders", "overlap", "auto"}));
+  try {
+    std::reverse(args.begin(), args.end());
+    app.parse(args);
+  } catch (const CLI::Error& e) {
+    return cli_error(app, e, out, err);
+  }
+  common.diag.error_limit = common.error_limit;
+  DiagnosticEngine diags(common.diag);
+  CompileOptions copt;
+  copt.infer = *infer_method_from_name(method);
+  PipelineOptions pipe;
+  pipe.stop_after = "infer-correspondence";
+  LoadedFile lf;
+  std::size_t before = diags.error_count();
+  if (load(input, in, diags, lf) && diags.error_count() == before) run_pipeline(lf.unit, copt, pipe, diags, err);
+  if (!diags.has_errors()) {
+    std::string error;
+    if (!write_output(output, print_sdl(lf.unit.ast), out, error))
+      diags.report(DiagKind::IoError, SourceRange{}, "{}", error);
+  }
+  flush_diagnostics(diags, common, err);
+  return diags.has_errors() ? 1 : 0;
+}
+
 }  // namespace
 
 int run_driver(const std::vector<std::string>& args_in, std::istream& in, std::ostream& out, std::ostream& err) {
@@ -422,6 +467,7 @@ int run_driver(const std::vector<std::string>& args_in, std::istream& in, std::o
   try {
     if (mode == "lint") return run_lint({args.begin() + 1, args.end()}, in, out, err);
     if (mode == "fmt") return run_fmt({args.begin() + 1, args.end()}, in, out, err);
+    if (mode == "infer") return run_infer({args.begin() + 1, args.end()}, in, out, err);
     if (mode == "check-mesh") return run_check_mesh({args.begin() + 1, args.end()}, in, out, err);
     if (mode == "import")
       return run_import_command({args.begin() + 1, args.end()}, in, out, err,

@@ -26,6 +26,9 @@ constexpr double kPlanarityTolerance = 1e-3;
 struct Checker {
   const SourceFile* file;
   DiagnosticEngine& diags;
+  // With --infer the names are about to be replaced: name clashes and gaps
+  // mean nothing yet.
+  bool names_decided = true;
 
   SourceRange at(Span s) const { return {file, s}; }
 
@@ -376,7 +379,7 @@ struct Checker {
         diags.report(DiagKind::DuplicateSection, at(s.name.span), "two sections are named {}", s.name.text)
             .note(at(it->second->name.span), "{} first defined here", s.name.text);
       check_counts(s);
-      check_contour_names(s);
+      if (names_decided) check_contour_names(s);
       check_bridges(s, k, f.sections.size());
       std::vector<ContourGeom> geoms(s.contours.size());
       for (std::size_t i = 0; i < s.contours.size(); ++i) {
@@ -396,14 +399,14 @@ struct Checker {
       stack.push_back(std::move(sg));
     }
     check_stack(stack);
-    check_name_gaps(f);
+    if (names_decided) check_name_gaps(f);
   }
 };
 
 }  // namespace
 
-void run_check(Unit& unit, const CompileOptions&, DiagnosticEngine& diags) {
-  Checker{unit.source, diags}.run(unit.ast);
+void run_check(Unit& unit, const CompileOptions& options, DiagnosticEngine& diags) {
+  Checker{unit.source, diags, options.infer == InferMethod::Name}.run(unit.ast);
 }
 
 }  // namespace sdl

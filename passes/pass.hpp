@@ -3,7 +3,9 @@
 // one entry point of type PassFn, listed in passes/registry.def.
 #pragma once
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <string_view>
 
 #include "grammar/ast.hpp"
 #include "runtime/diagnostics.hpp"
@@ -21,10 +23,17 @@ enum class CanyonScore : std::uint8_t {
   CrossCanyon,  // the same, tripled for a triangle with all corners on one wall
 };
 
+// How contours of consecutive sections are put in correspondence
+// (passes/infer_correspondence.cpp): by name as written, or inferred.
+enum class InferMethod : std::uint8_t { Name, Mst, Cylinders, Overlap, Auto };
+std::optional<InferMethod> infer_method_from_name(std::string_view name);
+std::string_view infer_method_name(InferMethod method);
+
 struct CompileOptions {
   TilingOptions tiling;
   CapMode caps = CapMode::Flat;
   CanyonScore canyon_score = CanyonScore::Delaunay;
+  InferMethod infer = InferMethod::Name;
   bool verify_each = false;
   unsigned threads = 0;  // 0 = hardware concurrency
 };
@@ -45,6 +54,7 @@ using PassFn = void (*)(Unit&, const CompileOptions&, DiagnosticEngine&);
 
 // Entry points (one per pass file).
 void run_check(Unit&, const CompileOptions&, DiagnosticEngine&);
+void run_infer_correspondence(Unit&, const CompileOptions&, DiagnosticEngine&);
 void run_lower_to_ir(Unit&, const CompileOptions&, DiagnosticEngine&);
 void run_normalize(Unit&, const CompileOptions&, DiagnosticEngine&);
 void run_link_contours(Unit&, const CompileOptions&, DiagnosticEngine&);

@@ -1,0 +1,136 @@
+// runtime/correspondence.hpp on generated stacks with known correspondence:
+// what each method gets right, where it is known to fall short, and that no
+// decision depends on the order contours are written in.
+#include <catch2/catch.hpp>
+#include <map>
+
+#include "tests/passes/infer_shapes.hpp"
+
+using namespace sdl;
+using test::GenStack;
+
+namespace {
+
+CorrResult run(const std::string& method, const CorrStack& s) {
+  if (method == "mst") return infer_mst(s);
+  if (method == "overlap") return infer_overlap(s);
+  if (method == "cylinders") return infer_cylinders(s);
+  return choose_method(s).overlap ? infer_overlap(s) : infer_mst(s);
+}
+
+std::set<test::TrueLink> links_of(const CorrResult& r) {
+  std::set<test::TrueLink> out;
+  for (const auto& l : r.links) out.insert({l.section, l.lower, l.upper});
+  return out;
+}
+
+void check_exact(const GenStack& g, const std::string& method) {
+  const auto r = run(method, g.stack);
+  INFO(g.name << " by " << method);
+  CHECK(links_of(r) == g.truth);
+}
+
+}  // namespace
+
+TEST_CASE("mst recovers tree-like stacks exactly", "[infer][mst]") {
+  for (const auto& g : {test::tree_shape(), test::forest_shape(), test::oblique_shape(), test::y_shape(),
+                        test::x_shape()})
+    check_exact(g, "mst");
+}
+
+TEST_CASE("mst rejects links between separate blobs as absurd", "[infer][mst]") {
+  const auto g = test::forest_shape();
+  const auto r = infer_mst(g.stack);
+  // 30 blobs: the spanning tree joins them with 29 links, all refused.
+  CHECK(r.rejected.size() == 29);
+  for (const auto& l : r.rejected) CHECK(g.truth.count({l.section, l.lower, l.upper}) == 0);
+}
+
+TEST_CASE("mst cannot close a cycle: the torus loses one link", "[infer][mst]") {
+  const auto g = test::torus_shape();
+  const auto got = links_of(infer_mst(g.stack));
+  CHECK(got.size() == g.truth.size() - 1);
+  for (const auto& l : got) CHECK(g.truth.count(l) == 1);
+}
+
+TEST_CASE("overlap recovers overlapping stacks exactly, cycles included", "[infer][overlap]") {
+  for (const auto& g : {test::tree_shape(), test::forest_shape(), test::torus_shape(), test::y_shape(),
+                        test::x_shape()})
+    check_exact(g, "overlap");
+}
+
+TEST_CASE("overlap finds nothing where consecutive contours do not overlap", "[infer][overlap]") {
+  // The oblique thin tube shifts 1.25 diameters a section: a known limit.
+  CHECK(infer_overlap(test::oblique_shape().stack).links.empty());
+}
+
+TEST_CASE("overlap tolerates slightly shifted sections", "[infer][overlap]") {
+  GenStack g;
+  auto a = g.add(0, test::blob({0, 0}, 1, 1));
+  auto b = g.add(1, test::blob({2.15, 0}, 1, 1));  // a gap of 0.15 between the discs
+  g.link(0, a, b);
+  const auto r = infer_overlap(g.stack);
+  REQUIRE(r.links.size() == 1);
+  CHECK(r.links[0].why.find("growing") != std::string::npos);
+}
+
+TEST_CASE("auto picks overlap when sections overlap and mst otherwise", "[infer][auto]") {
+  for (const auto& g : test::all_shapes()) {
+    INFO(g.name);
+    CHECK(choose_method(g.stack).overlap == (g.name != "oblique"));
+    check_exact(g, "auto");
+  }
+}
+
+TEST_CASE("cylinders recover the tree-like stacks", "[infer][cylinders]") {
+  for (const auto& g : {test::tree_shape(), test::forest_shape(), test::y_shape(), test::x_shape(),
+                        test::torus_shape()})
+    check_exact(g, "cylinders");
+  const auto r = infer_cylinders(test::tree_shape().stack);
+  REQUIRE(r.notes.size() == 2);
+  CHECK(r.notes[1].find("branch points") != std::string::npos);
+}
+
+TEST_CASE("cylinders extend through elliptical sub-contours of a complex contour", "[infer][cylinders]") {
+  // Two tubes that touch in one section: there they are one peanut contour.
+  GenStack g;
+  std::uint32_t l = 0, r = 0;
+  for (std::uint32_t k = 0; k < 3; ++k) {
+    auto nl = g.add(k, test::blob({-1.6, 0}, 1, 1)), nr = g.add(k, test::blob({1.6, 0}, 1, 1));
+    if (k) g.link(k - 1, l, nl), g.link(k - 1, r, nr);
+    l = nl, r = nr;
+  }
+  std::vector<Vec2> peanut;
+  for (int i = 0; i < 64; ++i) {
+    const double t = 2 * std::numbers::pi * i / 64, rad = 1.6 + 1.0 * std::cos(2 * t);
+    peanut.push_back({rad * std::cos(t), 0.75 * rad * std::sin(t)});
+  }
+  auto p = g.add(3, peanut);
+  g.link(2, l, p), g.link(2, r, p);
+  for (std::uint32_t k = 4; k < 7; ++k) {
+    auto nl = g.add(k, test::blob({-1.6, 0}, 1, 1)), nr = g.add(k, test::blob({1.6, 0}, 1, 1));
+    if (k == 4) g.link(3, p, nl), g.link(3, p, nr);
+    else g.link(k - 1, l, nl), g.link(k - 1, r, nr);
+    l = nl, r = nr;
+  }
+  REQUIRE_FALSE(fit_ellipse(peanut).elliptical());
+  const auto res = infer_cylinders(g.stack);
+  CHECK(links_of(res) == g.truth);
+  CHECK(res.notes[0].find("1 complex contours, 2 split") != std::string::npos);
+}
+
+TEST_CASE("no method depends on the order contours are written in", "[infer][shuffle]") {
+  for (const auto& g : test::all_shapes())
+    for (std::string method : {"mst", "overlap", "cylinders", "auto"}) {
+      const auto base = links_of(run(method, g.stack));
+      for (std::uint32_t seed = 1; seed <= 3; ++seed) {
+        std::vector<std::vector<std::uint32_t>> perm;
+        const auto s = test::shuffled(g, seed, perm);
+        std::set<test::TrueLink> back;
+        for (const auto& l : run(method, s.stack).links)
+          back.insert({l.section, perm[l.section][l.lower], perm[l.section + 1][l.upper]});
+        INFO(g.name << " by " << method << ", seed " << seed);
+        CHECK(back == base);
+      }
+    }
+}
