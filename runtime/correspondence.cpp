@@ -51,6 +51,45 @@ std::vector<Vec2> grown(const std::vector<Vec2>& ring, Vec2 centre, double facto
   return out;
 }
 
+// Tree methods join contours one to many, as the paper's branch points do;
+// a many-to-many junction between two sections (a zig-zag of links) is split
+// by dropping its costliest links until each side of every junction has one
+// contour. Returns how many links were dropped.
+std::size_t split_many_to_many(std::vector<CorrLink>& links, const std::vector<std::vector<ContourShape>>& shapes) {
+  std::size_t dropped = 0;
+  for (bool again = true; again;) {
+    again = false;
+    for (std::uint32_t k = 0; k + 1 < shapes.size() && !again; ++k) {
+      const auto nlo = static_cast<std::uint32_t>(shapes[k].size());
+      std::vector<std::uint32_t> parent(nlo + shapes[k + 1].size());
+      std::iota(parent.begin(), parent.end(), 0u);
+      auto find = [&](std::uint32_t x) {
+        while (parent[x] != x) x = parent[x] = parent[parent[x]];
+        return x;
+      };
+      for (const auto& l : links)
+        if (l.section == k) parent[find(l.lower)] = find(nlo + l.upper);
+      std::vector<std::uint32_t> lows(parent.size(), 0), highs(parent.size(), 0);
+      for (std::uint32_t i = 0; i < parent.size(); ++i) (i < nlo ? lows : highs)[find(i)]++;
+      const CorrLink* worst = nullptr;
+      auto key = [&](const CorrLink& l) {
+        return std::tuple(l.cost, shapes[k][l.lower].rank, shapes[k + 1][l.upper].rank);
+      };
+      for (const auto& l : links) {
+        if (l.section != k) continue;
+        const auto root = find(l.lower);
+        if (lows[root] < 2 || highs[root] < 2) continue;
+        if (!worst || key(*worst) < key(l)) worst = &l;
+      }
+      if (!worst) continue;
+      links.erase(links.begin() + (worst - links.data()));
+      ++dropped;
+      again = true;
+    }
+  }
+  return dropped;
+}
+
 }  // namespace
 
 std::vector<std::vector<ContourShape>> describe(const CorrStack& stack) {
@@ -139,6 +178,8 @@ CorrResult infer_mst(const CorrStack& stack) {
   };
   collect(plausible, false, r.links);
   collect(all, true, r.rejected);
+  if (auto n = split_many_to_many(r.links, shapes))
+    r.notes.push_back(fmt::format("{} link{} dropped to split many-to-many junctions", n, n == 1 ? "" : "s"));
   finish(r);
   return r;
 }
@@ -193,7 +234,7 @@ AutoChoice choose_method(const CorrStack& stack) {
   std::size_t overlapping = 0;
   for (const auto& l : m.links) overlapping += l.overlap >= kMinOverlap;
   c.mst_links = m.links.size();
-  c.share = m.links.empty() ? 1.0 : static_cast<double>(overlapping) / static_cast<double>(m.links.size());
+  c.share = m.links.empty() ? 0.0 : static_cast<double>(overlapping) / static_cast<double>(m.links.size());
   c.overlap = c.share >= kAutoOverlapShare;
   return c;
 }
@@ -492,6 +533,8 @@ CorrResult infer_cylinders(const CorrStack& stack) {
     return a.why < b.why;
   });
   finish(r);
+  if (auto n = split_many_to_many(r.links, shapes))
+    r.notes.push_back(fmt::format("{} link{} dropped to split many-to-many junctions", n, n == 1 ? "" : "s"));
   return r;
 }
 
