@@ -50,6 +50,7 @@ void run_normalize(Unit&, const CompileOptions&, DiagnosticEngine&);
 void run_link_contours(Unit&, const CompileOptions&, DiagnosticEngine&);
 void run_lower_branches(Unit&, const CompileOptions&, DiagnosticEngine&);
 void run_tile_contours(Unit&, const CompileOptions&, DiagnosticEngine&);
+void run_check_tiling(Unit&, const CompileOptions&, DiagnosticEngine&);
 void run_triangulate_canyons(Unit&, const CompileOptions&, DiagnosticEngine&);
 void run_cap_ends(Unit&, const CompileOptions&, DiagnosticEngine&);
 void run_verify_mesh(Unit&, const CompileOptions&, DiagnosticEngine&);
