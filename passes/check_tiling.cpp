@@ -278,7 +278,8 @@ void run_check_tiling(Unit& unit, const CompileOptions& options, DiagnosticEngin
       for (std::size_t t : band.triangles) replace_band[t] = static_cast<std::uint32_t>(bi);
       any_replaced = true;
     } else {
-      d.note(SourceRange{}, "with {}; no other metric or search gives a tiling that does not cross itself",
+      d.note(SourceRange{},
+             "with {}; no other metric or search, normalised or not, gives a tiling that does not cross itself",
              describe(options.tiling));
     }
   }
