@@ -3,6 +3,9 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <limits>
 
 #include "tests/grammar/random_ast.hpp"
@@ -197,4 +200,22 @@ TEST_CASE("awkward doubles print and read back bit for bit", "[printer][number][
     REQUIRE(p->ok());
     REQUIRE(ast::equivalent(p->file, f));
   }
+}
+
+TEST_CASE("every shipped example and golden case obeys both laws", "[printer][roundtrip][examples]") {
+  namespace fs = std::filesystem;
+  std::size_t files = 0;
+  for (const char* dir : {"/examples", "/tests/golden", "/fuzz/corpus"}) {
+    for (const auto& e : fs::recursive_directory_iterator(std::string(SDLC_SOURCE_DIR) + dir)) {
+      if (!e.is_regular_file() || e.path().extension() != ".sdl") continue;
+      std::ifstream in(e.path(), std::ios::binary);
+      std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      auto p = parse(text);
+      if (!p->ok()) continue;  // the syntax-error cases
+      INFO(e.path().string());
+      check_laws(p->file);
+      ++files;
+    }
+  }
+  CHECK(files >= 20);
 }
