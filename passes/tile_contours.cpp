@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "passes/pass.hpp"
+#include "runtime/composite_band.hpp"
 
 namespace sdl {
 namespace {
@@ -56,6 +57,10 @@ void run_tile_contours(Unit& unit, const CompileOptions& options, DiagnosticEngi
     for (auto v : work[w].lower) P.push_back(stack.mesh.positions[v]);
     for (auto v : work[w].upper) Q.push_back(stack.mesh.positions[v]);
     tilings[w] = tile_contours(P, Q, options.tiling);
+    // A composite joined at a single bridge visits vertices twice: keep the band manifold there.
+    const ir::Link& link = stack.links[work[w].link];
+    if ((link.lower.size() > 1 || link.upper.size() > 1) && band_repeats_edge(work[w].lower, work[w].upper, tilings[w]))
+      if (auto fixed = tile_composite_band(P, Q, work[w].lower, work[w].upper)) tilings[w] = std::move(*fixed);
   };
 
   unsigned threads = options.threads ? options.threads : std::thread::hardware_concurrency();
