@@ -12,6 +12,7 @@
 #include <sstream>
 #include <unistd.h>
 
+#include "compiler/annotate.hpp"
 #include "compiler/files.hpp"
 #include "compiler/import.hpp"
 #include "compiler/pipeline.hpp"
@@ -283,7 +284,7 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
   std::string ply_encoding = "binary", canyon_score = "delaunay";
   std::vector<std::string> dump_after;
   bool verify_each = false, stats = false, ply_float = false, obj_normals = false, version = false;
-  bool list_passes = false, list_diags = false;
+  bool list_passes = false, list_diags = false, auto_bridges = false;
   unsigned threads = 0;
   add_common(app, common);
   app.add_option("input", input, "SDL file to compile ('-' for standard input)");
@@ -301,6 +302,9 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
                  "edge-flip evaluation for canyons: delaunay (default, larger circumradius) or cross-canyon "
                  "(also penalises triangles with all corners on one wall)")
       ->check(CLI::IsMember({"delaunay", "cross-canyon"}));
+  app.add_flag("--auto-bridges", auto_bridges,
+               "where contours link ambiguously, add the missing ADJNEXT/ADJPREV bridge (with a remark) instead of "
+               "an error");
   app.add_option("--ply-encoding", ply_encoding, "PLY encoding: binary (little-endian, default) or ascii")
       ->check(CLI::IsMember({"binary", "ascii"}));
   app.add_flag("--ply-float", ply_float, "PLY positions as float32 (default float64)");
@@ -373,6 +377,7 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
   copt.caps = caps == "none" ? CapMode::None : CapMode::Flat;
   copt.canyon_score = canyon_score == "cross-canyon" ? CanyonScore::CrossCanyon : CanyonScore::Delaunay;
   copt.verify_each = verify_each;
+  copt.auto_bridges = auto_bridges;
   copt.threads = threads;
   PipelineOptions pipe;
   pipe.stop_after = stop_after;
@@ -382,8 +387,8 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
   LoadedFile lf;
   std::size_t before = diags.error_count();
   if (load(input, in, diags, lf) && diags.error_count() == before) {
-    // The annotated-SDL back end needs only the front end's checks.
-    if (emit == "sdl" && stop_after.empty()) pipe.stop_after = "check";
+    // Annotated SDL writes back what the passes up to lower-branches chose.
+    if (emit == "sdl" && stop_after.empty()) pipe.stop_after = "lower-branches";
     run_pipeline(lf.unit, copt, pipe, diags, err);
   }
   if (!diags.has_errors()) {
@@ -398,6 +403,7 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
       o.double_precision = !ply_float;
       bytes = write_ply(compact_mesh(lf.unit.stack.mesh), o);
     } else if (emit == "sdl") {
+      annotate_bridges(lf.unit);
       bytes = print_sdl(lf.unit.ast);
     } else if (emit == "ir") {
       std::ostringstream ss;

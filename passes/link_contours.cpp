@@ -4,8 +4,12 @@
 // without bridges is its own group). A group of k is linked to a group of
 // k+1 when they share a contour name; each linked pair is tiled composite to
 // composite. A group linked to several groups that no bridge joins is an
-// error naming the contours. Linked contours form tubes, numbered here.
+// error naming the contours and the bridge to add; with --auto-bridges the
+// pass adds that bridge itself (between the closest contours of the two
+// groups, points left to lower-branches) and says so in a remark. Linked
+// contours form tubes, numbered here.
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <numeric>
 #include <string>
@@ -48,9 +52,43 @@ std::string names(const ir::Section& s, const std::vector<std::uint32_t>& group)
   return out;
 }
 
+double closest_distance(const ir::Contour& a, const ir::Contour& b) {
+  double best = INFINITY;
+  for (auto p : a.points)
+    for (auto q : b.points) best = std::min(best, norm(p - q));
+  return best;
+}
+
+// --auto-bridges: joins groups x and y of section s (both linked to `via`
+// in section `other`) by a bridge between their closest contours.
+void add_auto_bridge(ir::Section& s, ir::Direction dir, const std::vector<std::uint32_t>& x,
+                     const std::vector<std::uint32_t>& y, const std::string& via, const ir::Section& other,
+                     DiagnosticEngine& diags) {
+  std::uint32_t a = x.front(), b = y.front();
+  double best = INFINITY;
+  for (auto cx : x)
+    for (auto cy : y)
+      if (double d = closest_distance(s.contours[cx], s.contours[cy]); d < best) best = d, a = cx, b = cy;
+  ir::Bridge br;
+  br.direction = dir;
+  br.a = a;
+  br.b = b;
+  br.has_points = false;
+  br.automatic = true;
+  br.range = s.contours[a].name_range;
+  const char* kw = dir == ir::Direction::Next ? "ADJNEXT" : "ADJPREV";
+  br.why = fmt::format("added by --auto-bridges: {}/{} and {}/{} both link to {} in {}", s.name, s.contours[a].name,
+                       s.name, s.contours[b].name, via, other.name);
+  s.bridges.push_back(br);
+  diags.report(DiagKind::AutoBridge, s.contours[a].name_range,
+               "added {{ {} {{ {} }} }} to {}/{}: {}/{} and {}/{} both link to {} in {}", kw, s.contours[b].name, s.name,
+               s.contours[a].name, s.name, s.contours[a].name, s.name, s.contours[b].name, via, other.name)
+      .note(s.contours[b].name_range, "the other end of the bridge; --emit=sdl writes the points chosen");
+}
+
 }  // namespace
 
-void run_link_contours(Unit& unit, const CompileOptions&, DiagnosticEngine& diags) {
+void run_link_contours(Unit& unit, const CompileOptions& options, DiagnosticEngine& diags) {
   ir::Stack& stack = unit.stack;
   stack.links.clear();
   const auto nsec = stack.sections.size();
@@ -62,24 +100,43 @@ void run_link_contours(Unit& unit, const CompileOptions&, DiagnosticEngine& diag
   std::vector<std::uint8_t> linked(base[nsec], 0);
 
   for (std::uint32_t k = 0; k + 1 < nsec; ++k) {
-    const auto& lo = stack.sections[k];
-    const auto& hi = stack.sections[k + 1];
-    auto gl = groups_of(lo, ir::Direction::Next);
-    auto gh = groups_of(hi, ir::Direction::Prev);
-    std::map<std::string_view, std::size_t> hi_group_of_name;
-    for (std::size_t h = 0; h < gh.size(); ++h)
-      for (auto c : gh[h]) hi_group_of_name.emplace(hi.contours[c].name, h);
-    // Bipartite edges between groups.
-    std::vector<std::vector<std::size_t>> up(gl.size()), down(gh.size());
-    for (std::size_t g = 0; g < gl.size(); ++g) {
-      for (auto c : gl[g]) {
-        auto it = hi_group_of_name.find(lo.contours[c].name);
-        if (it == hi_group_of_name.end()) continue;
-        if (std::find(up[g].begin(), up[g].end(), it->second) == up[g].end()) {
-          up[g].push_back(it->second);
-          down[it->second].push_back(g);
+    auto& lo = stack.sections[k];
+    auto& hi = stack.sections[k + 1];
+    std::vector<std::vector<std::uint32_t>> gl, gh;
+    std::vector<std::vector<std::size_t>> up, down;
+    // With --auto-bridges, join the groups of one ambiguity and look again;
+    // each round removes a group, so this ends.
+    for (bool again = true; again;) {
+      again = false;
+      gl = groups_of(lo, ir::Direction::Next);
+      gh = groups_of(hi, ir::Direction::Prev);
+      std::map<std::string_view, std::size_t> hi_group_of_name;
+      for (std::size_t h = 0; h < gh.size(); ++h)
+        for (auto c : gh[h]) hi_group_of_name.emplace(hi.contours[c].name, h);
+      // Bipartite edges between groups.
+      up.assign(gl.size(), {});
+      down.assign(gh.size(), {});
+      for (std::size_t g = 0; g < gl.size(); ++g) {
+        for (auto c : gl[g]) {
+          auto it = hi_group_of_name.find(lo.contours[c].name);
+          if (it == hi_group_of_name.end()) continue;
+          if (std::find(up[g].begin(), up[g].end(), it->second) == up[g].end()) {
+            up[g].push_back(it->second);
+            down[it->second].push_back(g);
+          }
         }
       }
+      if (!options.auto_bridges) break;
+      for (std::size_t g = 0; g < gl.size() && !again; ++g)
+        if (up[g].size() >= 2) {
+          add_auto_bridge(hi, ir::Direction::Prev, gh[up[g][0]], gh[up[g][1]], names(lo, gl[g]), lo, diags);
+          again = true;
+        }
+      for (std::size_t h = 0; h < gh.size() && !again; ++h)
+        if (down[h].size() >= 2) {
+          add_auto_bridge(lo, ir::Direction::Next, gl[down[h][0]], gl[down[h][1]], names(hi, gh[h]), hi, diags);
+          again = true;
+        }
     }
     bool bad = false;
     for (std::size_t g = 0; g < gl.size(); ++g) {
@@ -93,8 +150,8 @@ void run_link_contours(Unit& unit, const CompileOptions&, DiagnosticEngine& diag
       diags.report(DiagKind::AmbiguousLink, lo.contours[gl[g].front()].name_range,
                    "{} (joined by ADJNEXT) link to {} in {}, which no ADJPREV bridge joins", names(lo, gl[g]),
                    names(hi, others), hi.name)
-          .note(first.name_range, "add {{ ADJPREV {{ {} }} }} to {}/{} to join them", second.name, hi.name,
-                first.name);
+          .note(first.name_range, "add {{ ADJPREV {{ {} }} }} to {}/{} to join them (or compile with --auto-bridges)",
+                second.name, hi.name, first.name);
     }
     for (std::size_t h = 0; h < gh.size(); ++h) {
       if (down[h].size() < 2) continue;
@@ -107,10 +164,19 @@ void run_link_contours(Unit& unit, const CompileOptions&, DiagnosticEngine& diag
       diags.report(DiagKind::AmbiguousLink, hi.contours[gh[h].front()].name_range,
                    "{} (joined by ADJPREV) link to {} in {}, which no ADJNEXT bridge joins", names(hi, gh[h]),
                    names(lo, others), lo.name)
-          .note(first.name_range, "add {{ ADJNEXT {{ {} }} }} to {}/{} to join them", second.name, lo.name,
-                first.name);
+          .note(first.name_range, "add {{ ADJNEXT {{ {} }} }} to {}/{} to join them (or compile with --auto-bridges)",
+                second.name, lo.name, first.name);
     }
-    if (bad) continue;
+    if (bad) {
+      // Reported above; these contours are not isolated, only badly joined.
+      for (std::size_t g = 0; g < gl.size(); ++g)
+        if (!up[g].empty())
+          for (auto c : gl[g]) linked[base[k] + c] = 1;
+      for (std::size_t h = 0; h < gh.size(); ++h)
+        if (!down[h].empty())
+          for (auto c : gh[h]) linked[base[k + 1] + c] = 1;
+      continue;
+    }
     for (std::size_t g = 0; g < gl.size(); ++g) {
       if (up[g].empty()) continue;
       ir::Link link;

@@ -200,7 +200,7 @@ struct Builder {
       b.automatic = true;
       b.a_point = chosen[0].a_point;
       b.b_point = chosen[0].b_point;
-      b.why = chosen[0].why;
+      b.why = b.why.empty() ? chosen[0].why : b.why + "; " + chosen[0].why;
       for (std::size_t i = 1; i < chosen.size(); ++i) {
         ir::Bridge extra = b;
         extra.a_point = chosen[i].a_point;
@@ -215,6 +215,11 @@ struct Builder {
   bool bridges_valid(std::uint32_t k, ir::Direction dir, const std::vector<std::uint32_t>& group) {
     const auto& sec = unit.stack.sections[k];
     auto P = [&](std::uint32_t c, std::uint32_t i) { return sec.plane.project(sec.contours[c].points[i]); };
+    // Messages number points as written.
+    auto F = [&](std::uint32_t c, std::uint32_t i) {
+      const auto& fi = sec.contours[c].file_index;
+      return i < fi.size() ? fi[i] : i;
+    };
     bool ok = true;
     for (std::size_t bi = 0; bi < sec.bridges.size(); ++bi) {
       const auto& b = sec.bridges[bi];
@@ -224,10 +229,21 @@ struct Builder {
       for (auto c : group) {
         const auto n = static_cast<std::uint32_t>(sec.contours[c].points.size());
         for (std::uint32_t i = 0; i < n && !bad; ++i) {
-          if (segments_cross(p, q, P(c, i), P(c, (i + 1) % n))) {
+          // Crossing an edge, or running through a point that is not its own end.
+          Vec2 r = P(c, i);
+          bool own_end = (c == b.a && i == b.a_point) || (c == b.b && i == b.b_point);
+          bool through = !own_end && orient2d(p, q, r) == 0 && std::min(p.x, q.x) <= r.x &&
+                         r.x <= std::max(p.x, q.x) && std::min(p.y, q.y) <= r.y && r.y <= std::max(p.y, q.y);
+          if (through) {
+            diags.report(DiagKind::InvalidBridge, b.range,
+                         "the bridge from {} point {} to {} point {} runs through point {} of {}", label(sec, b.a),
+                         F(b.a, b.a_point), label(sec, b.b), F(b.b, b.b_point), F(c, i), label(sec, c));
+            bad = true;
+          } else if (segments_cross(p, q, r, P(c, (i + 1) % n))) {
             diags.report(DiagKind::InvalidBridge, b.range,
                          "the bridge from {} point {} to {} point {} crosses edge {}-{} of {}", label(sec, b.a),
-                         b.a_point, label(sec, b.b), b.b_point, i, (i + 1) % n, label(sec, c));
+                         F(b.a, b.a_point), label(sec, b.b), F(b.b, b.b_point), F(c, i), F(c, (i + 1) % n),
+                         label(sec, c));
             bad = true;
           }
         }

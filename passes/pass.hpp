@@ -25,6 +25,9 @@ struct CompileOptions {
   TilingOptions tiling;
   CapMode caps = CapMode::Flat;
   CanyonScore canyon_score = CanyonScore::Delaunay;
+  // --auto-bridges: where the linking rule is ambiguous, link-contours adds
+  // the missing bridge (points chosen by lower-branches) with a remark.
+  bool auto_bridges = false;
   bool verify_each = false;
   unsigned threads = 0;  // 0 = hardware concurrency
 };

@@ -132,7 +132,17 @@ void run_triangulate_canyons(Unit& unit, const CompileOptions& options, Diagnost
       for (auto& t : tris)
         for (auto& v : t) v = static_cast<std::uint32_t>((v + shift) % n);
     }
-    if (tris.empty()) tris = triangulate_polygon(ring);
+    if (tris.empty()) {
+      tris = triangulate_polygon(ring);
+      if (!tris.empty()) {
+        const auto& first = sec.contours[contour_of(cy.ring[0])];
+        diags.report(DiagKind::CanyonPolygon, first.name_range,
+                     "the canyon at {}/{} in section {} ({} points) is triangulated as a polygon: {}", sec.name,
+                     first.name, sec.name, n,
+                     bridge_edges.size() == 2 ? "its walls admit no open-curve tiling (paper, Figure 7)"
+                                              : "it is not bounded by exactly two walls");
+      }
+    }
     if (tris.empty()) {
       diags.report(DiagKind::MeshInvalid, sec.name_range,
                    "the canyon between the bridged contours of section {} is not a simple polygon", sec.name);
