@@ -10,6 +10,7 @@
 #include <numbers>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "runtime/vec.hpp"
@@ -20,6 +21,8 @@ struct GenContour {
   std::string name;
   std::vector<Vec3> points;      // counter-clockwise seen from +z
   std::vector<std::string> adj;  // adjacency items, written after the points
+  GenContour(std::string n, std::vector<Vec3> p, std::vector<std::string> a = {})
+      : name(std::move(n)), points(std::move(p)), adj(std::move(a)) {}
 };
 
 struct GenSection {
