@@ -4,9 +4,23 @@
 // contours plus bridges, traced as a face of that planar graph; the bounded
 // faces between two bridges are canyons, left to triangulate-canyons. No
 // data point is added: a point at a single bridge appears twice in the ring.
-// Bridges written without points (`{ ADJNEXT { C1 } }`) are chosen here:
-// the closest pair of points, or the two openings of a canyon when the
-// contours run close along a stretch.
+// Bridges written without points (`{ ADJNEXT { C1 } }`, or added by
+// --auto-bridges) are chosen here, in the section's plane, for contours A
+// (where the bridge is written) and B:
+//   - d_min: the distance of the closest pair of points, A_i and B_j;
+//   - "close" means within tau = max(1.5 d_min, h / 2) of B's polygon, h the
+//     spacing to the section the bridge tiles toward, tau capped at 15% of
+//     the smaller contour's bounding-box diagonal (so a close pair of small
+//     contours far apart in the stack is not all "close");
+//   - the stretch of consecutive close points of A through A_i is a canyon
+//     when it spans at least 3 edges and an arc of at least 2 tau, and A is
+//     not close all around. Its two ends, each bridged to its nearest point
+//     of B, are the canyon's openings: two bridges, unless they coincide or
+//     cross each other or a contour;
+//   - otherwise one bridge, A_i to B_j.
+// The bridge's `why` records which rule chose it; --emit=sdl prints it.
+// Bridges may not cross a contour of the group, run through a point that is
+// not their own end, or cross each other (invalid-bridge).
 #include <algorithm>
 #include <cmath>
 #include <limits>

@@ -3,9 +3,17 @@
 // data points only. As in the paper, first the open-curve graph search over
 // the canyon's two walls (every triangle one wall edge and two spans, the
 // spans inside the canyon); where no valid tiling exists that way (paper,
-// Figure 7), a general simple-polygon triangulation. Either result is then
-// improved by edge flips under the evaluation function (Delaunay's larger
-// circumradius by default).
+// Figure 7), a general simple-polygon triangulation, with a canyon-polygon
+// remark. Either result is then improved by edge flips under a pluggable
+// per-triangle evaluation function, lower is better (improve_by_flips in
+// runtime/triangulate.hpp; CompileOptions::canyon_score, --canyon-score):
+// an edge is flipped when the worse of its two triangles would score lower
+// with the other diagonal. The scores:
+//   delaunay      the larger circumradius (Delaunay's criterion; default);
+//   cross-canyon  the same, but a triangle with all three corners on one
+//                 wall scores three times its circumradius, so flips favour
+//                 triangles that reach across the canyon over chords that
+//                 close a bay of one wall.
 #include <algorithm>
 #include <cmath>
 #include <limits>
