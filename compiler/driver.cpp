@@ -12,6 +12,7 @@
 #include <sstream>
 #include <unistd.h>
 
+#include "compiler/annotate.hpp"
 #include "compiler/files.hpp"
 #include "compiler/import.hpp"
 #include "compiler/pipeline.hpp"
@@ -315,7 +316,7 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
   std::size_t max_bytes = kMaxInput;
   std::vector<std::string> dump_after;
   bool verify_each = false, stats = false, ply_float = false, obj_normals = false, version = false;
-  bool list_passes = false, list_diags = false;
+  bool list_passes = false, list_diags = false, auto_bridges = false;
   unsigned threads = 0;
   add_common(app, common);
   app.add_option("input", input, "SDL file to compile ('-' for standard input)");
@@ -339,6 +340,9 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
   app.add_option("--infer", infer,
                  "correspondence: name (default, as written), mst, cylinders, overlap or auto (see 'sdlc infer')")
       ->check(CLI::IsMember({"name", "mst", "cylinders", "overlap", "auto"}));
+  app.add_flag("--auto-bridges", auto_bridges,
+               "where contours link ambiguously, add the missing ADJNEXT/ADJPREV bridge (with a remark) instead of "
+               "an error");
   app.add_option("--ply-encoding", ply_encoding, "PLY encoding: binary (little-endian, default) or ascii")
       ->check(CLI::IsMember({"binary", "ascii"}));
   app.add_flag("--ply-float", ply_float, "PLY positions as float32 (default float64)");
@@ -411,6 +415,7 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
   copt.caps = caps == "none" ? CapMode::None : CapMode::Flat;
   copt.canyon_score = canyon_score == "cross-canyon" ? CanyonScore::CrossCanyon : CanyonScore::Delaunay;
   copt.verify_each = verify_each;
+  copt.auto_bridges = auto_bridges;
   copt.threads = threads;
   copt.infer = *infer_method_from_name(infer);
   PipelineOptions pipe;
@@ -422,9 +427,9 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
   std::size_t before = diags.error_count();
   bool loaded = is_import_path(input) ? load_imported(input, roi, diags, lf) : load(input, in, diags, lf, max_bytes);
   if (loaded && diags.error_count() == before) {
-    // The annotated-SDL back end needs only the front end's checks.
-    if (emit == "sdl" && stop_after.empty())
-      pipe.stop_after = copt.infer == InferMethod::Name ? "check" : "infer-correspondence";
+    // Annotated SDL writes back what the passes up to lower-branches chose
+    // (inferred names and bridges, bridge points).
+    if (emit == "sdl" && stop_after.empty()) pipe.stop_after = "lower-branches";
     run_pipeline(lf.unit, copt, pipe, diags, err);
   }
   if (!diags.has_errors()) {
@@ -439,6 +444,7 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
       o.double_precision = !ply_float;
       bytes = write_ply(compact_mesh(lf.unit.stack.mesh), o);
     } else if (emit == "sdl") {
+      annotate_bridges(lf.unit);
       bytes = print_sdl(lf.unit.ast);
     } else if (emit == "ir") {
       std::ostringstream ss;

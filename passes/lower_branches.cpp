@@ -4,9 +4,23 @@
 // contours plus bridges, traced as a face of that planar graph; the bounded
 // faces between two bridges are canyons, left to triangulate-canyons. No
 // data point is added: a point at a single bridge appears twice in the ring.
-// Bridges written without points (`{ ADJNEXT { C1 } }`) are chosen here:
-// the closest pair of points, or the two openings of a canyon when the
-// contours run close along a stretch.
+// Bridges written without points (`{ ADJNEXT { C1 } }`, or added by
+// --auto-bridges) are chosen here, in the section's plane, for contours A
+// (where the bridge is written) and B:
+//   - d_min: the distance of the closest pair of points, A_i and B_j;
+//   - "close" means within tau = max(1.5 d_min, h / 2) of B's polygon, h the
+//     spacing to the section the bridge tiles toward, tau capped at 15% of
+//     the smaller contour's bounding-box diagonal (so a close pair of small
+//     contours far apart in the stack is not all "close");
+//   - the stretch of consecutive close points of A through A_i is a canyon
+//     when it spans at least 3 edges and an arc of at least 2 tau, and A is
+//     not close all around. Its two ends, each bridged to its nearest point
+//     of B, are the canyon's openings: two bridges, unless they coincide or
+//     cross each other or a contour;
+//   - otherwise one bridge, A_i to B_j.
+// The bridge's `why` records which rule chose it; --emit=sdl prints it.
+// Bridges may not cross a contour of the group, run through a point that is
+// not their own end, or cross each other (invalid-bridge).
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -158,18 +172,6 @@ bool segments_cross(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
   return o1 * o2 < 0 && o3 * o4 < 0;
 }
 
-// Crossing or touching (collinear overlap included), for segments that share
-// no endpoint.
-bool segments_meet(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
-  int o1 = orient2d(a, b, c), o2 = orient2d(a, b, d), o3 = orient2d(c, d, a), o4 = orient2d(c, d, b);
-  if (o1 == 0 && o2 == 0) {
-    auto overlap = [](double p, double q, double r, double t) {
-      return std::max(std::min(p, q), std::min(r, t)) <= std::min(std::max(p, q), std::max(r, t));
-    };
-    return overlap(a.x, b.x, c.x, d.x) && overlap(a.y, b.y, c.y, d.y);
-  }
-  return o1 * o2 <= 0 && o3 * o4 <= 0;
-}
 
 struct Builder {
   Unit& unit;
@@ -213,7 +215,7 @@ struct Builder {
       b.automatic = true;
       b.a_point = chosen[0].a_point;
       b.b_point = chosen[0].b_point;
-      b.why = chosen[0].why;
+      b.why = b.why.empty() ? chosen[0].why : b.why + "; " + chosen[0].why;
       for (std::size_t i = 1; i < chosen.size(); ++i) {
         ir::Bridge extra = b;
         extra.a_point = chosen[i].a_point;
@@ -228,6 +230,11 @@ struct Builder {
   bool bridges_valid(std::uint32_t k, ir::Direction dir, const std::vector<std::uint32_t>& group) {
     const auto& sec = unit.stack.sections[k];
     auto P = [&](std::uint32_t c, std::uint32_t i) { return sec.plane.project(sec.contours[c].points[i]); };
+    // Messages number points as written.
+    auto F = [&](std::uint32_t c, std::uint32_t i) {
+      const auto& fi = sec.contours[c].file_index;
+      return i < fi.size() ? fi[i] : i;
+    };
     bool ok = true;
     for (std::size_t bi = 0; bi < sec.bridges.size(); ++bi) {
       const auto& b = sec.bridges[bi];
@@ -237,20 +244,21 @@ struct Builder {
       for (auto c : group) {
         const auto n = static_cast<std::uint32_t>(sec.contours[c].points.size());
         for (std::uint32_t i = 0; i < n && !bad; ++i) {
-          std::uint32_t j = (i + 1) % n;
-          // Edges at the bridge's own ends meet it there by construction.
-          bool at_a = c == b.a && (i == b.a_point || j == b.a_point);
-          bool at_b = c == b.b && (i == b.b_point || j == b.b_point);
-          if (at_a || at_b) continue;
-          if (segments_meet(p, q, P(c, i), P(c, j))) {
-            // Point numbers as written in the file, not after normalisation.
-            auto written = [&](std::uint32_t contour, std::uint32_t point) {
-              return sec.contours[contour].file_index[point];
-            };
+          // Crossing an edge, or running through a point that is not its own end.
+          Vec2 r = P(c, i);
+          bool own_end = (c == b.a && i == b.a_point) || (c == b.b && i == b.b_point);
+          bool through = !own_end && orient2d(p, q, r) == 0 && std::min(p.x, q.x) <= r.x &&
+                         r.x <= std::max(p.x, q.x) && std::min(p.y, q.y) <= r.y && r.y <= std::max(p.y, q.y);
+          if (through) {
+            diags.report(DiagKind::InvalidBridge, b.range,
+                         "the bridge from {} point {} to {} point {} runs through point {} of {}", label(sec, b.a),
+                         F(b.a, b.a_point), label(sec, b.b), F(b.b, b.b_point), F(c, i), label(sec, c));
+            bad = true;
+          } else if (segments_cross(p, q, r, P(c, (i + 1) % n))) {
             diags.report(DiagKind::InvalidBridge, b.range,
                          "the bridge from {} point {} to {} point {} crosses edge {}-{} of {}", label(sec, b.a),
-                         written(b.a, b.a_point), label(sec, b.b), written(b.b, b.b_point), written(c, i),
-                         written(c, j), label(sec, c));
+                         F(b.a, b.a_point), label(sec, b.b), F(b.b, b.b_point), F(c, i), F(c, (i + 1) % n),
+                         label(sec, c));
             bad = true;
           }
         }
