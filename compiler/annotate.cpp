@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <map>
+#include <tuple>
 
 namespace sdl {
 namespace {
@@ -27,20 +28,29 @@ void annotate_bridges(Unit& unit) {
   for (std::size_t k = 0; k < stack.sections.size(); ++k) {
     const auto& sec = stack.sections[k];
     auto& asec = file.sections[k];
-    // Chosen bridges by the written bridge they came from (its span begin).
-    std::map<std::uint32_t, std::vector<const ir::Bridge*>> by_source;
+    // Chosen bridges by the written bridge they came from: its span, and
+    // since a pass (inference) may write several without spans, also its
+    // direction and its two contours.
+    using Key = std::tuple<std::uint32_t, int, std::uint32_t, std::uint32_t>;
+    std::map<Key, std::vector<const ir::Bridge*>> by_source;
     for (const auto& b : sec.bridges)
-      if (b.automatic && b.has_points) by_source[b.range.span.begin].push_back(&b);
-    for (auto& [begin, chosen] : by_source) {
+      if (b.automatic && b.has_points)
+        by_source[{b.range.span.begin, static_cast<int>(b.direction), b.a, b.b}].push_back(&b);
+    for (auto& [key, chosen] : by_source) {
+      const std::uint32_t begin = std::get<0>(key);
       const ir::Bridge& first = *chosen.front();
       if (first.a >= asec.contours.size()) continue;
       auto& contour = asec.contours[first.a];
       // A bridge written without points: fill them in where it stands.
       ast::Adjacency* item = nullptr;
       std::size_t slot = 0;
+      const auto kind = first.direction == ir::Direction::Next ? ast::AdjacencyKind::Next : ast::AdjacencyKind::Prev;
+      const std::string& target = sec.contours[first.b].name;
       for (auto& adj : contour.adjacencies)
-        for (std::size_t i = 0; i < adj.bridges.size(); ++i)
-          if (adj.bridges[i].span.begin == begin && !adj.bridges[i].from) item = &adj, slot = i;
+        for (std::size_t i = 0; i < adj.bridges.size() && !item; ++i)
+          if (adj.kind == kind && adj.bridges[i].span.begin == begin && !adj.bridges[i].from &&
+              adj.bridges[i].contour.text == target)
+            item = &adj, slot = i;
       std::uint32_t at;
       if (item) {
         std::vector<ast::Bridge> filled;

@@ -73,14 +73,21 @@ struct AutoBridge {
 // across a canyon's openings rather than at their closest pair: within
 // tau = max(1.5 d_min, spacing / 2), capped at 15% of the smaller contour's
 // diameter, over at least 3 edges and an arc of at least 2 tau.
+// `taken` lists point pairs (A index, B index) that a bridge of the other
+// direction already joins: the same edge bridged toward both neighbouring
+// sections would carry four triangles, so it is never chosen again.
 std::vector<AutoBridge> choose_bridges(const std::vector<Vec2>& A, const std::vector<Vec2>& B, double spacing,
-                                       bool allow_canyon) {
+                                       bool allow_canyon,
+                                       const std::vector<std::pair<std::uint32_t, std::uint32_t>>& taken = {}) {
+  auto is_taken = [&](std::uint32_t i, std::uint32_t j) {
+    return std::find(taken.begin(), taken.end(), std::make_pair(i, j)) != taken.end();
+  };
   std::uint32_t ia = 0, ib = 0;
   double dmin = std::numeric_limits<double>::infinity();
   for (std::uint32_t i = 0; i < A.size(); ++i)
     for (std::uint32_t j = 0; j < B.size(); ++j) {
       double d = norm(A[i] - B[j]);
-      if (d < dmin) dmin = d, ia = i, ib = j;
+      if (d < dmin && !is_taken(i, j)) dmin = d, ia = i, ib = j;
     }
   std::vector<AutoBridge> closest{{ia, ib, fmt::format("closest pair of points, {:.4g} apart", dmin)}};
   if (!allow_canyon) return closest;
@@ -100,7 +107,7 @@ std::vector<AutoBridge> choose_bridges(const std::vector<Vec2>& A, const std::ve
   for (std::uint32_t k = s; k != e; k = (k + 1) % n) arc += norm(A[(k + 1) % n] - A[k]);
   if (edges < 3 || arc < 2 * tau) return closest;
   std::uint32_t js = nearest_point(A[s], B), je = nearest_point(A[e], B);
-  if (js == je) return closest;
+  if (js == je || is_taken(s, js) || is_taken(e, je)) return closest;
   std::string why = fmt::format("canyon: the contours run within {:.4g} of each other along {} edges; bridged across "
                                 "its two openings",
                                 tau, edges);
@@ -208,9 +215,15 @@ struct Builder {
       if (std::find(group.begin(), group.end(), b.a) == group.end()) continue;
       auto A = project(sec.plane, sec.contours[b.a].points);
       auto B = project(sec.plane, sec.contours[b.b].points);
-      auto chosen = choose_bridges(A, B, spacing, true);
+      std::vector<std::pair<std::uint32_t, std::uint32_t>> taken;
+      for (const auto& o : sec.bridges) {
+        if (o.direction == dir || !o.has_points) continue;
+        if (o.a == b.a && o.b == b.b) taken.emplace_back(o.a_point, o.b_point);
+        if (o.a == b.b && o.b == b.a) taken.emplace_back(o.b_point, o.a_point);
+      }
+      auto chosen = choose_bridges(A, B, spacing, true, taken);
       if (chosen.size() > 1 && !canyon_bridges_clear(sec, b.a, b.b, chosen))
-        chosen = choose_bridges(A, B, spacing, false);
+        chosen = choose_bridges(A, B, spacing, false, taken);
       b.has_points = true;
       b.automatic = true;
       b.a_point = chosen[0].a_point;
@@ -263,9 +276,20 @@ struct Builder {
           }
         }
       }
-      for (std::size_t bj = bi + 1; bj < sec.bridges.size() && !bad; ++bj) {
+      for (std::size_t bj = 0; bj < sec.bridges.size() && !bad; ++bj) {
         const auto& o = sec.bridges[bj];
-        if (o.direction != dir || !o.has_points) continue;
+        bool same_edge = o.has_points && ((o.a == b.a && o.a_point == b.a_point && o.b == b.b && o.b_point == b.b_point) ||
+                                          (o.a == b.b && o.a_point == b.b_point && o.b == b.a && o.b_point == b.a_point));
+        if (o.direction != dir && same_edge) {
+          diags.report(DiagKind::InvalidBridge, b.range,
+                       "this bridge from {} point {} to {} point {} is also the {} bridge: an edge bridged toward "
+                       "both neighbouring sections would carry four triangles; move one of them",
+                       label(sec, b.a), F(b.a, b.a_point), label(sec, b.b), F(b.b, b.b_point),
+                       o.direction == ir::Direction::Next ? "ADJNEXT" : "ADJPREV")
+              .note(o.range, "the other bridge");
+          bad = true;
+        }
+        if (bj <= bi || o.direction != dir || !o.has_points) continue;
         if (segments_cross(p, q, P(o.a, o.a_point), P(o.b, o.b_point))) {
           diags.report(DiagKind::InvalidBridge, b.range, "two bridges of section {} cross each other", sec.name)
               .note(o.range, "the other bridge");
