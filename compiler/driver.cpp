@@ -105,6 +105,18 @@ int cli_error(CLI::App& app, const CLI::Error& e, std::ostream& out, std::ostrea
   return 2;
 }
 
+// Parses the command line; an exit status when the run ends here (--help,
+// or a bad option), nothing when it goes on.
+std::optional<int> parse_args(CLI::App& app, std::vector<std::string> args, std::ostream& out, std::ostream& err) {
+  try {
+    std::reverse(args.begin(), args.end());  // CLI11 takes them last first
+    app.parse(args);
+  } catch (const CLI::Error& e) {
+    return cli_error(app, e, out, err);
+  }
+  return std::nullopt;
+}
+
 // Parses a file into `unit`; returns false when it cannot be read at all.
 struct LoadedFile {
   std::unique_ptr<SourceFile> source;
@@ -165,12 +177,7 @@ int run_lint(std::vector<std::string> args, std::istream& in, std::ostream& out,
   add_common(app, common);
   app.add_option("--max-input-bytes", max_bytes, "refuse inputs larger than this (default and most: 4 GiB - 2)");
   app.add_option("files", files, "SDL files ('-' for standard input)")->required();
-  try {
-    std::reverse(args.begin(), args.end());
-    app.parse(args);
-  } catch (const CLI::Error& e) {
-    return cli_error(app, e, out, err);
-  }
+  if (auto code = parse_args(app, args, out, err)) return *code;
   common.diag.error_limit = common.error_limit;
   DiagnosticEngine diags(common.diag);
   std::vector<LoadedFile> loaded(files.size());
@@ -195,12 +202,7 @@ int run_fmt(std::vector<std::string> args, std::istream& in, std::ostream& out, 
   app.add_flag("-i,--in-place", in_place, "rewrite each file in place (atomically)");
   app.add_flag("--check", check, "list files that are not in canonical form; exit 1 if any");
   app.add_option("files", files, "SDL files ('-' for standard input)")->required();
-  try {
-    std::reverse(args.begin(), args.end());
-    app.parse(args);
-  } catch (const CLI::Error& e) {
-    return cli_error(app, e, out, err);
-  }
+  if (auto code = parse_args(app, args, out, err)) return *code;
   common.diag.error_limit = common.error_limit;
   DiagnosticEngine diags(common.diag);
   bool not_canonical = false;
@@ -239,12 +241,7 @@ int run_check_mesh(std::vector<std::string> args, std::istream& in, std::ostream
       ->check(CLI::IsMember({"ply", "obj"}));
   app.add_flag("--open", open, "accept boundary loops (meshes compiled with --caps=none)");
   app.add_flag("--no-self-intersections", no_intersections, "skip the self-intersection test");
-  try {
-    std::reverse(args.begin(), args.end());
-    app.parse(args);
-  } catch (const CLI::Error& e) {
-    return cli_error(app, e, out, err);
-  }
+  if (auto code = parse_args(app, args, out, err)) return *code;
   if (format.empty()) {
     auto ext = std::filesystem::path(file).extension().string();
     if (ext == ".ply" || ext == ".obj") format = ext.substr(1);
@@ -356,12 +353,7 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
   app.add_flag("--version", version, "print the version");
   app.add_flag("--list-passes", list_passes, "list the passes and exit");
   app.add_flag("--list-diagnostics", list_diags, "list every diagnostic code and exit");
-  try {
-    std::reverse(args.begin(), args.end());
-    app.parse(args);
-  } catch (const CLI::Error& e) {
-    return cli_error(app, e, out, err);
-  }
+  if (auto code = parse_args(app, args, out, err)) return *code;
   if (version) {
     out << kVersion << '\n';
     return 0;
@@ -476,12 +468,7 @@ int run_infer(std::vector<std::string> args, std::istream& in, std::ostream& out
   app.add_option("-o,--output", output, "annotated SDL file (default: standard output)");
   app.add_option("--method", method, "mst, cylinders, overlap or auto (default)")
       ->check(CLI::IsMember({"mst", "cylinders", "overlap", "auto"}));
-  try {
-    std::reverse(args.begin(), args.end());
-    app.parse(args);
-  } catch (const CLI::Error& e) {
-    return cli_error(app, e, out, err);
-  }
+  if (auto code = parse_args(app, args, out, err)) return *code;
   common.diag.error_limit = common.error_limit;
   DiagnosticEngine diags(common.diag);
   CompileOptions copt;

@@ -12,6 +12,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "passes/contour_points.hpp"
 #include "passes/pass.hpp"
 #include "runtime/polygon.hpp"
 #include "runtime/predicates.hpp"
@@ -38,18 +39,6 @@ struct Checker {
 
   static std::string fmt_point(Vec3 p) { return fmt::format("({:.6g}, {:.6g}, {:.6g})", p.x, p.y, p.z); }
 
-  // The points of a contour as the compiler will use them: consecutive
-  // repeats and a repeated closing point dropped.
-  static std::vector<Vec3> effective_points(const ast::Contour& c) {
-    std::vector<Vec3> pts;
-    pts.reserve(c.points.size());
-    for (const auto& p : c.points) {
-      Vec3 v{p.x, p.y, p.z};
-      if (pts.empty() || !(pts.back() == v)) pts.push_back(v);
-    }
-    while (pts.size() > 1 && pts.front() == pts.back()) pts.pop_back();
-    return pts;
-  }
 
   void check_counts(const ast::Section& s) {
     if (s.count && s.count->value != s.contours.size()) {

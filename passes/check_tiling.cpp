@@ -11,15 +11,13 @@
 // boxes. Bands are checked on worker threads; results go in link order.
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <cmath>
-#include <exception>
 #include <optional>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "passes/pass.hpp"
+#include "runtime/parallel.hpp"
 #include "runtime/tri_intersect.hpp"
 
 namespace sdl {
@@ -234,28 +232,7 @@ void run_check_tiling(Unit& unit, const CompileOptions& options, DiagnosticEngin
     }
   };
 
-  unsigned threads = options.threads ? options.threads : std::thread::hardware_concurrency();
-  threads = static_cast<unsigned>(std::clamp<std::size_t>(threads, 1, std::max<std::size_t>(bands.size(), 1)));
-  if (threads == 1) {
-    for (std::size_t b = 0; b < bands.size(); ++b) check(b);
-  } else {
-    std::atomic<std::size_t> next{0};
-    std::vector<std::exception_ptr> errors(threads);
-    std::vector<std::thread> pool;
-    pool.reserve(threads);
-    for (unsigned t = 0; t < threads; ++t)
-      pool.emplace_back([&, t] {
-        try {
-          for (std::size_t b; (b = next.fetch_add(1, std::memory_order_relaxed)) < bands.size();) check(b);
-        } catch (...) {
-          errors[t] = std::current_exception();
-          next.store(bands.size());
-        }
-      });
-    for (auto& th : pool) th.join();
-    for (auto& e : errors)
-      if (e) std::rethrow_exception(e);
-  }
+  parallel_for(bands.size(), options.threads, check);
 
   // Report in link order; splice each kept fallback in where its band was.
   std::vector<std::uint32_t> replace_band(mesh.triangles.size(), kNone);

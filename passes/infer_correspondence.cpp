@@ -14,7 +14,9 @@
 #include <numeric>
 #include <set>
 
+#include "passes/contour_points.hpp"
 #include "passes/pass.hpp"
+#include "runtime/union_find.hpp"
 #include "runtime/correspondence.hpp"
 #include "runtime/polygon.hpp"
 
@@ -42,26 +44,6 @@ std::string_view infer_method_name(InferMethod m) {
 
 namespace {
 
-struct UnionFind {
-  std::vector<std::uint32_t> parent;
-  explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
-  std::uint32_t find(std::uint32_t x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  }
-  void unite(std::uint32_t a, std::uint32_t b) { parent[find(a)] = find(b); }
-};
-
-// The points as the compiler will use them (repeats and closing point dropped).
-std::vector<Vec3> effective_points(const ast::Contour& c) {
-  std::vector<Vec3> pts;
-  for (const auto& p : c.points) {
-    Vec3 v{p.x, p.y, p.z};
-    if (pts.empty() || !(pts.back() == v)) pts.push_back(v);
-  }
-  while (pts.size() > 1 && pts.front() == pts.back()) pts.pop_back();
-  return pts;
-}
 
 // Every contour projected into one plane perpendicular to the mean section
 // normal, heights along that normal.

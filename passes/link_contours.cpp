@@ -15,19 +15,10 @@
 #include <string>
 
 #include "passes/pass.hpp"
+#include "runtime/union_find.hpp"
 
 namespace sdl {
 namespace {
-
-struct UnionFind {
-  std::vector<std::uint32_t> parent;
-  explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
-  std::uint32_t find(std::uint32_t x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  }
-  void unite(std::uint32_t a, std::uint32_t b) { parent[find(a)] = find(b); }
-};
 
 // Groups of one section's contours under the bridges of one direction, each
 // group sorted, groups ordered by their first contour.

@@ -6,13 +6,11 @@
 // worker threads and appended in link order: the output does not depend on
 // the thread count. Adds triangles only, never vertices.
 #include <algorithm>
-#include <atomic>
 #include <cassert>
-#include <exception>
-#include <thread>
 #include <vector>
 
 #include "passes/pass.hpp"
+#include "runtime/parallel.hpp"
 #include "runtime/composite_band.hpp"
 
 namespace sdl {
@@ -63,28 +61,7 @@ void run_tile_contours(Unit& unit, const CompileOptions& options, DiagnosticEngi
       if (auto fixed = tile_composite_band(P, Q, work[w].lower, work[w].upper)) tilings[w] = std::move(*fixed);
   };
 
-  unsigned threads = options.threads ? options.threads : std::thread::hardware_concurrency();
-  threads = static_cast<unsigned>(std::clamp<std::size_t>(threads, 1, work.size()));
-  if (threads == 1) {
-    for (std::size_t w = 0; w < work.size(); ++w) tile(w);
-  } else {
-    std::atomic<std::size_t> next{0};
-    std::vector<std::exception_ptr> errors(threads);
-    std::vector<std::thread> pool;
-    pool.reserve(threads);
-    for (unsigned t = 0; t < threads; ++t)
-      pool.emplace_back([&, t] {
-        try {
-          for (std::size_t w; (w = next.fetch_add(1, std::memory_order_relaxed)) < work.size();) tile(w);
-        } catch (...) {
-          errors[t] = std::current_exception();
-          next.store(work.size());  // stop the others early
-        }
-      });
-    for (auto& th : pool) th.join();
-    for (auto& e : errors)
-      if (e) std::rethrow_exception(e);
-  }
+  parallel_for(work.size(), options.threads, tile);
 
   std::size_t total = 0;
   for (const Tiling& t : tilings) total += t.triangles.size();
