@@ -290,7 +290,7 @@ std::string kind_from_extension(const std::string& path) {
 
 std::string pass_list() {
   std::string s;
-  for (const auto& p : all_passes()) s += fmt::format("  {:<20} {}\n", p.name, p.summary);
+  for (const auto& p : all_passes()) s += fmt::format("  {:<21} {}\n", p.name, p.summary);
   return s;
 }
 
