@@ -66,6 +66,21 @@ std::size_t clean_polygon(std::vector<ast::Point>& points) {
   std::size_t before = points.size();
   points.erase(std::unique(points.begin(), points.end(), same), points.end());
   while (points.size() > 1 && same(points.front(), points.back())) points.pop_back();
+  // A spike: the trace goes out to a point and straight back (p[i-1] == p[i+1]),
+  // as hand tracing does when it overshoots its start. Dropping the tip and
+  // the repeat keeps only data points and leaves the ring simple.
+  for (bool changed = true; changed && points.size() > 3;) {
+    changed = false;
+    const std::size_t n = points.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!same(points[(i + n - 1) % n], points[(i + 1) % n])) continue;
+      std::size_t tip = i, repeat = (i + 1) % n;
+      points.erase(points.begin() + static_cast<std::ptrdiff_t>(std::max(tip, repeat)));
+      points.erase(points.begin() + static_cast<std::ptrdiff_t>(std::min(tip, repeat)));
+      changed = true;
+      break;
+    }
+  }
   return before - points.size();
 }
 

@@ -55,7 +55,9 @@ std::string sdl_name(std::string_view label);
 std::string section_name_z(double z);
 std::string section_name_index(long long n);
 
-// Drops consecutive repeats and a last point equal to the first; returns how many.
+// Drops consecutive repeats, a last point equal to the first, and zero-width
+// spikes (a trace that goes out to a point and straight back); returns how
+// many points were dropped.
 std::size_t clean_polygon(std::vector<ast::Point>& points);
 double signed_area_xy(const std::vector<ast::Point>& points);
 // Why a cleaned polygon cannot be an SDL contour ("2 distinct points",

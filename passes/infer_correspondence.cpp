@@ -113,6 +113,20 @@ void run_infer_correspondence(Unit& unit, const CompileOptions& options, Diagnos
                  "--infer={} replaces the {} bridge{} written in the input with its own", infer_method_name(options.infer),
                  written_bridges, written_bridges == 1 ? "" : "s");
 
+  // One contour a section, all of one name: the names already say all there
+  // is to say, however far the contours move (small markers do).
+  if (options.infer == InferMethod::Auto && nsec > 0) {
+    bool single = true;
+    for (const auto& s : file.sections)
+      single = single && s.contours.size() == 1 && s.contours[0].name.text == file.sections[0].contours[0].name.text;
+    if (single) {
+      diags.report(DiagKind::InferMethodChosen, SourceRange{src, file.sections[0].name.span},
+                   "--infer=auto chose name: every section holds one contour and all are named {}",
+                   file.sections[0].contours[0].name.text);
+      return;
+    }
+  }
+
   const CorrStack stack = project_stack(file);
   const auto shapes = describe(stack);
   InferMethod method = options.infer;

@@ -6,6 +6,13 @@
 namespace sdl {
 
 void run_verify_mesh(Unit& unit, const CompileOptions& options, DiagnosticEngine& diags) {
+  if (unit.stack.mesh.triangles.empty()) {
+    diags.report(DiagKind::MeshInvalid, SourceRange{},
+                 "nothing to mesh in {}: no contour is linked to a contour of a neighbouring section (a surface "
+                 "needs at least two sections)",
+                 unit.source ? unit.source->name() : std::string("the input"));
+    return;
+  }
   MeshCheckOptions check;
   check.require_closed = options.caps != CapMode::None;
   unit.mesh_report = check_mesh(compact_mesh(unit.stack.mesh), check);

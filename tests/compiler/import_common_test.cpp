@@ -52,6 +52,16 @@ TEST_CASE("clean_polygon drops repeats and the closing point", "[import]") {
   CHECK(signed_area_xy(p) == Approx(0.5));
 }
 
+TEST_CASE("clean_polygon drops a trace's overshoot spike", "[import]") {
+  // As on PyReconstruct's d03sp12, section 41: the trace ends by revisiting
+  // its second point, so the first point is a spike out and back.
+  auto p = poly({{0, 0}, {1, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 0}});
+  CHECK(clean_polygon(p) == 2);
+  CHECK(same_loop(p, poly({{1, 0}, {2, 0}, {2, 1}, {1, 1}})));
+  auto square = poly({{0, 0}, {1, 0}, {1, 1}, {0, 1}});
+  CHECK(clean_polygon(square) == 0);
+}
+
 TEST_CASE("a keyhole contour splits into outer contour and hole", "[import][keyhole]") {
   // Outer square, channel from (0,5) to the hole at (3,5), hole 3..7 drawn the other way, back along the channel.
   auto keyhole = poly({{0, 0}, {10, 0}, {10, 10}, {0, 10}, {0, 5}, {3, 5}, {3, 7}, {7, 7}, {7, 3}, {3, 3},

@@ -78,3 +78,41 @@ TEST_CASE("every RTSTRUCT structure compiles from the DICOM file into a checked 
     }
   }
 }
+
+// Serial-section EM traces (Reconstruct, PyReconstruct) carry no
+// correspondence worth trusting: names are per object, several traces per
+// section. With --infer=auto every object of at least two sections compiles
+// into a checked mesh; with five or more, its volume is within 5% of the
+// trapezoid estimate. A one-section object can make no surface and says so.
+TEST_CASE("every Reconstruct and PyReconstruct object compiles with --infer=auto", "[realdata][infer]") {
+  TempDir dir;
+  for (const std::string rel : {"realdata/bezier_bunny/bezier_bunny.ser", "realdata/class_series.jser"}) {
+    const std::string path = test::shared(rel);
+    DiagnosticEngine diags;
+    auto structures = import_contours(path, ImportFormat::Auto, {}, diags);
+    REQUIRE(structures);
+    for (const auto& s : *structures) {
+      INFO(rel << " object " << s.name << " (" << s.sections << " sections)");
+      auto out = (dir.path / "mesh.ply").string();
+      auto r = run_sdlc({path, "--roi", s.name, "--infer=auto", "-o", out, "--stats"});
+      if (s.sections < 2) {
+        CHECK(r.code == 1);
+        CHECK_THAT(r.err, Catch::Contains("nothing to mesh") && Catch::Contains("[mesh-invalid]"));
+        continue;
+      }
+      CHECK(r.code == 0);
+      CHECK_THAT(r.out, Catch::Contains("mesh check: ok"));
+      if (s.sections >= 5) {
+        double expected = trapezoid_volume(s.file);
+        double got = reported(r.out, "volume");
+        INFO("mesh volume " << got << ", trapezoid estimate " << expected);
+        // Where a branch ends, the mesh closes it with a flat cap in its last
+        // section while the estimate still counts half a spacing of its area:
+        // objects that branch get 10% (d03sp12, which splits and merges four
+        // times, is 8% under), the others 5%.
+        bool branches = s.contours != s.sections;
+        CHECK(std::fabs(got - expected) <= (branches ? 0.10 : 0.05) * expected);
+      }
+    }
+  }
+}
