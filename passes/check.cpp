@@ -241,6 +241,7 @@ struct Checker {
     // Nesting and crossings between contours, in the section's plane.
     std::vector<std::vector<Vec2>> rings(geoms.size());
     std::vector<std::array<double, 4>> boxes(geoms.size());
+    std::vector<std::vector<std::size_t>> around(geoms.size());  // contours that enclose each one
     for (std::size_t i = 0; i < geoms.size(); ++i) {
       if (!geoms[i].valid) continue;
       rings[i] = project(plane, geoms[i].points);
@@ -264,15 +265,29 @@ struct Checker {
               .note(at(ci.name.span), "{} declared here", label(s, ci));
           continue;
         }
-        const ast::Contour* inner = nullptr;
-        const ast::Contour* outer = nullptr;
-        if (ring_inside(rings[j], rings[i])) inner = &cj, outer = &ci;
-        else if (ring_inside(rings[i], rings[j])) inner = &ci, outer = &cj;
-        if (inner)
-          diags.report(DiagKind::NestedContour, at(inner->name.span), "contour {} lies inside {}: it is a hole of it",
-                       label(s, *inner), label(s, *outer))
-              .note(at(outer->name.span), "{} declared here", label(s, *outer));
+        if (ring_inside(rings[j], rings[i])) around[j].push_back(i);
+        else if (ring_inside(rings[i], rings[j])) around[i].push_back(j);
       }
+    }
+    // One warning per nested contour, naming the innermost one around it.
+    for (std::size_t i = 0; i < geoms.size(); ++i) {
+      if (around[i].empty()) continue;
+      std::size_t p = around[i].front();
+      for (auto j : around[i])
+        if (std::fabs(signed_area(rings[j])) < std::fabs(signed_area(rings[p]))) p = j;
+      const auto& inner = *geoms[i].contour;
+      const auto& outer = *geoms[p].contour;
+      if (around[i].size() % 2 == 1)
+        diags.report(DiagKind::NestedContour, at(inner.name.span),
+                     "contour {} is a hole of {}: tiled with the holes of neighbouring sections and capped where it "
+                     "ends",
+                     label(s, inner), label(s, outer))
+            .note(at(outer.name.span), "{} declared here", label(s, outer));
+      else
+        diags.report(DiagKind::NestedContour, at(inner.name.span),
+                     "contour {} is an island in hole {}: a separate solid, tiled and capped like any contour",
+                     label(s, inner), label(s, outer))
+            .note(at(outer.name.span), "{} declared here", label(s, outer));
     }
   }
 

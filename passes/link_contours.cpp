@@ -77,6 +77,62 @@ void add_auto_bridge(ir::Section& s, ir::Direction dir, const std::vector<std::u
       .note(s.contours[b].name_range, "the other end of the bridge; --emit=sdl writes the points chosen");
 }
 
+bool is_hole(const ir::Contour& c) { return c.depth % 2 == 1; }
+
+// A hole is tiled only to a hole: one named like a contour that is not a
+// hole would open to the outside between the sections.
+bool parity_matches(const ir::Section& lo, std::uint32_t c, const ir::Section& hi,
+                    const std::vector<std::uint32_t>& group, DiagnosticEngine& diags) {
+  const auto& a = lo.contours[c];
+  for (auto d : group) {
+    const auto& b = hi.contours[d];
+    if (b.name != a.name || is_hole(a) == is_hole(b)) continue;
+    const auto& h = is_hole(a) ? a : b;
+    const auto& hs = is_hole(a) ? lo : hi;
+    const auto& o = is_hole(a) ? b : a;
+    const auto& os = is_hole(a) ? hi : lo;
+    diags.report(DiagKind::NotImplemented, o.name_range,
+                 "{}/{} is a hole but {}/{} is not: a hole that opens to the outside between sections cannot be "
+                 "compiled yet",
+                 hs.name, h.name, os.name, o.name)
+        .note(h.name_range, "{}/{} declared here; with another name it is capped in {}", hs.name, h.name, hs.name);
+    return false;
+  }
+  return true;
+}
+
+// The contour that encloses contour c of section s, or -1.
+int parent_of(const ir::Section& s, std::uint32_t c) { return s.contours[c].parent; }
+
+// A tiled hole must stay inside the material it is a hole of: the contours
+// around its two ends are tiled to each other.
+void check_hole_links(const ir::Stack& stack, DiagnosticEngine& diags) {
+  for (const auto& link : stack.links) {
+    const auto& lo = stack.sections[link.lower_section];
+    const auto& hi = stack.sections[link.lower_section + 1];
+    if (link.lower.empty() || link.upper.empty()) continue;
+    const int pl = parent_of(lo, link.lower.front()), ph = parent_of(hi, link.upper.front());
+    if (pl < 0 && ph < 0) continue;
+    bool ok = pl >= 0 && ph >= 0;
+    if (ok) {
+      ok = false;
+      for (const auto& o : stack.links)
+        if (o.lower_section == link.lower_section &&
+            std::find(o.lower.begin(), o.lower.end(), static_cast<std::uint32_t>(pl)) != o.lower.end() &&
+            std::find(o.upper.begin(), o.upper.end(), static_cast<std::uint32_t>(ph)) != o.upper.end())
+          ok = true;
+    }
+    if (ok) continue;
+    const auto& a = lo.contours[link.lower.front()];
+    const auto& b = hi.contours[link.upper.front()];
+    diags.report(DiagKind::NotImplemented, b.name_range,
+                 "{}/{} and {}/{} are tiled to each other, but the contours around them are not: a nested contour "
+                 "that changes the contour it lies in cannot be compiled yet",
+                 lo.name, a.name, hi.name, b.name)
+        .note(a.name_range, "{}/{} declared here", lo.name, a.name);
+  }
+}
+
 }  // namespace
 
 void run_link_contours(Unit& unit, const CompileOptions& options, DiagnosticEngine& diags) {
@@ -90,18 +146,22 @@ void run_link_contours(Unit& unit, const CompileOptions& options, DiagnosticEngi
   UnionFind tubes(base[nsec]);
   std::vector<std::uint8_t> linked(base[nsec], 0);
 
-  bool holes = false;
-  for (const auto& sec : stack.sections)
-    for (const auto& c : sec.contours)
-      if (c.depth > 0) {
-        const auto& outer = sec.contours[static_cast<std::size_t>(c.parent)];
-        diags.report(DiagKind::NotImplemented, c.name_range,
-                     "{}/{} lies inside {}/{}: contours with holes cannot be compiled yet", sec.name, c.name,
-                     sec.name, outer.name)
-            .note(outer.name_range, "{}/{} declared here", sec.name, outer.name);
-        holes = true;
+  bool mixed = false;
+  for (std::size_t k = 0; k < nsec; ++k) {
+    const auto& sec = stack.sections[k];
+    for (const auto& b : sec.bridges)
+      if ((b.direction == ir::Direction::Next ? k + 1 < nsec : k > 0) && b.a < sec.contours.size() && b.b < sec.contours.size() &&
+          is_hole(sec.contours[b.a]) != is_hole(sec.contours[b.b])) {
+        const auto& h = is_hole(sec.contours[b.a]) ? sec.contours[b.a] : sec.contours[b.b];
+        const auto& o = is_hole(sec.contours[b.a]) ? sec.contours[b.b] : sec.contours[b.a];
+        diags.report(DiagKind::NotImplemented, b.range,
+                     "a bridge from hole {}/{} to {}/{}, which is not a hole: a hole that opens to the outside "
+                     "cannot be compiled yet",
+                     sec.name, h.name, sec.name, o.name);
+        mixed = true;
       }
-  if (holes) return;
+  }
+  if (mixed) return;
 
   for (std::uint32_t k = 0; k + 1 < nsec; ++k) {
     auto& lo = stack.sections[k];
@@ -124,6 +184,7 @@ void run_link_contours(Unit& unit, const CompileOptions& options, DiagnosticEngi
         for (auto c : gl[g]) {
           auto it = hi_group_of_name.find(lo.contours[c].name);
           if (it == hi_group_of_name.end()) continue;
+          if (!parity_matches(lo, c, hi, gh[it->second], diags)) continue;
           if (std::find(up[g].begin(), up[g].end(), it->second) == up[g].end()) {
             up[g].push_back(it->second);
             down[it->second].push_back(g);
@@ -195,6 +256,7 @@ void run_link_contours(Unit& unit, const CompileOptions& options, DiagnosticEngi
     }
   }
 
+  check_hole_links(stack, diags);
   if (diags.has_errors()) return;  // an ambiguous link leaves no tubes to number
 
   // Number tubes in order of first appearance; a name used by two tubes

@@ -307,12 +307,17 @@ struct Builder {
     resolve_bridges(k, dir, group);
     if (!bridges_valid(k, dir, group)) return false;
     const auto& sec = unit.stack.sections[k];
+    // Holes run clockwise: traced in the mirror image they are ordinary
+    // contours, and their composite comes out clockwise, as a hole should.
+    const bool holes = sec.contours[group.front()].depth % 2 == 1;
+    const double flip = holes ? -1 : 1;
     FaceTracer ft;
     for (auto c : group) {
       const auto& ct = sec.contours[c];
       const auto n = static_cast<std::uint32_t>(ct.points.size());
       for (std::uint32_t i = 0; i < n; ++i) {
-        ft.pos[ct.first_vertex + i] = sec.plane.project(ct.points[i]);
+        const Vec2 p = sec.plane.project(ct.points[i]);
+        ft.pos[ct.first_vertex + i] = Vec2{p.x, flip * p.y};
         ft.add(ct.first_vertex + i, ct.first_vertex + (i + 1) % n);
       }
     }
@@ -347,12 +352,14 @@ struct Builder {
     ring = std::move(outer);
     auto tube = sec.contours[group.front()].tube;
     for (auto& f : canyons) {
-      std::reverse(f.begin(), f.end());
+      // Counter-clockwise in the plane; between holes the material is below
+      // an ADJNEXT canyon, so it faces the other way.
+      if (!holes) std::reverse(f.begin(), f.end());
       ir::Canyon cy;
       cy.section = k;
       cy.link = li;
       cy.ring = std::move(f);
-      cy.faces_up = dir == ir::Direction::Prev;
+      cy.faces_up = (dir == ir::Direction::Prev) != holes;
       cy.tube = tube;
       unit.stack.canyons.push_back(std::move(cy));
     }

@@ -4,6 +4,8 @@
 // and every contour counter-clockwise in its plane's (u, v) projection, and
 // lays out one mesh vertex per data point. Either input orientation is
 // accepted; tiling and caps then face outward without case analysis.
+// Nesting is found by containment in the plane; a hole (odd depth) is then
+// turned clockwise, so the tiler's "outward" for it is into the hole.
 #include <algorithm>
 
 #include "passes/pass.hpp"
@@ -84,11 +86,15 @@ void run_normalize(Unit& unit, const CompileOptions&, DiagnosticEngine&) {
         reverse_contour(c, sec.bridges, i);
         std::reverse(rings.back().begin(), rings.back().end());
       }
+    }
+    assign_nesting(sec, rings);
+    for (std::uint32_t i = 0; i < sec.contours.size(); ++i) {
+      auto& c = sec.contours[i];
+      if (c.depth % 2 == 1) reverse_contour(c, sec.bridges, i);
       c.first_vertex = static_cast<std::uint32_t>(stack.mesh.positions.size());
       for (std::size_t j = 0; j < c.points.size(); ++j)
         stack.mesh.add_vertex(c.points[j], VertexOrigin{k, i, c.file_index[j]});
     }
-    assign_nesting(sec, rings);
   }
 }
 

@@ -8,9 +8,11 @@
 #include "runtime/triangulate.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <tuple>
 #include <unordered_map>
 
 #include "runtime/polygon.hpp"
@@ -108,6 +110,8 @@ class EarClipper {
       const Vec2 v = at(w);
       if (v.x > x1) break;
       if (v.y < y0 || v.y > y1 || turn_[w] > 0 || w == p || w == q || removed(w)) continue;
+      // The other visit of a keyhole bridge's end: its wedge is apart from this one.
+      if (v == a || v == b || v == c) continue;
       if (orient2d(a, b, v) >= 0 && orient2d(b, c, v) >= 0 && orient2d(c, a, v) >= 0) return false;
     }
     return true;
@@ -147,6 +151,100 @@ std::vector<Tri> triangulate_polygon(std::span<const Vec2> ring) {
   for (std::size_t i = 0; i < n; ++i)
     order[i] = static_cast<std::uint32_t>(o > 0 ? i : n - 1 - i);
   return EarClipper(ring, std::move(order)).run();
+}
+
+namespace {
+
+// True when segment a-b meets none of `edges` (pairs of point indices) except
+// at a or b themselves, and runs through no point.
+bool clear_segment(std::span<const Vec2> pts, Vec2 a, Vec2 b,
+                   const std::vector<std::array<std::uint32_t, 2>>& edges) {
+  const double x0 = std::min(a.x, b.x), x1 = std::max(a.x, b.x);
+  const double y0 = std::min(a.y, b.y), y1 = std::max(a.y, b.y);
+  for (const auto& e : edges) {
+    const Vec2 c = pts[e[0]], d = pts[e[1]];
+    if (std::max(c.x, d.x) < x0 || std::min(c.x, d.x) > x1 || std::max(c.y, d.y) < y0 ||
+        std::min(c.y, d.y) > y1)
+      continue;
+    if (c != a && c != b && orient2d(a, b, c) == 0 && c.x >= x0 && c.x <= x1 && c.y >= y0 && c.y <= y1)
+      return false;
+    if (c == a || c == b || d == a || d == b) continue;
+    const int o1 = orient2d(a, b, c), o2 = orient2d(a, b, d), o3 = orient2d(c, d, a), o4 = orient2d(c, d, b);
+    if (o1 * o2 < 0 && o3 * o4 < 0) return false;
+  }
+  return true;
+}
+
+std::vector<Vec2> positions(std::span<const Vec2> points, std::span<const std::uint32_t> ring) {
+  std::vector<Vec2> out;
+  out.reserve(ring.size());
+  for (auto i : ring) out.push_back(points[i]);
+  return out;
+}
+
+}  // namespace
+
+std::vector<Tri> triangulate_polygon_with_holes(std::span<const Vec2> points, std::span<const std::uint32_t> outer,
+                                                const std::vector<std::vector<std::uint32_t>>& holes) {
+  if (outer.size() < 3) return {};
+  for (auto i : outer)
+    if (i >= points.size() || !std::isfinite(points[i].x) || !std::isfinite(points[i].y)) return {};
+  auto simple = [&](const std::vector<Vec2>& r) { return find_self_intersections(r, 1).empty(); };
+  std::vector<std::uint32_t> ring(outer.begin(), outer.end());
+  if (!simple(positions(points, ring))) return {};
+  if (signed_area(positions(points, ring)) < 0) std::reverse(ring.begin(), ring.end());
+  std::vector<std::vector<std::uint32_t>> left;
+  for (const auto& h : holes) {
+    if (h.size() < 3) return {};
+    for (auto i : h)
+      if (i >= points.size() || !std::isfinite(points[i].x) || !std::isfinite(points[i].y)) return {};
+    auto pos = positions(points, h);
+    if (!simple(pos)) return {};
+    left.push_back(h);
+    if (signed_area(pos) > 0) std::reverse(left.back().begin(), left.back().end());  // holes run clockwise
+  }
+  while (!left.empty()) {
+    std::vector<std::array<std::uint32_t, 2>> edges;
+    for (std::size_t i = 0; i < ring.size(); ++i) edges.push_back({ring[i], ring[(i + 1) % ring.size()]});
+    for (const auto& h : left)
+      for (std::size_t i = 0; i < h.size(); ++i) edges.push_back({h[i], h[(i + 1) % h.size()]});
+    // A point the ring already visits twice (a bridge end) has two wedges; leave it be.
+    std::vector<std::uint32_t> sorted(ring);
+    std::sort(sorted.begin(), sorted.end());
+    struct Candidate {
+      double d;
+      std::uint32_t hole, at, slot;
+    };
+    std::vector<Candidate> cands;
+    for (std::uint32_t s = 0; s < ring.size(); ++s) {
+      auto [lo, hi] = std::equal_range(sorted.begin(), sorted.end(), ring[s]);
+      if (hi - lo != 1) continue;
+      for (std::uint32_t h = 0; h < left.size(); ++h)
+        for (std::uint32_t m = 0; m < left[h].size(); ++m) {
+          const Vec2 d = points[left[h][m]] - points[ring[s]];
+          cands.push_back({dot(d, d), h, m, s});
+        }
+    }
+    std::sort(cands.begin(), cands.end(), [](const Candidate& x, const Candidate& y) {
+      return std::tie(x.d, x.hole, x.at, x.slot) < std::tie(y.d, y.hole, y.at, y.slot);
+    });
+    bool joined = false;
+    for (const auto& c : cands) {
+      const auto& h = left[c.hole];
+      const Vec2 a = points[h[c.at]], b = points[ring[c.slot]];
+      if (a == b || !clear_segment(points, a, b, edges)) continue;
+      // ring[slot], then the hole from `at` all the way round back to `at`, then ring[slot] again.
+      std::vector<std::uint32_t> keyhole(ring.begin(), ring.begin() + c.slot + 1);
+      for (std::size_t i = 0; i <= h.size(); ++i) keyhole.push_back(h[(c.at + i) % h.size()]);
+      keyhole.insert(keyhole.end(), ring.begin() + c.slot, ring.end());
+      ring = std::move(keyhole);
+      left.erase(left.begin() + c.hole);
+      joined = true;
+      break;
+    }
+    if (!joined) return {};
+  }
+  return EarClipper(points, std::move(ring)).run();
 }
 
 double circumradius_score(Vec2 a, Vec2 b, Vec2 c) {

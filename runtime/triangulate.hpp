@@ -19,6 +19,17 @@ using Tri = std::array<std::uint32_t, 3>;  // indices into the ring
 // input; returns an empty vector only when the ring is not simple.
 std::vector<Tri> triangulate_polygon(std::span<const Vec2> ring);
 
+// Triangulates a polygon with holes, all rings given as indices into
+// `points`: `outer` a simple ring, each of `holes` a simple ring inside it;
+// no two rings touch (either orientation). Each hole is joined to the rest
+// by a bridge between two of their points that see each other, closest
+// first (the keyhole ring visits the bridge's ends twice), then the
+// keyhole is ear clipped. Triangles index `points`, counter-clockwise;
+// 2 (h - 1) + the number of points in all for h rings. Empty when it fails.
+// O(n^2 h) bridge search for n points, then ear clipping as above.
+std::vector<Tri> triangulate_polygon_with_holes(std::span<const Vec2> points, std::span<const std::uint32_t> outer,
+                                                const std::vector<std::vector<std::uint32_t>>& holes);
+
 // Evaluation of a quad's diagonal for flipping: given the two triangles that
 // share an edge, a lower score is better. Flip when the other diagonal scores
 // strictly lower (by a relative margin, so flipping terminates).
