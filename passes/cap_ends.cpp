@@ -18,6 +18,7 @@
 // first_vertex, tube, depth and parent, stack.links. Writes: triangles only;
 // never a vertex.
 #include <algorithm>
+#include <utility>
 #include <vector>
 
 #include "passes/pass.hpp"
@@ -47,10 +48,11 @@ void report_uncappable(const ir::Section& s, const ir::Contour& c, std::span<con
          file_point(c, a), file_point(c, (a + 1) % n), file_point(c, b), file_point(c, (b + 1) % n));
 }
 
-// Caps the face of contour ci of section k minus the rings of `holes`,
-// facing +normal when `up`.
-void cap_face(ir::Stack& stack, std::size_t k, std::size_t ci, const std::vector<std::size_t>& holes, bool up,
-              DiagnosticEngine& diags) {
+// Caps the face of contour ci of section k minus the rings of `holes` on
+// the top side (facing +normal when top_up) and the bottom side (facing
+// +normal when bottom_up), as asked.
+void cap_face(ir::Stack& stack, std::size_t k, std::size_t ci, const std::vector<std::size_t>& holes, bool top,
+              bool top_up, bool bottom, bool bottom_up, DiagnosticEngine& diags) {
   const ir::Section& section = stack.sections[k];
   const ir::Contour& contour = section.contours[ci];
   Mesh& mesh = stack.mesh;
@@ -91,10 +93,12 @@ void cap_face(ir::Stack& stack, std::size_t k, std::size_t ci, const std::vector
   improve_by_flips(pts, tris);
   // Triangles are CCW in (u, v), and cross(u, v) is the normal.
   const TriangleOrigin origin{TrianglePass::Cap, contour.tube, static_cast<std::uint32_t>(k)};
-  for (const Tri& t : tris) {
-    if (up) mesh.add_triangle({ids[t[0]], ids[t[1]], ids[t[2]]}, origin);
-    else mesh.add_triangle({ids[t[0]], ids[t[2]], ids[t[1]]}, origin);
-  }
+  for (const auto& [want, up] : {std::pair{top, top_up}, std::pair{bottom, bottom_up}})
+    if (want)
+      for (const Tri& t : tris) {
+        if (up) mesh.add_triangle({ids[t[0]], ids[t[1]], ids[t[2]]}, origin);
+        else mesh.add_triangle({ids[t[0]], ids[t[2]], ids[t[1]]}, origin);
+      }
 }
 
 }  // namespace
@@ -141,21 +145,24 @@ void run_cap_ends(Unit& unit, const CompileOptions& options, DiagnosticEngine& d
         bad_points = true;
       }
     if (bad_points) continue;
-    for (const bool top : {true, false}) {
-      auto ends = [&](std::size_t c) { return top ? !linked_up[k][c] : !linked_down[k][c]; };
-      // The state just beyond contour c's face, on the side it ends toward.
-      auto beyond = [&](std::size_t c) {
-        for (int p = parent(c); p >= 0; p = parent(static_cast<std::size_t>(p)))
-          if (!ends(static_cast<std::size_t>(p))) return solid(static_cast<std::size_t>(p));
-        return false;
-      };
-      for (std::size_t ci = 0; ci < nc; ++ci) {
-        if (!alive(ci) || !ends(ci) || beyond(ci) == solid(ci)) continue;
-        std::vector<std::size_t> holes;
-        for (std::size_t h = 0; h < nc; ++h)
-          if (alive(h) && parent(h) == static_cast<int>(ci)) holes.push_back(h);
-        cap_face(stack, k, ci, holes, top == solid(ci), diags);
+    // The state just beyond contour c's face, on the side it ends toward.
+    auto beyond = [&](std::size_t c, bool top) {
+      for (int p = parent(c); p >= 0; p = parent(static_cast<std::size_t>(p))) {
+        auto q = static_cast<std::size_t>(p);
+        if (!(top ? !linked_up[k][q] : !linked_down[k][q])) return solid(q);
       }
+      return false;
+    };
+    for (std::size_t ci = 0; ci < nc; ++ci) {
+      if (!alive(ci)) continue;
+      // Capped toward the empty side: +normal when the material is below.
+      const bool top = !linked_up[k][ci] && beyond(ci, true) != solid(ci);
+      const bool bottom = !linked_down[k][ci] && beyond(ci, false) != solid(ci);
+      if (!top && !bottom) continue;
+      std::vector<std::size_t> holes;
+      for (std::size_t h = 0; h < nc; ++h)
+        if (alive(h) && parent(h) == static_cast<int>(ci)) holes.push_back(h);
+      cap_face(stack, k, ci, holes, top, solid(ci), bottom, !solid(ci), diags);
     }
   }
 }

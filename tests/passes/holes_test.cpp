@@ -230,9 +230,9 @@ TEST_CASE("a hole that splits in two is tiled as a composite of holes", "[holes]
   }
   CHECK(compile(to_sdl(s, flat)).genus == 2);
   CHECK(compile(to_sdl(s, fanned)).genus == 2);
-  // Without the bridge, --auto-bridges adds it.
+  // Without the bridge the branch is a hole of its own, open at the top only.
   s[2][1].extra.clear();
-  CHECK(compile(to_sdl(s, flat), {"--auto-bridges"}).genus == 2);
+  CHECK(compile(to_sdl(s, flat)).genus == 1);
 }
 
 TEST_CASE("a hole that would open to the outside is not implemented, and says so", "[holes]") {
