@@ -105,14 +105,14 @@ bool parity_matches(const ir::Section& lo, std::uint32_t c, const ir::Section& h
 int parent_of(const ir::Section& s, std::uint32_t c) { return s.contours[c].parent; }
 
 // A tiled hole must stay inside the material it is a hole of: the contours
-// around its two ends are tiled to each other.
+// around its two ends are tiled to each other. (An island may leave its hole:
+// it lies in empty space either way.)
 void check_hole_links(const ir::Stack& stack, DiagnosticEngine& diags) {
   for (const auto& link : stack.links) {
     const auto& lo = stack.sections[link.lower_section];
     const auto& hi = stack.sections[link.lower_section + 1];
-    if (link.lower.empty() || link.upper.empty()) continue;
+    if (link.lower.empty() || link.upper.empty() || !is_hole(lo.contours[link.lower.front()])) continue;
     const int pl = parent_of(lo, link.lower.front()), ph = parent_of(hi, link.upper.front());
-    if (pl < 0 && ph < 0) continue;
     bool ok = pl >= 0 && ph >= 0;
     if (ok) {
       ok = false;
@@ -126,8 +126,8 @@ void check_hole_links(const ir::Stack& stack, DiagnosticEngine& diags) {
     const auto& a = lo.contours[link.lower.front()];
     const auto& b = hi.contours[link.upper.front()];
     diags.report(DiagKind::NotImplemented, b.name_range,
-                 "{}/{} and {}/{} are tiled to each other, but the contours around them are not: a nested contour "
-                 "that changes the contour it lies in cannot be compiled yet",
+                 "{}/{} and {}/{} are tiled to each other, but the contours around them are not: a hole that "
+                 "changes the contour it lies in cannot be compiled yet",
                  lo.name, a.name, hi.name, b.name)
         .note(a.name_range, "{}/{} declared here", lo.name, a.name);
   }

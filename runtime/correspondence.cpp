@@ -118,7 +118,7 @@ std::vector<std::vector<ContourShape>> describe(const CorrStack& stack) {
 
 double overlap_ratio(const std::vector<Vec2>& a, const ContourShape& sa, const std::vector<Vec2>& b,
                      const ContourShape& sb) {
-  if ((sa.depth & 1) != (sb.depth & 1) || !sa.box.overlaps(sb.box)) return 0;
+  if (sa.depth != sb.depth || !sa.box.overlaps(sb.box)) return 0;
   const double smaller = std::min(sa.fit.area, sb.fit.area);
   return smaller > 0 ? intersection_area(a, b) / smaller : 0;
 }
@@ -144,7 +144,7 @@ CorrResult infer_mst(const CorrStack& stack) {
     for (auto i : lo)
       for (auto j : hi) {
         const auto &a = shapes[k][i], &b = shapes[k + 1][j];
-        if ((a.depth & 1) != (b.depth & 1)) continue;
+        if (a.depth != b.depth) continue;
         const double w = sq(a.fit.centre.x - b.fit.centre.x) + sq(a.fit.centre.y - b.fit.centre.y) +
                          sq(a.fit.major - b.fit.major) + sq(a.fit.minor - b.fit.minor);
         boost::add_edge(base[k] + a.rank, base[k + 1] + b.rank, w, all);
@@ -399,7 +399,7 @@ CorrResult infer_cylinders(const CorrStack& stack) {
       for (int e : at[k]) {
         const auto& f = el[e].shape.fit;
         const auto& last = el[ce.back()].shape;
-        if ((last.depth & 1) != (el[e].shape.depth & 1)) continue;
+        if (last.depth != el[e].shape.depth) continue;
         Vec2 pred = last.fit.centre;
         if (ce.size() >= 2) {
           auto lx = fit_line(h, x), ly = fit_line(h, y);
@@ -476,7 +476,7 @@ CorrResult infer_cylinders(const CorrStack& stack) {
 
   auto join_score = [&](int a, int b) {
     const auto &ea = el[a], &eb = el[b];
-    if ((ea.shape.depth & 1) != (eb.shape.depth & 1)) return std::numeric_limits<double>::infinity();
+    if (ea.shape.depth != eb.shape.depth) return std::numeric_limits<double>::infinity();
     const double ov = overlap_ratio(ea.ring, ea.shape, eb.ring, eb.shape);
     if (ov >= kMinOverlap) return 1 - ov;
     if (absurd(ea.shape.fit, eb.shape.fit)) return std::numeric_limits<double>::infinity();

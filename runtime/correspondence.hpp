@@ -85,7 +85,8 @@ struct AutoChoice {
 AutoChoice choose_method(const CorrStack& stack);
 
 // Intersection area over the smaller area, 0 for contours of different
-// nesting parity (a hole never links to an outer contour).
+// nesting depth (a hole never links to an outer contour, nor an island in a
+// hole to the contour around that hole).
 double overlap_ratio(const std::vector<Vec2>& a, const ContourShape& sa, const std::vector<Vec2>& b,
                      const ContourShape& sb);
 

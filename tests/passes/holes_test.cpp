@@ -281,3 +281,34 @@ TEST_CASE("a polygon with holes is triangulated from its own points, keyhole bri
   improve_by_flips(pts, tris);
   CHECK(tris.size() == pts.size() + 2 * holes.size() - 2);
 }
+
+TEST_CASE("an island may rise out of its hole; a hole may not change the contour it lies in", "[holes]") {
+  // A cup with a post standing on its floor and rising above the rim: where
+  // the cavity begins the post's foot is the floor itself, so one solid.
+  auto s = annuli(4, 24, 3, 2);
+  s[0].pop_back();
+  for (std::size_t k = 1; k < 4; ++k) s[k].push_back({"post", circle(12, 0.5), ""});
+  s.push_back({{"post", circle(12, 0.5), ""}});
+  const auto rep = compile(to_sdl(s, flat));
+  CHECK(rep.components == 1);
+  CHECK(rep.genus == 0);
+  CHECK(rep.volume == Approx(area(circle(24, 3)) * 3 - area(circle(24, 2)) * 2 + area(circle(12, 0.5)) * 3)
+                          .epsilon(1e-9));
+
+  // The bore goes on from S1 to S2, but its wall ends and another begins.
+  auto t = annuli(3, 24, 2, 1);
+  t[2][0].name = "other";
+  const RunResult r = run_sdlc({"-", "--emit=none", "-Wno-nested-contour"}, to_sdl(t, flat));
+  CHECK(r.code == 1);
+  CHECK(r.err.find("S1/bore and S2/bore are tiled to each other, but the contours around them are not") !=
+        std::string::npos);
+}
+
+TEST_CASE("--infer keeps islands out of the material around their hole", "[holes]") {
+  for (const char* method : {"--infer=overlap", "--infer=mst", "--infer=cylinders", "--infer=auto"}) {
+    INFO(method);
+    const auto rep = compile(to_sdl(cell(), flat), {method});
+    CHECK(rep.components == 4);
+    CHECK(rep.genus == 0);
+  }
+}
