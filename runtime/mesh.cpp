@@ -8,8 +8,13 @@ Mesh compact_mesh(const Mesh& mesh) {
   for (const auto& t : mesh.triangles)
     for (auto v : t)
       if (v < remap.size()) remap[v] = 0;
+  std::size_t used = 0;
+  for (auto r : remap) used += r != unused;
   Mesh out;
   out.tube_names = mesh.tube_names;
+  out.positions.reserve(used);
+  out.origins.reserve(used);
+  out.added.reserve(used);
   for (std::uint32_t v = 0; v < remap.size(); ++v)
     if (remap[v] != unused) remap[v] = out.add_vertex(mesh.positions[v], mesh.origins[v], mesh.added[v] != 0);
   out.triangles.reserve(mesh.triangles.size());

@@ -10,6 +10,7 @@
 #include <cctype>
 #include <charconv>
 #include <cstring>
+#include <fmt/compile.h>
 #include <fmt/format.h>
 #include <iterator>
 #include <limits>
@@ -48,29 +49,56 @@ std::vector<Vec3> vertex_normals(const Mesh& mesh) {
   return n;
 }
 
+// Text written line by line through a raw pointer, with compiled format
+// strings: each line's worst case is made room for first, so there is no
+// format parsing and no capacity check per character.
+class Lines {
+ public:
+  explicit Lines(std::string start, std::size_t guess) : s_(std::move(start)), n_(s_.size()) {
+    s_.resize(n_ + guess);
+  }
+  template <class Compiled, class... T>
+  void add(std::size_t max_size, const Compiled& format, const T&... args) {
+    if (n_ + max_size > s_.size()) s_.resize(std::max(2 * s_.size(), n_ + max_size));
+    n_ = static_cast<std::size_t>(fmt::format_to(s_.data() + n_, format, args...) - s_.data());
+  }
+  std::string take() {
+    s_.resize(n_);
+    return std::move(s_);
+  }
+
+ private:
+  std::string s_;
+  std::size_t n_;
+};
+
+// Longest texts of one number: "-1.2345678901234567e-308", an unsigned 64-bit integer.
+constexpr std::size_t kReal = 25, kInt = 21;
+
+// Writes value little-endian at out and returns the position after it.
 template <class T>
-void put(std::string& out, T value) {
+char* put(char* out, T value) {
   std::array<char, sizeof(T)> bytes;
   std::memcpy(bytes.data(), &value, sizeof(T));
   if constexpr (std::endian::native == std::endian::big) std::reverse(bytes.begin(), bytes.end());
-  out.append(bytes.data(), bytes.size());
+  std::memcpy(out, bytes.data(), bytes.size());
+  return out + sizeof(T);
 }
 
 }  // namespace
 
 std::string write_obj(const Mesh& mesh, const ObjOptions& options) {
-  fmt::memory_buffer buf;
-  auto out = std::back_inserter(buf);
-  fmt::format_to(out, "# sdlc mesh: {} vertices, {} triangles\n", mesh.positions.size(),
-                 mesh.triangles.size());
-  for (const Vec3& p : mesh.positions) fmt::format_to(out, "v {} {} {}\n", p.x, p.y, p.z);
+  Lines out(fmt::format("# sdlc mesh: {} vertices, {} triangles\n", mesh.positions.size(), mesh.triangles.size()),
+            mesh.positions.size() * 40 + mesh.triangles.size() * (options.normals ? 40 : 24));
+  for (const Vec3& p : mesh.positions) out.add(3 + 3 * kReal, FMT_COMPILE("v {} {} {}\n"), p.x, p.y, p.z);
   if (options.normals)
-    for (const Vec3& n : vertex_normals(mesh)) fmt::format_to(out, "vn {} {} {}\n", n.x, n.y, n.z);
+    for (const Vec3& n : vertex_normals(mesh)) out.add(4 + 3 * kReal, FMT_COMPILE("vn {} {} {}\n"), n.x, n.y, n.z);
   auto face = [&](const Triangle& t) {
     if (options.normals)
-      fmt::format_to(out, "f {0}//{0} {1}//{1} {2}//{2}\n", t[0] + 1ull, t[1] + 1ull, t[2] + 1ull);
+      out.add(6 + 6 * kInt + 6, FMT_COMPILE("f {0}//{0} {1}//{1} {2}//{2}\n"), t[0] + 1ull, t[1] + 1ull,
+              t[2] + 1ull);
     else
-      fmt::format_to(out, "f {} {} {}\n", t[0] + 1ull, t[1] + 1ull, t[2] + 1ull);
+      out.add(6 + 3 * kInt, FMT_COMPILE("f {} {} {}\n"), t[0] + 1ull, t[1] + 1ull, t[2] + 1ull);
   };
   if (mesh.tube_names.empty()) {
     for (const Triangle& t : mesh.triangles) face(t);
@@ -83,11 +111,11 @@ std::string write_obj(const Mesh& mesh, const ObjOptions& options) {
     for (std::size_t g = 0; g <= ntubes; ++g) {
       if (g == ntubes && groups[g].empty()) break;
       std::string name = g < ntubes ? clean_name(mesh.tube_names[g], true, g) : std::string("no_tube");
-      fmt::format_to(out, "g {}\n", name);
+      out.add(3 + name.size(), FMT_COMPILE("g {}\n"), name);
       for (auto t : groups[g]) face(mesh.triangles[t]);
     }
   }
-  return fmt::to_string(buf);
+  return out.take();
 }
 
 std::string write_ply(const Mesh& mesh, const PlyOptions& options) {
@@ -108,37 +136,46 @@ std::string write_ply(const Mesh& mesh, const PlyOptions& options) {
   s += "end_header\n";
 
   if (ascii) {
-    fmt::memory_buffer buf;
-    auto out = std::back_inserter(buf);
+    Lines out(std::move(s), mesh.positions.size() * 36 + mesh.triangles.size() * 24);
     for (const Vec3& p : mesh.positions) {
       if (dbl)
-        fmt::format_to(out, "{} {} {}\n", p.x, p.y, p.z);
+        out.add(3 + 3 * kReal, FMT_COMPILE("{} {} {}\n"), p.x, p.y, p.z);
       else
-        fmt::format_to(out, "{} {} {}\n", static_cast<float>(p.x), static_cast<float>(p.y),
-                       static_cast<float>(p.z));
+        out.add(3 + 3 * kReal, FMT_COMPILE("{} {} {}\n"), static_cast<float>(p.x), static_cast<float>(p.y),
+                static_cast<float>(p.z));
     }
     for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
       const Triangle& tr = mesh.triangles[t];
       if (options.tube_ids)
-        fmt::format_to(out, "3 {} {} {} {}\n", tr[0], tr[1], tr[2], static_cast<std::int32_t>(tube_of(mesh, t)));
+        out.add(6 + 4 * kInt, FMT_COMPILE("3 {} {} {} {}\n"), tr[0], tr[1], tr[2],
+                static_cast<std::int32_t>(tube_of(mesh, t)));
       else
-        fmt::format_to(out, "3 {} {} {}\n", tr[0], tr[1], tr[2]);
+        out.add(6 + 3 * kInt, FMT_COMPILE("3 {} {} {}\n"), tr[0], tr[1], tr[2]);
     }
-    s.append(buf.data(), buf.size());
-    return s;
+    return out.take();
   }
 
-  s.reserve(s.size() + mesh.positions.size() * 3 * (dbl ? 8 : 4) + mesh.triangles.size() * 17);
+  // Sized once and filled through a pointer: appending value by value costs
+  // a capacity check and a size update per byte group.
+  const std::size_t header = s.size();
+  const std::size_t vertex_bytes = 3 * (dbl ? 8 : 4), face_bytes = 1 + 12 + (options.tube_ids ? 4 : 0);
+  s.resize(header + mesh.positions.size() * vertex_bytes + mesh.triangles.size() * face_bytes);
+  char* out = s.data() + header;
   for (const Vec3& p : mesh.positions) {
-    for (double c : {p.x, p.y, p.z}) {
-      if (dbl) put<double>(s, c);
-      else put<float>(s, static_cast<float>(c));
+    if (dbl) {
+      out = put<double>(out, p.x);
+      out = put<double>(out, p.y);
+      out = put<double>(out, p.z);
+    } else {
+      out = put<float>(out, static_cast<float>(p.x));
+      out = put<float>(out, static_cast<float>(p.y));
+      out = put<float>(out, static_cast<float>(p.z));
     }
   }
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
-    put<std::uint8_t>(s, 3);
-    for (auto v : mesh.triangles[t]) put<std::uint32_t>(s, v);
-    if (options.tube_ids) put<std::int32_t>(s, static_cast<std::int32_t>(tube_of(mesh, t)));
+    out = put<std::uint8_t>(out, 3);
+    for (auto v : mesh.triangles[t]) out = put<std::uint32_t>(out, v);
+    if (options.tube_ids) out = put<std::int32_t>(out, static_cast<std::int32_t>(tube_of(mesh, t)));
   }
   return s;
 }
