@@ -8,6 +8,7 @@ namespace sdl {
 void run_verify_mesh(Unit& unit, const CompileOptions& options, DiagnosticEngine& diags) {
   MeshCheckOptions check;
   check.require_closed = options.caps != CapMode::None;
+  check.threads = options.threads;
   unit.mesh_report = check_mesh(compact_mesh(unit.stack.mesh), check);
   if (unit.mesh_report.ok()) return;
   auto d = diags.report(DiagKind::MeshInvalid, SourceRange{},

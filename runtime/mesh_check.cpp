@@ -5,11 +5,13 @@
 #include "runtime/mesh_check.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
 #include <numeric>
 
+#include "runtime/parallel.hpp"
 #include "runtime/tri_intersect.hpp"
 
 namespace sdl {
@@ -54,8 +56,10 @@ class Sum {
   double s_ = 0, c_ = 0;
 };
 
+// Floats rounded outward: half the memory of doubles for the tree's walk,
+// and a box still holds its triangle, so no overlapping pair is missed.
 struct Box {
-  double lo[3], hi[3];
+  float lo[3], hi[3];
 };
 
 bool overlap(const Box& a, const Box& b) {
@@ -70,35 +74,119 @@ Box box_of(const detail::TrianglePoints& t) {
     double v0 = k == 0 ? t[0].x : k == 1 ? t[0].y : t[0].z;
     double v1 = k == 0 ? t[1].x : k == 1 ? t[1].y : t[1].z;
     double v2 = k == 0 ? t[2].x : k == 1 ? t[2].y : t[2].z;
-    b.lo[k] = std::min({v0, v1, v2});
-    b.hi[k] = std::max({v0, v1, v2});
+    const double lo = std::min({v0, v1, v2}), hi = std::max({v0, v1, v2});
+    b.lo[k] = static_cast<float>(lo);
+    b.hi[k] = static_cast<float>(hi);
+    if (b.lo[k] > lo) b.lo[k] = std::nextafter(b.lo[k], -std::numeric_limits<float>::infinity());
+    if (b.hi[k] < hi) b.hi[k] = std::nextafter(b.hi[k], std::numeric_limits<float>::infinity());
   }
   return b;
 }
 
-// A binary tree of boxes, median split on the longest axis of the centres.
+// A binary tree of boxes over the Morton order of their centres (a sort and
+// a linear build, not a median split per node). The pair search is split into
+// sub-searches in a fixed order and run on worker threads, so what each finds
+// does not depend on the thread count.
 class Bvh {
  public:
   struct Node {
     Box box;
-    std::uint32_t first = 0, count = 0;  // leaf: items [first, first + count)
+    std::uint32_t first = 0, count = 0;  // leaf: slots [first, first + count)
     std::uint32_t left = 0;              // inner: children left and left + 1
     bool leaf() const { return count > 0; }
   };
 
-  Bvh(const std::vector<Box>& boxes, std::vector<std::uint32_t> items)
-      : boxes_(boxes), items_(std::move(items)) {
-    if (items_.empty()) return;
-    nodes_.reserve(2 * items_.size() / kLeafSize + 2);
+  // boxes[i] is the box of item items[i].
+  Bvh(const std::vector<Box>& boxes, const std::vector<std::uint32_t>& items) {
+    if (items.empty()) return;
+    // Items in Morton order of their box centres (cubic cells, so the curve
+    // splits the longest extent first); a stable radix sort, so ties keep
+    // triangle order.
+    double lo[3], hi[3];
+    for (int k = 0; k < 3; ++k) lo[k] = hi[k] = centre(boxes[0], k);
+    for (const Box& b : boxes)
+      for (int k = 0; k < 3; ++k) {
+        lo[k] = std::min(lo[k], centre(b, k));
+        hi[k] = std::max(hi[k], centre(b, k));
+      }
+    const double size = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+    const double scale = size > 0 ? 2097151.0 / size : 0;  // 21 bits per axis
+    std::vector<Keyed> keyed(items.size()), spare(items.size());
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      std::uint64_t code = 0;
+      for (int k = 0; k < 3; ++k) {
+        const double q = (centre(boxes[i], k) - lo[k]) * scale;  // NaN when infinities meet
+        code |= spread_bits(q >= 0 ? static_cast<std::uint64_t>(std::min(q, 2097151.0)) : 0) << k;
+      }
+      keyed[i] = {code, static_cast<std::uint32_t>(i)};
+    }
+    radix_sort(keyed, spare);
+    codes_.resize(keyed.size());
+    ids_.resize(keyed.size());
+    slot_boxes_.resize(keyed.size());
+    for (std::size_t i = 0; i < keyed.size(); ++i) {
+      codes_[i] = keyed[i].code;
+      ids_[i] = items[keyed[i].id];
+      slot_boxes_[i] = boxes[keyed[i].id];
+    }
+    nodes_.reserve(2 * items.size() / kLeafSize + 2);
     nodes_.emplace_back();
-    build(0, 0, static_cast<std::uint32_t>(items_.size()));
+    build(0, 0, static_cast<std::uint32_t>(items.size()));
+    codes_ = {};
   }
 
-  // Calls f(i, j) once for every unordered pair of items whose boxes overlap.
-  template <class F>
-  void for_each_overlapping_pair(F&& f) const {
-    if (nodes_.empty()) return;
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> stack{{0, 0}};
+  // Calls f(i, j) once for every unordered pair of items whose boxes overlap,
+  // i < j; the pairs are split into `jobs.size()` searches, search s calling
+  // its Job's f. Job must offer `void operator()(std::uint32_t, std::uint32_t)`.
+  template <class Job>
+  void for_each_overlapping_pair(std::vector<Job>& jobs, unsigned threads) const {
+    parallel_for(jobs.size(), threads, [&](std::size_t s) { search(starts_[s], jobs[s]); });
+  }
+
+  // The number of searches for_each_overlapping_pair wants: the node pairs
+  // at the top of the search, found by expanding it breadth first.
+  std::size_t plan_searches() {
+    starts_.clear();
+    if (nodes_.empty()) return 0;
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> queue{{0, 0}}, next;
+    while (!queue.empty() && starts_.size() + queue.size() < kSearches) {
+      next.clear();
+      for (auto [a, b] : queue) {
+        const Node& na = nodes_[a];
+        const Node& nb = nodes_[b];
+        if (a == b) {
+          if (na.leaf()) {
+            starts_.push_back({a, b});
+          } else {
+            next.push_back({na.left, na.left});
+            next.push_back({na.left + 1, na.left + 1});
+            next.push_back({na.left, na.left + 1});
+          }
+        } else if (overlap(na.box, nb.box)) {
+          if (na.leaf() && nb.leaf()) starts_.push_back({a, b});
+          else if (na.leaf() || (!nb.leaf() && extent(nb.box) > extent(na.box))) {
+            next.push_back({a, nb.left});
+            next.push_back({a, nb.left + 1});
+          } else {
+            next.push_back({na.left, b});
+            next.push_back({na.left + 1, b});
+          }
+        }
+      }
+      queue.swap(next);
+    }
+    starts_.insert(starts_.end(), queue.begin(), queue.end());
+    return starts_.size();
+  }
+
+ private:
+  static constexpr std::uint32_t kLeafSize = 4;
+  static constexpr std::size_t kSearches = 256;  // sub-searches of the pair search
+
+
+  template <class Job>
+  void search(std::pair<std::uint32_t, std::uint32_t> start, Job& f) const {
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> stack{start};
     while (!stack.empty()) {
       auto [a, b] = stack.back();
       stack.pop_back();
@@ -107,7 +195,7 @@ class Bvh {
       if (a == b) {
         if (na.leaf()) {
           for (std::uint32_t i = na.first; i < na.first + na.count; ++i)
-            for (std::uint32_t j = i + 1; j < na.first + na.count; ++j) visit(items_[i], items_[j], f);
+            for (std::uint32_t j = i + 1; j < na.first + na.count; ++j) visit(i, j, f);
         } else {
           stack.push_back({na.left, na.left});
           stack.push_back({na.left + 1, na.left + 1});
@@ -118,7 +206,8 @@ class Bvh {
       if (!overlap(na.box, nb.box)) continue;
       if (na.leaf() && nb.leaf()) {
         for (std::uint32_t i = na.first; i < na.first + na.count; ++i)
-          for (std::uint32_t j = nb.first; j < nb.first + nb.count; ++j) visit(items_[i], items_[j], f);
+          if (overlap(slot_boxes_[i], nb.box))
+            for (std::uint32_t j = nb.first; j < nb.first + nb.count; ++j) visit(i, j, f);
       } else if (na.leaf() || (!nb.leaf() && extent(nb.box) > extent(na.box))) {
         stack.push_back({a, nb.left});
         stack.push_back({a, nb.left + 1});
@@ -129,59 +218,99 @@ class Bvh {
     }
   }
 
- private:
-  static constexpr std::uint32_t kLeafSize = 4;
-
   template <class F>
-  void visit(std::uint32_t i, std::uint32_t j, F& f) const {
-    if (overlap(boxes_[i], boxes_[j])) f(std::min(i, j), std::max(i, j));
+  void visit(std::uint32_t si, std::uint32_t sj, F& f) const {
+    if (!overlap(slot_boxes_[si], slot_boxes_[sj])) return;
+    const std::uint32_t i = ids_[si], j = ids_[sj];
+    f(std::min(i, j), std::max(i, j));
   }
 
-  static double extent(const Box& b) {
+  static float extent(const Box& b) {
     return (b.hi[0] - b.lo[0]) + (b.hi[1] - b.lo[1]) + (b.hi[2] - b.lo[2]);
   }
 
-  double centre(std::uint32_t item, int axis) const {
-    return 0.5 * boxes_[item].lo[axis] + 0.5 * boxes_[item].hi[axis];
+  static double centre(const Box& b, int k) { return 0.5 * double{b.lo[k]} + 0.5 * double{b.hi[k]}; }
+
+  // Bits 0..20 of x at bits 0, 3, 6, ...
+  static std::uint64_t spread_bits(std::uint64_t x) {
+    x &= 0x1fffff;
+    x = (x | x << 32) & 0x1f00000000ffffull;
+    x = (x | x << 16) & 0x1f0000ff0000ffull;
+    x = (x | x << 8) & 0x100f00f00f00f00full;
+    x = (x | x << 4) & 0x10c30c30c30c30c3ull;
+    x = (x | x << 2) & 0x1249249249249249ull;
+    return x;
   }
 
-  void build(std::uint32_t node, std::uint32_t lo, std::uint32_t hi) {
-    Box box = boxes_[items_[lo]];
-    double clo[3], chi[3];
-    for (int k = 0; k < 3; ++k) clo[k] = chi[k] = centre(items_[lo], k);
-    for (std::uint32_t i = lo + 1; i < hi; ++i) {
-      const Box& b = boxes_[items_[i]];
-      for (int k = 0; k < 3; ++k) {
-        box.lo[k] = std::min(box.lo[k], b.lo[k]);
-        box.hi[k] = std::max(box.hi[k], b.hi[k]);
-        double c = centre(items_[i], k);
-        clo[k] = std::min(clo[k], c);
-        chi[k] = std::max(chi[k], c);
-      }
+  struct Keyed {
+    std::uint64_t code;
+    std::uint32_t id;  // index into the items
+  };
+
+  // LSD, 8 bits a pass over the 63 bits; passes where every digit agrees are skipped.
+  static void radix_sort(std::vector<Keyed>& v, std::vector<Keyed>& spare) {
+    for (int shift = 0; shift < 64; shift += 8) {
+      std::size_t count[257] = {};
+      for (const Keyed& x : v) ++count[((x.code >> shift) & 0xff) + 1];
+      if (std::find(count + 1, count + 257, v.size()) != count + 257) continue;
+      for (int d = 0; d < 256; ++d) count[d + 1] += count[d];
+      for (const Keyed& x : v) spare[count[(x.code >> shift) & 0xff]++] = x;
+      v.swap(spare);
     }
-    nodes_[node].box = box;
+  }
+
+  // Splits [lo, hi) where the highest bit in which its codes differ turns on
+  // (the middle when all codes agree); leaves hold at most kLeafSize.
+  void build(std::uint32_t node, std::uint32_t lo, std::uint32_t hi) {
     if (hi - lo <= kLeafSize) {
       nodes_[node].first = lo;
       nodes_[node].count = hi - lo;
+      fit(node);
       return;
     }
-    int axis = 0;
-    for (int k = 1; k < 3; ++k)
-      if (chi[k] - clo[k] > chi[axis] - clo[axis]) axis = k;
     std::uint32_t mid = lo + (hi - lo) / 2;
-    std::nth_element(items_.begin() + lo, items_.begin() + mid, items_.begin() + hi,
-                     [&](std::uint32_t a, std::uint32_t b) { return centre(a, axis) < centre(b, axis); });
+    const std::uint64_t diff = codes_[lo] ^ codes_[hi - 1];
+    if (diff != 0) {
+      const std::uint64_t bit = std::uint64_t{1} << (63 - std::countl_zero(diff));
+      mid = static_cast<std::uint32_t>(std::partition_point(codes_.begin() + lo, codes_.begin() + hi,
+                                                            [&](std::uint64_t c) { return !(c & bit); }) -
+                                       codes_.begin());
+    }
     auto left = static_cast<std::uint32_t>(nodes_.size());
     nodes_[node].left = left;
     nodes_.emplace_back();
     nodes_.emplace_back();
     build(left, lo, mid);
     build(left + 1, mid, hi);
+    fit(node);
   }
 
-  const std::vector<Box>& boxes_;
-  std::vector<std::uint32_t> items_;
+  // A node's box, once its children have theirs.
+  void fit(std::uint32_t node) {
+    Node& n = nodes_[node];
+    Box box;
+    if (n.leaf()) {
+      box = slot_boxes_[n.first];
+      for (std::uint32_t i = n.first + 1; i < n.first + n.count; ++i) unite(box, slot_boxes_[i]);
+    } else {
+      box = nodes_[n.left].box;
+      unite(box, nodes_[n.left + 1].box);
+    }
+    nodes_[node].box = box;
+  }
+
+  static void unite(Box& a, const Box& b) {
+    for (int k = 0; k < 3; ++k) {
+      a.lo[k] = std::min(a.lo[k], b.lo[k]);
+      a.hi[k] = std::max(a.hi[k], b.hi[k]);
+    }
+  }
+
   std::vector<Node> nodes_;
+  std::vector<std::uint64_t> codes_;  // while building
+  std::vector<std::uint32_t> ids_;  // item in each slot
+  std::vector<Box> slot_boxes_;     // its box
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> starts_;
 };
 
 std::string plural(std::size_t n, const char* one, const char* many) {
@@ -242,19 +371,35 @@ MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
   }
 
   // Undirected edges of the proper triangles, sorted so that uses of one edge are adjacent.
+  // A counting sort by the smaller vertex (stable, so triangle order stays),
+  // then each vertex's few uses by the larger: O(n), unlike a general sort.
   std::vector<EdgeUse> uses;
-  uses.reserve(3 * nt);
-  for (std::size_t t = 0; t < nt; ++t) {
-    if (kind[t] != TriKind::Proper) continue;
-    for (std::uint8_t k = 0; k < 3; ++k) {
-      std::uint32_t a = tris[t][k], b = tris[t][(k + 1) % 3];
-      std::uint64_t key = (std::uint64_t{std::min(a, b)} << 32) | std::max(a, b);
-      uses.push_back({key, static_cast<std::uint32_t>(t), k, a < b});
+  {
+    std::vector<std::uint32_t> start(nv + 1, 0);
+    for (std::size_t t = 0; t < nt; ++t)
+      if (kind[t] == TriKind::Proper)
+        for (std::uint8_t k = 0; k < 3; ++k) ++start[std::min(tris[t][k], tris[t][(k + 1) % 3]) + std::size_t{1}];
+    for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
+    uses.resize(start[nv]);
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t t = 0; t < nt; ++t) {
+      if (kind[t] != TriKind::Proper) continue;
+      for (std::uint8_t k = 0; k < 3; ++k) {
+        std::uint32_t a = tris[t][k], b = tris[t][(k + 1) % 3];
+        std::uint64_t key = (std::uint64_t{std::min(a, b)} << 32) | std::max(a, b);
+        uses[fill[std::min(a, b)]++] = {key, static_cast<std::uint32_t>(t), k, a < b};
+      }
+    }
+    for (std::size_t v = 0; v < nv; ++v) {
+      auto first = uses.begin() + start[v], last = uses.begin() + start[v + 1];
+      if (last - first < 2) continue;
+      if (last - first > 32)
+        std::stable_sort(first, last, [](const EdgeUse& x, const EdgeUse& y) { return x.key < y.key; });
+      else
+        for (auto i = first + 1; i < last; ++i)  // insertion sort: stable
+          for (auto j = i; j > first && (j - 1)->key > j->key; --j) std::iter_swap(j - 1, j);
     }
   }
-  std::sort(uses.begin(), uses.end(), [](const EdgeUse& x, const EdgeUse& y) {
-    return x.key != y.key ? x.key < y.key : x.tri < y.tri;
-  });
 
   UnionFind tri_sets(nt);
   UnionFind boundary_sets(nv);
@@ -493,28 +638,40 @@ MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
   // Self-intersections.
   if (options.check_self_intersections) {
     r.self_intersections_checked = true;
-    std::vector<Box> boxes(nt);
+    std::vector<Box> boxes;
     std::vector<std::uint32_t> items;
     for (std::size_t t = 0; t < nt; ++t) {
       if (!testable[t]) continue;
-      boxes[t] = box_of({pos[tris[t][0]], pos[tris[t][1]], pos[tris[t][2]]});
+      boxes.push_back(box_of({pos[tris[t][0]], pos[tris[t][1]], pos[tris[t][2]]}));
       items.push_back(static_cast<std::uint32_t>(t));
     }
-    Bvh bvh(boxes, std::move(items));
-    auto& kept = r.intersecting_pairs;
-    bvh.for_each_overlapping_pair([&](std::uint32_t i, std::uint32_t j) {
-      const Triangle& a = tris[i];
-      const Triangle& b = tris[j];
-      if (!detail::triangles_intersect_improperly({pos[a[0]], pos[a[1]], pos[a[2]]}, a,
-                                                  {pos[b[0]], pos[b[1]], pos[b[2]]}, b))
-        return;
-      ++r.self_intersections;
-      kept.push_back({i, j});
-      if (kept.size() >= 64 * kMaxPairsKept) {
-        std::sort(kept.begin(), kept.end());
-        kept.resize(kMaxPairsKept);
+    Bvh bvh(boxes, items);
+    // Each search keeps its smallest pairs; together they hold the smallest overall.
+    struct Search {
+      const Mesh* mesh;
+      std::size_t found = 0;
+      std::vector<std::array<std::uint32_t, 2>> kept;
+      void operator()(std::uint32_t i, std::uint32_t j) {
+        const auto& p = mesh->positions;
+        const Triangle& a = mesh->triangles[i];
+        const Triangle& b = mesh->triangles[j];
+        if (!detail::triangles_intersect_improperly({p[a[0]], p[a[1]], p[a[2]]}, a, {p[b[0]], p[b[1]], p[b[2]]}, b))
+          return;
+        ++found;
+        kept.push_back({i, j});
+        if (kept.size() >= 64 * kMaxPairsKept) {
+          std::sort(kept.begin(), kept.end());
+          kept.resize(kMaxPairsKept);
+        }
       }
-    });
+    };
+    std::vector<Search> searches(bvh.plan_searches(), Search{&mesh, 0, {}});
+    bvh.for_each_overlapping_pair(searches, options.threads);
+    auto& kept = r.intersecting_pairs;
+    for (auto& s : searches) {
+      r.self_intersections += s.found;
+      kept.insert(kept.end(), s.kept.begin(), s.kept.end());
+    }
     std::sort(kept.begin(), kept.end());
     if (kept.size() > kMaxPairsKept) kept.resize(kMaxPairsKept);
   }

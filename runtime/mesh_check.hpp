@@ -18,6 +18,7 @@ struct MeshCheckOptions {
   bool check_self_intersections = true; // exact, for meshes up to ~1e5-1e6 triangles
   bool allow_added_vertices = false;
   bool allow_unused_vertices = false;   // true: unused vertices are counted, not failures
+  unsigned threads = 0;                 // for the self-intersection test; 0 = all cores; same report
 };
 
 struct TubeStats {
@@ -67,11 +68,13 @@ struct MeshReport {
   bool ok() const { return problems.empty(); }
 };
 
-// Checks everything above. Topology is O(n log n) in the number of triangles
-// (a sort of the edges); self-intersections use a bounding-volume hierarchy and
-// exact predicates, O(n log n + k) for k pairs with overlapping boxes: about
-// 0.1-0.6 s for 1e5 triangles and 1.5-5 s for 1e6 (the topology alone, 0.03
-// and 0.3 s). Fans of long thin triangles sharing a vertex give O(fan^2) pairs. Triangles with out-of-range indices are counted
+// Checks everything above. Topology is O(n) in the number of triangles plus
+// a sort of each vertex's edges; self-intersections use a bounding-volume
+// hierarchy over a Morton order and exact predicates, O(n log n + k) for k
+// pairs with overlapping boxes, the pair search on `threads` threads: for the
+// 1.6e6-triangle tube of bench/mesh_driver, 0.3 s CPU for the topology and
+// 1.8 s CPU in all (1.3 s wall on 2 cores). Fans of long thin triangles
+// sharing a vertex give O(fan^2) pairs. Triangles with out-of-range indices are counted
 // and ignored; repeated-index triangles are degenerate and take no part in
 // topology; zero-area and non-finite triangles take no part in intersection tests.
 MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options = {});
