@@ -10,24 +10,10 @@
 #include <set>
 
 #include "compiler/import_detail.hpp"
+#include "compiler/import_json_util.hpp"
 
 namespace sdl::import_detail {
 namespace {
-
-using json = nlohmann::json;
-
-std::string plain(const char* what) {
-  std::string s = what;
-  std::size_t k = s.find("] ");
-  return k == std::string::npos ? s : s.substr(k + 2);
-}
-
-std::optional<double> finite_number(const json& j) {
-  if (!j.is_number()) return std::nullopt;
-  double v = j.get<double>();
-  if (!std::isfinite(v)) return std::nullopt;
-  return v;
-}
 
 // An optional string member that, when present, must already be an SDL name.
 bool name_member(const json& obj, const std::string& where, std::string& out, Reporter& rep) {

@@ -10,25 +10,10 @@
 #include <map>
 
 #include "compiler/import_detail.hpp"
+#include "compiler/import_json_util.hpp"
 
 namespace sdl::import_detail {
 namespace {
-
-using json = nlohmann::json;
-
-// nlohmann's messages start with "[json.exception.parse_error.101] "; the code means nothing to a user.
-std::string plain(const char* what) {
-  std::string s = what;
-  std::size_t k = s.find("] ");
-  return k == std::string::npos ? s : s.substr(k + 2);
-}
-
-std::optional<double> finite_number(const json& j) {
-  if (!j.is_number()) return std::nullopt;
-  double v = j.get<double>();
-  if (!std::isfinite(v)) return std::nullopt;
-  return v;
-}
 
 struct ObjectStats {
   std::size_t open = 0;

@@ -3,6 +3,7 @@
 // self-intersections are found by a bounding-volume hierarchy over triangle
 // boxes and decided by exact predicates (runtime/tri_intersect.hpp).
 #include "runtime/mesh_check.hpp"
+#include "runtime/union_find.hpp"
 
 #include <algorithm>
 #include <bit>
@@ -20,27 +21,6 @@ namespace {
 constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
 constexpr std::size_t kMaxPairsKept = 16;
 
-class UnionFind {
- public:
-  explicit UnionFind(std::size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0u); }
-  std::uint32_t find(std::uint32_t x) {
-    while (parent_[x] != x) {
-      parent_[x] = parent_[parent_[x]];
-      x = parent_[x];
-    }
-    return x;
-  }
-  // The smaller index becomes the root, so roots are first members.
-  void unite(std::uint32_t a, std::uint32_t b) {
-    a = find(a);
-    b = find(b);
-    if (a < b) parent_[b] = a;
-    else if (b < a) parent_[a] = b;
-  }
-
- private:
-  std::vector<std::uint32_t> parent_;
-};
 
 // Neumaier's compensated sum: volumes of large meshes cancel heavily.
 class Sum {

@@ -1,5 +1,6 @@
 // Disjoint sets over 0..n-1 with path halving; find and unite are
-// amortised nearly O(1).
+// amortised nearly O(1). The smaller index becomes the root, so a set's root
+// is its first member.
 #pragma once
 #include <cstdint>
 #include <numeric>
@@ -14,7 +15,12 @@ struct UnionFind {
     while (parent[x] != x) x = parent[x] = parent[parent[x]];
     return x;
   }
-  void unite(std::uint32_t a, std::uint32_t b) { parent[find(a)] = find(b); }
+  void unite(std::uint32_t a, std::uint32_t b) {
+    a = find(a);
+    b = find(b);
+    if (a < b) parent[b] = a;
+    else if (b < a) parent[a] = b;
+  }
 };
 
 }  // namespace sdl
