@@ -6,7 +6,7 @@
 // Cumulative runs with --stop-after give the phases; the mesh checker is also
 // timed alone on the written mesh, with and without its self-intersection test.
 //
-//   tube_driver [--sections N] [--points N] [--runs N] [--threads N]
+//   tube_driver [--sections N] [--points N] [--runs N] [--threads N] [--write FILE]
 //
 // Target (2 cores): 2000 x 400 in <= 1 s with exact, <= 0.5 s with fixed-start.
 #include <time.h>
@@ -96,16 +96,21 @@ Timing run(std::vector<std::string> args, int runs) {
 
 int main(int argc, char** argv) {
   int sections = 2000, points = 400, runs = 3;
-  std::string threads;
+  std::string threads, write_to;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--sections")) sections = std::atoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--points")) points = std::atoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--runs")) runs = std::atoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--threads")) threads = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--write")) write_to = argv[i + 1];
     else {
-      std::fprintf(stderr, "usage: tube_driver [--sections N] [--points N] [--runs N] [--threads N]\n");
+      std::fprintf(stderr, "usage: tube_driver [--sections N] [--points N] [--runs N] [--threads N] [--write FILE]\n");
       return 2;
     }
+  }
+  if (!write_to.empty()) {  // the input alone, for profiling sdlc on it
+    std::ofstream(write_to, std::ios::binary) << generate(sections, points);
+    return 0;
   }
   const auto dir = std::filesystem::temp_directory_path() / fmt::format("sdlc_tube_driver_{}", ::getpid());
   std::filesystem::create_directories(dir);
