@@ -158,6 +158,34 @@ void run_infer_correspondence(Unit& unit, const CompileOptions& options, Diagnos
     d.note({src, file.sections[f.section + 1].contours[f.upper].name.span}, "the contour it would have joined");
   }
 
+  // Gaps: a contour with nothing linked above it and one two sections up
+  // lying over it (or the same downward). In serial sections that is most
+  // often a trace missing from the section between; the surface closes the
+  // end flat there, so say so.
+  {
+    std::vector<std::vector<std::uint8_t>> up(nsec), down(nsec);
+    for (std::uint32_t k = 0; k < nsec; ++k) up[k].assign(shapes[k].size(), 0), down[k].assign(shapes[k].size(), 0);
+    for (const auto& l : result.links) up[l.section][l.lower] = 1, down[l.section + 1][l.upper] = 1;
+    for (std::uint32_t k = 0; k + 2 < nsec; ++k)
+      for (std::uint32_t i = 0; i < shapes[k].size(); ++i) {
+        for (std::uint32_t j = 0; j < shapes[k + 2].size(); ++j) {
+          if ((up[k][i] && down[k + 2][j]) || !shapes[k][i].box.overlaps(shapes[k + 2][j].box)) continue;
+          const double r = overlap_ratio(stack.rings[k][i], shapes[k][i], stack.rings[k + 2][j], shapes[k + 2][j]);
+          if (r < kMinOverlap) continue;
+          const auto& lo = file.sections[k].contours[i];
+          const auto& hi = file.sections[k + 2].contours[j];
+          diags
+              .report(DiagKind::InferGap, {src, lo.name.span},
+                      "{} and {} overlap ({:.0f}%) two sections apart, but {} has nothing linking them: a missing "
+                      "trace? {} closed flat there",
+                      label(file.sections[k], lo.name.text), label(file.sections[k + 2], hi.name.text), 100 * r,
+                      file.sections[k + 1].name.text,
+                      up[k][i] ? "The upper one is" : down[k + 2][j] ? "The lower one is" : "Both are")
+              .note({src, hi.name.span}, "the contour two sections up");
+        }
+      }
+  }
+
   // Components of each section pair: contours that tile together.
   struct Pair {
     std::vector<std::vector<std::uint32_t>> lower, upper;  // per component

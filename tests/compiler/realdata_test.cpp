@@ -83,7 +83,8 @@ TEST_CASE("every RTSTRUCT structure compiles from the DICOM file into a checked 
 // correspondence worth trusting: names are per object, several traces per
 // section. With --infer=auto every object of at least two sections compiles
 // into a checked mesh; with five or more, its volume is within 5% of the
-// trapezoid estimate. A one-section object can make no surface and says so.
+// trapezoid estimate unless sdlc warns of a missing trace. A one-section
+// object can make no surface and says so.
 TEST_CASE("every Reconstruct and PyReconstruct object compiles with --infer=auto", "[realdata][infer]") {
   TempDir dir;
   for (const std::string rel : {"realdata/bezier_bunny/bezier_bunny.ser", "realdata/class_series.jser"}) {
@@ -106,12 +107,12 @@ TEST_CASE("every Reconstruct and PyReconstruct object compiles with --infer=auto
         double expected = trapezoid_volume(s.file);
         double got = reported(r.out, "volume");
         INFO("mesh volume " << got << ", trapezoid estimate " << expected);
-        // Where a branch ends, the mesh closes it with a flat cap in its last
-        // section while the estimate still counts half a spacing of its area:
-        // objects that branch get 10% (d03sp12, which splits and merges four
-        // times, is 8% under), the others 5%.
-        bool branches = s.contours != s.sections;
-        CHECK(std::fabs(got - expected) <= (branches ? 0.10 : 0.05) * expected);
+        // Where sdlc finds a trace missing (d03sp12: its body is traced in
+        // s0041 and s0043 but not in s0042), the mesh closes both ends flat
+        // while the estimate tapers them over the missing section: 10% there.
+        const bool gap = r.err.find("[infer-gap]") != std::string::npos;
+        CHECK(std::fabs(got - expected) <= (gap ? 0.10 : 0.05) * expected);
+        CHECK(gap == (s.name == "d03sp12"));
       }
     }
   }
