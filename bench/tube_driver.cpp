@@ -2,9 +2,10 @@
 // one P-point contour (a wavy outline whose radius, centre, lobes and phase
 // drift smoothly along the stack, with a slight twist and uneven sampling),
 // writes it to a temporary file and times sdl::run_driver in-process
-// (parse -> check -> passes -> mesh checker -> PLY write), once per search.
-// Cumulative runs with --stop-after give the phases; the mesh checker is also
-// timed alone on the written mesh, with and without its self-intersection test.
+// (parse -> check -> passes -> mesh checker -> PLY write), once per search,
+// best of --runs, with the phases of that run from --time-passes; the mesh
+// checker is also timed alone on the written mesh, with and without its
+// self-intersection test.
 //
 //   tube_driver [--sections N] [--points N] [--runs N] [--threads N] [--write FILE]
 //
@@ -71,11 +72,12 @@ std::string generate(int sections, int points) {
 
 struct Timing {
   double wall = 0, cpu = 0;
-  int rc = 0;
+  std::string phases;  // --time-passes table of the fastest run
 };
 
 Timing run(std::vector<std::string> args, int runs) {
-  Timing best{1e300, 1e300, 0};
+  Timing best{1e300, 1e300, {}};
+  args.push_back("--time-passes");
   for (int i = 0; i < runs; ++i) {
     std::istringstream in;
     std::ostringstream out, err;
@@ -86,7 +88,7 @@ Timing run(std::vector<std::string> args, int runs) {
       std::fprintf(stderr, "driver exit %d:\n%s%s", rc, out.str().c_str(), err.str().c_str());
       std::exit(1);
     }
-    best.wall = std::min(best.wall, w);
+    if (w < best.wall) best.wall = w, best.phases = err.str();
     best.cpu = std::min(best.cpu, c);
   }
   return best;
@@ -124,29 +126,10 @@ int main(int argc, char** argv) {
   for (const char* search : {"exact", "fixed-start"}) {
     std::vector<std::string> base{in, "-o", ply, fmt::format("--search={}", search)};
     if (!threads.empty()) base.push_back("--threads=" + threads);
-    auto with = [&](std::vector<std::string> extra) {
-      auto a = base;
-      a.insert(a.end(), extra.begin(), extra.end());
-      return a;
-    };
-    const Timing check = run(with({"--stop-after=check", "--emit=none"}), runs);
-    const Timing branches = run(with({"--stop-after=lower-branches", "--emit=none"}), runs);
-    const Timing tiled = run(with({"--stop-after=tile-contours", "--emit=none"}), runs);
-    const Timing capped = run(with({"--stop-after=cap-ends", "--emit=none"}), runs);
-    const Timing noemit = run(with({"--emit=none"}), runs);
     const Timing full = run(base, runs);
     std::printf("\n--search=%s\n", search);
     std::printf("  end to end (parse .. PLY write) %7.3f s (%.3f)\n", full.wall, full.cpu);
-    std::printf("  phases from cumulative --stop-after runs:\n");
-    std::printf("    parse + check                 %7.3f s (%.3f)\n", check.wall, check.cpu);
-    std::printf("    lower-to-ir .. lower-branches %7.3f s (%.3f)\n", branches.wall - check.wall,
-                branches.cpu - check.cpu);
-    std::printf("    tile-contours                 %7.3f s (%.3f)\n", tiled.wall - branches.wall,
-                tiled.cpu - branches.cpu);
-    std::printf("    canyons + cap-ends            %7.3f s (%.3f)\n", capped.wall - tiled.wall, capped.cpu - tiled.cpu);
-    std::printf("    verify-mesh                   %7.3f s (%.3f)\n", noemit.wall - capped.wall,
-                noemit.cpu - capped.cpu);
-    std::printf("    PLY write                     %7.3f s (%.3f)\n", full.wall - noemit.wall, full.cpu - noemit.cpu);
+    std::printf("  the fastest run's --time-passes:\n%s", full.phases.c_str());
   }
   // The mesh checker alone on the last mesh written, with and without the
   // self-intersection test.

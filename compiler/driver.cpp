@@ -313,7 +313,7 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
   std::size_t max_bytes = kMaxInput;
   std::vector<std::string> dump_after;
   bool verify_each = false, stats = false, ply_float = false, obj_normals = false, version = false;
-  bool list_passes = false, list_diags = false, auto_bridges = false;
+  bool list_passes = false, list_diags = false, auto_bridges = false, time_passes = false;
   unsigned threads = 0;
   add_common(app, common);
   app.add_option("input", input, "SDL file to compile ('-' for standard input)");
@@ -349,6 +349,8 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
       ->delimiter(',');
   app.add_flag("--verify-each", verify_each, "check the IR's invariants after every pass");
   app.add_flag("--stats", stats, "print the mesh checker's report (counts, area, volume, genus, per tube)");
+  app.add_flag("--time-passes", time_passes,
+               "print the wall-clock and process CPU time of reading, each pass and writing, to standard error");
   app.add_option("-j,--threads", threads, "threads for tiling (default: all cores)");
   app.add_flag("--version", version, "print the version");
   app.add_flag("--list-passes", list_passes, "list the passes and exit");
@@ -415,16 +417,27 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
   pipe.dump_after = dump_after;
   pipe.verify_each = verify_each;
 
+  std::vector<PhaseTime> times;
+  if (time_passes) pipe.times = &times;
+  auto timed = [&](const char* name, auto&& f) {
+    const double w0 = wall_clock(), c0 = process_cpu_clock();
+    f();
+    if (time_passes) times.push_back({name, wall_clock() - w0, process_cpu_clock() - c0});
+  };
+
   LoadedFile lf;
   std::size_t before = diags.error_count();
-  bool loaded = is_import_path(input) ? load_imported(input, roi, diags, lf) : load(input, in, diags, lf, max_bytes);
+  bool loaded = false;
+  timed(is_import_path(input) ? "import + parse" : "read + parse", [&] {
+    loaded = is_import_path(input) ? load_imported(input, roi, diags, lf) : load(input, in, diags, lf, max_bytes);
+  });
   if (loaded && diags.error_count() == before) {
     // Annotated SDL writes back what the passes up to lower-branches chose
     // (inferred names and bridges, bridge points).
     if (emit == "sdl" && stop_after.empty()) pipe.stop_after = "lower-branches";
     run_pipeline(lf.unit, copt, pipe, diags, err);
   }
-  if (!diags.has_errors()) {
+  if (!diags.has_errors()) timed("write", [&] {
     std::string bytes;
     if (emit == "obj") {
       ObjOptions o;
@@ -447,9 +460,18 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
     std::string error;
     if (emit != "none" && !write_output(output, bytes, out, error))
       diags.report(DiagKind::IoError, SourceRange{}, "{}", error);
-    if (stats && lf.source) (output == "-" ? err : out) << format_report(lf.unit.mesh_report);
-  }
+  });
+  if (!diags.has_errors() && stats && lf.source) (output == "-" ? err : out) << format_report(lf.unit.mesh_report);
   flush_diagnostics(diags, common, err);
+  if (time_passes) {
+    double wall = 0, cpu = 0;
+    err << "sdlc: time per phase: wall s (process CPU s, all threads)\n";
+    for (const auto& t : times) {
+      err << fmt::format("  {:<22} {:8.4f} ({:.4f})\n", t.name, t.wall, t.cpu);
+      wall += t.wall, cpu += t.cpu;
+    }
+    err << fmt::format("  {:<22} {:8.4f} ({:.4f})\n", "total", wall, cpu);
+  }
   return diags.has_errors() ? 1 : 0;
 }
 

@@ -1,6 +1,9 @@
 #include "compiler/pipeline.hpp"
 
+#include <time.h>
+
 #include <algorithm>
+#include <chrono>
 #include <ostream>
 
 #include "passes/registry.hpp"
@@ -56,6 +59,16 @@ void dump_ir(std::ostream& out, const Unit& unit, const std::string& after) {
                      counts[2], counts[3]);
 }
 
+double wall_clock() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+double process_cpu_clock() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 std::string run_pipeline(Unit& unit, const CompileOptions& options, const PipelineOptions& pipeline,
                          DiagnosticEngine& diags, std::ostream& dump) {
   std::string last;
@@ -64,7 +77,10 @@ std::string run_pipeline(Unit& unit, const CompileOptions& options, const Pipeli
                        [&](const std::string& d) { return d == name || d == "all"; });
   };
   for (const auto& pass : all_passes()) {
+    const double w0 = pipeline.times ? wall_clock() : 0, c0 = pipeline.times ? process_cpu_clock() : 0;
     pass.run(unit, options, diags);
+    if (pipeline.times)
+      pipeline.times->push_back({std::string(pass.name), wall_clock() - w0, process_cpu_clock() - c0});
     last = std::string(pass.name);
     if (pipeline.verify_each || options.verify_each) {
       std::string broken = verify_ir(unit);

@@ -9,10 +9,22 @@
 
 namespace sdl {
 
+// Wall-clock and process CPU seconds of one phase (--time-passes).
+struct PhaseTime {
+  std::string name;
+  double wall = 0, cpu = 0;
+};
+
+// Seconds since an arbitrary start: steady wall clock, and CPU time of the
+// whole process (every thread), for --time-passes.
+double wall_clock();
+double process_cpu_clock();
+
 struct PipelineOptions {
   std::string stop_after;               // empty: run every pass
   std::vector<std::string> dump_after;  // pass names, or "all"
   bool verify_each = false;
+  std::vector<PhaseTime>* times = nullptr;  // when set, one entry per pass run is appended
 };
 
 // Runs the passes after parsing. Stops at the first pass that leaves errors.

@@ -15,6 +15,7 @@
 #include "passes/contour_points.hpp"
 #include "passes/pass.hpp"
 #include "runtime/polygon.hpp"
+#include "runtime/parallel.hpp"
 #include "runtime/predicates.hpp"
 
 namespace sdl {
@@ -373,34 +374,53 @@ struct Checker {
     }
   }
 
-  void run(const ast::File& f) {
+  // Everything about section k alone; reports into this checker's engine.
+  bool check_section(const ast::File& f, std::size_t k, SectionGeom& sg) {
+    const auto& s = f.sections[k];
+    check_counts(s);
+    if (names_decided) check_contour_names(s);
+    check_bridges(s, k, f.sections.size());
+    std::vector<ContourGeom> geoms(s.contours.size());
+    for (std::size_t i = 0; i < s.contours.size(); ++i) {
+      std::vector<Vec2> ring;
+      ir::Plane plane;
+      geoms[i].contour = &s.contours[i];
+      geoms[i].valid = check_polygon(s, s.contours[i], ring, geoms[i].points, plane);
+    }
+    sg.section = &s;
+    bool ok = false;
+    check_section_geometry(s, geoms, sg.fit, ok);
+    if (!ok) return false;
+    sg.centroid = sg.fit.plane.origin;
+    for (auto& g : geoms)
+      if (g.valid) sg.contours.push_back(g.contour);
+    return true;
+  }
+
+  // Sections are checked on worker threads, each into an engine of its own,
+  // then replayed in file order: the same diagnostics in the same order as
+  // one thread would give.
+  void run(const ast::File& f, unsigned threads) {
+    const std::size_t n = f.sections.size();
+    DiagnosticOptions local_options = diags.options();
+    local_options.error_limit = 0;
+    std::vector<DiagnosticEngine> local(n, DiagnosticEngine(local_options));
+    std::vector<SectionGeom> geom(n);
+    std::vector<std::uint8_t> ok(n, 0);
+    parallel_for(n, threads, [&](std::size_t k) {
+      Checker c{file, local[k], names_decided};
+      ok[k] = c.check_section(f, k, geom[k]);
+    });
     std::unordered_map<std::string_view, const ast::Section*> section_names;
     std::vector<SectionGeom> stack;
-    for (std::size_t k = 0; k < f.sections.size(); ++k) {
+    for (std::size_t k = 0; k < n; ++k) {
       const auto& s = f.sections[k];
       auto [it, fresh] = section_names.emplace(s.name.text, &s);
       if (!fresh)
         diags.report(DiagKind::DuplicateSection, at(s.name.span), "two sections are named {}", s.name.text)
             .note(at(it->second->name.span), "{} first defined here", s.name.text);
-      check_counts(s);
-      if (names_decided) check_contour_names(s);
-      check_bridges(s, k, f.sections.size());
-      std::vector<ContourGeom> geoms(s.contours.size());
-      for (std::size_t i = 0; i < s.contours.size(); ++i) {
-        std::vector<Vec2> ring;
-        ir::Plane plane;
-        geoms[i].contour = &s.contours[i];
-        geoms[i].valid = check_polygon(s, s.contours[i], ring, geoms[i].points, plane);
-      }
-      SectionGeom sg;
-      sg.section = &s;
-      bool ok = false;
-      check_section_geometry(s, geoms, sg.fit, ok);
-      if (!ok) continue;
-      sg.centroid = sg.fit.plane.origin;
-      for (auto& g : geoms)
-        if (g.valid) sg.contours.push_back(g.contour);
-      stack.push_back(std::move(sg));
+      diags.replay(local[k]);
+      if (ok[k]) stack.push_back(std::move(geom[k]));
     }
     check_stack(stack);
     if (names_decided) check_name_gaps(f);
@@ -410,7 +430,7 @@ struct Checker {
 }  // namespace
 
 void run_check(Unit& unit, const CompileOptions& options, DiagnosticEngine& diags) {
-  Checker{unit.source, diags, options.infer == InferMethod::Name}.run(unit.ast);
+  Checker{unit.source, diags, options.infer == InferMethod::Name}.run(unit.ast, options.threads);
 }
 
 }  // namespace sdl

@@ -80,6 +80,13 @@ DiagnosticEngine::Builder& DiagnosticEngine::Builder::note(SourceRange range, st
   return *this;
 }
 
+void DiagnosticEngine::replay(const DiagnosticEngine& other) {
+  for (const Diagnostic& d : other.diags_) {
+    Builder b = report(d.kind, d.range, d.message);
+    for (const DiagNote& n : d.notes) b.note(n.range, n.message);
+  }
+}
+
 void DiagnosticEngine::clear() {
   diags_.clear();
   errors_ = warnings_ = 0;

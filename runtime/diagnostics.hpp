@@ -84,6 +84,11 @@ class DiagnosticEngine {
     return report(kind, range, fmt::format(f, std::forward<Args>(args)...));
   }
 
+  // Reports every diagnostic `other` recorded, in its order, as if reported
+  // here: lets a pass check parts on worker threads into engines of their
+  // own (DiagnosticOptions with no error limit) and keep the serial order.
+  void replay(const DiagnosticEngine& other);
+
   const std::vector<Diagnostic>& diagnostics() const { return diags_; }
   std::size_t error_count() const { return errors_; }
   std::size_t warning_count() const { return warnings_; }

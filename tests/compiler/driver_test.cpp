@@ -103,6 +103,19 @@ TEST_CASE("--stop-after and --dump-after show the IR between passes", "[driver]"
   CHECK(bad.code == 2);
 }
 
+TEST_CASE("--time-passes times reading, every pass that ran and writing, on standard error", "[driver]") {
+  TempDir dir;
+  auto r = run_sdlc({test::example("tube.sdl"), "-o", (dir.path / "t.ply").string(), "--time-passes"});
+  CHECK(r.code == 0);
+  CHECK(r.out.empty());
+  CHECK_THAT(r.err, Catch::StartsWith("sdlc: time per phase"));
+  for (const char* phase : {"read + parse", "check", "tile-contours", "verify-mesh", "write", "total"})
+    CHECK_THAT(r.err, Catch::Contains(std::string("\n  ") + phase + " "));
+  auto early = run_sdlc({test::example("tube.sdl"), "--stop-after=normalize", "--emit=none", "--time-passes"});
+  CHECK(early.code == 0);
+  CHECK_THAT(early.err, Catch::Contains("  normalize ") && !Catch::Contains("link-contours"));
+}
+
 TEST_CASE("fmt --check lists files that are not canonical", "[driver][fmt]") {
   TempDir dir;
   auto messy = dir.write("messy.sdl", "{SECTION S0 {CONTOUR C0 {0 0 0}{1 0 0}{0 1 0}}}\n");
