@@ -442,12 +442,14 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
     if (emit == "obj") {
       ObjOptions o;
       o.normals = obj_normals;
-      bytes = write_obj(compact_mesh(lf.unit.stack.mesh), o);
+      Mesh storage;
+      bytes = write_obj(compacted(lf.unit.stack.mesh, storage), o);
     } else if (emit == "ply") {
       PlyOptions o;
       o.encoding = ply_encoding == "ascii" ? PlyEncoding::Ascii : PlyEncoding::BinaryLittleEndian;
       o.double_precision = !ply_float;
-      bytes = write_ply(compact_mesh(lf.unit.stack.mesh), o);
+      Mesh storage;
+      bytes = write_ply(compacted(lf.unit.stack.mesh, storage), o);
     } else if (emit == "sdl") {
       annotate_bridges(lf.unit);
       bytes = print_sdl(lf.unit.ast);

@@ -1,5 +1,6 @@
 #include "compiler/files.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -27,13 +28,23 @@ std::optional<std::string> read_input(const std::string& path, std::istream& in,
     error = "cannot open '" + path + "': " + std::strerror(errno);
     return std::nullopt;
   }
-  std::ostringstream ss;
-  ss << f.rdbuf();
+  // Sized from the file system when it can tell (one allocation, no copy),
+  // then read to the end whatever it said: the file may be a pipe or grow.
+  std::string text;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec) text.reserve(static_cast<std::size_t>(size) + 1);
+  constexpr std::size_t kChunk = 1 << 20;
+  while (f) {
+    const std::size_t at = text.size();
+    text.resize(at + std::max(kChunk, text.capacity() - at));
+    f.read(text.data() + at, static_cast<std::streamsize>(text.size() - at));
+    text.resize(at + static_cast<std::size_t>(f.gcount()));
+  }
   if (f.bad()) {
     error = "cannot read '" + path + "': " + std::strerror(errno);
     return std::nullopt;
   }
-  return std::move(ss).str();
+  return text;
 }
 
 bool write_output(const std::string& path, std::string_view bytes, std::ostream& out, std::string& error) {

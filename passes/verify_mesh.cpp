@@ -16,7 +16,8 @@ void run_verify_mesh(Unit& unit, const CompileOptions& options, DiagnosticEngine
   MeshCheckOptions check;
   check.require_closed = options.caps != CapMode::None;
   check.threads = options.threads;
-  unit.mesh_report = check_mesh(compact_mesh(unit.stack.mesh), check);
+  Mesh storage;
+  unit.mesh_report = check_mesh(compacted(unit.stack.mesh, storage), check);
   if (unit.mesh_report.ok()) return;
   auto d = diags.report(DiagKind::MeshInvalid, SourceRange{},
                         "the mesh built from {} fails the mesh check",

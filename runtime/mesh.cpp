@@ -1,6 +1,18 @@
 #include "runtime/mesh.hpp"
 
+#include <algorithm>
+
 namespace sdl {
+
+const Mesh& compacted(const Mesh& mesh, Mesh& storage) {
+  std::vector<std::uint8_t> used(mesh.positions.size(), 0);
+  for (const auto& t : mesh.triangles)
+    for (auto v : t)
+      if (v < used.size()) used[v] = 1;
+  if (std::find(used.begin(), used.end(), 0) == used.end()) return mesh;
+  storage = compact_mesh(mesh);
+  return storage;
+}
 
 Mesh compact_mesh(const Mesh& mesh) {
   constexpr std::uint32_t unused = 0xFFFFFFFFu;

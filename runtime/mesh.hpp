@@ -59,4 +59,8 @@ struct Mesh {
 // This is what the back ends write and the checker judges. O(V + F).
 Mesh compact_mesh(const Mesh& mesh);
 
+// `mesh` itself when every vertex is used (the usual case: no copy), else
+// compact_mesh(mesh) kept in `storage`.
+const Mesh& compacted(const Mesh& mesh, Mesh& storage);
+
 }  // namespace sdl

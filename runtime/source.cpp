@@ -1,6 +1,7 @@
 #include "runtime/source.hpp"
 
 #include <algorithm>
+#include <cstring>
 
 namespace sdl {
 
@@ -9,8 +10,10 @@ SourceFile::SourceFile(std::string name, std::string text)
   line_starts_.push_back(0);
   // Offsets are 32-bit: the driver refuses larger files before they get here.
   const std::size_t n = std::min<std::size_t>(text_.size(), 0xFFFFFFFFu);
-  for (std::size_t i = 0; i < n; ++i)
-    if (text_[i] == '\n') line_starts_.push_back(static_cast<std::uint32_t>(i + 1));
+  const char* const begin = text_.data();
+  for (const char* p = begin;
+       (p = static_cast<const char*>(std::memchr(p, '\n', n - static_cast<std::size_t>(p - begin)))); ++p)
+    line_starts_.push_back(static_cast<std::uint32_t>(p - begin + 1));
 }
 
 LineCol SourceFile::line_col(std::uint32_t offset) const {
