@@ -9,6 +9,7 @@
 #include <algorithm>
 
 #include "passes/pass.hpp"
+#include "runtime/parallel.hpp"
 #include "runtime/polygon.hpp"
 
 namespace sdl {
@@ -47,18 +48,28 @@ void assign_nesting(ir::Section& sec, const std::vector<std::vector<Vec2>>& ring
 
 }  // namespace
 
-void run_normalize(Unit& unit, const CompileOptions&, DiagnosticEngine&) {
+// Sections are independent but for `up` and the vertex numbering: planes,
+// orientation and nesting are found on worker threads, vertices laid out in
+// section order after.
+void run_normalize(Unit& unit, const CompileOptions& options, DiagnosticEngine&) {
   ir::Stack& stack = unit.stack;
-  std::vector<Vec3> centroids;
-  for (auto& sec : stack.sections) {
+  const std::size_t n = stack.sections.size();
+  std::vector<Vec3> centroid(n);
+  std::vector<std::uint8_t> filled(n, 0);
+  parallel_for(n, options.threads, [&](std::size_t k) {
+    auto& sec = stack.sections[k];
     std::vector<Vec3> all;
     for (const auto& c : sec.contours) all.insert(all.end(), c.points.begin(), c.points.end());
-    if (all.empty()) continue;
+    if (all.empty()) return;
     sec.plane = fit_plane(all).plane;
-    Vec3 centroid{};
-    for (auto p : all) centroid += p;
-    centroids.push_back((1.0 / static_cast<double>(all.size())) * centroid);
-  }
+    Vec3 sum{};
+    for (auto p : all) sum += p;
+    centroid[k] = (1.0 / static_cast<double>(all.size())) * sum;
+    filled[k] = 1;
+  });
+  std::vector<Vec3> centroids;
+  for (std::size_t k = 0; k < n; ++k)
+    if (filled[k]) centroids.push_back(centroid[k]);
   Vec3 up{0, 0, 1};
   if (centroids.size() >= 2 && norm(centroids.back() - centroids.front()) > 0) {
     up = normalized(centroids.back() - centroids.front());
@@ -70,8 +81,7 @@ void run_normalize(Unit& unit, const CompileOptions&, DiagnosticEngine&) {
       }
   }
   stack.up = up;
-  stack.mesh = Mesh{};
-  for (std::uint32_t k = 0; k < stack.sections.size(); ++k) {
+  parallel_for(n, options.threads, [&](std::size_t k) {
     auto& sec = stack.sections[k];
     auto& pl = sec.plane;
     if (dot(pl.normal, up) < 0) {
@@ -91,6 +101,19 @@ void run_normalize(Unit& unit, const CompileOptions&, DiagnosticEngine&) {
     for (std::uint32_t i = 0; i < sec.contours.size(); ++i) {
       auto& c = sec.contours[i];
       if (c.depth % 2 == 1) reverse_contour(c, sec.bridges, i);
+    }
+  });
+  stack.mesh = Mesh{};
+  std::size_t points = 0;
+  for (const auto& sec : stack.sections)
+    for (const auto& c : sec.contours) points += c.points.size();
+  stack.mesh.positions.reserve(points);
+  stack.mesh.origins.reserve(points);
+  stack.mesh.added.reserve(points);
+  for (std::uint32_t k = 0; k < n; ++k) {
+    auto& sec = stack.sections[k];
+    for (std::uint32_t i = 0; i < sec.contours.size(); ++i) {
+      auto& c = sec.contours[i];
       c.first_vertex = static_cast<std::uint32_t>(stack.mesh.positions.size());
       for (std::size_t j = 0; j < c.points.size(); ++j)
         stack.mesh.add_vertex(c.points[j], VertexOrigin{k, i, c.file_index[j]});
