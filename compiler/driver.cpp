@@ -121,6 +121,7 @@ std::optional<int> parse_args(CLI::App& app, std::vector<std::string> args, std:
 struct LoadedFile {
   std::unique_ptr<SourceFile> source;
   Unit unit;
+  double section_thickness = 0;  // from an importer, 0 when unknown
 };
 
 constexpr std::size_t kMaxInput = 0xFFFFFFFEull;  // offsets are 32-bit
@@ -159,6 +160,7 @@ bool load_imported(const std::string& path, const std::string& roi, DiagnosticEn
     return false;
   }
   const auto& s = structures->front();
+  lf.section_thickness = s.section_thickness.value_or(0);
   std::string text = render_imported(s, [](const ast::File& f) { return print_sdl(f); });
   lf.source = std::make_unique<SourceFile>(path + "#" + s.name, std::move(text));
   lf.unit.source = lf.source.get();
@@ -309,7 +311,8 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
              "--search=fixed-start runs one O(mn) search from the closest pair of points (faster, may be worse).\n"
              "Warnings: -W<code> enables, -Wno-<code> disables, -Werror makes them errors (sdlc --list-diagnostics).");
   std::string input, output, emit, metric = "area", search = "exact", caps = "flat", stop_after;
-  std::string ply_encoding = "binary", canyon_score = "delaunay", roi, infer = "name";
+  std::string ply_encoding = "binary", canyon_score = "delaunay", roi, infer = "name", lone = "skip";
+  double slab_thickness = 0;
   std::size_t max_bytes = kMaxInput;
   std::vector<std::string> dump_after;
   bool verify_each = false, stats = false, ply_float = false, obj_normals = false, version = false;
@@ -340,6 +343,14 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
   app.add_flag("--auto-bridges", auto_bridges,
                "where contours link ambiguously, add the missing ADJNEXT/ADJPREV bridge (with a remark) instead of "
                "an error");
+  app.add_option("--lone", lone,
+                 "contours linked to nothing in either neighbouring section: skip (default, with a warning) or slab "
+                 "(extrude each into a slab of the section thickness; adds one point per point)")
+      ->check(CLI::IsMember({"skip", "slab"}));
+  app.add_option("--slab-thickness", slab_thickness,
+                 "with --lone=slab: the slab thickness (default: the imported series' section thickness, else half "
+                 "the spacing to the nearest section)")
+      ->check(CLI::PositiveNumber);
   app.add_option("--ply-encoding", ply_encoding, "PLY encoding: binary (little-endian, default) or ascii")
       ->check(CLI::IsMember({"binary", "ascii"}));
   app.add_flag("--ply-float", ply_float, "PLY positions as float32 (default float64)");
@@ -351,7 +362,7 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
   app.add_flag("--stats", stats, "print the mesh checker's report (counts, area, volume, genus, per tube)");
   app.add_flag("--time-passes", time_passes,
                "print the wall-clock and process CPU time of reading, each pass and writing, to standard error");
-  app.add_option("-j,--threads", threads, "threads for tiling (default: all cores)");
+  app.add_option("-j,--threads", threads, "worker threads for the passes that split by section or section pair (default: all cores)");
   app.add_flag("--version", version, "print the version");
   app.add_flag("--list-passes", list_passes, "list the passes and exit");
   app.add_flag("--list-diagnostics", list_diags, "list every diagnostic code and exit");
@@ -410,6 +421,8 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
   copt.canyon_score = canyon_score == "cross-canyon" ? CanyonScore::CrossCanyon : CanyonScore::Delaunay;
   copt.verify_each = verify_each;
   copt.auto_bridges = auto_bridges;
+  copt.lone = lone == "slab" ? LoneMode::Slab : LoneMode::Skip;
+  copt.slab_thickness = slab_thickness;
   copt.threads = threads;
   copt.infer = *infer_method_from_name(infer);
   PipelineOptions pipe;
@@ -435,6 +448,7 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
     // Annotated SDL writes back what the passes up to lower-branches chose
     // (inferred names and bridges, bridge points).
     if (emit == "sdl" && stop_after.empty()) pipe.stop_after = "lower-branches";
+    copt.import_thickness = lf.section_thickness;
     run_pipeline(lf.unit, copt, pipe, diags, err);
   }
   if (!diags.has_errors()) timed("write", [&] {

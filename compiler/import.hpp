@@ -26,6 +26,9 @@ struct ImportedStructure {
   std::vector<std::string> header;  // lines for the `%` header comment: source, structure, units, conversions
   ast::File file;                   // sections of contours; spans are zero
   std::size_t sections = 0, contours = 0, points = 0;
+  // The series' section thickness when all its sections share one (Reconstruct,
+  // PyReconstruct): what --lone=slab extrudes a one-section object by.
+  std::optional<double> section_thickness;
 };
 
 enum class ImportFormat { Auto, RtStruct, Reconstruct, PyReconstruct, Json, Csv };

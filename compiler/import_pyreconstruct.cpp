@@ -198,9 +198,11 @@ Result import_pyreconstruct(const std::string& path, const ImportOptions& option
                                    sections.size()));
     s.header.push_back(fmt::format("object '{}': contours named {}", s.name, sdl_name(s.name)));
     s.header.push_back("units: um (PyReconstruct works in micrometres)");
-    if (thicknesses.size() == 1)
+    if (thicknesses.size() == 1) {
       s.header.push_back(fmt::format("sections: named s<number>; z = number x thickness {} um",
                                      number(thicknesses.begin()->first)));
+      s.section_thickness = thicknesses.begin()->first;
+    }
     else
       s.header.push_back("sections: named s<number>; z adds each section's thickness");
     if (any_transform)

@@ -288,9 +288,11 @@ Result import_reconstruct(const std::string& input, const ImportOptions& options
     s.header.push_back(fmt::format("object '{}': contours named {}", s.name, sdl_name(s.name)));
     s.header.push_back(series_units.empty() ? std::string("units: not stated by the series")
                                             : fmt::format("units: {} (series units \"{}\")", units, series_units));
-    if (thicknesses.size() == 1)
+    if (thicknesses.size() == 1) {
       s.header.push_back(fmt::format("sections: named s<number>; z = number x thickness {} {}",
                                      number(*thicknesses.begin()), units));
+      s.section_thickness = *thicknesses.begin();
+    }
     else
       s.header.push_back("sections: named s<number>; z adds each section's thickness");
     s.header.push_back(stats[s.name].transformed

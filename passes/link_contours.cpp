@@ -271,9 +271,12 @@ void run_link_contours(Unit& unit, const CompileOptions& options, DiagnosticEngi
       auto& c = sec.contours[i];
       std::uint32_t id = base[k] + i;
       if (!linked[id]) {
-        diags.report(DiagKind::IsolatedContour, c.name_range,
-                     "{}/{} has no same-named contour in a neighbouring section; it makes no surface", sec.name,
-                     c.name);
+        // Under --lone=slab extrude-lone says what becomes of it instead.
+        if (options.lone != LoneMode::Slab)
+          diags.report(DiagKind::IsolatedContour, c.name_range,
+                       "{}/{} has no same-named contour in a neighbouring section; it makes no surface (--lone=slab "
+                       "would extrude it)",
+                       sec.name, c.name);
         c.tube = ir::kNoTube;
         continue;
       }

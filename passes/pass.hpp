@@ -17,6 +17,10 @@ namespace sdl {
 
 enum class CapMode : std::uint8_t { Flat, None };
 
+// Contours linked to nothing in either neighbouring section: left out
+// (warned), or each extruded into a slab (passes/extrude_lone.cpp).
+enum class LoneMode : std::uint8_t { Skip, Slab };
+
 // The evaluation function that edge flips minimise in canyon triangulations.
 enum class CanyonScore : std::uint8_t {
   Delaunay,     // the larger circumradius of the two triangles
@@ -37,6 +41,11 @@ struct CompileOptions {
   // --auto-bridges: where the linking rule is ambiguous, link-contours adds
   // the missing bridge (points chosen by lower-branches) with a remark.
   bool auto_bridges = false;
+  LoneMode lone = LoneMode::Skip;
+  // --slab-thickness; 0: the importer's section thickness, else half the
+  // spacing to the nearest neighbouring section.
+  double slab_thickness = 0;
+  double import_thickness = 0;  // from the importer, 0 when unknown
   bool verify_each = false;
   unsigned threads = 0;  // 0 = hardware concurrency
 };
@@ -66,6 +75,7 @@ void run_tile_contours(Unit&, const CompileOptions&, DiagnosticEngine&);
 void run_check_tiling(Unit&, const CompileOptions&, DiagnosticEngine&);
 void run_triangulate_canyons(Unit&, const CompileOptions&, DiagnosticEngine&);
 void run_cap_ends(Unit&, const CompileOptions&, DiagnosticEngine&);
+void run_extrude_lone(Unit&, const CompileOptions&, DiagnosticEngine&);
 void run_verify_mesh(Unit&, const CompileOptions&, DiagnosticEngine&);
 
 }  // namespace sdl

@@ -9,13 +9,14 @@ void run_verify_mesh(Unit& unit, const CompileOptions& options, DiagnosticEngine
   if (unit.stack.mesh.triangles.empty()) {
     diags.report(DiagKind::MeshInvalid, SourceRange{},
                  "nothing to mesh in {}: no contour is linked to a contour of a neighbouring section (a surface "
-                 "needs at least two sections)",
+                 "needs at least two sections; --lone=slab extrudes such contours into slabs)",
                  unit.source ? unit.source->name() : std::string("the input"));
     return;
   }
   MeshCheckOptions check;
   check.require_closed = options.caps != CapMode::None;
   check.threads = options.threads;
+  check.allow_added_vertices = options.lone == LoneMode::Slab;
   Mesh storage;
   unit.mesh_report = check_mesh(compacted(unit.stack.mesh, storage), check);
   if (unit.mesh_report.ok()) return;

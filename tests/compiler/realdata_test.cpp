@@ -84,7 +84,8 @@ TEST_CASE("every RTSTRUCT structure compiles from the DICOM file into a checked 
 // section. With --infer=auto every object of at least two sections compiles
 // into a checked mesh; with five or more, its volume is within 5% of the
 // trapezoid estimate unless sdlc warns of a missing trace. A one-section
-// object can make no surface and says so.
+// object can make no surface and says so; with --lone=slab it becomes a slab
+// of the series' section thickness.
 TEST_CASE("every Reconstruct and PyReconstruct object compiles with --infer=auto", "[realdata][infer]") {
   TempDir dir;
   for (const std::string rel : {"realdata/bezier_bunny/bezier_bunny.ser", "realdata/class_series.jser"}) {
@@ -99,6 +100,16 @@ TEST_CASE("every Reconstruct and PyReconstruct object compiles with --infer=auto
       if (s.sections < 2) {
         CHECK(r.code == 1);
         CHECK_THAT(r.err, Catch::Contains("nothing to mesh") && Catch::Contains("[mesh-invalid]"));
+        // Asked for, it becomes a slab of the series' section thickness.
+        auto slab = run_sdlc({path, "--roi", s.name, "--infer=auto", "--lone=slab", "-o", out, "--stats"});
+        CHECK(slab.code == 0);
+        CHECK_THAT(slab.out, Catch::Contains("mesh check: ok") && Catch::Contains("genus 0"));
+        REQUIRE(s.sections == 1);
+        REQUIRE(s.file.sections.front().contours.size() == 1);
+        std::vector<Vec3> ring;
+        for (const auto& p : s.file.sections.front().contours.front().points) ring.push_back({p.x, p.y, p.z});
+        const double area = std::fabs(signed_area(project(fit_plane(ring).plane, ring)));
+        CHECK(reported(slab.out, "volume") == Approx(area * 0.05).epsilon(1e-5));  // printed to 6 digits
         continue;
       }
       CHECK(r.code == 0);
