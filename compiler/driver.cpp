@@ -127,7 +127,7 @@ struct LoadedFile {
 constexpr std::size_t kMaxInput = 0xFFFFFFFEull;  // offsets are 32-bit
 
 bool load(const std::string& path, std::istream& in, DiagnosticEngine& diags, LoadedFile& lf,
-          std::size_t max_bytes = kMaxInput) {
+          std::size_t max_bytes = kMaxInput, unsigned threads = 1) {
   std::string error;
   auto text = read_input(path, in, error);
   if (!text) {
@@ -141,7 +141,7 @@ bool load(const std::string& path, std::istream& in, DiagnosticEngine& diags, Lo
   }
   lf.source = std::make_unique<SourceFile>(path == "-" ? "<stdin>" : path, std::move(*text));
   lf.unit.source = lf.source.get();
-  lf.unit.ast = parse_sdl(*lf.source, diags);
+  lf.unit.ast = parse_sdl(*lf.source, diags, threads);
   return true;
 }
 
@@ -442,7 +442,8 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
   std::size_t before = diags.error_count();
   bool loaded = false;
   timed(is_import_path(input) ? "import + parse" : "read + parse", [&] {
-    loaded = is_import_path(input) ? load_imported(input, roi, diags, lf) : load(input, in, diags, lf, max_bytes);
+    loaded = is_import_path(input) ? load_imported(input, roi, diags, lf)
+                                   : load(input, in, diags, lf, max_bytes, threads);
   });
   if (loaded && diags.error_count() == before) {
     // Annotated SDL writes back what the passes up to lower-branches chose

@@ -3,12 +3,18 @@
 // reported once and dropped, and parsing resumes at the next `{ SECTION`.
 #include "grammar/parser.hpp"
 
+#include <algorithm>
+#include <cstring>
+#include <iterator>
 #include <limits>
 #include <new>
+#include <thread>
+#include <vector>
 
 #include "grammar/sdl_config.hpp"
 #include "grammar/sdl_lexer.hpp"
 #include "grammar/sdl_rules.hpp"
+#include "runtime/parallel.hpp"
 
 namespace sdl {
 namespace {
@@ -47,10 +53,81 @@ void collect_comments(const char* base, const char* begin, const char* end, std:
   }
 }
 
+// Parses sections from `it` while they start before `stop` (serially: the
+// end). Returns where the next section would start.
+const char* parse_sections(grammar::ParseState& state, const char* it, const char* stop,
+                           std::vector<ast::Section>& out) {
+  namespace x3 = boost::spirit::x3;
+  const grammar::skipper_type skipper{};
+  const auto parser = x3::with<grammar::state_tag>(std::ref(state))[grammar::section()];
+  const char* end = state.end;
+  DiagnosticEngine& diags = state.diags;
+  it = grammar::lex::skip_blank(it, end);
+  while (it != end && it < stop && !diags.limit_reached()) {
+    const char* start = it;
+    ast::Section section;
+    try {
+      if (x3::phrase_parse(it, end, parser, skipper, section)) {
+        out.push_back(std::move(section));
+        continue;
+      }
+      grammar::report_not_a_section(state, start);
+      it = grammar::lex::next_section(start + 1, end);
+    } catch (const grammar::reported_error& e) {
+      it = grammar::lex::next_section(std::max(e.where, start + 1), end);
+    } catch (const x3::expectation_failure<const char*>& e) {
+      // Every expectation is inside a rule with a handler; kept as a backstop.
+      diags.report(DiagKind::SyntaxError, {&state.source, state.span(e.where(), e.where())}, "expected {}",
+                   e.which());
+      it = grammar::lex::next_section(std::max(e.where(), start + 1), end);
+    }
+  }
+  return it;
+}
+
+// Big inputs on several threads: the text is cut at section starts found
+// by scanning from evenly spaced line starts, each piece parsed into an
+// engine of its own. The pieces stand only if each one ended exactly where
+// the next began and none reported anything; otherwise (a cut inside a
+// comment, any syntax error) the caller parses serially, so the result and
+// every diagnostic are always the serial parse's.
+bool parse_in_pieces(const SourceFile& source, const char* base, const char* begin, const char* end,
+                     unsigned threads, std::vector<ast::Section>& out) {
+  constexpr std::size_t kMinPiece = 4u << 20;
+  const auto size = static_cast<std::size_t>(end - begin);
+  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+  const std::size_t pieces = std::min<std::size_t>(threads, size / kMinPiece);
+  if (pieces < 2) return false;
+  std::vector<const char*> cut{begin};
+  for (std::size_t j = 1; j < pieces; ++j) {
+    const char* p = begin + j * (size / pieces);
+    const void* nl = std::memchr(p, '\n', static_cast<std::size_t>(end - p));
+    p = grammar::lex::next_section(nl ? static_cast<const char*>(nl) + 1 : end, end);
+    if (p <= cut.back()) return false;
+    cut.push_back(p);
+  }
+  cut.push_back(end);
+  std::vector<std::vector<ast::Section>> parts(pieces);
+  std::vector<const char*> reached(pieces);
+  std::vector<std::size_t> reports(pieces);
+  parallel_for(pieces, threads, [&](std::size_t j) {
+    DiagnosticEngine local;
+    grammar::ParseState state{source, local, base, end};
+    reached[j] = parse_sections(state, cut[j], cut[j + 1], parts[j]);
+    reports[j] = local.diagnostics().size();
+  });
+  for (std::size_t j = 0; j < pieces; ++j)
+    if (reports[j] != 0 || reached[j] != cut[j + 1]) return false;
+  std::size_t total = 0;
+  for (const auto& p : parts) total += p.size();
+  out.reserve(total);
+  for (auto& p : parts) std::move(p.begin(), p.end(), std::back_inserter(out));
+  return true;
+}
+
 }  // namespace
 
-ast::File parse_sdl(const SourceFile& source, DiagnosticEngine& diags) {
-  namespace x3 = boost::spirit::x3;
+ast::File parse_sdl(const SourceFile& source, DiagnosticEngine& diags, unsigned threads) {
   ast::File file;
   std::string_view text = source.text();
   if (text.size() > std::numeric_limits<std::uint32_t>::max()) {
@@ -64,28 +141,9 @@ ast::File parse_sdl(const SourceFile& source, DiagnosticEngine& diags) {
   try {
     const char* it = grammar::lex::skip_bom(base, end);
     collect_comments(base, it, end, file.comments);
-    const grammar::skipper_type skipper{};
-    const auto parser = x3::with<grammar::state_tag>(std::ref(state))[grammar::section()];
-    it = grammar::lex::skip_blank(it, end);
-    while (it != end && !diags.limit_reached()) {
-      const char* start = it;
-      ast::Section section;
-      try {
-        if (x3::phrase_parse(it, end, parser, skipper, section)) {
-          file.sections.push_back(std::move(section));
-          continue;
-        }
-        grammar::report_not_a_section(state, start);
-        it = grammar::lex::next_section(start + 1, end);
-      } catch (const grammar::reported_error& e) {
-        it = grammar::lex::next_section(std::max(e.where, start + 1), end);
-      } catch (const x3::expectation_failure<const char*>& e) {
-        // Every expectation is inside a rule with a handler; kept as a backstop.
-        diags.report(DiagKind::SyntaxError, {&source, state.span(e.where(), e.where())}, "expected {}",
-                     e.which());
-        it = grammar::lex::next_section(std::max(e.where(), start + 1), end);
-      }
-    }
+    if (threads != 1 && parse_in_pieces(source, base, it, end, threads, file.sections)) return file;
+    file.sections.clear();
+    parse_sections(state, it, end, file.sections);
   } catch (const std::bad_alloc&) {
     diags.report(DiagKind::InputTooLarge, {&source, {}}, "not enough memory to parse {}", source.name());
   }

@@ -9,7 +9,9 @@
 namespace sdl {
 
 // Parses the whole file. Sections that failed to parse are left out of the
-// result; the engine holds the errors. Never throws on bad input.
-ast::File parse_sdl(const SourceFile& source, DiagnosticEngine& diags);
+// result; the engine holds the errors. Never throws on bad input. With
+// threads != 1 (0: all cores) a big file is parsed in pieces on worker
+// threads; the tree and the diagnostics are the same as with one.
+ast::File parse_sdl(const SourceFile& source, DiagnosticEngine& diags, unsigned threads = 1);
 
 }  // namespace sdl
