@@ -6,9 +6,49 @@
 // neighbouring bands lie on opposite sides of a plane and caps on the planes,
 // so they meet a band only at shared contour points.
 //
-// Per band: a sweep over bounding boxes in the lower section's frame, then
-// the exact triangle test; O(t log t + k) for t triangles and k overlapping
-// boxes. Bands are checked on worker threads; results go in link order.
+// Per band, first a certificate in O(m + n) (runtime/band_certificate.cpp),
+// which proves most real bands free of crossings; where it does not apply or
+// cannot decide, a sweep over bounding boxes in the lower section's frame,
+// then the exact triangle test; O(t log t + k) for t triangles and k
+// overlapping boxes. Bands are checked on worker threads; results go in link
+// order. The certificate only skips the sweep on bands where the sweep finds
+// nothing, so the output is the same with or without it.
+//
+// The certificate. It applies when both sides are single contours (not a
+// composite: see certified()), the tiling is tile_contours' walk (m + n
+// triangles, each on one contour edge, consecutive ones sharing a span), and
+// the lower ring X lies exactly in one plane x, y or z = const and the upper
+// ring Y exactly in another of the same axis (every coordinate equal, as
+// sections written in SDL are). Every triangle then has its vertices on the
+// two planes, and its slice at height t in (0, 1) is the segment between two
+// consecutive spans at t, S(t) = (1-t) X_i + t Y_j, projected on the plane:
+// the slices at t form a closed polygon C_t through the spans in walk order.
+// Take the centre c(t) = (1-t) c + t d, c and d the vertex centroids of X
+// and Y, so that S(t) - c(t) = (1-t)(X_i - c) + t(Y_j - d). Writing A, A'
+// for points of X less c, B, B' for points of Y less d, and cross() for the
+// 2D cross product, a triangle on the X edge A A' with apex B has the slice
+// edge S = (1-t)A + tB -> S' = (1-t)A' + tB (less c(t)) and
+//   cross(S, S') = (1-t) [(1-t) cross(A, A') + t cross(A - A', B)];
+// one on the Y edge B B' with apex A has S = (1-t)A + tB -> (1-t)A + tB' and
+//   cross(S, S') = t [(1-t) cross(A, B' - B) + t cross(B, B')].
+// When the two coefficients of every triangle have one strict sign s (tested
+// in floating point with Shewchuk's orient2d error bound, which covers any
+// (a - b)(c - d) - (e - f)(g - h) of doubles; an undecided sign fails the
+// certificate), every edge of every C_t turns strictly the same way around
+// c(t), and so do the edges of X around c and of Y around d (t = 0, 1). A
+// closed polygon whose edges all turn strictly one way around a point and
+// that winds once around it is simple and star-shaped around it: its angle
+// is monotone and sweeps 2 pi once. The winding numbers of X and Y are
+// counted exactly (crossings of a ray) and must be s; C_t never passes
+// through c(t), so for all t it winds as X does: once.
+// So two triangles meeting at a height in (0, 1) meet where their slices
+// meet: only at the span of two consecutive triangles, their shared edge;
+// on the planes they meet only on X or on Y, both simple, so at shared
+// vertices (a triangle with both ends of a span is one of the two at that
+// span). No pair meets improperly, which is what the sweep would report.
+// Holes (clockwise rings, s < 0) and stacks ordered downward are covered by
+// the sign s. Composites and sections that are tilted or only nearly in
+// their planes go to the sweep.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -17,6 +57,7 @@
 #include <vector>
 
 #include "passes/pass.hpp"
+#include "runtime/band_certificate.hpp"
 #include "runtime/parallel.hpp"
 #include "runtime/tri_intersect.hpp"
 
@@ -149,6 +190,31 @@ struct Verdict {
   std::vector<Triangle> triangles;        // its triangles (mesh vertex ids)
 };
 
+// The band between two single contours, proven not to cross itself in
+// linear time (runtime/band_certificate.hpp). Composite rings are left to
+// the sweep: they run along each bridge twice, which no star-shaped slice does.
+bool certified(const ir::Stack& stack, const Band& band) {
+  const ir::Link& link = stack.links[band.link];
+  if (link.lower.size() != 1 || link.upper.size() != 1) return false;
+  const std::vector<Vec3>& pos = stack.mesh.positions;
+  const std::uint32_t p0 = band.lower[0], q0 = band.upper[0];
+  const auto m = static_cast<std::uint32_t>(band.lower.size()), n = static_cast<std::uint32_t>(band.upper.size());
+  if (std::size_t{p0} + m > pos.size() || std::size_t{q0} + n > pos.size()) return false;
+  thread_local std::vector<Triangle> local;
+  local.clear();
+  for (std::size_t t : band.triangles) {
+    Triangle l;
+    for (int e = 0; e < 3; ++e) {
+      const std::uint32_t v = stack.mesh.triangles[t][e];
+      if (v - p0 < m) l[e] = v - p0;
+      else if (v - q0 < n) l[e] = v - q0 + m;
+      else return false;
+    }
+    local.push_back(l);
+  }
+  return band_certified_uncrossed({pos.data() + p0, m}, {pos.data() + q0, n}, local);
+}
+
 }  // namespace
 
 void run_check_tiling(Unit& unit, const CompileOptions& options, DiagnosticEngine& diags) {
@@ -185,6 +251,7 @@ void run_check_tiling(Unit& unit, const CompileOptions& options, DiagnosticEngin
   std::vector<Verdict> verdicts(bands.size());
   auto check = [&](std::size_t bi) {
     const Band& band = bands[bi];
+    if (certified(stack, band)) return;
     const ir::Plane& plane = stack.sections[stack.links[band.link].lower_section].plane;
     // Local numbering: lower ring then upper ring (a composite repeats a
     // bridge vertex; the first local id of each mesh vertex is used).
