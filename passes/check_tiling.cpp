@@ -330,8 +330,9 @@ void run_check_tiling(Unit& unit, const CompileOptions& options, DiagnosticEngin
   if (!any_replaced) return;
   std::vector<Triangle> tris;
   std::vector<TriangleOrigin> origins;
-  tris.reserve(mesh.triangles.size());
-  origins.reserve(mesh.triangles.size());
+  // Keep the room tile-contours left for the caps.
+  tris.reserve(mesh.triangles.capacity());
+  origins.reserve(mesh.triangle_origins.capacity());
   std::vector<bool> spliced(bands.size(), false);
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
     const std::uint32_t bi = replace_band[t];

@@ -28,6 +28,28 @@ std::vector<std::uint32_t> side_ring(const ir::Stack& s, std::uint32_t section, 
   return ids;
 }
 
+// More than triangulate-canyons and cap-ends will append: a canyon gets
+// fewer triangles than its points, each capped side (top, bottom) of a
+// section fewer than twice its points plus four per contour (a ring is in at
+// most two faces: its own and its parent's).
+std::size_t later_triangles(const ir::Stack& s) {
+  std::size_t total = 0;
+  for (const ir::Canyon& c : s.canyons) total += c.ring.size();
+  std::vector<std::size_t> up(s.sections.size()), down(s.sections.size());
+  for (const ir::Link& l : s.links)
+    if (l.lower_section + 1 < s.sections.size()) {
+      up[l.lower_section] += l.lower.size();
+      down[l.lower_section + 1] += l.upper.size();
+    }
+  for (std::size_t k = 0; k < s.sections.size(); ++k) {
+    const auto& contours = s.sections[k].contours;
+    std::size_t points = 0;
+    for (const ir::Contour& c : contours) points += c.points.size() + 2;
+    total += (up[k] < contours.size()) * 2 * points + (down[k] < contours.size()) * 2 * points;
+  }
+  return total;
+}
+
 }  // namespace
 
 void run_tile_contours(Unit& unit, const CompileOptions& options, DiagnosticEngine&) {
@@ -63,7 +85,8 @@ void run_tile_contours(Unit& unit, const CompileOptions& options, DiagnosticEngi
 
   parallel_for(work.size(), options.threads, tile);
 
-  std::size_t total = 0;
+  // Room for the later passes too: growing past the bands would copy them all.
+  std::size_t total = later_triangles(stack);
   for (const Tiling& t : tilings) total += t.triangles.size();
   stack.mesh.triangles.reserve(stack.mesh.triangles.size() + total);
   stack.mesh.triangle_origins.reserve(stack.mesh.triangle_origins.size() + total);
