@@ -23,6 +23,8 @@
 
 #include <fmt/format.h>
 
+#include "bench/wavy_tube.hpp"
+#include "compiler/pipeline.hpp"
 #include "compiler/driver.hpp"
 #include "compiler/files.hpp"
 #include "runtime/mesh_check.hpp"
@@ -30,48 +32,13 @@
 
 namespace {
 
-double wall_seconds() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
-double process_cpu_seconds() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_nsec) * 1e-9;
-}
-
-// The same stack as bench/tube_driver.cpp.
-std::string generate(int sections, int points) {
-  std::string out;
-  constexpr double pi = std::numbers::pi;
-  for (int s = 0; s < sections; ++s) {
-    const double u = static_cast<double>(s) / sections;
-    const double z = 0.05 * s;
-    const double radius = 10 * (1 + 0.3 * std::sin(2 * pi * 3 * u) + 0.1 * std::sin(2 * pi * 11 * u));
-    const double cx = 4 * std::sin(2 * pi * 2 * u), cy = 3 * std::cos(2 * pi * 1.5 * u);
-    const double twist = 0.002 * s;
-    const double lobes = 0.2 + 0.05 * std::sin(2 * pi * 5 * u);
-    const double wob = 2 * pi * 7 * u;
-    fmt::format_to(std::back_inserter(out), "{{ SECTION S{} 1\n  {{ CONTOUR tube {}\n", s, points);
-    for (int i = 0; i < points; ++i) {
-      const double a = 2 * pi * i / points;
-      const double t = a + 0.1 * std::sin(3 * a + wob);
-      const double r = radius * (1 + lobes * std::sin(5 * t + wob) + 0.04 * std::sin(13 * t - wob));
-      fmt::format_to(std::back_inserter(out), "    {{ {:.7g} {:.7g} {:.7g} }}\n", cx + r * std::cos(t + twist),
-                     cy + 0.85 * r * std::sin(t + twist), z);
-    }
-    out += "  }\n}\n";
-  }
-  return out;
-}
-
 void time(const char* what, int runs, const std::function<void()>& f) {
   double wall = 1e300, cpu = 1e300;
   for (int i = 0; i < runs; ++i) {
-    const double w0 = wall_seconds(), c0 = process_cpu_seconds();
+    const double w0 = sdl::wall_clock(), c0 = sdl::process_cpu_clock();
     f();
-    wall = std::min(wall, wall_seconds() - w0);
-    cpu = std::min(cpu, process_cpu_seconds() - c0);
+    wall = std::min(wall, sdl::wall_clock() - w0);
+    cpu = std::min(cpu, sdl::process_cpu_clock() - c0);
   }
   std::printf("  %-44s %7.3f s (%.3f)\n", what, wall, cpu);
 }
@@ -92,7 +59,7 @@ int main(int argc, char** argv) {
   const auto dir = std::filesystem::temp_directory_path() / fmt::format("sdlc_mesh_driver_{}", ::getpid());
   std::filesystem::create_directories(dir);
   const std::string in = (dir / "in.sdl").string(), ply = (dir / "out.ply").string();
-  std::ofstream(in, std::ios::binary) << generate(sections, points);
+  std::ofstream(in, std::ios::binary) << sdl::bench::wavy_tube_sdl(sections, points);
   {
     std::istringstream cin;
     std::ostringstream cout, cerr;

@@ -16,20 +16,11 @@
 #include <string>
 #include <vector>
 
+#include "compiler/pipeline.hpp"
 #include "grammar/parser.hpp"
 #include "passes/registry.hpp"
 
 namespace {
-
-double wall_seconds() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
-double process_cpu_seconds() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_nsec) * 1e-9;
-}
 
 }  // namespace
 
@@ -63,10 +54,10 @@ int main(int argc, char** argv) {
     unit.source = &source;
     unit.ast = sdl::parse_sdl(source, diags);
     for (std::size_t p = 0; p < passes.size() && !diags.has_errors(); ++p) {
-      const double w0 = wall_seconds(), c0 = process_cpu_seconds();
+      const double w0 = sdl::wall_clock(), c0 = sdl::process_cpu_clock();
       passes[p].run(unit, options, diags);
-      wall[p] = std::min(wall[p], wall_seconds() - w0);
-      cpu[p] = std::min(cpu[p], process_cpu_seconds() - c0);
+      wall[p] = std::min(wall[p], sdl::wall_clock() - w0);
+      cpu[p] = std::min(cpu[p], sdl::process_cpu_clock() - c0);
     }
     if (diags.has_errors()) {
       std::fprintf(stderr, "%s: errors\n", argv[1]);

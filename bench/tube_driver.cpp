@@ -29,46 +29,13 @@
 
 #include <fmt/format.h>
 
+#include "bench/wavy_tube.hpp"
+#include "compiler/pipeline.hpp"
 #include "compiler/driver.hpp"
 #include "runtime/mesh_check.hpp"
 #include "runtime/mesh_io.hpp"
 
 namespace {
-
-double wall_seconds() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
-double process_cpu_seconds() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_nsec) * 1e-9;
-}
-
-std::string generate(int sections, int points) {
-  std::string out;
-  out.reserve(static_cast<std::size_t>(sections) * static_cast<std::size_t>(points) * 40);
-  constexpr double pi = std::numbers::pi;
-  for (int s = 0; s < sections; ++s) {
-    const double u = static_cast<double>(s) / sections;
-    const double z = 0.05 * s;                              // spacing small against size
-    const double radius = 10 * (1 + 0.3 * std::sin(2 * pi * 3 * u) + 0.1 * std::sin(2 * pi * 11 * u));
-    const double cx = 4 * std::sin(2 * pi * 2 * u), cy = 3 * std::cos(2 * pi * 1.5 * u);
-    const double twist = 0.002 * s;                         // slight twist per section
-    const double lobes = 0.2 + 0.05 * std::sin(2 * pi * 5 * u);
-    const double wob = 2 * pi * 7 * u;
-    fmt::format_to(std::back_inserter(out), "{{ SECTION S{} 1\n  {{ CONTOUR tube {}\n", s, points);
-    for (int i = 0; i < points; ++i) {
-      const double a = 2 * pi * i / points;
-      const double t = a + 0.1 * std::sin(3 * a + wob);    // uneven sampling
-      const double r = radius * (1 + lobes * std::sin(5 * t + wob) + 0.04 * std::sin(13 * t - wob));
-      fmt::format_to(std::back_inserter(out), "    {{ {:.7g} {:.7g} {:.7g} }}\n", cx + r * std::cos(t + twist),
-                     cy + 0.85 * r * std::sin(t + twist), z);
-    }
-    out += "  }\n}\n";
-  }
-  return out;
-}
 
 struct Timing {
   double wall = 0, cpu = 0;
@@ -81,9 +48,9 @@ Timing run(std::vector<std::string> args, int runs) {
   for (int i = 0; i < runs; ++i) {
     std::istringstream in;
     std::ostringstream out, err;
-    const double w0 = wall_seconds(), c0 = process_cpu_seconds();
+    const double w0 = sdl::wall_clock(), c0 = sdl::process_cpu_clock();
     const int rc = sdl::run_driver(args, in, out, err);
-    const double w = wall_seconds() - w0, c = process_cpu_seconds() - c0;
+    const double w = sdl::wall_clock() - w0, c = sdl::process_cpu_clock() - c0;
     if (rc != 0) {
       std::fprintf(stderr, "driver exit %d:\n%s%s", rc, out.str().c_str(), err.str().c_str());
       std::exit(1);
@@ -111,14 +78,14 @@ int main(int argc, char** argv) {
     }
   }
   if (!write_to.empty()) {  // the input alone, for profiling sdlc on it
-    std::ofstream(write_to, std::ios::binary) << generate(sections, points);
+    std::ofstream(write_to, std::ios::binary) << sdl::bench::wavy_tube_sdl(sections, points);
     return 0;
   }
   const auto dir = std::filesystem::temp_directory_path() / fmt::format("sdlc_tube_driver_{}", ::getpid());
   std::filesystem::create_directories(dir);
   const std::string in = (dir / "in.sdl").string(), ply = (dir / "out.ply").string();
   {
-    const std::string text = generate(sections, points);
+    const std::string text = sdl::bench::wavy_tube_sdl(sections, points);
     std::ofstream(in, std::ios::binary) << text;
     std::printf("tube: %d sections x %d points, %.1f MB of SDL; best of %d runs; wall s (process CPU s)\n", sections,
                 points, static_cast<double>(text.size()) / 1e6, runs);
@@ -147,9 +114,9 @@ int main(int argc, char** argv) {
     double best = 1e300;
     std::size_t tris = 0, hits = 0;
     for (int i = 0; i < runs; ++i) {
-      const double t0 = wall_seconds();
+      const double t0 = sdl::wall_clock();
       const sdl::MeshReport r = sdl::check_mesh(*mesh, o);
-      best = std::min(best, wall_seconds() - t0);
+      best = std::min(best, sdl::wall_clock() - t0);
       tris = r.triangles;
       hits = r.self_intersections;
     }
