@@ -18,7 +18,17 @@
 #include <emmintrin.h>
 #endif
 #if defined(__GNUC__) && defined(__x86_64__)
+// GCC 12's AVX-512 intrinsics warn on their own deliberately undefined
+// pass-through values (GCC bug 105593).
+#if !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <immintrin.h>
+#if !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 #define SDL_TILING_AVX2 1
 #endif
 
@@ -71,6 +81,15 @@ Frame make_frame(std::span<const Vec3> P, std::span<const Vec3> Q, bool normaliz
   return f;
 }
 
+// Every kernel below exists per instruction set: the arithmetic is the same
+// operations in the same order on every path and this file is compiled with
+// -ffp-contract=off (AVX-512 implies FMA), so all paths give bitwise the same
+// results.
+#if SDL_TILING_AVX2
+#define SDL_AVX2 __attribute__((target("avx2")))
+#define SDL_AVX512 __attribute__((target("avx2,avx512f,avx512dq,avx512vl,prefer-vector-width=512")))
+#endif
+
 // Square roots in place. SSE2 by hand: std::sqrt does not vectorise while it
 // may set errno.
 void sqrt_in_place(double* v, int n) {
@@ -81,9 +100,9 @@ void sqrt_in_place(double* v, int n) {
   for (; i < n; ++i) v[i] = std::sqrt(v[i]);
 }
 
-// Area table rows (see Grid::build_area): twice-area squared, quartered,
-// then the square root. The arithmetic is written once (always inlined) and
-// compiled again for AVX2; no FMA, so both give bitwise the same tables.
+// Area costs of one row (see Grid::area_row): c[t] for the column arcs at
+// Y = y and, with rc, rc[a] for the row arcs (f, g). Twice-area squared,
+// quartered, then the square root.
 [[gnu::always_inline]] inline void area_col_body(const double* b, int M, Vec3 y, double* c) {
   const double *ex = b, *ey = b + M, *ez = b + 2 * M, *cx = b + 3 * M, *cy = b + 4 * M, *cz = b + 5 * M;
   for (int t = 0; t < M; ++t) {
@@ -104,44 +123,120 @@ void sqrt_in_place(double* v, int n) {
   }
 }
 
-void area_col_default(const double* b, int M, Vec3 y, double* c) {
+void area_baseline(const double* b, int M, Vec3 y, Vec3 f, Vec3 g, double* c, double* rc) {
   area_col_body(b, M, y, c);
   sqrt_in_place(c, M);
-}
-void area_row_default(const double* b, int M, Vec3 f, Vec3 g, double* rc) {
+  if (!rc) return;
   area_row_body(b, M, f, g, rc);
   sqrt_in_place(rc, M);
 }
 
+// Span length: distances from X_a to y.
+[[gnu::always_inline]] inline void span_body(const double* b, int M, Vec3 y, double* d) {
+  const double *px = b, *py = b + M, *pz = b + 2 * M;
+  for (int a = 0; a < M; ++a) {
+    const double dx = px[a] - y.x, dy = py[a] - y.y, dz = pz[a] - y.z;
+    d[a] = dx * dx + dy * dy + dz * dz;
+  }
+}
+
+void span_baseline(const double* b, int M, Vec3 y, double* d) {
+  span_body(b, M, y, d);
+  sqrt_in_place(d, M);
+}
+
+double max_abs_baseline(const double* v, int n) {
+  double m = 0;
+  for (int i = 0; i < n; ++i) m = std::max(m, std::abs(v[i]));
+  return m;
+}
+
 #if SDL_TILING_AVX2
-__attribute__((target("avx2"))) void sqrt_in_place_avx2(double* v, int n) {
+SDL_AVX2 void sqrt_in_place_avx2(double* v, int n) {
   int i = 0;
   for (; i + 4 <= n; i += 4) _mm256_storeu_pd(v + i, _mm256_sqrt_pd(_mm256_loadu_pd(v + i)));
   for (; i < n; ++i) v[i] = _mm_cvtsd_f64(_mm_sqrt_sd(_mm_setzero_pd(), _mm_set_sd(v[i])));
 }
-__attribute__((target("avx2"))) void area_col_avx2(const double* b, int M, Vec3 y, double* c) {
+SDL_AVX2 void area_avx2(const double* b, int M, Vec3 y, Vec3 f, Vec3 g, double* c, double* rc) {
   area_col_body(b, M, y, c);
   sqrt_in_place_avx2(c, M);
-}
-__attribute__((target("avx2"))) void area_row_avx2(const double* b, int M, Vec3 f, Vec3 g, double* rc) {
+  if (!rc) return;
   area_row_body(b, M, f, g, rc);
   sqrt_in_place_avx2(rc, M);
 }
-#endif
-
-struct AreaKernels {
-  void (*col)(const double*, int, Vec3, double*);
-  void (*row)(const double*, int, Vec3, Vec3, double*);
-};
-
-AreaKernels pick_area_kernels() {
-#if SDL_TILING_AVX2
-  if (__builtin_cpu_supports("avx2")) return {area_col_avx2, area_row_avx2};
-#endif
-  return {area_col_default, area_row_default};
+SDL_AVX2 void span_avx2(const double* b, int M, Vec3 y, double* d) {
+  span_body(b, M, y, d);
+  sqrt_in_place_avx2(d, M);
+}
+// max(|v|, m) keeps m when v is NaN, as std::max(m, |v|) does; the maximum
+// of the lanes is then exact in any order.
+SDL_AVX2 double max_abs_avx2(const double* v, int n) {
+  const __m256d sign = _mm256_set1_pd(-0.0);
+  __m256d m = _mm256_setzero_pd();
+  int i = 0;
+  for (; i + 4 <= n; i += 4) m = _mm256_max_pd(_mm256_andnot_pd(sign, _mm256_loadu_pd(v + i)), m);
+  double l[4];
+  _mm256_storeu_pd(l, m);
+  double r = std::max(std::max(l[0], l[1]), std::max(l[2], l[3]));
+  for (; i < n; ++i) r = std::max(r, std::abs(v[i]));
+  return r;
 }
 
-const AreaKernels area_kernels = pick_area_kernels();
+// Lanes 0..n-1 of 8 (n < 8 only in a row's last block).
+SDL_AVX512 inline __mmask8 lanes(int n) { return n >= 8 ? __mmask8(0xFF) : __mmask8((1u << n) - 1); }
+
+SDL_AVX512 inline __m512d quarter_sqrt(__m512d vx, __m512d vy, __m512d vz) {
+  const __m512d s = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(vx, vx), _mm512_mul_pd(vy, vy)), _mm512_mul_pd(vz, vz));
+  return _mm512_sqrt_pd(_mm512_mul_pd(_mm512_set1_pd(0.25), s));
+}
+
+SDL_AVX512 void area_avx512(const double* b, int M, Vec3 y, Vec3 f, Vec3 g, double* c, double* rc) {
+  const double *ex = b, *ey = b + M, *ez = b + 2 * M, *cx = b + 3 * M, *cy = b + 4 * M, *cz = b + 5 * M;
+  const double *px = b + 6 * M, *py = b + 7 * M, *pz = b + 8 * M;
+  const __m512d yx = _mm512_set1_pd(y.x), yy = _mm512_set1_pd(y.y), yz = _mm512_set1_pd(y.z);
+  const __m512d fx = _mm512_set1_pd(f.x), fy = _mm512_set1_pd(f.y), fz = _mm512_set1_pd(f.z);
+  const __m512d gx = _mm512_set1_pd(g.x), gy = _mm512_set1_pd(g.y), gz = _mm512_set1_pd(g.z);
+  for (int t = 0; t < M; t += 8) {
+    const __mmask8 k = lanes(M - t);
+    const __m512d exv = _mm512_maskz_loadu_pd(k, ex + t), eyv = _mm512_maskz_loadu_pd(k, ey + t);
+    const __m512d ezv = _mm512_maskz_loadu_pd(k, ez + t);
+    const __m512d vx = _mm512_sub_pd(_mm512_sub_pd(_mm512_mul_pd(eyv, yz), _mm512_mul_pd(ezv, yy)),
+                                     _mm512_maskz_loadu_pd(k, cx + t));
+    const __m512d vy = _mm512_sub_pd(_mm512_sub_pd(_mm512_mul_pd(ezv, yx), _mm512_mul_pd(exv, yz)),
+                                     _mm512_maskz_loadu_pd(k, cy + t));
+    const __m512d vz = _mm512_sub_pd(_mm512_sub_pd(_mm512_mul_pd(exv, yy), _mm512_mul_pd(eyv, yx)),
+                                     _mm512_maskz_loadu_pd(k, cz + t));
+    _mm512_mask_storeu_pd(c + t, k, quarter_sqrt(vx, vy, vz));
+    if (rc) {
+      const __m512d pxv = _mm512_maskz_loadu_pd(k, px + t), pyv = _mm512_maskz_loadu_pd(k, py + t);
+      const __m512d pzv = _mm512_maskz_loadu_pd(k, pz + t);
+      const __m512d wx = _mm512_sub_pd(gx, _mm512_sub_pd(_mm512_mul_pd(pyv, fz), _mm512_mul_pd(pzv, fy)));
+      const __m512d wy = _mm512_sub_pd(gy, _mm512_sub_pd(_mm512_mul_pd(pzv, fx), _mm512_mul_pd(pxv, fz)));
+      const __m512d wz = _mm512_sub_pd(gz, _mm512_sub_pd(_mm512_mul_pd(pxv, fy), _mm512_mul_pd(pyv, fx)));
+      _mm512_mask_storeu_pd(rc + t, k, quarter_sqrt(wx, wy, wz));
+    }
+  }
+}
+
+SDL_AVX512 void span_avx512(const double* b, int M, Vec3 y, double* d) {
+  const double *px = b, *py = b + M, *pz = b + 2 * M;
+  const __m512d yx = _mm512_set1_pd(y.x), yy = _mm512_set1_pd(y.y), yz = _mm512_set1_pd(y.z);
+  for (int a = 0; a < M; a += 8) {
+    const __mmask8 k = lanes(M - a);
+    const __m512d dx = _mm512_sub_pd(_mm512_maskz_loadu_pd(k, px + a), yx);
+    const __m512d dy = _mm512_sub_pd(_mm512_maskz_loadu_pd(k, py + a), yy);
+    const __m512d dz = _mm512_sub_pd(_mm512_maskz_loadu_pd(k, pz + a), yz);
+    const __m512d s = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
+    _mm512_mask_storeu_pd(d + a, k, _mm512_sqrt_pd(s));
+  }
+}
+
+SDL_AVX512 double max_abs_avx512(const double* v, int n) {
+  __m512d m = _mm512_setzero_pd();
+  for (int i = 0; i < n; i += 8) m = _mm512_max_pd(_mm512_abs_pd(_mm512_maskz_loadu_pd(lanes(n - i), v + i)), m);
+  return _mm512_reduce_max_pd(m);
+}
+#endif
 
 // S[0] = 0, S[i + 1] = c[0] + ... + c[i]: four interleaved running sums, so
 // the adds do not wait on each other.
@@ -174,15 +269,15 @@ void prefix_sum(const double* c, double* S, int n) {
   }
 }
 
-// One row of the DP over columns [a, e]: w = D + rc - s (the cell reached
-// from below, minus the running sum), y = prefix minimum of w (from y on
-// entry), D = y + s, bp = 1 where the minimum came from the left (y < w).
-// Returns y. A prefix-minimum scan: the SIMD versions take the minimum
-// inside a register in log steps and carry it between registers, so the
-// critical path is one min per register, not per cell. Same operations in the
-// same order on every path: bitwise the same results.
-double row_scan_scalar(double* D, const double* rc, const double* s, std::uint8_t* bp, int a, int e, double y) {
-  for (; a <= e; ++a) {
+// One row of the DP over n cells: w = D + rc - s (the cell reached from
+// below, minus the running sum), y = prefix minimum of w (from y on entry),
+// D = y + s, bp = 1 where the minimum came from the left (y < w). Returns y.
+// A prefix-minimum scan: the SIMD versions take the minimum inside a register
+// in log steps and carry it between registers, so the critical path is one
+// min per register, not per cell. Minima are exact, so the grouping does not
+// change the results.
+double row_scan_scalar(double* D, const double* rc, const double* s, std::uint8_t* bp, int n, double y) {
+  for (int a = 0; a < n; ++a) {
     const double w = D[a] + rc[a] - s[a];
     const bool left = y < w;
     y = left ? y : w;
@@ -193,10 +288,11 @@ double row_scan_scalar(double* D, const double* rc, const double* s, std::uint8_
 }
 
 #if defined(__SSE2__)
-double row_scan_sse2(double* D, const double* rc, const double* s, std::uint8_t* bp, int a, int e, double y) {
+double row_scan_sse2(double* D, const double* rc, const double* s, std::uint8_t* bp, int n, double y) {
   const __m128d inf = _mm_set1_pd(kInf);
   __m128d carry = _mm_set1_pd(y);
-  for (; a + 1 <= e; a += 2) {
+  int a = 0;
+  for (; a + 2 <= n; a += 2) {
     const __m128d sv = _mm_loadu_pd(s + a);
     const __m128d w = _mm_sub_pd(_mm_add_pd(_mm_loadu_pd(D + a), _mm_loadu_pd(rc + a)), sv);
     const __m128d p = _mm_min_pd(w, _mm_unpacklo_pd(inf, w));  // [w0, min(w0, w1)]
@@ -207,7 +303,7 @@ double row_scan_sse2(double* D, const double* rc, const double* s, std::uint8_t*
     bp[a + 1] = static_cast<std::uint8_t>(m >> 1);
     _mm_storeu_pd(D + a, _mm_add_pd(P, sv));
   }
-  return row_scan_scalar(D, rc, s, bp, a, e, _mm_cvtsd_f64(carry));
+  return row_scan_scalar(D + a, rc + a, s + a, bp + a, n - a, _mm_cvtsd_f64(carry));
 }
 #endif
 
@@ -220,11 +316,11 @@ constexpr std::uint32_t kSpread[16] = {spread(0),  spread(1),  spread(2),  sprea
                                        spread(6),  spread(7),  spread(8),  spread(9), spread(10), spread(11),
                                        spread(12), spread(13), spread(14), spread(15)};
 
-__attribute__((target("avx2"))) double row_scan_avx2(double* D, const double* rc, const double* s,
-                                                     std::uint8_t* bp, int a, int e, double y) {
+SDL_AVX2 double row_scan_avx2(double* D, const double* rc, const double* s, std::uint8_t* bp, int n, double y) {
   const __m256d inf = _mm256_set1_pd(kInf);
   __m256d carry = _mm256_set1_pd(y);
-  for (; a + 3 <= e; a += 4) {
+  int a = 0;
+  for (; a + 4 <= n; a += 4) {
     const __m256d sv = _mm256_loadu_pd(s + a);
     const __m256d w = _mm256_sub_pd(_mm256_add_pd(_mm256_loadu_pd(D + a), _mm256_loadu_pd(rc + a)), sv);
     // [w0, w1, w2, w3] -> [w0, min w0..1, min w0..2, min w0..3]
@@ -236,29 +332,161 @@ __attribute__((target("avx2"))) double row_scan_avx2(double* D, const double* rc
     std::memcpy(bp + a, &bits, 4);
     _mm256_storeu_pd(D + a, _mm256_add_pd(P, sv));
   }
-  return row_scan_scalar(D, rc, s, bp, a, e, _mm_cvtsd_f64(_mm256_castpd256_pd128(carry)));
+  return row_scan_scalar(D + a, rc + a, s + a, bp + a, n - a, _mm_cvtsd_f64(_mm256_castpd256_pd128(carry)));
+}
+
+// Eight cells a register; the last, partial register masked.
+SDL_AVX512 double row_scan_avx512(double* D, const double* rc, const double* s, std::uint8_t* bp, int n, double y) {
+  const __m512d inf = _mm512_set1_pd(kInf);
+  const __m512i up1 = _mm512_set_epi64(6, 5, 4, 3, 2, 1, 0, 0), up2 = _mm512_set_epi64(5, 4, 3, 2, 1, 0, 0, 0);
+  const __m512i up4 = _mm512_set_epi64(3, 2, 1, 0, 0, 0, 0, 0);
+  __m512d carry = _mm512_set1_pd(y);
+  for (int a = 0; a < n; a += 8) {
+    const __mmask8 k = lanes(n - a);
+    const __m512d sv = _mm512_maskz_loadu_pd(k, s + a);
+    const __m512d w =
+        _mm512_sub_pd(_mm512_add_pd(_mm512_maskz_loadu_pd(k, D + a), _mm512_maskz_loadu_pd(k, rc + a)), sv);
+    __m512d p = _mm512_min_pd(w, _mm512_mask_permutexvar_pd(inf, 0xFE, up1, w));
+    p = _mm512_min_pd(p, _mm512_mask_permutexvar_pd(inf, 0xFC, up2, p));
+    p = _mm512_min_pd(p, _mm512_mask_permutexvar_pd(inf, 0xF0, up4, p));
+    const __m512d P = _mm512_min_pd(p, carry);
+    const unsigned m = _mm512_cmp_pd_mask(P, w, _CMP_LT_OQ);
+    const std::uint64_t bits = kSpread[m & 15] | std::uint64_t{kSpread[m >> 4]} << 32;
+    _mm512_mask_storeu_pd(D + a, k, _mm512_add_pd(P, sv));
+    if (k != 0xFF) {
+      std::memcpy(bp + a, &bits, static_cast<std::size_t>(n - a));
+      return _mm512_cvtsd_f64(_mm512_permutexvar_pd(_mm512_set1_epi64(n - a - 1), P));
+    }
+    std::memcpy(bp + a, &bits, 8);
+    carry = _mm512_min_pd(carry, _mm512_permutexvar_pd(_mm512_set1_epi64(7), p));
+  }
+  return _mm512_cvtsd_f64(carry);
 }
 #endif
 
-using RowScan = double (*)(double*, const double*, const double*, std::uint8_t*, int, int, double);
+// The closest pair of points: index i * n + j of the first pair with the
+// least squared distance, by i then j. SIMD lanes each keep the first
+// minimum of their own pairs (the lowest index), so the least (distance,
+// index) over the lanes is the scalar loop's answer.
+std::size_t closest_baseline(const Vec3* p, std::size_t m, const double* q, std::size_t n) {
+  const double *qx = q, *qy = q + n, *qz = q + 2 * n;
+  std::size_t best = 0;
+  double bd = kInf;
+  for (std::size_t i = 0; i < m; ++i)
+    for (std::size_t j = 0; j < n; ++j) {
+      const double dx = p[i].x - qx[j], dy = p[i].y - qy[j], dz = p[i].z - qz[j];
+      const double d2 = dx * dx + dy * dy + dz * dz;
+      if (d2 < bd) bd = d2, best = i * n + j;
+    }
+  return best;
+}
 
-RowScan pick_row_scan() {
 #if SDL_TILING_AVX2
-  if (__builtin_cpu_supports("avx2")) return row_scan_avx2;
-#endif
-#if defined(__SSE2__)
-  return row_scan_sse2;
-#else
-  return row_scan_scalar;
-#endif
+SDL_AVX2 std::size_t closest_avx2(const Vec3* p, std::size_t m, const double* q, std::size_t n) {
+  const double *qx = q, *qy = q + n, *qz = q + 2 * n;
+  const std::size_t n4 = n / 4 * 4;
+  __m256d bd = _mm256_set1_pd(kInf);
+  __m256i bi = _mm256_setzero_si256();
+  const __m256i iota = _mm256_set_epi64x(3, 2, 1, 0);
+  std::size_t tail = 0;  // the pairs j >= n4: one more "lane"
+  double tail_d = kInf;
+  for (std::size_t i = 0; i < m; ++i) {
+    const __m256d x = _mm256_set1_pd(p[i].x), y = _mm256_set1_pd(p[i].y), z = _mm256_set1_pd(p[i].z);
+    for (std::size_t j = 0; j < n4; j += 4) {
+      const __m256d dx = _mm256_sub_pd(x, _mm256_loadu_pd(qx + j));
+      const __m256d dy = _mm256_sub_pd(y, _mm256_loadu_pd(qy + j));
+      const __m256d dz = _mm256_sub_pd(z, _mm256_loadu_pd(qz + j));
+      const __m256d d2 =
+          _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)), _mm256_mul_pd(dz, dz));
+      const __m256d lt = _mm256_cmp_pd(d2, bd, _CMP_LT_OQ);
+      bd = _mm256_blendv_pd(bd, d2, lt);
+      const __m256i idx = _mm256_add_epi64(_mm256_set1_epi64x(static_cast<long long>(i * n + j)), iota);
+      bi = _mm256_castpd_si256(_mm256_blendv_pd(_mm256_castsi256_pd(bi), _mm256_castsi256_pd(idx), lt));
+    }
+    for (std::size_t j = n4; j < n; ++j) {
+      const double dx = p[i].x - qx[j], dy = p[i].y - qy[j], dz = p[i].z - qz[j];
+      const double d2 = dx * dx + dy * dy + dz * dz;
+      if (d2 < tail_d) tail_d = d2, tail = i * n + j;
+    }
+  }
+  double d[4];
+  long long id[4];
+  _mm256_storeu_pd(d, bd);
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(id), bi);
+  std::size_t best = tail;
+  double best_d = tail_d;
+  for (int l = 0; l < 4; ++l) {
+    const std::size_t il = static_cast<std::size_t>(id[l]);
+    if (d[l] < best_d || (d[l] == best_d && il < best)) best_d = d[l], best = il;
+  }
+  return best_d < kInf ? best : 0;
 }
 
-const RowScan row_scan = pick_row_scan();
+SDL_AVX512 std::size_t closest_avx512(const Vec3* p, std::size_t m, const double* q, std::size_t n) {
+  const double *qx = q, *qy = q + n, *qz = q + 2 * n;
+  __m512d bd = _mm512_set1_pd(kInf);
+  __m512i bi = _mm512_setzero_si512();
+  const __m512i iota = _mm512_set_epi64(7, 6, 5, 4, 3, 2, 1, 0);
+  for (std::size_t i = 0; i < m; ++i) {
+    const __m512d x = _mm512_set1_pd(p[i].x), y = _mm512_set1_pd(p[i].y), z = _mm512_set1_pd(p[i].z);
+    for (std::size_t j = 0; j < n; j += 8) {
+      const __mmask8 k = lanes(static_cast<int>(std::min<std::size_t>(n - j, 8)));
+      const __m512d dx = _mm512_sub_pd(x, _mm512_maskz_loadu_pd(k, qx + j));
+      const __m512d dy = _mm512_sub_pd(y, _mm512_maskz_loadu_pd(k, qy + j));
+      const __m512d dz = _mm512_sub_pd(z, _mm512_maskz_loadu_pd(k, qz + j));
+      const __m512d d2 =
+          _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
+      const __mmask8 lt = _mm512_mask_cmp_pd_mask(k, d2, bd, _CMP_LT_OQ);
+      bd = _mm512_mask_mov_pd(bd, lt, d2);
+      bi = _mm512_mask_mov_epi64(bi, lt, _mm512_add_epi64(_mm512_set1_epi64(static_cast<long long>(i * n + j)), iota));
+    }
+  }
+  const double least = _mm512_reduce_min_pd(bd);
+  if (!(least < kInf)) return 0;
+  const __mmask8 at = _mm512_cmp_pd_mask(bd, _mm512_set1_pd(least), _CMP_EQ_OQ);
+  return static_cast<std::size_t>(_mm512_mask_reduce_min_epu64(at, bi));
+}
+#endif
 
-double max_abs(const double* v, int n) {
-  double m = 0;
-  for (int i = 0; i < n; ++i) m = std::max(m, std::abs(v[i]));
-  return m;
+using RowScan = double (*)(double*, const double*, const double*, std::uint8_t*, int, double);
+
+struct Kernels {
+  void (*area)(const double* b, int M, Vec3 y, Vec3 f, Vec3 g, double* c, double* rc);
+  void (*span)(const double* b, int M, Vec3 y, double* d);
+  double (*max_abs)(const double*, int);
+  RowScan row_scan;
+  std::size_t (*closest)(const Vec3* p, std::size_t m, const double* q, std::size_t n);
+};
+
+#if defined(__SSE2__)
+constexpr Kernels kBaseline{area_baseline, span_baseline, max_abs_baseline, row_scan_sse2, closest_baseline};
+#else
+constexpr Kernels kBaseline{area_baseline, span_baseline, max_abs_baseline, row_scan_scalar, closest_baseline};
+#endif
+#if SDL_TILING_AVX2
+constexpr Kernels kAvx2{area_avx2, span_avx2, max_abs_avx2, row_scan_avx2, closest_avx2};
+constexpr Kernels kAvx512{area_avx512, span_avx512, max_abs_avx512, row_scan_avx512, closest_avx512};
+#endif
+
+TilingIsa best_isa() {
+#if SDL_TILING_AVX2
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl"))
+    return TilingIsa::Avx512;
+  if (__builtin_cpu_supports("avx2")) return TilingIsa::Avx2;
+#endif
+  return TilingIsa::Baseline;
+}
+
+const TilingIsa cpu_isa = best_isa();
+
+const Kernels& kernels(TilingIsa wanted) {
+  const TilingIsa isa = std::min(wanted, cpu_isa);
+#if SDL_TILING_AVX2
+  if (isa == TilingIsa::Avx512) return kAvx512;
+  if (isa == TilingIsa::Avx2) return kAvx2;
+#endif
+  return kBaseline;
 }
 
 // Buffers reused by every search on this thread: the tables are large and
@@ -277,29 +505,63 @@ struct Workspace {
 // The grid for one search. Columns a in [0, 2M] walk X (index a mod M), rows
 // r in [0, N] walk Y (index (r + shift) mod N). The arc (a, r) -> (a + 1, r)
 // costs S_r(a + 1) - S_r(a), the arc (a, r) -> (a, r + 1) costs R_r(a).
-// Costs are tabulated once: Exact reads each about log M times.
+// Exact tabulates the costs (it reads each about log M times), fused with
+// its first sweep; FixedStart computes each row just before its sweep needs
+// it, in one row's worth of buffers.
 class Grid {
  public:
   // `transposed`: X is Q, so each arc's triangle has the other orientation.
-  Grid(Workspace& ws, const Frame& f, TilingMetric metric, bool transposed, std::size_t shift)
+  Grid(Workspace& ws, const Kernels& kernels, const Frame& f, TilingMetric metric, bool transposed,
+       std::size_t shift)
       : ws_(ws),
+        k_(kernels),
         x_(transposed ? f.q : f.p),
         y_(transposed ? f.p : f.q),
         M_(static_cast<int>(x_.size())),
         N_(static_cast<int>(y_.size())),
+        metric_(metric),
         transposed_(transposed),
-        shift_(shift) {
-    const std::size_t M = static_cast<std::size_t>(M_), N = static_cast<std::size_t>(N_);
-    ws.S.resize((N + 1) * (M + 1));
-    ws.R.resize(N * M);
+        shift_(shift),
+        reference_(f.reference) {
+    const std::size_t M = static_cast<std::size_t>(M_);
     ws.tmp.resize(M);
     ws.D.resize(2 * M + 1);
-    ws.bp.resize((N + 1) * (2 * M + 1));
     switch (metric) {
-      case TilingMetric::Area: build_area(); break;
-      case TilingMetric::SpanLength: build_span(); break;
-      case TilingMetric::Volume: build_volume(f.reference, transposed ? -1.0 : 1.0); break;
+      case TilingMetric::Area: prepare_area(); break;
+      case TilingMetric::SpanLength: prepare_span(); break;
+      case TilingMetric::Volume: prepare_volume(f.reference, transposed ? -1.0 : 1.0); break;
     }
+  }
+
+  // Exact: tabulates every row's costs and, on the way, runs the sweep of
+  // start k (see sweep_from).
+  double tabulate_and_sweep(int k, int* right) {
+    const std::size_t M = static_cast<std::size_t>(M_), N = static_cast<std::size_t>(N_);
+    ws_.S.resize((N + 1) * (M + 1));
+    ws_.R.resize(N * M);
+    ws_.bp.resize((N + 1) * (2 * M + 1));
+    double row_max = 0, arc_max = 0;
+    const double c = sweep_from(k, right, [&](int r) {
+      double* rc = r > 0 ? row_costs(r - 1) : nullptr;
+      row_max = std::max(row_max, cost_row(r, row_sums(r), rc));
+      if (rc) arc_max += k_.max_abs(rc, M_);
+      return Row{row_sums(r), rc};
+    });
+    magnitude_ = row_max + arc_max;
+    return c;
+  }
+
+  // FixedStart: the sweep of start k with each row's costs computed in place.
+  double stream_sweep(int k, int* right) {
+    const std::size_t M = static_cast<std::size_t>(M_), N = static_cast<std::size_t>(N_);
+    ws_.S.resize(M + 1);
+    ws_.R.resize(M);
+    ws_.bp.resize((N + 1) * (M + 1));
+    return sweep_from(k, right, [&](int r) {
+      double* rc = r > 0 ? ws_.R.data() : nullptr;
+      cost_row(r, ws_.S.data(), rc);
+      return Row{ws_.S.data(), rc};
+    });
   }
 
   int M() const { return M_; }
@@ -348,11 +610,10 @@ class Grid {
       int a = first(r);
       const int e = last(r);
       const int seam = std::min(e, M - 1);
-      if (a <= seam) y = row_scan(D, rc, s, bp, a, seam, y), a = seam + 1;
+      if (a <= seam) y = k_.row_scan(D + a, rc + a, s + a, bp + a, seam - a + 1, y), a = seam + 1;
       if (a <= e) {  // past the seam: the same tables, one turn back
         y += s[M];
-        // Shifted views: D and bp from column M, costs from column 0.
-        row_scan(D + M, rc, s, bp + M, a - M, e - M, y);
+        k_.row_scan(D + a, rc + a - M, s + a - M, bp + a, e - a + 1, y);
       }
     }
     int a = dst.a;
@@ -373,6 +634,45 @@ class Grid {
       right[r - 1] = a;
     }
     return result;
+  }
+
+  struct Row {
+    const double* s;   // running sums S_r(0..M)
+    const double* rc;  // row arcs into row r: R_{r-1}(0..M-1); null for r = 0
+  };
+
+  // The sweep of start k alone, unbounded: from (k, 0) to (k + M, N), the
+  // same operations as sweep(k, ...) with no bounds, row(r) giving row r's
+  // costs just before they are needed. Back-pointers in rows of M + 1 from
+  // column k. Writes right[0..N-1]; returns the path's cost.
+  template <class RowCosts>
+  double sweep_from(int k, int* right, RowCosts&& row) {
+    const int M = M_;
+    const std::size_t bstride = static_cast<std::size_t>(M) + 1;
+    double* D = ws_.D.data();
+    std::uint8_t* bp = ws_.bp.data();
+    {
+      const Row c = row(0);
+      const double base = 0 - c.s[k];
+      D[k] = 0;
+      for (int a = k + 1; a <= M; ++a) D[a] = base + c.s[a];
+      for (int a = M + 1; a <= k + M; ++a) D[a] = base + (c.s[a - M] + c.s[M]);
+    }
+    for (int r = 1; r <= N_; ++r) {
+      const Row c = row(r);
+      std::uint8_t* b = bp + static_cast<std::size_t>(r) * bstride - k;  // b[a]: column a
+      // Columns k .. M - 1, then past the seam M .. M + k (tables one turn back).
+      double y = k_.row_scan(D + k, c.rc + k, c.s + k, b + k, M - k, kInf);
+      y += c.s[M];
+      k_.row_scan(D + M, c.rc, c.s, b + M, k + 1, y);
+    }
+    int a = k + M;
+    for (int r = N_; r > 0; --r) {
+      const std::uint8_t* b = bp + static_cast<std::size_t>(r) * bstride - k;
+      while (a > k && b[a]) --a;
+      right[r - 1] = a;
+    }
+    return D[k + M];
   }
 
   double sweep(int k, Vertex src, double d0, Vertex dst, Path lo, Path hi, int* right) {
@@ -447,7 +747,7 @@ class Grid {
   // Area: the column arc at (t, r) is the triangle (X_t, X_t+1, Y_r), twice
   // its area |e x (Y - X_t)| = |e x Y - e x X_t| with e the edge; the row arc
   // (X_a, Y_r, Y_r+1) has |(Y_r - X_a) x (Y_r+1 - X_a)| = |Y_r x Y_r+1 - X_a x f|.
-  void build_area() {
+  void prepare_area() {
     const int M = M_;
     double* b = soa(9);
     double *ex = b, *ey = b + M, *ez = b + 2 * M, *cx = b + 3 * M, *cy = b + 4 * M, *cz = b + 5 * M;
@@ -458,52 +758,18 @@ class Grid {
       ex[t] = e.x, ey[t] = e.y, ez[t] = e.z, cx[t] = c.x, cy[t] = c.y, cz[t] = c.z;
       px[t] = x0.x, py[t] = x0.y, pz[t] = x0.z;
     }
-    double* c = ws_.tmp.data();
-    double row_max = 0, arc_max = 0;
-    for (int r = 0; r <= N_; ++r) {
-      const Vec3 y = Y(r);
-      area_kernels.col(b, M, y, c);
-      prefix_sum(c, row_sums(r), M);
-      row_max = std::max(row_max, row_sums(r)[M]);
-      if (r == N_) break;
-      const Vec3 y1 = Y(r + 1), f = y1 - y, g = cross(y, y1);
-      double* rc = row_costs(r);
-      area_kernels.row(b, M, f, g, rc);
-      arc_max += max_abs(rc, M);
-    }
-    magnitude_ = row_max + arc_max;
   }
 
-  // Span length: an arc costs the span it ends on, |X_a - Y_r|; one row of
-  // distances serves the column arcs of row r and the row arcs into it.
-  void build_span() {
+  void prepare_span() {
     const int M = M_;
     double* b = soa(3);
     double *px = b, *py = b + M, *pz = b + 2 * M;
     for (int t = 0; t < M; ++t) px[t] = x_[t].x, py[t] = x_[t].y, pz[t] = x_[t].z;
-    double row_max = 0, arc_max = 0;
-    for (int r = 0; r <= N_; ++r) {
-      const Vec3 y = Y(r);
-      double* d = r == 0 ? ws_.tmp.data() : row_costs(r - 1);
-      for (int a = 0; a < M; ++a) {
-        const double dx = px[a] - y.x, dy = py[a] - y.y, dz = pz[a] - y.z;
-        d[a] = dx * dx + dy * dy + dz * dz;
-      }
-      sqrt_in_place(d, M);
-      double* s = row_sums(r);
-      s[0] = 0;
-      for (int t = 0; t + 1 < M; ++t) s[t + 1] = d[t + 1];
-      s[M] = d[0];
-      prefix_sum(s + 1, s, M);  // in place: reads s[i + 1] before writing it
-      row_max = std::max(row_max, s[M]);
-      if (r > 0) arc_max += max_abs(d, M);
-    }
-    magnitude_ = row_max + arc_max;
   }
 
   // Volume: minus the signed volume with the reference point o, a linear
   // function of the third vertex once the other two are fixed.
-  void build_volume(Vec3 o, double sign) {
+  void prepare_volume(Vec3 o, double sign) {
     const int M = M_;
     const double w = -sign / 6.0;
     double* b = soa(6);
@@ -513,32 +779,65 @@ class Grid {
       hx[t] = w * h.x, hy[t] = w * h.y, hz[t] = w * h.z;
       px[t] = w * x0.x, py[t] = w * x0.y, pz[t] = w * x0.z;
     }
+  }
+
+  // Row r's running sums s[0..M] and, with rc (r > 0), the row arcs from row
+  // r - 1 into it, rc[0..M-1]. Returns the row's share of magnitude().
+  double cost_row(int r, double* s, double* rc) {
+    const int M = M_;
+    const double* b = ws_.soa.data();
     double* c = ws_.tmp.data();
-    double row_max = 0, arc_max = 0;
-    for (int r = 0; r <= N_; ++r) {
-      const Vec3 y = Y(r) - o;
-      double abs_sum = 0;
-      for (int t = 0; t < M; ++t) {
-        c[t] = hx[t] * y.x + hy[t] * y.y + hz[t] * y.z;
-        abs_sum += std::abs(c[t]);
+    switch (metric_) {
+      case TilingMetric::Area: {
+        const Vec3 y = Y(r);
+        Vec3 f, g;
+        if (rc) {
+          const Vec3 y0 = Y(r - 1);
+          f = y - y0, g = cross(y0, y);
+        }
+        k_.area(b, M, y, f, g, c, rc);
+        prefix_sum(c, s, M);
+        return s[M];
       }
-      row_max = std::max(row_max, abs_sum);
-      prefix_sum(c, row_sums(r), M);
-      if (r == N_) break;
-      const Vec3 kk = cross(Y(r + 1) - o, y);
-      double* rc = row_costs(r);
-      for (int a = 0; a < M; ++a) rc[a] = px[a] * kk.x + py[a] * kk.y + pz[a] * kk.z;
-      arc_max += max_abs(rc, M);
+      case TilingMetric::SpanLength: {
+        // An arc costs the span it ends on, |X_a - Y_r|: one row of
+        // distances serves the column arcs of row r and the row arcs into it.
+        double* d = rc ? rc : c;
+        k_.span(b, M, Y(r), d);
+        s[0] = 0;
+        for (int t = 0; t + 1 < M; ++t) s[t + 1] = d[t + 1];
+        s[M] = d[0];
+        prefix_sum(s + 1, s, M);  // in place: reads s[i + 1] before writing it
+        return s[M];
+      }
+      case TilingMetric::Volume: {
+        const double *hx = b, *hy = b + M, *hz = b + 2 * M, *px = b + 3 * M, *py = b + 4 * M, *pz = b + 5 * M;
+        const Vec3 y = Y(r) - reference_;
+        double abs_sum = 0;
+        for (int t = 0; t < M; ++t) {
+          c[t] = hx[t] * y.x + hy[t] * y.y + hz[t] * y.z;
+          abs_sum += std::abs(c[t]);
+        }
+        prefix_sum(c, s, M);
+        if (rc) {
+          const Vec3 kk = cross(y, Y(r - 1) - reference_);
+          for (int a = 0; a < M; ++a) rc[a] = px[a] * kk.x + py[a] * kk.y + pz[a] * kk.z;
+        }
+        return abs_sum;
+      }
     }
-    magnitude_ = row_max + arc_max;
+    return 0;
   }
 
   Workspace& ws_;
+  const Kernels& k_;
   const std::vector<Vec3>& x_;
   const std::vector<Vec3>& y_;
   int M_, N_;
+  TilingMetric metric_;
   bool transposed_;
   std::size_t shift_;
+  Vec3 reference_;
   double magnitude_ = 0;
 };
 
@@ -571,17 +870,16 @@ class Exact {
     while ((1 << (depth - kFirstDepth)) < M_) ++depth;
     paths_.resize(static_cast<std::size_t>(depth + 2) * rows_);
     costs_.resize(paths_.size());
-    // Rounding: every figure compared is a sum along a path of at most
-    // 2M + N arcs, each step a few operations on values within 4x magnitude.
-    margin_ = 32.0 * (2.0 * M_ + N_ + 2) * std::numeric_limits<double>::epsilon() * g.magnitude();
   }
 
   double run() {
     int* p0 = path(0);
     int* pM = path(1);
-    const Grid::Path none;
     p0[N_] = M_;
-    consider(0, g_.sweep(0, {0, 0}, 0, {M_, N_}, none, none, p0), p0);
+    consider(0, g_.tabulate_and_sweep(0, p0), p0);
+    // Rounding: every figure compared is a sum along a path of at most
+    // 2M + N arcs, each step a few operations on values within 4x magnitude.
+    margin_ = 32.0 * (2.0 * M_ + N_ + 2) * std::numeric_limits<double>::epsilon() * g_.magnitude();
     for (std::size_t r = 0; r < rows_; ++r) pM[r] = p0[r] + M_;
     g_.path_costs({0, p0}, cost(0));  // slot 1 is only ever an upper bound: no costs
     if (examine(0, M_, 0, 1).open) solve(0, M_, 0, 1, kFirstDepth);
@@ -720,8 +1018,10 @@ Tiling tile_contours(std::span<const Vec3> P, std::span<const Vec3> Q, const Til
   const Frame f = make_frame(P, Q, options.normalize);
   const bool transposed = Q.size() < P.size();
 
+  const Kernels& k = kernels(options.isa);
+
   if (options.search == TilingSearch::Exact) {
-    Grid g(ws, f, options.metric, transposed, 0);
+    Grid g(ws, k, f, options.metric, transposed, 0);
     Exact e(ws, g, options.bound);
     out.cost = e.run();
     out.triangles = g.triangles(e.best_start(), e.best_right());
@@ -729,28 +1029,19 @@ Tiling tile_contours(std::span<const Vec3> P, std::span<const Vec3> Q, const Til
   }
 
   // FixedStart: the closest pair of points in the costing frame.
-  std::size_t bi = 0, bj = 0;
-  double bd = kInf;
-  for (std::size_t i = 0; i < f.p.size(); ++i) {
-    const Vec3 p = f.p[i];
-    for (std::size_t j = 0; j < f.q.size(); ++j) {
-      const Vec3 d = p - f.q[j];
-      const double d2 = dot(d, d);
-      if (d2 < bd) {
-        bd = d2;
-        bi = i;
-        bj = j;
-      }
-    }
-  }
+  ws.tmp.resize(3 * f.q.size());
+  double* q = ws.tmp.data();
+  for (std::size_t j = 0, n = f.q.size(); j < n; ++j) q[j] = f.q[j].x, q[n + j] = f.q[j].y, q[2 * n + j] = f.q[j].z;
+  const std::size_t best = k.closest(f.p.data(), f.p.size(), q, f.q.size());
+  const std::size_t bi = best / f.q.size(), bj = best % f.q.size();
   const std::size_t start_x = transposed ? bj : bi;
   const std::size_t shift = transposed ? bi : bj;
-  Grid g(ws, f, options.metric, transposed, shift);
-  const int k = static_cast<int>(start_x);
+  Grid g(ws, k, f, options.metric, transposed, shift);
+  const int k0 = static_cast<int>(start_x);
   std::vector<int> right(static_cast<std::size_t>(g.N()) + 1);
-  right.back() = k + g.M();
-  out.cost = g.sweep(k, {k, 0}, 0, {k + g.M(), g.N()}, {}, {}, right.data());
-  out.triangles = g.triangles(k, right.data());
+  right.back() = k0 + g.M();
+  out.cost = g.stream_sweep(k0, right.data());
+  out.triangles = g.triangles(k0, right.data());
   return out;
 }
 

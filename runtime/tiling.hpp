@@ -26,6 +26,10 @@ enum class TilingMetric : std::uint8_t {
   Volume,
 };
 
+// Instruction sets the cost and search kernels may use (chosen at run time
+// from what the CPU has). Every level gives bitwise the same results.
+enum class TilingIsa : std::uint8_t { Baseline, Avx2, Avx512, Best };
+
 enum class TilingSearch : std::uint8_t {
   // The global optimum over all tilings (Fuchs, Kedem & Uselton divide and
   // conquer over the starts along the smaller contour, with branch and bound,
@@ -59,6 +63,8 @@ struct TilingOptions {
   // The same optimum either way (up to ties within rounding); off only to
   // test that, or to measure it.
   bool bound = true;
+  // The highest kernel level to use (capped by the CPU): for tests only.
+  TilingIsa isa = TilingIsa::Best;
 };
 
 // Local triangle indices: 0..m-1 are points of P, m..m+n-1 points of Q.
