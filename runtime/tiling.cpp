@@ -8,6 +8,7 @@
 #include "runtime/tiling.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -335,32 +336,47 @@ SDL_AVX2 double row_scan_avx2(double* D, const double* rc, const double* s, std:
   return row_scan_scalar(D + a, rc + a, s + a, bp + a, n - a, _mm_cvtsd_f64(_mm256_castpd256_pd128(carry)));
 }
 
+// Byte i of kSpread8[m] is bit i of m.
+constexpr std::uint64_t spread8(unsigned m) { return spread(m & 15) | std::uint64_t{spread(m >> 4)} << 32; }
+constexpr auto kSpread8 = [] {
+  std::array<std::uint64_t, 256> t{};
+  for (unsigned m = 0; m < 256; ++m) t[m] = spread8(m);
+  return t;
+}();
+
 // Eight cells a register; the last, partial register masked.
-SDL_AVX512 double row_scan_avx512(double* D, const double* rc, const double* s, std::uint8_t* bp, int n, double y) {
+SDL_AVX512 inline __m512d prefix_min8(__m512d w) {
   const __m512d inf = _mm512_set1_pd(kInf);
   const __m512i up1 = _mm512_set_epi64(6, 5, 4, 3, 2, 1, 0, 0), up2 = _mm512_set_epi64(5, 4, 3, 2, 1, 0, 0, 0);
   const __m512i up4 = _mm512_set_epi64(3, 2, 1, 0, 0, 0, 0, 0);
+  __m512d p = _mm512_min_pd(w, _mm512_mask_permutexvar_pd(inf, 0xFE, up1, w));
+  p = _mm512_min_pd(p, _mm512_mask_permutexvar_pd(inf, 0xFC, up2, p));
+  return _mm512_min_pd(p, _mm512_mask_permutexvar_pd(inf, 0xF0, up4, p));
+}
+
+SDL_AVX512 double row_scan_avx512(double* D, const double* rc, const double* s, std::uint8_t* bp, int n, double y) {
   __m512d carry = _mm512_set1_pd(y);
-  for (int a = 0; a < n; a += 8) {
-    const __mmask8 k = lanes(n - a);
-    const __m512d sv = _mm512_maskz_loadu_pd(k, s + a);
-    const __m512d w =
-        _mm512_sub_pd(_mm512_add_pd(_mm512_maskz_loadu_pd(k, D + a), _mm512_maskz_loadu_pd(k, rc + a)), sv);
-    __m512d p = _mm512_min_pd(w, _mm512_mask_permutexvar_pd(inf, 0xFE, up1, w));
-    p = _mm512_min_pd(p, _mm512_mask_permutexvar_pd(inf, 0xFC, up2, p));
-    p = _mm512_min_pd(p, _mm512_mask_permutexvar_pd(inf, 0xF0, up4, p));
+  const __m512i last = _mm512_set1_epi64(7);
+  int a = 0;
+  for (; a + 8 <= n; a += 8) {
+    const __m512d sv = _mm512_loadu_pd(s + a);
+    const __m512d w = _mm512_sub_pd(_mm512_add_pd(_mm512_loadu_pd(D + a), _mm512_loadu_pd(rc + a)), sv);
+    const __m512d p = prefix_min8(w);
     const __m512d P = _mm512_min_pd(p, carry);
-    const unsigned m = _mm512_cmp_pd_mask(P, w, _CMP_LT_OQ);
-    const std::uint64_t bits = kSpread[m & 15] | std::uint64_t{kSpread[m >> 4]} << 32;
-    _mm512_mask_storeu_pd(D + a, k, _mm512_add_pd(P, sv));
-    if (k != 0xFF) {
-      std::memcpy(bp + a, &bits, static_cast<std::size_t>(n - a));
-      return _mm512_cvtsd_f64(_mm512_permutexvar_pd(_mm512_set1_epi64(n - a - 1), P));
-    }
+    carry = _mm512_min_pd(carry, _mm512_permutexvar_pd(last, p));
+    const std::uint64_t bits = kSpread8[_mm512_cmp_pd_mask(P, w, _CMP_LT_OQ)];
     std::memcpy(bp + a, &bits, 8);
-    carry = _mm512_min_pd(carry, _mm512_permutexvar_pd(_mm512_set1_epi64(7), p));
+    _mm512_storeu_pd(D + a, _mm512_add_pd(P, sv));
   }
-  return _mm512_cvtsd_f64(carry);
+  if (a == n) return _mm512_cvtsd_f64(carry);
+  const __mmask8 k = lanes(n - a);
+  const __m512d sv = _mm512_maskz_loadu_pd(k, s + a);
+  const __m512d w = _mm512_sub_pd(_mm512_add_pd(_mm512_maskz_loadu_pd(k, D + a), _mm512_maskz_loadu_pd(k, rc + a)), sv);
+  const __m512d P = _mm512_min_pd(prefix_min8(w), carry);
+  const std::uint64_t bits = kSpread8[_mm512_cmp_pd_mask(P, w, _CMP_LT_OQ)];
+  std::memcpy(bp + a, &bits, static_cast<std::size_t>(n - a));
+  _mm512_mask_storeu_pd(D + a, k, _mm512_add_pd(P, sv));
+  return _mm512_cvtsd_f64(_mm512_permutexvar_pd(_mm512_set1_epi64(n - a - 1), P));
 }
 #endif
 
@@ -422,29 +438,63 @@ SDL_AVX2 std::size_t closest_avx2(const Vec3* p, std::size_t m, const double* q,
   return best_d < kInf ? best : 0;
 }
 
+// By chunks of 8 consecutive points of Q, skipping a chunk whose bounding
+// box is farther than the row's best so far: the box distance takes the same
+// roundings, which are monotone, so it never exceeds a point's computed
+// distance, and a skipped chunk holds no pair that would have been taken.
+// Chunks and lanes are visited in index order, so the first least pair wins.
+// q + 3n: room for the boxes, 6 * ceil(n / 8) doubles.
 SDL_AVX512 std::size_t closest_avx512(const Vec3* p, std::size_t m, const double* q, std::size_t n) {
   const double *qx = q, *qy = q + n, *qz = q + 2 * n;
-  __m512d bd = _mm512_set1_pd(kInf);
-  __m512i bi = _mm512_setzero_si512();
-  const __m512i iota = _mm512_set_epi64(7, 6, 5, 4, 3, 2, 1, 0);
-  for (std::size_t i = 0; i < m; ++i) {
-    const __m512d x = _mm512_set1_pd(p[i].x), y = _mm512_set1_pd(p[i].y), z = _mm512_set1_pd(p[i].z);
-    for (std::size_t j = 0; j < n; j += 8) {
-      const __mmask8 k = lanes(static_cast<int>(std::min<std::size_t>(n - j, 8)));
-      const __m512d dx = _mm512_sub_pd(x, _mm512_maskz_loadu_pd(k, qx + j));
-      const __m512d dy = _mm512_sub_pd(y, _mm512_maskz_loadu_pd(k, qy + j));
-      const __m512d dz = _mm512_sub_pd(z, _mm512_maskz_loadu_pd(k, qz + j));
-      const __m512d d2 =
-          _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
-      const __mmask8 lt = _mm512_mask_cmp_pd_mask(k, d2, bd, _CMP_LT_OQ);
-      bd = _mm512_mask_mov_pd(bd, lt, d2);
-      bi = _mm512_mask_mov_epi64(bi, lt, _mm512_add_epi64(_mm512_set1_epi64(static_cast<long long>(i * n + j)), iota));
+  const std::size_t nc = (n + 7) / 8, ng = (nc + 7) / 8;
+  double* box = const_cast<double*>(q) + 3 * n;  // lo x, y, z, hi x, y, z: ng * 8 each
+  for (std::size_t c = 0; c < ng * 8; ++c) {
+    double lo[3] = {kInf, kInf, kInf}, hi[3] = {-kInf, -kInf, -kInf};  // empty: never near
+    for (std::size_t j = c * 8; j < std::min(n, c * 8 + 8); ++j) {
+      const double v[3] = {qx[j], qy[j], qz[j]};
+      for (int d = 0; d < 3; ++d) lo[d] = std::min(lo[d], v[d]), hi[d] = std::max(hi[d], v[d]);
     }
+    for (int d = 0; d < 3; ++d) box[d * ng * 8 + c] = lo[d], box[(3 + d) * ng * 8 + c] = hi[d];
   }
-  const double least = _mm512_reduce_min_pd(bd);
-  if (!(least < kInf)) return 0;
-  const __mmask8 at = _mm512_cmp_pd_mask(bd, _mm512_set1_pd(least), _CMP_EQ_OQ);
-  return static_cast<std::size_t>(_mm512_mask_reduce_min_epu64(at, bi));
+  const double* lo[3] = {box, box + ng * 8, box + 2 * ng * 8};
+  const double* hi[3] = {box + 3 * ng * 8, box + 4 * ng * 8, box + 5 * ng * 8};
+  const __m512d zero = _mm512_setzero_pd(), inf = _mm512_set1_pd(kInf);
+  double bd = kInf;
+  std::size_t best = 0;
+  for (std::size_t i = 0; i < m; ++i) {
+    const __m512d pv[3] = {_mm512_set1_pd(p[i].x), _mm512_set1_pd(p[i].y), _mm512_set1_pd(p[i].z)};
+    double rm = bd;
+    std::size_t rj = n;
+    for (std::size_t g = 0; g < ng; ++g) {
+      __m512d gap[3];
+      for (int d = 0; d < 3; ++d) {
+        const __m512d below = _mm512_sub_pd(_mm512_loadu_pd(lo[d] + g * 8), pv[d]);
+        const __m512d above = _mm512_sub_pd(pv[d], _mm512_loadu_pd(hi[d] + g * 8));
+        gap[d] = _mm512_max_pd(_mm512_max_pd(below, above), zero);
+      }
+      const __m512d lb = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(gap[0], gap[0]), _mm512_mul_pd(gap[1], gap[1])),
+                                       _mm512_mul_pd(gap[2], gap[2]));
+      const __mmask8 real = lanes(static_cast<int>(std::min<std::size_t>(nc - g * 8, 8)));  // not padding
+      unsigned near = _mm512_mask_cmp_pd_mask(real, lb, _mm512_set1_pd(rm), _CMP_LE_OQ);
+      while (near) {
+        const std::size_t j = (g * 8 + static_cast<std::size_t>(__builtin_ctz(near))) * 8;
+        near &= near - 1;
+        const __mmask8 k = lanes(static_cast<int>(std::min<std::size_t>(n - j, 8)));
+        const __m512d dx = _mm512_sub_pd(pv[0], _mm512_maskz_loadu_pd(k, qx + j));
+        const __m512d dy = _mm512_sub_pd(pv[1], _mm512_maskz_loadu_pd(k, qy + j));
+        const __m512d dz = _mm512_sub_pd(pv[2], _mm512_maskz_loadu_pd(k, qz + j));
+        const __m512d d2 = _mm512_mask_blend_pd(
+            k, inf, _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz)));
+        const double cm = _mm512_reduce_min_pd(d2);
+        if (cm < rm) {
+          rm = cm;
+          rj = j + static_cast<std::size_t>(__builtin_ctz(_mm512_cmp_pd_mask(d2, _mm512_set1_pd(cm), _CMP_EQ_OQ)));
+        }
+      }
+    }
+    if (rj < n) bd = rm, best = i * n + rj;
+  }
+  return best;
 }
 #endif
 
@@ -1029,7 +1079,7 @@ Tiling tile_contours(std::span<const Vec3> P, std::span<const Vec3> Q, const Til
   }
 
   // FixedStart: the closest pair of points in the costing frame.
-  ws.tmp.resize(3 * f.q.size());
+  ws.tmp.resize(3 * f.q.size() + 6 * ((f.q.size() + 63) / 64 * 8));  // points, then boxes (closest_avx512)
   double* q = ws.tmp.data();
   for (std::size_t j = 0, n = f.q.size(); j < n; ++j) q[j] = f.q[j].x, q[n + j] = f.q[j].y, q[2 * n + j] = f.q[j].z;
   const std::size_t best = k.closest(f.p.data(), f.p.size(), q, f.q.size());

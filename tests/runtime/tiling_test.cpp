@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <map>
 #include <numbers>
 #include <random>
@@ -331,6 +332,42 @@ TEST_CASE("fixed start is never better than exact on larger wavy pairs", "[tilin
       check_band(f.triangles, static_cast<std::uint32_t>(m), static_cast<std::uint32_t>(n));
       REQUIRE(f.cost >= e.cost - tolerance(e.cost));
     }
+  }
+}
+
+TEST_CASE("every kernel level gives bitwise the same tiling", "[tiling]") {
+  // TilingIsa caps the kernels (levels above the CPU's fall back), so this
+  // compares the SIMD paths with the baseline wherever it runs. Sizes around
+  // the vector widths, both cut orientations, and exact ties (equal circles,
+  // repeated points) for the closest pair of FixedStart.
+  std::mt19937 rng(31337);
+  std::uniform_int_distribution<int> size(3, 90);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int trial = 0; trial < 120; ++trial) {
+    const int m = trial < 20 ? 3 + trial : size(rng), n = trial % 3 == 0 ? m : size(rng);
+    std::vector<Vec3> P, Q;
+    if (trial % 5 == 0) {
+      P = circle(m, 1.0, 0.0), Q = circle(n, 1.0, 0.3);
+    } else {
+      P = random_ring(rng, m, trial % 4 == 0, {0, 0, 0}, 1);
+      Q = random_ring(rng, n, false, {0.2 * u(rng), 0.2 * u(rng), trial % 2 ? 0.05 : 0.7}, 1 + 0.3 * u(rng));
+      if (trial % 7 == 0) Q[static_cast<std::size_t>(n / 2)] = Q[0];
+    }
+    for (TilingMetric metric : kMetrics)
+      for (TilingSearch search : {TilingSearch::Exact, TilingSearch::FixedStart})
+        for (bool normalize : {true, false}) {
+          INFO("trial " << trial << " m " << m << " n " << n << " " << metric_name(metric) << " "
+                        << search_name(search) << " normalize " << normalize);
+          TilingOptions opt{metric, search, normalize};
+          opt.isa = TilingIsa::Baseline;
+          const Tiling base = tile_contours(P, Q, opt);
+          for (TilingIsa isa : {TilingIsa::Avx2, TilingIsa::Avx512, TilingIsa::Best}) {
+            opt.isa = isa;
+            const Tiling t = tile_contours(P, Q, opt);
+            REQUIRE(std::memcmp(&t.cost, &base.cost, sizeof(double)) == 0);
+            REQUIRE(t.triangles == base.triangles);
+          }
+        }
   }
 }
 
