@@ -34,15 +34,19 @@ enum class TilingSearch : std::uint8_t {
   // The global optimum over all tilings (Fuchs, Kedem & Uselton divide and
   // conquer over the starts along the smaller contour, with branch and bound,
   // see TilingOptions::bound): O(mn log min(m, n)) time in the worst case;
-  // similar contours usually take 2-4 band sweeps after the arc-cost tables
-  // (~1.2 ms CPU for 400 x 400 on one core of the dev machine, mostly the
-  // tables). Memory about 18 bytes per grid cell (tabulated arc costs and
-  // 1-byte back-pointers), e.g. 2.9 MB for 400 x 400, kept per thread
-  // between calls and freed when the thread ends.
+  // similar contours usually take 2-4 band sweeps after the arc-cost tables,
+  // the first sweep fused with building them (~0.9 ms CPU for 400 x 400 on
+  // one core of the dev machine with AVX-512, about half the tables' square
+  // roots and half the later sweeps, which read the tables from L3). Memory
+  // about 18 bytes per grid cell (tabulated arc costs and 1-byte
+  // back-pointers), e.g. 2.9 MB for 400 x 400, kept per thread between calls
+  // and freed when the thread ends.
   Exact,
   // One DP from the span joining the closest pair of points (in the costing
-  // frame; the first such pair by P index, then Q index): O(mn) time (~1.1 ms
-  // for 400 x 400, mostly the tables and the closest-pair scan), same memory.
+  // frame; the first such pair by P index, then Q index): O(mn) time, each
+  // row's costs computed just before the sweep needs them (~0.5 ms for
+  // 400 x 400, mostly the two square roots per cell). Memory about 1 byte
+  // per cell (back-pointers), e.g. 0.16 MB for 400 x 400.
   FixedStart,
 };
 
