@@ -101,7 +101,7 @@ void sqrt_in_place(double* v, int n) {
   for (; i < n; ++i) v[i] = std::sqrt(v[i]);
 }
 
-// Area costs of one row (see Grid::area_row): c[t] for the column arcs at
+// Area costs of one row (see Grid::prepare_area): c[t] for the column arcs at
 // Y = y and, with rc, rc[a] for the row arcs (f, g). Twice-area squared,
 // quartered, then the square root.
 [[gnu::always_inline]] inline void area_col_body(const double* b, int M, Vec3 y, double* c) {
