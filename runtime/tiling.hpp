@@ -26,19 +26,27 @@ enum class TilingMetric : std::uint8_t {
   Volume,
 };
 
+// Instruction sets the cost and search kernels may use (chosen at run time
+// from what the CPU has). Every level gives bitwise the same results.
+enum class TilingIsa : std::uint8_t { Baseline, Avx2, Avx512, Best };
+
 enum class TilingSearch : std::uint8_t {
   // The global optimum over all tilings (Fuchs, Kedem & Uselton divide and
   // conquer over the starts along the smaller contour, with branch and bound,
   // see TilingOptions::bound): O(mn log min(m, n)) time in the worst case;
-  // similar contours usually take 2-4 band sweeps after the arc-cost tables
-  // (~1.2 ms CPU for 400 x 400 on one core of the dev machine, mostly the
-  // tables). Memory about 18 bytes per grid cell (tabulated arc costs and
-  // 1-byte back-pointers), e.g. 2.9 MB for 400 x 400, kept per thread
-  // between calls and freed when the thread ends.
+  // similar contours usually take 2-4 band sweeps after the arc-cost tables,
+  // the first sweep fused with building them (~0.9 ms CPU for 400 x 400 on
+  // one core of the dev machine with AVX-512, about half the tables' square
+  // roots and half the later sweeps, which read the tables from L3). Memory
+  // about 18 bytes per grid cell (tabulated arc costs and 1-byte
+  // back-pointers), e.g. 2.9 MB for 400 x 400, kept per thread between calls
+  // and freed when the thread ends.
   Exact,
   // One DP from the span joining the closest pair of points (in the costing
-  // frame; the first such pair by P index, then Q index): O(mn) time (~1.1 ms
-  // for 400 x 400, mostly the tables and the closest-pair scan), same memory.
+  // frame; the first such pair by P index, then Q index): O(mn) time, each
+  // row's costs computed just before the sweep needs them (~0.5 ms for
+  // 400 x 400, mostly the two square roots per cell). Memory about 1 byte
+  // per cell (back-pointers), e.g. 0.16 MB for 400 x 400.
   FixedStart,
 };
 
@@ -59,6 +67,8 @@ struct TilingOptions {
   // The same optimum either way (up to ties within rounding); off only to
   // test that, or to measure it.
   bool bound = true;
+  // The highest kernel level to use (capped by the CPU): for tests only.
+  TilingIsa isa = TilingIsa::Best;
 };
 
 // Local triangle indices: 0..m-1 are points of P, m..m+n-1 points of Q.
