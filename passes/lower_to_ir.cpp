@@ -7,6 +7,7 @@
 #include <unordered_map>
 
 #include "passes/pass.hpp"
+#include "runtime/parallel.hpp"
 
 namespace sdl {
 namespace {
@@ -39,12 +40,15 @@ std::vector<std::uint32_t> lower_points(const ast::Contour& c, ir::Contour& out)
 
 }  // namespace
 
-void run_lower_to_ir(Unit& unit, const CompileOptions&, DiagnosticEngine&) {
+// Sections lower independently: on worker threads, each into its own slot.
+void run_lower_to_ir(Unit& unit, const CompileOptions& options, DiagnosticEngine&) {
   ir::Stack& stack = unit.stack;
   stack = ir::Stack{};
   stack.source = unit.source;
-  for (const auto& s : unit.ast.sections) {
-    ir::Section sec;
+  stack.sections.resize(unit.ast.sections.size());
+  parallel_for(unit.ast.sections.size(), options.threads, [&](std::size_t k) {
+    const ast::Section& s = unit.ast.sections[k];
+    ir::Section& sec = stack.sections[k];
     sec.name = s.name.text;
     sec.range = {unit.source, s.span};
     sec.name_range = {unit.source, s.name.span};
@@ -85,8 +89,7 @@ void run_lower_to_ir(Unit& unit, const CompileOptions&, DiagnosticEngine&) {
         }
       }
     }
-    stack.sections.push_back(std::move(sec));
-  }
+  });
 }
 
 }  // namespace sdl
