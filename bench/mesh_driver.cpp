@@ -25,6 +25,7 @@
 
 #include "compiler/driver.hpp"
 #include "compiler/files.hpp"
+#include "runtime/layered_check.hpp"
 #include "runtime/mesh_check.hpp"
 #include "runtime/mesh_io.hpp"
 
@@ -124,6 +125,12 @@ int main(int argc, char** argv) {
            runs, [&] { hits += sdl::check_mesh(*mesh, o).self_intersections; });
       if (hits) std::printf("    (%zu self-intersections)\n", hits / static_cast<std::size_t>(runs));
     }
+  }
+  for (unsigned threads : {1u, 2u}) {
+    bool proven = false;
+    time(fmt::format("proven_free_of_self_intersections, {} thread{}", threads, threads == 1 ? "" : "s").c_str(), runs,
+         [&] { proven = sdl::proven_free_of_self_intersections(*mesh, threads); });
+    std::printf("    (%s)\n", proven ? "proven" : "not proven");
   }
   std::size_t sink = 0;
   time("compact_mesh", runs, [&] { sink += sdl::compact_mesh(*mesh).triangles.size(); });

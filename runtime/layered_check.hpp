@@ -1,0 +1,69 @@
+// A linear-ish proof that a layered mesh has no self-intersections, for the
+// checker to try before its exact pair search. A mesh is layered along an
+// axis k (z, x or y, tried in that order) when, calling the distinct k values
+// of its referenced vertices the levels z_0 < z_1 < ..., every triangle either
+// lies in one level (flat) or has vertices on exactly two adjacent levels
+// (a slab-L triangle, between z_L and z_L+1). Everything is derived from the
+// positions and indices; nothing the compiler's passes know is trusted.
+//
+// The argument. "Meet properly" means as check_mesh counts it: two triangles
+// meet only in the convex hull of the vertex indices they share (nothing,
+// a vertex, an edge); sharing all three is improper.
+// 1. A slab-L triangle lies in z_L <= k <= z_L+1 and a flat one at level L in
+//    k = z_L, so triangles of slabs (or levels) not adjacent are disjoint.
+//    A slab-L triangle meets the plane k = z_L (and z_L+1) only in its
+//    feature there: its vertex or edge on that level (any point with weight
+//    on a vertex off the plane is off it). So a slab-L triangle T meets a
+//    slab-(L-1) triangle U, or a flat level-L triangle F, only in
+//    f_T ∩ f_U (f_T ∩ F): a question about the level's 2D arrangement.
+// 2. Per level: the level's vertices, its in-plane edges (mesh edges with
+//    both ends on it) and its flat triangles. Checked exactly (orient2d and
+//    comparisons, over pairs whose (u, v) boxes overlap, found by a sort and
+//    sweep): no in-plane edge of zero length; two edges without a shared
+//    endpoint do not meet; two with one do not overlap (collinear, same
+//    direction from it); an isolated vertex (in no in-plane edge) is not on
+//    another's position or an edge; on levels with flat triangles no vertex
+//    other than a triangle's own lies in it (closed); no flat triangle twice.
+//    Then distinct vertices have distinct positions and no vertex lies inside
+//    an edge (else two edges meet improperly at it), any two edges or
+//    vertices meet in the hull of their shared indices, an edge meets a
+//    flat triangle's interior only if an endpoint lies in it or it crosses
+//    an edge or a vertex of it, and two flat triangles with overlapping
+//    interiors would each contain the other, i.e. be the same triangle. So
+//    every feature or flat triangle meets another only in the hull of shared
+//    indices, which with 1. settles every pair except slab-L with slab-L.
+// 3. Per slab: a slab triangle has two span edges (one end on each level);
+//    written as (P_i, P_i+1, Q_j) or (P_i, Q_j+1, Q_j), as the certificate
+//    takes them, it starts at span P_i Q_j and ends at P_i+1 Q_j or P_i Q_j+1.
+//    In a consistently oriented manifold band a triangle's end span is the
+//    start span of its neighbour there. When no two triangles of a slab share
+//    a start span and "next = the one starting where this ends" is a
+//    permutation (checked), the slab falls into cycles: bands, each with its
+//    rings rebuilt in walk order, which band_certified_uncrossed must
+//    certify (it sees local ids; two ids on one position fail it, so its
+//    shared ids are the mesh's). Two bands of a slab lie in the convex hulls
+//    of their vertices: when their (u, v) boxes are strictly apart they are
+//    disjoint; otherwise (holes, branches) their triangles are tested pairwise
+//    with the checker's exact test over overlapping boxes, within a budget.
+// Any doubt, budget exceeded or unexpected input: false.
+//
+// Precondition for usefulness (not for soundness): clean topology, i.e.
+// watertight, edge- and vertex-manifold, consistently oriented, no
+// degenerate triangles, finite coordinates. On anything else it returns a
+// sound answer, usually false; it never reads out of range (indices are
+// checked) and does not throw except std::bad_alloc.
+#pragma once
+
+#include "runtime/mesh.hpp"
+
+namespace sdl {
+
+// True only when no two triangles of the mesh meet other than at the vertex
+// or along the edge whose indices they share, i.e. only when check_mesh would
+// count 0 self-intersecting pairs; false means "not proven". Unused vertices
+// are ignored. O(V + F) expected plus a sort per level and per slab of its
+// items, on `threads` threads (0 = all cores); the answer does not depend on
+// the thread count.
+bool proven_free_of_self_intersections(const Mesh& mesh, unsigned threads = 0);
+
+}  // namespace sdl

@@ -1,0 +1,301 @@
+#include "runtime/layered_check.hpp"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <filesystem>
+#include <fmt/format.h>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "runtime/mesh_check.hpp"
+#include "runtime/mesh_io.hpp"
+#include "runtime/tiling.hpp"
+#include "tests/runtime/mesh_test_shapes.hpp"
+#include "tests/support.hpp"
+
+using namespace sdl;
+
+namespace {
+
+std::size_t crossings(const Mesh& m) {
+  MeshCheckOptions o;
+  o.require_closed = false;
+  o.allow_unused_vertices = true;
+  o.allow_added_vertices = true;
+  o.threads = 1;
+  return check_mesh(m, o).self_intersections;
+}
+
+// The soundness property on one mesh: a proof means the checker finds nothing.
+// Returns whether it proved.
+bool sound(const Mesh& m, unsigned threads = 1) {
+  const bool proven = proven_free_of_self_intersections(m, threads);
+  if (proven) {
+    const std::size_t n = crossings(m);
+    INFO(fmt::format("proven, but check_mesh finds {} pairs", n));
+    REQUIRE(n == 0);
+  }
+  return proven;
+}
+
+// A tube: one ring per section, level s at z = z0 + s * dz; tiled with
+// tile_contours (or a random walk when `rng` is given), optional fan caps.
+struct TubeSpec {
+  std::vector<std::vector<Vec2>> rings;
+  double z0 = 0, dz = 1;
+  bool caps = true;
+  bool random_walk = false;
+  TilingOptions tiling;
+};
+
+TubeSpec spec(std::vector<std::vector<Vec2>> rings, bool caps = true) {
+  TubeSpec s;
+  s.rings = std::move(rings);
+  s.caps = caps;
+  return s;
+}
+
+void add_tube(Mesh& mesh, const TubeSpec& spec, std::mt19937* rng = nullptr) {
+  std::vector<std::vector<std::uint32_t>> ids;
+  std::vector<std::vector<Vec3>> rings3;
+  for (std::size_t s = 0; s < spec.rings.size(); ++s) {
+    std::vector<std::uint32_t> r;
+    std::vector<Vec3> r3;
+    for (std::size_t i = 0; i < spec.rings[s].size(); ++i) {
+      const Vec3 p{spec.rings[s][i].x, spec.rings[s][i].y, spec.z0 + spec.dz * static_cast<double>(s)};
+      r.push_back(mesh.add_vertex(p, {static_cast<std::uint32_t>(s), 0, static_cast<std::uint32_t>(i)}));
+      r3.push_back(p);
+    }
+    ids.push_back(r);
+    rings3.push_back(r3);
+  }
+  for (std::size_t s = 0; s + 1 < ids.size(); ++s) {
+    const auto &P = ids[s], &Q = ids[s + 1];
+    const std::uint32_t m = static_cast<std::uint32_t>(P.size()), n = static_cast<std::uint32_t>(Q.size());
+    auto global = [&](std::uint32_t l) { return l < m ? P[l] : Q[l - m]; };
+    std::vector<Triangle> local;
+    if (spec.random_walk && rng) {
+      std::vector<int> steps(m, 1);
+      steps.resize(m + n, 0);
+      std::shuffle(steps.begin(), steps.end(), *rng);
+      std::uint32_t i = (*rng)() % m, j = (*rng)() % n;
+      for (int a : steps) {
+        if (a) local.push_back({i, (i + 1) % m, m + j}), i = (i + 1) % m;
+        else local.push_back({i, m + (j + 1) % n, m + j}), j = (j + 1) % n;
+      }
+    } else {
+      local = tile_contours(rings3[s], rings3[s + 1], spec.tiling).triangles;
+    }
+    for (const Triangle& t : local) mesh.add_triangle({global(t[0]), global(t[1]), global(t[2])}, {});
+  }
+  if (spec.caps && !ids.empty()) {
+    const auto &lo = ids.front(), &hi = ids.back();
+    for (std::uint32_t i = 1; i + 1 < lo.size(); ++i) mesh.add_triangle({lo[0], lo[i + 1], lo[i]}, {});
+    for (std::uint32_t i = 1; i + 1 < hi.size(); ++i) mesh.add_triangle({hi[0], hi[i], hi[i + 1]}, {});
+  }
+}
+
+std::vector<Vec2> circle(std::size_t n, double r, Vec2 c = {}, double phase = 0, bool clockwise = false) {
+  const double pi = std::acos(-1.0);
+  std::vector<Vec2> out;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double a = phase + 2 * pi * static_cast<double>(i) / static_cast<double>(n);
+    out.push_back({c.x + r * std::cos(a), c.y + r * std::sin(a)});
+  }
+  if (clockwise) std::reverse(out.begin(), out.end());
+  return out;
+}
+
+// A random ring around c: sorted random angles, radii in [r/2, r], rounded
+// to multiples of `grid` when grid > 0 (so coincidences and exact zeros happen).
+std::vector<Vec2> random_ring(std::mt19937& rng, Vec2 c, double r, double grid, bool clockwise) {
+  std::uniform_int_distribution<int> count(3, 9);
+  std::uniform_real_distribution<double> unit(0, 1);
+  const double pi = std::acos(-1.0);
+  std::vector<double> angles(static_cast<std::size_t>(count(rng)));
+  for (auto& a : angles) a = 2 * pi * unit(rng);
+  std::sort(angles.begin(), angles.end());
+  std::vector<Vec2> out;
+  for (double a : angles) {
+    const double rr = r * (0.5 + 0.5 * unit(rng));
+    Vec2 p{c.x + rr * std::cos(a), c.y + rr * std::sin(a)};
+    if (grid > 0) p = {grid * std::round(p.x / grid), grid * std::round(p.y / grid)};
+    out.push_back(p);
+  }
+  if (clockwise) std::reverse(out.begin(), out.end());
+  return out;
+}
+
+Mesh compile_ply(const std::string& sdl_path, const TempDir& dir, bool& ok) {
+  const std::string out = (dir.path / "out.ply").string();
+  std::filesystem::remove(out);
+  ok = false;
+  const RunResult r = run_sdlc({sdl_path, "-o", out});
+  if (r.code != 0 || !std::filesystem::exists(out)) return {};
+  std::string error;
+  auto mesh = read_ply(test::read_file(out), error);
+  if (!mesh) return {};
+  ok = true;
+  return *mesh;
+}
+
+}  // namespace
+
+TEST_CASE("layered proof: prisms and cylinders are proven", "[layered_check]") {
+  for (std::uint32_t n : {3u, 4u, 7u, 32u})
+    for (std::uint32_t k : {2u, 3u, 10u}) {
+      INFO(n << " x " << k);
+      CHECK(sound(test::prism(n, k)));
+      CHECK(sound(test::prism(n, k), 2));
+    }
+  // Along x instead of z.
+  Mesh m = test::prism(12, 5);
+  for (Vec3& p : m.positions) p = {p.z, p.x, p.y};
+  CHECK(sound(m));
+}
+
+TEST_CASE("layered proof: gives up on non-layered and crossing meshes", "[layered_check]") {
+  CHECK_FALSE(sound(test::tetrahedron()));  // a level with one vertex
+  CHECK_FALSE(sound(test::torus(12, 8)));    // triangles span non-adjacent levels on every axis
+  CHECK(sound(test::cube()));                // two squares, their band and caps
+  Mesh empty;
+  CHECK_FALSE(sound(empty));
+  Mesh bad = test::cube();
+  bad.triangles[0][0] = 99;  // out of range: no crash, no proof
+  CHECK_FALSE(proven_free_of_self_intersections(bad, 1));
+}
+
+TEST_CASE("layered proof: two cylinders", "[layered_check]") {
+  Mesh apart;
+  add_tube(apart, spec({circle(16, 1), circle(16, 1), circle(16, 1)}));
+  add_tube(apart, spec({circle(16, 1, {3, 0}), circle(16, 1, {3, 0}), circle(16, 1, {3, 0})}));
+  CHECK(sound(apart));
+  Mesh crossing;
+  add_tube(crossing, spec({circle(16, 1), circle(16, 1), circle(16, 1)}));
+  add_tube(crossing, spec({circle(16, 1, {1.5, 0}), circle(16, 1, {1.5, 0}), circle(16, 1, {1.5, 0})}));
+  CHECK(crossings(crossing) > 0);
+  CHECK_FALSE(sound(crossing));
+  // Bands crossing inside a slab only (rings apart on both planes).
+  Mesh slanted;
+  add_tube(slanted, spec({circle(8, 1, {0, 0}), circle(8, 1, {3, 0})}, false));
+  add_tube(slanted, spec({circle(8, 1, {3, 0.2}), circle(8, 1, {0, 0.2})}, false));
+  CHECK(crossings(slanted) > 0);
+  CHECK_FALSE(sound(slanted));
+}
+
+TEST_CASE("layered proof: nested hole band", "[layered_check]") {
+  Mesh m;
+  TubeSpec outer = spec({circle(24, 2), circle(24, 2.2), circle(24, 2)});
+  outer.caps = false;
+  TubeSpec inner = spec({circle(12, 1, {}, 0, true), circle(12, 0.8, {}, 0.3, true), circle(12, 1, {}, 0, true)});
+  inner.caps = false;
+  add_tube(m, outer);
+  add_tube(m, inner);
+  CHECK(sound(m));
+  Mesh touching;
+  TubeSpec big_inner = spec({circle(12, 1, {}, 0, true), circle(12, 2.5, {}, 0.3, true), circle(12, 1, {}, 0, true)});
+  big_inner.caps = false;
+  add_tube(touching, outer);
+  add_tube(touching, big_inner);
+  CHECK(crossings(touching) > 0);
+  CHECK_FALSE(sound(touching));
+}
+
+TEST_CASE("layered proof: a vertex on another tube's edge, and coincident vertices", "[layered_check]") {
+  // Squares; the second's corner lies on the first's edge x = 1.
+  const std::vector<Vec2> a{{0, 0}, {1, 0}, {1, 1}, {0, 1}}, b{{1, 0.5}, {2, 0}, {2, 1}};
+  Mesh m;
+  add_tube(m, spec({a, a}));
+  add_tube(m, spec({b, b}));
+  CHECK(crossings(m) > 0);
+  CHECK_FALSE(sound(m));
+  const std::vector<Vec2> c{{1, 1}, {2, 1}, {2, 2}, {1, 2}};  // shares corner (1, 1) by position
+  Mesh n;
+  add_tube(n, spec({a, a}));
+  add_tube(n, spec({c, c}));
+  CHECK(crossings(n) > 0);
+  CHECK_FALSE(sound(n));
+}
+
+TEST_CASE("layered proof: soundness on random layered meshes", "[layered_check]") {
+  std::mt19937 rng(12345);
+  std::uniform_real_distribution<double> unit(0, 1);
+  std::size_t proven = 0, crossing = 0, total = 4000;
+  for (std::size_t iter = 0; iter < total; ++iter) {
+    Mesh mesh;
+    const int tubes = 1 + static_cast<int>(rng() % 3);
+    const double grid = rng() % 2 ? 1.0 : 0.0;
+    for (int t = 0; t < tubes; ++t) {
+      TubeSpec spec;  // shadows the helper here
+      const std::size_t sections = 2 + rng() % 3;
+      const Vec2 c{std::round(6 * unit(rng) - 3), std::round(6 * unit(rng) - 3)};
+      const bool hole = rng() % 4 == 0;
+      const double r = 1 + 3 * unit(rng);
+      for (std::size_t s = 0; s < sections; ++s) {
+        // Very different contours now and then (folds), else similar ones.
+        const Vec2 cs = rng() % 3 ? c : Vec2{c.x + std::round(4 * unit(rng) - 2), c.y};
+        spec.rings.push_back(random_ring(rng, cs, rng() % 4 ? r : 3 * r, grid, hole));
+      }
+      spec.z0 = static_cast<double>(rng() % 2);
+      spec.caps = !hole && rng() % 2;
+      spec.random_walk = rng() % 3 == 0;
+      spec.tiling.metric = static_cast<TilingMetric>(rng() % 3);
+      spec.tiling.search = rng() % 2 ? TilingSearch::Exact : TilingSearch::FixedStart;
+      spec.tiling.normalize = rng() % 2;
+      add_tube(mesh, spec, &rng);
+    }
+    INFO("iteration " << iter);
+    const bool p = sound(mesh, 1 + static_cast<unsigned>(iter % 2));
+    proven += p;
+    if (!p) crossing += crossings(mesh) > 0;
+  }
+  WARN(fmt::format("random layered meshes: {} of {} proven, {} of the rest crossing", proven, total, crossing));
+  CHECK(proven > total / 20);
+  CHECK(crossing > total / 10);
+}
+
+TEST_CASE("layered proof: the wavy tube through sdlc", "[layered_check]") {
+  const double pi = std::acos(-1.0);
+  std::string sdl;
+  const int sections = 60, points = 90;
+  for (int s = 0; s < sections; ++s) {
+    const double u = static_cast<double>(s) / sections;
+    const double radius = 10 * (1 + 0.3 * std::sin(2 * pi * 3 * u));
+    const double cx = 4 * std::sin(2 * pi * 2 * u), cy = 3 * std::cos(2 * pi * 1.5 * u);
+    sdl += fmt::format("{{ SECTION S{} 1\n  {{ CONTOUR tube {}\n", s, points);
+    for (int i = 0; i < points; ++i) {
+      const double a = 2 * pi * i / points + 0.1 * std::sin(3.0 * i / points * 2 * pi + u);
+      const double r = radius * (1 + 0.2 * std::sin(5 * a + 7 * u));
+      sdl += fmt::format("    {{ {:.7g} {:.7g} {:.7g} }}\n", cx + r * std::cos(a), cy + 0.85 * r * std::sin(a), 0.5 * s);
+    }
+    sdl += "  }\n}\n";
+  }
+  TempDir dir;
+  bool ok = false;
+  const Mesh m = compile_ply(dir.write("tube.sdl", sdl), dir, ok);
+  REQUIRE(ok);
+  CHECK(sound(m, 2));
+}
+
+TEST_CASE("layered proof: golden and example meshes", "[layered_check]") {
+  TempDir dir;
+  std::vector<std::string> files;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(std::string(SDLC_SOURCE_DIR) + "/tests/golden"))
+    if (e.path().extension() == ".sdl") files.push_back(e.path().string());
+  for (const auto& e : std::filesystem::directory_iterator(std::string(SDLC_SOURCE_DIR) + "/examples"))
+    if (e.path().extension() == ".sdl") files.push_back(e.path().string());
+  std::sort(files.begin(), files.end());
+  std::size_t compiled = 0, proven = 0;
+  std::string which;
+  for (const auto& f : files) {
+    bool ok = false;
+    const Mesh m = compile_ply(f, dir, ok);
+    if (!ok || m.triangles.empty()) continue;
+    ++compiled;
+    INFO(f);
+    if (sound(m, 2)) ++proven, which += " " + std::filesystem::path(f).filename().string();
+  }
+  WARN(fmt::format("golden/example meshes: {} of {} proven:{}", proven, compiled, which));
+  CHECK(proven > 0);
+}
