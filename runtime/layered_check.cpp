@@ -164,27 +164,39 @@ bool improper(const Item& a0, const Item& b0, const std::vector<Vec2>& p2) {
   return false;
 }
 
+// A slab triangle as (P_i, P_i+1, Q_j) = (a, b, q), lower, or (P_i, Q_j+1, Q_j) = (a, b, q).
+struct Form {
+  std::uint32_t a, b, q;
+  bool lower;
+};
+
 struct Buffers {
+  std::vector<Form> form;
+  std::vector<std::uint32_t> Pid, Qid;
   std::vector<Item> items;
   std::vector<std::array<std::uint32_t, 3>> flats;
   std::vector<Vec3> P, Q;
   std::vector<Triangle> local;
-  std::vector<std::uint64_t> table_keys;
-  std::vector<std::uint32_t> table_vals;
   std::vector<std::uint32_t> next, band_of, order;
   std::vector<std::uint8_t> visited;
+  std::vector<std::pair<double, std::uint32_t>> by_lu;
+  std::vector<Item> sorted;
 };
 
-// The sweep over items sorted by lu; false when a pair meets improperly or
-// the pairs exceed the budget.
 template <typename Test>
-bool sweep(std::vector<Item>& items, std::size_t budget, Test&& test) {
-  std::sort(items.begin(), items.end(), [](const Item& a, const Item& b) { return a.lu < b.lu; });
+bool sweep(std::vector<Item>& items, Buffers& buf, std::size_t budget, Test&& test) {
+  auto& by_lu = buf.by_lu;
+  by_lu.resize(items.size());
+  for (std::uint32_t i = 0; i < items.size(); ++i) by_lu[i] = {items[i].lu, i};
+  std::sort(by_lu.begin(), by_lu.end());
+  auto& sorted = buf.sorted;
+  sorted.resize(items.size());
+  for (std::size_t i = 0; i < items.size(); ++i) sorted[i] = items[by_lu[i].second];
   std::size_t pairs = 0;
-  for (std::size_t i = 0; i < items.size(); ++i) {
-    const Item& a = items[i];
-    for (std::size_t j = i + 1; j < items.size() && items[j].lu <= a.hu; ++j) {
-      const Item& b = items[j];
+  for (std::size_t i = 0; i < sorted.size(); ++i) {
+    const Item& a = sorted[i];
+    for (std::size_t j = i + 1; j < sorted.size() && sorted[j].lu <= a.hu; ++j) {
+      const Item& b = sorted[j];
       if (b.lv > a.hv || a.lv > b.hv) continue;
       if (++pairs > budget) return false;
       if (test(a, b)) return false;
@@ -192,6 +204,11 @@ bool sweep(std::vector<Item>& items, std::size_t budget, Test&& test) {
   }
   return true;
 }
+
+// The sweep over items sorted by lu; false when a pair meets improperly or
+// the pairs exceed the budget. Sorts (lu, index) pairs, then the items.
+template <typename Test>
+bool sweep(std::vector<Item>& items, Buffers& buf, std::size_t budget, Test&& test);
 
 struct Context {
   const Mesh& mesh;
@@ -202,6 +219,11 @@ struct Context {
   std::vector<std::uint32_t> vert_start;   // vertices by level
   std::vector<std::uint32_t> verts;
   std::vector<std::uint8_t> in_edge;       // vertex is an end of an in-plane edge
+  // Per vertex, kNone at first; written only by the task of the vertex's
+  // level (out) or of the slab above (start_a) or below it (start_b).
+  std::vector<std::uint32_t>& out;         // level: the ring edge a -> out[a] seen
+  std::vector<std::uint32_t>& start_a;     // slab: the (P_i, P_i+1, Q_j) triangle with P_i here
+  std::vector<std::uint32_t>& start_b;     // slab: the (P_i, Q_j+1, Q_j) triangle with Q_j here
 };
 
 std::span<const std::uint32_t> bucket(const Context& c, std::size_t b) {
@@ -212,6 +234,36 @@ std::span<const std::uint32_t> bucket(const Context& c, std::size_t b) {
 bool check_level(const Context& c, std::uint32_t L, Buffers& buf) {
   const auto& lev = c.layers.level;
   const auto& tris = c.mesh.triangles;
+  // In-plane edges: lower edges of slab L, upper edges of slab L-1, flat
+  // edges. A ring edge is in one triangle of each slab, a -> b in the one
+  // above and b -> a in the one below: out[a] = b marks it.
+  const std::size_t above = std::size_t{2} * L + 1;
+  const bool has_above = above + 1 < c.tri_start.size();
+  if (bucket(c, std::size_t{2} * L).empty()) {
+    // The usual level: no flat triangles, no isolated vertex, and every
+    // in-plane edge on a ring of slab L's bands (or, with none, of slab
+    // L-1's): slab L's task proves those rings simple and apart (header, 2').
+    bool isolated = false;
+    for (std::uint32_t i = c.vert_start[L]; i < c.vert_start[L + 1]; ++i) isolated |= !c.in_edge[c.verts[i]];
+    if (!isolated) {
+      std::size_t lower = 0, extra = 0;
+      if (has_above)
+        for (std::uint32_t t : bucket(c, above))
+          for (int e = 0; e < 3; ++e) {
+            const std::uint32_t a = tris[t][e], b = tris[t][(e + 1) % 3];
+            if (lev[a] != L || lev[b] != L) continue;
+            if (c.out[a] == kNone) c.out[a] = b;
+            ++lower;
+          }
+      if (L > 0 && lower > 0)
+        for (std::uint32_t t : bucket(c, std::size_t{2} * L - 1))
+          for (int e = 0; e < 3; ++e) {
+            const std::uint32_t a = tris[t][e], b = tris[t][(e + 1) % 3];
+            extra += lev[a] == L && lev[b] == L && c.out[b] != a;
+          }
+      if (extra == 0) return true;
+    }
+  }
   auto& items = buf.items;
   items.clear();
   auto add_edge = [&](std::uint32_t a, std::uint32_t b) {
@@ -219,15 +271,23 @@ bool check_level(const Context& c, std::uint32_t L, Buffers& buf) {
     items.push_back(item_of(Segment, ids, 2, c.p2));
     return c.p2[a] != c.p2[b];
   };
-  // In-plane edges: upper edges of slab L-1, lower edges of slab L, flat edges.
-  for (std::size_t s : {std::size_t{2} * L - 1, std::size_t{2} * L + 1}) {
-    if (s == static_cast<std::size_t>(-1) || s + 1 >= c.tri_start.size()) continue;
-    for (std::uint32_t t : bucket(c, s))
+  // Marked ring edges go in once; others may come twice, which costs only
+  // time (improper() skips equal keys).
+  if (has_above)
+    for (std::uint32_t t : bucket(c, above))
       for (int e = 0; e < 3; ++e) {
         const std::uint32_t a = tris[t][e], b = tris[t][(e + 1) % 3];
-        if (lev[a] == L && lev[b] == L && !add_edge(a, b)) return false;
+        if (lev[a] != L || lev[b] != L) continue;
+        if (c.out[a] == kNone) c.out[a] = b;
+        if (!add_edge(a, b)) return false;
       }
-  }
+  if (L > 0)
+    for (std::uint32_t t : bucket(c, std::size_t{2} * L - 1))
+      for (int e = 0; e < 3; ++e) {
+        const std::uint32_t a = tris[t][e], b = tris[t][(e + 1) % 3];
+        if (lev[a] != L || lev[b] != L || c.out[b] == a) continue;
+        if (!add_edge(a, b)) return false;
+      }
   auto& flats = buf.flats;
   flats.clear();
   for (std::uint32_t t : bucket(c, std::size_t{2} * L)) {
@@ -246,10 +306,8 @@ bool check_level(const Context& c, std::uint32_t L, Buffers& buf) {
     if (all_points || !c.in_edge[v]) items.push_back(item_of(Point, &v, 1, c.p2));
   }
   const std::size_t budget = 256 * items.size() + 1000000;
-  return sweep(items, budget, [&](const Item& a, const Item& b) { return improper(a, b, c.p2); });
+  return sweep(items, buf, budget, [&](const Item& a, const Item& b) { return improper(a, b, c.p2); });
 }
-
-std::uint64_t span_key(std::uint32_t lower, std::uint32_t upper) { return (std::uint64_t{lower} << 32) | upper; }
 
 // Exact pairwise test between bands whose boxes are not apart.
 bool bands_apart_exactly(const Context& c, std::span<const std::uint32_t> slab, const std::vector<std::uint32_t>& band_of,
@@ -276,7 +334,7 @@ bool bands_apart_exactly(const Context& c, std::span<const std::uint32_t> slab, 
     return false;
   };
   const std::size_t budget = 16 * items.size() + 100000;
-  return sweep(items, budget, [&](const Item& a, const Item& b) {
+  return sweep(items, buf, budget, [&](const Item& a, const Item& b) {
     const std::uint32_t ba = band_of[a.i[0]], bb = band_of[b.i[0]];
     if (ba == bb || !paired(ba, bb)) return false;
     const Triangle& ta = tris[slab[a.i[0]]];
@@ -294,23 +352,8 @@ bool check_slab(const Context& c, std::uint32_t L, Buffers& buf) {
   const auto& lev = c.layers.level;
   const auto& tris = c.mesh.triangles;
   const auto& pos = c.mesh.positions;
-  // Per triangle: start span, end span, and whether it is on a lower edge.
-  struct Form {
-    std::uint32_t a, b, q;  // (P_i, P_i+1, Q_j) = (a, b, q) or (P_i, Q_j+1, Q_j) = (a, b, q)
-    bool lower;
-  };
-  std::vector<Form> form(nt);
-  std::size_t cap = 16;
-  while (cap < 2 * nt) cap *= 2;
-  auto& keys = buf.table_keys;
-  auto& vals = buf.table_vals;
-  keys.assign(cap, ~std::uint64_t{0});
-  vals.assign(cap, kNone);
-  auto slot = [&](std::uint64_t key) {
-    std::size_t h = static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> 20) & (cap - 1);
-    while (keys[h] != key && keys[h] != ~std::uint64_t{0}) h = (h + 1) & (cap - 1);
-    return h;
-  };
+  auto& form = buf.form;
+  form.resize(nt);
   for (std::uint32_t t = 0; t < nt; ++t) {
     const Triangle& tri = tris[slab[t]];
     int lower = 0;
@@ -323,20 +366,25 @@ bool check_slab(const Context& c, std::uint32_t L, Buffers& buf) {
       if (f.lower ? lev[tri[e]] != L : lev[tri[e]] == L) r = f.lower ? (e + 1) % 3 : e;
     f.a = tri[r], f.b = tri[(r + 1) % 3], f.q = tri[(r + 2) % 3];
     form[t] = f;
-    const std::uint64_t start = span_key(f.a, f.q);
-    const std::size_t h = slot(start);
-    if (keys[h] == start) return false;  // two triangles start at one span
-    keys[h] = start;
-    vals[h] = t;
+    // Start span (a, q): indexed by a for the first form, by q for the second.
+    std::uint32_t& start = f.lower ? c.start_a[f.a] : c.start_b[f.q];
+    if (start != kNone) return false;  // branching or non-manifold: not handled
+    start = t;
   }
   auto& next = buf.next;
   next.assign(nt, kNone);
   for (std::uint32_t t = 0; t < nt; ++t) {
     const Form& f = form[t];
-    const std::uint64_t end = f.lower ? span_key(f.b, f.q) : span_key(f.a, f.b);
-    const std::size_t h = slot(end);
-    if (keys[h] != end) return false;
-    next[t] = vals[h];
+    const std::uint32_t x = f.lower ? f.b : f.a, y = f.lower ? f.q : f.b;  // end span
+    std::uint32_t found = kNone;
+    const std::uint32_t sa = c.start_a[x], sb = c.start_b[y];
+    if (sa != kNone && form[sa].q == y) found = sa;
+    if (sb != kNone && form[sb].a == x) {
+      if (found != kNone) return false;
+      found = sb;
+    }
+    if (found == kNone) return false;
+    next[t] = found;
   }
   auto& visited = buf.visited;
   visited.assign(nt, 0);
@@ -356,7 +404,9 @@ bool check_slab(const Context& c, std::uint32_t L, Buffers& buf) {
     const std::uint32_t band = static_cast<std::uint32_t>(boxes.size());
     // First pass: rings in walk order.
     std::uint32_t t = t0;
-    std::vector<std::uint32_t> Pid, Qid;
+    auto& Pid = buf.Pid;
+    auto& Qid = buf.Qid;
+    Pid.clear(), Qid.clear();
     Pid.push_back(form[t0].a);
     Qid.push_back(form[t0].q);
     do {
@@ -437,7 +487,8 @@ bool proven_free_of_self_intersections(const Mesh& mesh, unsigned threads) {
     return false;
   const std::uint32_t nl = layers.levels;
   if (nl == 0) return false;
-  Context c{mesh, layers, {}, {}, {}, {}, {}, {}};
+  std::vector<std::uint32_t> out(pos.size(), kNone), start_a(pos.size(), kNone), start_b(pos.size(), kNone);
+  Context c{mesh, layers, {}, {}, {}, {}, {}, {}, out, start_a, start_b};
   const auto& lev = layers.level;
   c.p2.resize(pos.size());
   for (std::size_t v = 0; v < pos.size(); ++v)

@@ -32,6 +32,12 @@
 //    interiors would each contain the other, i.e. be the same triangle. So
 //    every feature or flat triangle meets another only in the hull of shared
 //    indices, which with 1. settles every pair except slab-L with slab-L.
+// 2'. A level without flat triangles or isolated vertices whose in-plane
+//    edges are all edges of the lower rings of slab L's bands (or, with no
+//    in-plane edge from slab L, of the upper rings of slab L-1's) needs no
+//    sweep: the certificate of 3. makes each ring simple (star-shaped), and
+//    rings of distinct bands are apart (boxes) or their triangles, hence
+//    their edges as faces of those simplices, meet only in shared indices.
 // 3. Per slab: a slab triangle has two span edges (one end on each level);
 //    written as (P_i, P_i+1, Q_j) or (P_i, Q_j+1, Q_j), as the certificate
 //    takes them, it starts at span P_i Q_j and ends at P_i+1 Q_j or P_i Q_j+1.
