@@ -31,6 +31,7 @@ std::size_t crossings(const Mesh& m) {
 // Returns whether it proved.
 bool sound(const Mesh& m, unsigned threads = 1) {
   const bool proven = proven_free_of_self_intersections(m, threads);
+  REQUIRE(proven == proven_free_of_self_intersections(m, threads == 1 ? 3 : 1));  // same for any thread count
   if (proven) {
     const std::size_t n = crossings(m);
     INFO(fmt::format("proven, but check_mesh finds {} pairs", n));
@@ -47,6 +48,7 @@ struct TubeSpec {
   bool caps = true;
   bool random_walk = false;
   TilingOptions tiling;
+  const Vec2* centre = nullptr;  // caps fan from here (rings star-shaped around it), else from point 0
 };
 
 TubeSpec spec(std::vector<std::vector<Vec2>> rings, bool caps = true) {
@@ -89,7 +91,14 @@ void add_tube(Mesh& mesh, const TubeSpec& spec, std::mt19937* rng = nullptr) {
     }
     for (const Triangle& t : local) mesh.add_triangle({global(t[0]), global(t[1]), global(t[2])}, {});
   }
-  if (spec.caps && !ids.empty()) {
+  if (spec.caps && spec.centre && !ids.empty()) {
+    const auto &lo = ids.front(), &hi = ids.back();
+    const Vec2 c = *spec.centre;
+    const std::uint32_t cl = mesh.add_vertex({c.x, c.y, spec.z0}, {});
+    const std::uint32_t ch = mesh.add_vertex({c.x, c.y, spec.z0 + spec.dz * static_cast<double>(ids.size() - 1)}, {});
+    for (std::size_t i = 0; i < lo.size(); ++i) mesh.add_triangle({cl, lo[(i + 1) % lo.size()], lo[i]}, {});
+    for (std::size_t i = 0; i < hi.size(); ++i) mesh.add_triangle({ch, hi[i], hi[(i + 1) % hi.size()]}, {});
+  } else if (spec.caps && !ids.empty()) {
     const auto &lo = ids.front(), &hi = ids.back();
     for (std::uint32_t i = 1; i + 1 < lo.size(); ++i) mesh.add_triangle({lo[0], lo[i + 1], lo[i]}, {});
     for (std::uint32_t i = 1; i + 1 < hi.size(); ++i) mesh.add_triangle({hi[0], hi[i], hi[i + 1]}, {});
@@ -109,12 +118,15 @@ std::vector<Vec2> circle(std::size_t n, double r, Vec2 c = {}, double phase = 0,
 
 // A random ring around c: sorted random angles, radii in [r/2, r], rounded
 // to multiples of `grid` when grid > 0 (so coincidences and exact zeros happen).
-std::vector<Vec2> random_ring(std::mt19937& rng, Vec2 c, double r, double grid, bool clockwise) {
-  std::uniform_int_distribution<int> count(3, 9);
+// With `even`, angles are jittered from evenly spaced (gaps below pi: c is inside).
+std::vector<Vec2> random_ring(std::mt19937& rng, Vec2 c, double r, double grid, bool clockwise, bool even = false) {
+  std::uniform_int_distribution<int> count(even ? 4 : 3, 9);
   std::uniform_real_distribution<double> unit(0, 1);
   const double pi = std::acos(-1.0);
   std::vector<double> angles(static_cast<std::size_t>(count(rng)));
-  for (auto& a : angles) a = 2 * pi * unit(rng);
+  for (std::size_t i = 0; i < angles.size(); ++i)
+    angles[i] = even ? 2 * pi * (static_cast<double>(i) + 0.8 * unit(rng)) / static_cast<double>(angles.size())
+                     : 2 * pi * unit(rng);
   std::sort(angles.begin(), angles.end());
   std::vector<Vec2> out;
   for (double a : angles) {
@@ -225,6 +237,38 @@ TEST_CASE("layered proof: soundness on random layered meshes", "[layered_check]"
   for (std::size_t iter = 0; iter < total; ++iter) {
     Mesh mesh;
     const int tubes = 1 + static_cast<int>(rng() % 3);
+    if (iter % 2) {
+      // Tame: tubes apart, similar star-shaped rings, sometimes a hole inside.
+      for (int t = 0; t < tubes; ++t) {
+        TubeSpec ts;
+        const Vec2 c{10.0 * t + unit(rng), unit(rng)};
+        const double r = 2 + 2 * unit(rng);
+        const std::size_t sections = 2 + rng() % 4;
+        const std::vector<Vec2> base = random_ring(rng, c, r, 0, false, true);
+        for (std::size_t s = 0; s < sections; ++s) {
+          const double k = 0.8 + 0.4 * unit(rng);  // scaled about c: star-shaped around it still
+          std::vector<Vec2> ring;
+          for (Vec2 p : base) ring.push_back({c.x + k * (p.x - c.x), c.y + k * (p.y - c.y)});
+          ts.rings.push_back(ring);
+        }
+        const bool hole = rng() % 3 == 0;
+        ts.caps = !hole;
+        ts.tiling.metric = static_cast<TilingMetric>(rng() % 3);
+        ts.centre = &c;
+        add_tube(mesh, ts);
+        if (hole) {
+          TubeSpec hs;
+          const std::vector<Vec2> hole_base = random_ring(rng, c, 0.4 * r, 0, true, true);
+          for (std::size_t s = 0; s < sections; ++s) hs.rings.push_back(hole_base);
+          hs.caps = false;
+          add_tube(mesh, hs);
+        }
+      }
+      INFO("tame iteration " << iter);
+      proven += sound(mesh, 1 + static_cast<unsigned>(iter % 4 / 2));
+      continue;
+    }
+
     const double grid = rng() % 2 ? 1.0 : 0.0;
     for (int t = 0; t < tubes; ++t) {
       TubeSpec spec;  // shadows the helper here
@@ -251,8 +295,8 @@ TEST_CASE("layered proof: soundness on random layered meshes", "[layered_check]"
     if (!p) crossing += crossings(mesh) > 0;
   }
   WARN(fmt::format("random layered meshes: {} of {} proven, {} of the rest crossing", proven, total, crossing));
-  CHECK(proven > total / 20);
-  CHECK(crossing > total / 10);
+  CHECK(proven > total / 3);
+  CHECK(crossing > total / 4);
 }
 
 TEST_CASE("layered proof: the wavy tube through sdlc", "[layered_check]") {
