@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <memory>
 #include <span>
 #include <unordered_map>
 #include <vector>
@@ -40,8 +41,7 @@ struct Layers {
   std::vector<std::uint32_t> level;  // per vertex, kNone when unused
 };
 
-// Levels along axis k, or false when some triangle does not lie in one level
-// or span two adjacent ones (or the levels are too many to be tiled rings).
+// Levels along axis k, or false when they are too many to be tiled rings.
 bool layer(const Mesh& mesh, const std::vector<std::uint8_t>& used, std::size_t used_count, int k, Layers& out) {
   const auto& pos = mesh.positions;
   std::unordered_map<std::uint64_t, std::uint32_t> ids;
@@ -72,10 +72,6 @@ bool layer(const Mesh& mesh, const std::vector<std::uint8_t>& used, std::size_t 
   for (std::uint32_t r = 0; r < order.size(); ++r) rank[order[r]] = r;
   for (auto& l : level)
     if (l != kNone) l = rank[l];
-  for (const Triangle& t : mesh.triangles) {
-    const std::uint32_t a = level[t[0]], b = level[t[1]], c = level[t[2]];
-    if (std::max({a, b, c}) - std::min({a, b, c}) > 1) return false;
-  }
   out.axis = k;
   out.levels = static_cast<std::uint32_t>(values.size());
   out.level = std::move(level);
@@ -219,12 +215,16 @@ struct Context {
   std::vector<std::uint32_t> vert_start;   // vertices by level
   std::vector<std::uint32_t> verts;
   std::vector<std::uint8_t> in_edge;       // vertex is an end of an in-plane edge
-  // Per vertex, kNone at first; written only by the task of the vertex's
-  // level (out) or of the slab above (start_a) or below it (start_b).
-  std::vector<std::uint32_t>& out;         // level: the ring edge a -> out[a] seen
-  std::vector<std::uint32_t>& start_a;     // slab: the (P_i, P_i+1, Q_j) triangle with P_i here
-  std::vector<std::uint32_t>& start_b;     // slab: the (P_i, Q_j+1, Q_j) triangle with Q_j here
+  // Per vertex; set to kNone and then written only by the task of the
+  // vertex's level (out) or of the slab above (start_a) or below it (start_b).
+  std::uint32_t* out;                      // level: the ring edge a -> out[a] seen
+  std::uint32_t* start_a;                  // slab: the (P_i, P_i+1, Q_j) triangle with P_i here
+  std::uint32_t* start_b;                  // slab: the (P_i, Q_j+1, Q_j) triangle with Q_j here
 };
+
+std::span<const std::uint32_t> level_verts(const Context& c, std::uint32_t L) {
+  return {c.verts.data() + c.vert_start[L], c.verts.data() + c.vert_start[L + 1]};
+}
 
 std::span<const std::uint32_t> bucket(const Context& c, std::size_t b) {
   return {c.tris.data() + c.tri_start[b], c.tris.data() + c.tri_start[b + 1]};
@@ -239,6 +239,7 @@ bool check_level(const Context& c, std::uint32_t L, Buffers& buf) {
   // above and b -> a in the one below: out[a] = b marks it.
   const std::size_t above = std::size_t{2} * L + 1;
   const bool has_above = above + 1 < c.tri_start.size();
+  for (std::uint32_t v : level_verts(c, L)) c.out[v] = kNone;
   if (bucket(c, std::size_t{2} * L).empty()) {
     // The usual level: no flat triangles, no isolated vertex, and every
     // in-plane edge on a ring of slab L's bands (or, with none, of slab
@@ -352,6 +353,8 @@ bool check_slab(const Context& c, std::uint32_t L, Buffers& buf) {
   const auto& lev = c.layers.level;
   const auto& tris = c.mesh.triangles;
   const auto& pos = c.mesh.positions;
+  for (std::uint32_t v : level_verts(c, L)) c.start_a[v] = kNone;
+  for (std::uint32_t v : level_verts(c, L + 1)) c.start_b[v] = kNone;
   auto& form = buf.form;
   form.resize(nt);
   for (std::uint32_t t = 0; t < nt; ++t) {
@@ -463,67 +466,121 @@ bool check_slab(const Context& c, std::uint32_t L, Buffers& buf) {
 
 }  // namespace
 
+// Runs f(chunk, begin, end) over kChunks slices of [0, n): a fixed split, so
+// per-chunk results combine the same way for any thread count.
+constexpr std::size_t kChunks = 16;
+template <typename F>
+void chunked(std::size_t n, unsigned threads, F&& f) {
+  parallel_for(kChunks, threads, [&](std::size_t ch) { f(ch, n * ch / kChunks, n * (ch + 1) / kChunks); });
+}
+
 bool proven_free_of_self_intersections(const Mesh& mesh, unsigned threads) {
   const auto& pos = mesh.positions;
   const auto& tris = mesh.triangles;
-  if (tris.empty() || pos.size() >= kNone || tris.size() >= kNone / 2) return false;
-  std::vector<std::uint8_t> used(pos.size(), 0);
-  for (const Triangle& t : tris) {
-    for (std::uint32_t v : t)
-      if (v >= pos.size()) return false;
-    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) return false;
-    used[t[0]] = used[t[1]] = used[t[2]] = 1;
-  }
+  const std::size_t nv = pos.size(), nt = tris.size();
+  if (nt == 0 || nv >= kNone || nt >= kNone / 2) return false;
+  std::vector<std::uint8_t> used(nv, 0);
+  std::atomic<bool> bad{false};
+  chunked(nt, threads, [&](std::size_t, std::size_t b, std::size_t e) {
+    for (std::size_t t = b; t < e; ++t) {
+      const Triangle& tri = tris[t];
+      if (tri[0] >= nv || tri[1] >= nv || tri[2] >= nv || tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2]) {
+        bad.store(true, std::memory_order_relaxed);
+        return;
+      }
+      for (std::uint32_t v : tri) std::atomic_ref<std::uint8_t>(used[v]).store(1, std::memory_order_relaxed);
+    }
+  });
+  if (bad.load()) return false;
   std::size_t used_count = 0;
-  for (std::size_t v = 0; v < pos.size(); ++v)
+  for (std::size_t v = 0; v < nv; ++v)
     if (used[v]) {
       ++used_count;
       const Vec3& p = pos[v];
       if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) return false;
     }
+  // Levels on the first axis where every triangle is flat or spans two
+  // adjacent levels; with it the triangles' buckets (2L: flat at L, 2L+1:
+  // slab L), counted per chunk, and which vertices have an in-plane edge.
   Layers layers;
-  if (!layer(mesh, used, used_count, 2, layers) && !layer(mesh, used, used_count, 0, layers) &&
-      !layer(mesh, used, used_count, 1, layers))
-    return false;
-  const std::uint32_t nl = layers.levels;
-  if (nl == 0) return false;
-  std::vector<std::uint32_t> out(pos.size(), kNone), start_a(pos.size(), kNone), start_b(pos.size(), kNone);
-  Context c{mesh, layers, {}, {}, {}, {}, {}, {}, out, start_a, start_b};
-  const auto& lev = layers.level;
-  c.p2.resize(pos.size());
-  for (std::size_t v = 0; v < pos.size(); ++v)
-    if (used[v]) c.p2[v] = plane_of(pos[v], layers.axis);
-  // Triangles into buckets (counting sort; order within a bucket is mesh order).
-  const std::size_t nb = std::size_t{2} * nl;
-  c.tri_start.assign(nb + 1, 0);
-  std::vector<std::uint32_t> key(tris.size());
-  c.in_edge.assign(pos.size(), 0);
-  for (std::size_t t = 0; t < tris.size(); ++t) {
-    const Triangle& tri = tris[t];
-    const std::uint32_t lo = std::min({lev[tri[0]], lev[tri[1]], lev[tri[2]]});
-    const std::uint32_t hi = std::max({lev[tri[0]], lev[tri[1]], lev[tri[2]]});
-    key[t] = 2 * lo + (hi != lo);
-    ++c.tri_start[key[t] + 1];
-    for (int e = 0; e < 3; ++e) {
-      const std::uint32_t a = tri[e], b = tri[(e + 1) % 3];
-      if (lev[a] == lev[b]) c.in_edge[a] = c.in_edge[b] = 1;
+  std::vector<std::uint32_t> key(nt);
+  std::vector<std::uint8_t> in_edge(nv);
+  std::vector<std::uint32_t> hist;
+  std::size_t nb = 0;
+  bool found = false;
+  for (int k : {2, 0, 1}) {
+    if (!layer(mesh, used, used_count, k, layers) || layers.levels == 0) continue;
+    const auto& lev = layers.level;
+    nb = std::size_t{2} * layers.levels;
+    hist.assign(kChunks * nb, 0);
+    std::fill(in_edge.begin(), in_edge.end(), 0);
+    bad.store(false);
+    chunked(nt, threads, [&](std::size_t ch, std::size_t b, std::size_t e) {
+      std::uint32_t* h = hist.data() + ch * nb;
+      for (std::size_t t = b; t < e; ++t) {
+        const Triangle& tri = tris[t];
+        const std::uint32_t l0 = lev[tri[0]], l1 = lev[tri[1]], l2 = lev[tri[2]];
+        const std::uint32_t lo = std::min({l0, l1, l2}), hi = std::max({l0, l1, l2});
+        if (hi - lo > 1) {
+          bad.store(true, std::memory_order_relaxed);
+          return;
+        }
+        key[t] = 2 * lo + (hi != lo);
+        ++h[key[t]];
+        for (int j = 0; j < 3; ++j) {
+          const std::uint32_t a = tri[j], c = tri[(j + 1) % 3];
+          if (lev[a] == lev[c]) {
+            std::atomic_ref<std::uint8_t>(in_edge[a]).store(1, std::memory_order_relaxed);
+            std::atomic_ref<std::uint8_t>(in_edge[c]).store(1, std::memory_order_relaxed);
+          }
+        }
+      }
+    });
+    if (!bad.load()) {
+      found = true;
+      break;
     }
   }
-  if (c.tri_start[nb] != 0) return false;  // a slab above the top level: impossible
-  for (std::size_t b = 0; b < nb; ++b) c.tri_start[b + 1] += c.tri_start[b];
-  c.tris.resize(tris.size());
+  if (!found) return false;
+  const std::uint32_t nl = layers.levels;
+  const auto& lev = layers.level;
+  std::unique_ptr<std::uint32_t[]> out(new std::uint32_t[nv]), start_a(new std::uint32_t[nv]),
+      start_b(new std::uint32_t[nv]);
+  Context c{mesh, layers, {}, {}, {}, {}, {}, {}, out.get(), start_a.get(), start_b.get()};
+  c.in_edge = std::move(in_edge);
+  c.p2.resize(nv);
+  chunked(nv, threads, [&](std::size_t, std::size_t b, std::size_t e) {
+    for (std::size_t v = b; v < e; ++v)
+      if (used[v]) c.p2[v] = plane_of(pos[v], layers.axis);
+  });
+  // Counting sort of the triangles into buckets, chunk by chunk (so mesh
+  // order within a bucket).
+  c.tri_start.assign(nb + 1, 0);
   {
-    std::vector<std::uint32_t> fill(c.tri_start.begin(), c.tri_start.end() - 1);
-    for (std::size_t t = 0; t < tris.size(); ++t) c.tris[fill[key[t]]++] = static_cast<std::uint32_t>(t);
+    std::uint32_t run = 0;
+    for (std::size_t b = 0; b < nb; ++b) {
+      c.tri_start[b] = run;
+      for (std::size_t ch = 0; ch < kChunks; ++ch) {
+        const std::uint32_t n = hist[ch * nb + b];
+        hist[ch * nb + b] = run;
+        run += n;
+      }
+    }
+    c.tri_start[nb] = run;
   }
+  c.tris.resize(nt);
+  chunked(nt, threads, [&](std::size_t ch, std::size_t b, std::size_t e) {
+    std::uint32_t* h = hist.data() + ch * nb;
+    for (std::size_t t = b; t < e; ++t) c.tris[h[key[t]]++] = static_cast<std::uint32_t>(t);
+  });
   c.vert_start.assign(nl + 1, 0);
-  for (std::size_t v = 0; v < pos.size(); ++v)
+  for (std::size_t v = 0; v < nv; ++v)
     if (used[v]) ++c.vert_start[lev[v] + 1];
   for (std::uint32_t l = 0; l < nl; ++l) c.vert_start[l + 1] += c.vert_start[l];
   c.verts.resize(used_count);
   {
     std::vector<std::uint32_t> fill(c.vert_start.begin(), c.vert_start.end() - 1);
-    for (std::size_t v = 0; v < pos.size(); ++v)
+    for (std::size_t v = 0; v < nv; ++v)
       if (used[v]) c.verts[fill[lev[v]]++] = static_cast<std::uint32_t>(v);
   }
   // Tasks: levels 0..nl-1, then slabs 0..nl-2, in chunks sharing buffers.
