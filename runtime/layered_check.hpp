@@ -43,8 +43,10 @@
 //    takes them, it starts at span P_i Q_j and ends at P_i+1 Q_j or P_i Q_j+1.
 //    In a consistently oriented manifold band a triangle's end span is the
 //    start span of its neighbour there. When no two triangles of a slab share
-//    a start span and "next = the one starting where this ends" is a
-//    permutation (checked), the slab falls into cycles: bands, each with its
+//    a start span (looked up per vertex: P_i for the first form, Q_j for the
+//    second, so a vertex where bands branch gives up) and "next = the one
+//    starting where this ends" is a permutation (checked), the slab falls
+//    into cycles: bands, each with its
 //    rings rebuilt in walk order, which band_certified_uncrossed must
 //    certify (it sees local ids; two ids on one position fail it, so its
 //    shared ids are the mesh's). Two bands of a slab lie in the convex hulls
@@ -67,9 +69,10 @@ namespace sdl {
 // True only when no two triangles of the mesh meet other than at the vertex
 // or along the edge whose indices they share, i.e. only when check_mesh would
 // count 0 self-intersecting pairs; false means "not proven". Unused vertices
-// are ignored. O(V + F) expected plus a sort per level and per slab of its
-// items, on `threads` threads (0 = all cores); the answer does not depend on
-// the thread count.
+// are ignored. O(V + F) plus, per level that is not just rings (caps,
+// canyon floors), a sort and box sweep of its items; on `threads` threads
+// (0 = all cores), the answer the same for any thread count. For the
+// 1.6e6-triangle tube of bench/mesh_driver: ~0.1 s CPU.
 bool proven_free_of_self_intersections(const Mesh& mesh, unsigned threads = 0);
 
 }  // namespace sdl
