@@ -173,12 +173,14 @@ struct Buffers {
   std::vector<std::array<std::uint32_t, 3>> flats;
   std::vector<Vec3> P, Q;
   std::vector<Triangle> local;
-  std::vector<std::uint32_t> next, band_of, order;
+  std::vector<std::uint32_t> next, band_of;
   std::vector<std::uint8_t> visited;
   std::vector<std::pair<double, std::uint32_t>> by_lu;
   std::vector<Item> sorted;
 };
 
+// The sweep over items sorted by lu: test(a, b) on every pair whose boxes
+// meet; false when a test says improper or the pairs exceed the budget.
 template <typename Test>
 bool sweep(std::vector<Item>& items, Buffers& buf, std::size_t budget, Test&& test) {
   auto& by_lu = buf.by_lu;
@@ -200,11 +202,6 @@ bool sweep(std::vector<Item>& items, Buffers& buf, std::size_t budget, Test&& te
   }
   return true;
 }
-
-// The sweep over items sorted by lu; false when a pair meets improperly or
-// the pairs exceed the budget. Sorts (lu, index) pairs, then the items.
-template <typename Test>
-bool sweep(std::vector<Item>& items, Buffers& buf, std::size_t budget, Test&& test);
 
 struct Context {
   const Mesh& mesh;

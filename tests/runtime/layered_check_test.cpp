@@ -343,3 +343,18 @@ TEST_CASE("layered proof: golden and example meshes", "[layered_check]") {
   WARN(fmt::format("golden/example meshes: {} of {} proven:{}", proven, compiled, which));
   CHECK(proven > 0);
 }
+
+TEST_CASE("layered proof: caps of stacked tubes meet on a shared plane", "[layered_check]") {
+  for (double dx : {0.5, 1.0, 5.0}) {
+    Mesh m;
+    TubeSpec lower = spec({circle(8, 1), circle(8, 1)});
+    TubeSpec upper = spec({circle(8, 1, {dx, 0}), circle(8, 1, {dx, 0})});
+    upper.z0 = 1;  // its bottom cap lies in the plane of the lower tube's top cap
+    add_tube(m, lower);
+    add_tube(m, upper);
+    INFO("dx " << dx);
+    const bool crossing = crossings(m) > 0;
+    CHECK(crossing == (dx < 2));
+    CHECK(sound(m) == !crossing);
+  }
+}
