@@ -233,10 +233,40 @@ TEST_CASE("layered proof: a vertex on another tube's edge, and coincident vertic
 TEST_CASE("layered proof: soundness on random layered meshes", "[layered_check]") {
   std::mt19937 rng(12345);
   std::uniform_real_distribution<double> unit(0, 1);
-  std::size_t proven = 0, crossing = 0, total = 4000;
+  std::size_t proven = 0, crossing = 0, wild_proven = 0, near_proven = 0, total = 4000;
   for (std::size_t iter = 0; iter < total; ++iter) {
     Mesh mesh;
     const int tubes = 1 + static_cast<int>(rng() % 3);
+    if (iter % 4 == 2) {
+      // Near: integer rectangles (some with edge midpoints) a unit apart,
+      // touching or overlapping, so exact zeros decide.
+      std::vector<Vec2> centres;
+      centres.reserve(4);  // pointers into it stay valid
+      for (int t = 0; t < tubes; ++t) {
+        TubeSpec ts;
+        const double x0 = static_cast<double>(rng() % 5), y0 = static_cast<double>(rng() % 3);
+        const double w = 1 + static_cast<double>(rng() % 3), h = 1 + static_cast<double>(rng() % 3);
+        const std::size_t sections = 2 + rng() % 2;
+        const bool mids = rng() % 2;
+        for (std::size_t s = 0; s < sections; ++s) {
+          const double dx = rng() % 4 == 0 ? 1 : 0;
+          std::vector<Vec2> ring{{x0 + dx, y0}, {x0 + dx + w, y0}, {x0 + dx + w, y0 + h}, {x0 + dx, y0 + h}};
+          if (mids) ring.insert(ring.begin() + 1, {x0 + dx + w / 2, y0});
+          ts.rings.push_back(ring);
+        }
+        ts.z0 = static_cast<double>(rng() % 2);
+        centres.push_back({x0 + w / 2, y0 + h / 2});
+        ts.caps = rng() % 2;
+        ts.tiling.metric = static_cast<TilingMetric>(rng() % 3);
+        ts.centre = &centres.back();
+        add_tube(mesh, ts);
+      }
+      INFO("near iteration " << iter);
+      const bool p = sound(mesh, 2);
+      proven += p;
+      near_proven += p;
+      continue;
+    }
     if (iter % 2) {
       // Tame: tubes apart, similar star-shaped rings, sometimes a hole inside.
       for (int t = 0; t < tubes; ++t) {
@@ -292,11 +322,16 @@ TEST_CASE("layered proof: soundness on random layered meshes", "[layered_check]"
     INFO("iteration " << iter);
     const bool p = sound(mesh, 1 + static_cast<unsigned>(iter % 2));
     proven += p;
+    wild_proven += p;
     if (!p) crossing += crossings(mesh) > 0;
   }
-  WARN(fmt::format("random layered meshes: {} of {} proven, {} of the rest crossing", proven, total, crossing));
+  WARN(fmt::format("random layered meshes: {} of {} proven ({} of the wild quarter, {} of the near quarter), {} "
+                   "of the wild ones not proven crossing",
+                   proven, total, wild_proven, near_proven, crossing));
   CHECK(proven > total / 3);
-  CHECK(crossing > total / 4);
+  CHECK(wild_proven > 0);  // the proof is tried near its edge too
+  CHECK(crossing > total / 8);
+  CHECK(near_proven > total / 100);
 }
 
 TEST_CASE("layered proof: the wavy tube through sdlc", "[layered_check]") {
