@@ -107,6 +107,13 @@ bool in_closed_triangle(Vec2 a, Vec2 b, Vec2 c, Vec2 p) {
   return x >= 0 && y >= 0 && z >= 0;
 }
 
+// The in-plane coordinates of the vertices, read on the fly.
+struct Plane {
+  const Vec3* pos = nullptr;
+  int axis = 2;
+  Vec2 operator[](std::size_t v) const { return plane_of(pos[v], axis); }
+};
+
 enum Kind : std::uint8_t { Point, Segment, Flat };
 struct Item {
   double lu, hu, lv, hv;
@@ -115,7 +122,7 @@ struct Item {
   std::uint32_t i[3];
 };
 
-Item item_of(Kind kind, const std::uint32_t* ids, int count, const std::vector<Vec2>& p2) {
+Item item_of(Kind kind, const std::uint32_t* ids, int count, const Plane& p2) {
   Item it{};
   it.kind = kind;
   it.lu = it.lv = INFINITY;
@@ -132,7 +139,7 @@ Item item_of(Kind kind, const std::uint32_t* ids, int count, const std::vector<V
 
 // The pair meets improperly in the level's arrangement (see the header; pairs
 // not needed by the argument, like segment-triangle, return false).
-bool improper(const Item& a0, const Item& b0, const std::vector<Vec2>& p2) {
+bool improper(const Item& a0, const Item& b0, const Plane& p2) {
   const Item& a = a0.kind <= b0.kind ? a0 : b0;
   const Item& b = a0.kind <= b0.kind ? b0 : a0;
   if (a.kind == Point) {
@@ -206,7 +213,7 @@ bool sweep(std::vector<Item>& items, Buffers& buf, std::size_t budget, Test&& te
 struct Context {
   const Mesh& mesh;
   const Layers& layers;
-  std::vector<Vec2> p2;                    // in-plane coordinates per vertex
+  Plane p2;                                // in-plane coordinates per vertex
   std::vector<std::uint32_t> tri_start;    // bucket 2L: flat at L, 2L+1: slab L
   std::vector<std::uint32_t> tris;
   std::vector<std::uint32_t> vert_start;   // vertices by level
@@ -545,11 +552,7 @@ bool proven_free_of_self_intersections(const Mesh& mesh, unsigned threads) {
       start_b(new std::uint32_t[nv]);
   Context c{mesh, layers, {}, {}, {}, {}, {}, {}, out.get(), start_a.get(), start_b.get()};
   c.in_edge = std::move(in_edge);
-  c.p2.resize(nv);
-  chunked(nv, threads, [&](std::size_t, std::size_t b, std::size_t e) {
-    for (std::size_t v = b; v < e; ++v)
-      if (used[v]) c.p2[v] = plane_of(pos[v], layers.axis);
-  });
+  c.p2 = {pos.data(), layers.axis};
   // Counting sort of the triangles into buckets, chunk by chunk (so mesh
   // order within a bucket).
   c.tri_start.assign(nb + 1, 0);
