@@ -42,18 +42,21 @@
 //    written as (P_i, P_i+1, Q_j) or (P_i, Q_j+1, Q_j), as the certificate
 //    takes them, it starts at span P_i Q_j and ends at P_i+1 Q_j or P_i Q_j+1.
 //    In a consistently oriented manifold band a triangle's end span is the
-//    start span of its neighbour there. When no two triangles of a slab share
-//    a start span (looked up per vertex: P_i for the first form, Q_j for the
-//    second, so a vertex where bands branch gives up) and "next = the one
-//    starting where this ends" is a permutation (checked), the slab falls
-//    into cycles: bands, each with its
-//    rings rebuilt in walk order, which band_certified_uncrossed must
-//    certify (it sees local ids; two ids on one position fail it, so its
-//    shared ids are the mesh's). Two bands of a slab lie in the convex hulls
-//    of their vertices: when their (u, v) boxes are strictly apart they are
-//    disjoint; otherwise (holes, branches) their triangles are tested pairwise
-//    with the checker's exact test over overlapping boxes, within a budget.
-// Any doubt, budget exceeded or unexpected input: false.
+//    start span of its neighbour there. Starts are looked up per vertex (P_i
+//    for the first form, Q_j for the second; a vertex where bands branch
+//    gives up), and "next = the one starting where this ends" must be a
+//    permutation (checked), so the slab falls into cycles, each triangle in
+//    one: bands. Each band's rings are rebuilt in walk order, with local-id
+//    triangles that are the mesh's own point for point, and
+//    band_certified_uncrossed must certify it (the rings lie exactly in the
+//    two level planes; it proves them simple, so distinct local ids are
+//    distinct vertices and its shared ids are the mesh's). Two bands of a
+//    slab lie in the convex hulls of their vertices: when their (u, v) boxes
+//    are strictly apart they are disjoint; otherwise (a hole inside a
+//    contour) their triangles are tested pairwise with the checker's exact
+//    test (detail::triangles_intersect_improperly) over overlapping boxes.
+// Any doubt, or a sweep over its budget (about 256 pairs per item plus 1e6
+// per level; a 2000-triangle fan of slivers exceeds it): false.
 //
 // Precondition for usefulness (not for soundness): clean topology, i.e.
 // watertight, edge- and vertex-manifold, consistently oriented, no
@@ -72,7 +75,7 @@ namespace sdl {
 // are ignored. O(V + F) plus, per level that is not just rings (caps,
 // canyon floors), a sort and box sweep of its items; on `threads` threads
 // (0 = all cores), the answer the same for any thread count. For the
-// 1.6e6-triangle tube of bench/mesh_driver: ~0.1 s CPU.
+// 1.6e6-triangle tube of bench/mesh_driver: 0.10 s CPU, 0.06 s wall on 2 cores.
 bool proven_free_of_self_intersections(const Mesh& mesh, unsigned threads = 0);
 
 }  // namespace sdl
