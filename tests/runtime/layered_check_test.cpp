@@ -393,3 +393,54 @@ TEST_CASE("layered proof: caps of stacked tubes meet on a shared plane", "[layer
     CHECK(sound(m) == !crossing);
   }
 }
+
+TEST_CASE("layered proof: mutated meshes and soups (sound, never crashes)", "[layered_check]") {
+  std::mt19937 rng(777);
+  std::uniform_real_distribution<double> unit(0, 1);
+  std::size_t proven = 0, total = 3000;
+  for (std::size_t iter = 0; iter < total; ++iter) {
+    Mesh mesh;
+    const Vec2 c0{0, 0}, c1{2.5, 0};
+    TubeSpec a = spec({circle(6, 1), circle(6, 1.2, {}, 0.2), circle(6, 1)});
+    a.centre = &c0;
+    add_tube(mesh, a);
+    if (rng() % 2) {
+      TubeSpec b = spec({circle(5, 1, c1), circle(5, 1, c1, 0.3)});
+      b.centre = &c1;
+      add_tube(mesh, b);
+    }
+    const std::uint32_t nv = static_cast<std::uint32_t>(mesh.positions.size());
+    const int mutations = 1 + static_cast<int>(rng() % 3);
+    for (int k = 0; k < mutations; ++k) {
+      auto& tris = mesh.triangles;
+      const std::size_t t = rng() % tris.size();
+      switch (rng() % 9) {
+        case 0: std::swap(tris[t][1], tris[t][2]); break;                     // flip one
+        case 1: mesh.add_triangle(tris[t], {}); break;                        // duplicate
+        case 2: tris.erase(tris.begin() + static_cast<long>(t)); break;       // hole
+        case 3: tris[t][rng() % 3] = static_cast<std::uint32_t>(rng() % nv); break;  // rewire
+        case 4: mesh.positions[rng() % nv] = mesh.positions[rng() % nv]; break;      // coincide
+        case 5: mesh.positions[rng() % nv].z += unit(rng) < 0.5 ? 0.5 : 1; break;    // off level
+        case 6: mesh.positions[rng() % nv].x += 0.3 * (unit(rng) - 0.5); break;      // in plane
+        case 7: mesh.add_triangle({static_cast<std::uint32_t>(rng() % nv), static_cast<std::uint32_t>(rng() % nv),
+                                   static_cast<std::uint32_t>(rng() % nv)},
+                                  {});
+          break;
+        default: break;  // unchanged
+      }
+      if (tris.empty()) mesh.add_triangle({0, 1, 2}, {});
+    }
+    if (iter % 50 == 0) mesh.positions[mesh.triangles[0][0]].y = NAN;  // never proven, never a crash
+    if (iter % 61 == 0) mesh.triangles.push_back({nv + 5, 0, 1});  // out of range
+    INFO("iteration " << iter);
+    const bool p = proven_free_of_self_intersections(mesh, 1 + static_cast<unsigned>(iter % 2));
+    if (iter % 50 == 0 || iter % 61 == 0) {
+      CHECK_FALSE(p);
+      continue;
+    }
+    proven += p;
+    if (p) REQUIRE(crossings(mesh) == 0);
+  }
+  WARN(fmt::format("mutated meshes: {} of {} proven", proven, total));
+  CHECK(proven > 0);
+}
