@@ -115,8 +115,11 @@ class Bvh {
     codes_ = {};
   }
 
-  // Calls f(i, j) once for every unordered pair of items whose boxes overlap,
-  // i < j; the pairs are split into `jobs.size()` searches, search s calling
+  // The item in each slot of the tree's order.
+  const std::vector<std::uint32_t>& ids() const { return ids_; }
+
+  // Calls f(si, sj) once for every unordered pair of slots whose boxes overlap;
+  // the pairs are split into `jobs.size()` searches, search s calling
   // its Job's f. Job must offer `void operator()(std::uint32_t, std::uint32_t)`.
   template <class Job>
   void for_each_overlapping_pair(std::vector<Job>& jobs, unsigned threads) const {
@@ -200,9 +203,7 @@ class Bvh {
 
   template <class F>
   void visit(std::uint32_t si, std::uint32_t sj, F& f) const {
-    if (!overlap(slot_boxes_[si], slot_boxes_[sj])) return;
-    const std::uint32_t i = ids_[si], j = ids_[sj];
-    f(std::min(i, j), std::max(i, j));
+    if (overlap(slot_boxes_[si], slot_boxes_[sj])) f(si, sj);
   }
 
   static float extent(const Box& b) {
@@ -626,17 +627,27 @@ MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
       items.push_back(static_cast<std::uint32_t>(t));
     }
     Bvh bvh(boxes, items);
+    // The triangles in the tree's order, with their planes: a pair's data is
+    // two nearby slots, not indices into the mesh.
+    const auto& ids = bvh.ids();
+    std::vector<detail::PreparedTriangle> prepared(ids.size());
+    for (std::size_t s = 0; s < ids.size(); ++s) {
+      const Triangle& tr = tris[ids[s]];
+      prepared[s] = detail::prepare({pos[tr[0]], pos[tr[1]], pos[tr[2]]}, tr);
+    }
     // Each search keeps its smallest pairs; together they hold the smallest overall.
     struct Search {
-      const Mesh* mesh;
+      const std::vector<detail::PreparedTriangle>* prepared;
+      const std::vector<std::uint32_t>* ids;
       std::size_t found = 0;
       std::vector<std::array<std::uint32_t, 2>> kept;
-      void operator()(std::uint32_t i, std::uint32_t j) {
-        const auto& p = mesh->positions;
-        const Triangle& a = mesh->triangles[i];
-        const Triangle& b = mesh->triangles[j];
-        if (!detail::triangles_intersect_improperly({p[a[0]], p[a[1]], p[a[2]]}, a, {p[b[0]], p[b[1]], p[b[2]]}, b))
-          return;
+      void operator()(std::uint32_t si, std::uint32_t sj) {
+        std::uint32_t i = (*ids)[si], j = (*ids)[sj];
+        if (i > j) {
+          std::swap(i, j);
+          std::swap(si, sj);
+        }
+        if (!detail::triangles_intersect_improperly((*prepared)[si], (*prepared)[sj])) return;
         ++found;
         kept.push_back({i, j});
         if (kept.size() >= 64 * kMaxPairsKept) {
@@ -645,7 +656,7 @@ MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
         }
       }
     };
-    std::vector<Search> searches(bvh.plan_searches(), Search{&mesh, 0, {}});
+    std::vector<Search> searches(bvh.plan_searches(), Search{&prepared, &ids, 0, {}});
     bvh.for_each_overlapping_pair(searches, options.threads);
     auto& kept = r.intersecting_pairs;
     for (auto& s : searches) {

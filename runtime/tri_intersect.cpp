@@ -245,4 +245,91 @@ bool triangles_intersect_improperly(const TrianglePoints& t, const Triangle& ti,
   return segment_meets_triangle(r, s, orr, os, t) || segment_meets_triangle(p, q, op, oq, u);
 }
 
+PreparedTriangle prepare(const TrianglePoints& t, const Triangle& ti) {
+  PreparedTriangle r;
+  r.p = t;
+  r.v = ti;
+  const Vec3 e = t[1] - t[0], f = t[2] - t[0];
+  const double xy = e.x * f.y, yx = e.y * f.x, yz = e.y * f.z, zy = e.z * f.y, zx = e.z * f.x, xz = e.x * f.z;
+  r.n = {yz - zy, zx - xz, xy - yx};
+  // The filter's analysis needs products without underflow: flushed or
+  // subnormal products (nonzero factors) leave the triangle to orient3d_fast.
+  bool ok = true;
+  auto check = [&](double a, double b, double p) {
+    if (a != 0 && b != 0 && !(std::fabs(p) > 1e-290)) ok = false;
+  };
+  check(e.x, f.y, xy), check(e.y, f.x, yx), check(e.y, f.z, yz);
+  check(e.z, f.y, zy), check(e.z, f.x, zx), check(e.x, f.z, xz);
+  const double sum = (std::fabs(yz) + std::fabs(zy)) + (std::fabs(zx) + std::fabs(xz)) + (std::fabs(xy) + std::fabs(yx));
+  r.bound = ok && std::isfinite(sum) && sum < 1e250 ? sum : std::numeric_limits<double>::quiet_NaN();
+  return r;
+}
+
+int side(const PreparedTriangle& t, Vec3 q) {
+  // det = n . (q - p0) is Shewchuk's orient3d expansion with p0 as the
+  // reference point; its permanent is at most bound * max|q - p0| (up to
+  // rounding, covered by 8 eps instead of his 7 eps + 60 eps^2). Same safe range
+  // as orient3d_fast; undecided cases go to it.
+  const Vec3 w = q - t.p[0];
+  const double det = t.n.x * w.x + t.n.y * w.y + t.n.z * w.z;
+  const double perm = t.bound * std::max({std::fabs(w.x), std::fabs(w.y), std::fabs(w.z)});
+  constexpr double eps = std::numeric_limits<double>::epsilon() / 2;
+  if (perm > 1e-250 && perm < 1e250) {  // false for NaN
+    const double bound = 8 * eps * perm;
+    if (det > bound) return -1;  // orient3d is positive below the plane, det above
+    if (-det > bound) return 1;
+  }
+  return orient3d_fast(t.p[0], t.p[1], t.p[2], q);
+}
+
+bool triangles_intersect_improperly(const PreparedTriangle& pt, const PreparedTriangle& pu) {
+  const TrianglePoints& t = pt.p;
+  const TrianglePoints& u = pu.p;
+  int shared = 0;
+  int ts[3], us[3];  // positions in t and u of the shared indices
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      if (pt.v[i] == pu.v[j]) {
+        ts[shared] = i;
+        us[shared] = j;
+        ++shared;
+      }
+  if (shared == 0) {
+    // triangles_meet, with the planes' sides from side().
+    int ou[3], ot[3];
+    for (int i = 0; i < 3; ++i) ou[i] = side(pt, u[i]);
+    if (same_strict_sign(ou)) return false;
+    if (ou[0] == 0 && ou[1] == 0 && ou[2] == 0) return coplanar_triangles_meet(t, u);
+    for (int i = 0; i < 3; ++i) ot[i] = side(pu, t[i]);
+    if (same_strict_sign(ot)) return false;
+    for (int i = 0; i < 3; ++i) {
+      int j = (i + 1) % 3;
+      if (segment_meets_triangle(u[i], u[j], ou[i], ou[j], t)) return true;
+      if (segment_meets_triangle(t[i], t[j], ot[i], ot[j], u)) return true;
+    }
+    return false;
+  }
+  if (shared == 3) return true;
+  if (shared == 2) {
+    // Only a flat fold overlaps: coplanar (one side() call, usually decided by
+    // the filter) and both apexes on one side of the edge.
+    Vec3 q = u[3 - us[0] - us[1]];
+    if (side(pt, q) != 0) return false;
+    Vec3 a = t[ts[0]], b = t[ts[1]], p = t[3 - ts[0] - ts[1]];
+    int axis = projection_axis(t);
+    Vec2 a2 = drop(a, axis), b2 = drop(b, axis);
+    return orient2d(a2, b2, drop(p, axis)) * orient2d(a2, b2, drop(q, axis)) > 0;
+  }
+  int i = ts[0], j = us[0];
+  Vec3 p = t[(i + 1) % 3], q = t[(i + 2) % 3];
+  Vec3 r = u[(j + 1) % 3], s = u[(j + 2) % 3];
+  int orr = side(pt, r), os = side(pt, s);
+  if (orr * os > 0) return false;
+  if (orr == 0 && os == 0)
+    return segment_meets_triangle(r, s, 0, 0, t) || segment_meets_triangle(p, q, 0, 0, u);
+  int op = side(pu, p), oq = side(pu, q);
+  if (op * oq > 0) return false;
+  return segment_meets_triangle(r, s, orr, os, t) || segment_meets_triangle(p, q, op, oq, u);
+}
+
 }  // namespace sdl::detail

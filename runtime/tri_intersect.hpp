@@ -32,4 +32,21 @@ bool triangles_meet(const TrianglePoints& t, const TrianglePoints& u);
 bool triangles_intersect_improperly(const TrianglePoints& t, const Triangle& ti,
                                     const TrianglePoints& u, const Triangle& ui);
 
+// A mesh triangle with its plane computed once, for the checker's many tests
+// against the same triangle: side() is then a dot product and an error bound.
+struct PreparedTriangle {
+  TrianglePoints p;
+  Vec3 n;             // (p1 - p0) x (p2 - p0), rounded
+  double bound = 0;   // Shewchuk's permanent bound per unit of |q - p0|; NaN: no filter
+  Triangle v{};
+};
+PreparedTriangle prepare(const TrianglePoints& t, const Triangle& ti);
+
+// The sign of orient3d(t.p[0], t.p[1], t.p[2], q), exactly. O(1).
+int side(const PreparedTriangle& t, Vec3 q);
+
+// The same answer as triangles_intersect_improperly on the same triangles,
+// faster: the common cases are one to three filtered side() calls. O(1).
+bool triangles_intersect_improperly(const PreparedTriangle& t, const PreparedTriangle& u);
+
 }  // namespace sdl::detail
