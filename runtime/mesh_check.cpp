@@ -10,6 +10,7 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
+#include <memory>
 #include <numeric>
 
 #include "runtime/parallel.hpp"
@@ -20,6 +21,25 @@ namespace {
 
 constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
 constexpr std::size_t kMaxPairsKept = 16;
+
+// A fixed-size array left uninitialised, so that the threads filling it also
+// take its page faults (std::vector would zero it on one thread first).
+template <class T>
+class Array {
+ public:
+  Array() = default;
+  explicit Array(std::size_t n) : p_(std::make_unique_for_overwrite<T[]>(n)), n_(n) {}
+  T& operator[](std::size_t i) { return p_[i]; }
+  const T& operator[](std::size_t i) const { return p_[i]; }
+  T* data() { return p_.get(); }
+  T* begin() { return p_.get(); }
+  T* end() { return p_.get() + n_; }
+  std::size_t size() const { return n_; }
+
+ private:
+  std::unique_ptr<T[]> p_;
+  std::size_t n_ = 0;
+};
 
 
 // Neumaier's compensated sum: volumes of large meshes cancel heavily.
@@ -48,20 +68,38 @@ bool overlap(const Box& a, const Box& b) {
   return true;
 }
 
+// The float nearest x towards -infinity / +infinity, for finite x (no libm call).
+float float_down(double x) {
+  float f = static_cast<float>(x);
+  if (!(f > x)) return f;
+  if (f == 0) return -std::numeric_limits<float>::denorm_min();
+  auto bits = std::bit_cast<std::uint32_t>(f);
+  return std::bit_cast<float>(bits >> 31 ? bits + 1 : bits - 1);
+}
+float float_up(double x) { return -float_down(-x); }
+
 Box box_of(const detail::TrianglePoints& t) {
   Box b;
   for (int k = 0; k < 3; ++k) {
     double v0 = k == 0 ? t[0].x : k == 1 ? t[0].y : t[0].z;
     double v1 = k == 0 ? t[1].x : k == 1 ? t[1].y : t[1].z;
     double v2 = k == 0 ? t[2].x : k == 1 ? t[2].y : t[2].z;
-    const double lo = std::min({v0, v1, v2}), hi = std::max({v0, v1, v2});
-    b.lo[k] = static_cast<float>(lo);
-    b.hi[k] = static_cast<float>(hi);
-    if (b.lo[k] > lo) b.lo[k] = std::nextafter(b.lo[k], -std::numeric_limits<float>::infinity());
-    if (b.hi[k] < hi) b.hi[k] = std::nextafter(b.hi[k], std::numeric_limits<float>::infinity());
+    b.lo[k] = float_down(std::min({v0, v1, v2}));
+    b.hi[k] = float_up(std::max({v0, v1, v2}));
   }
   return b;
 }
+
+// Calls f(chunk, begin, end) for a split of [0, n) into chunks on `threads`
+// threads. The split depends on n alone, so per-chunk results combined in
+// chunk order do not depend on the thread count; small n is one chunk, inline.
+template <class F>
+void for_chunks(std::size_t n, unsigned threads, F&& f) {
+  const std::size_t chunks = std::clamp<std::size_t>(n / 16384, 1, 64);
+  parallel_for(chunks, threads, [&](std::size_t c) { f(c, n * c / chunks, n * (c + 1) / chunks); });
+}
+
+std::size_t chunk_count(std::size_t n) { return std::clamp<std::size_t>(n / 16384, 1, 64); }
 
 // A binary tree of boxes over the Morton order of their centres (a sort and
 // a linear build, not a median split per node). The pair search is split into
@@ -77,46 +115,66 @@ class Bvh {
   };
 
   // boxes[i] is the box of item items[i].
-  Bvh(const std::vector<Box>& boxes, const std::vector<std::uint32_t>& items) {
-    if (items.empty()) return;
+  Bvh(const Array<Box>& boxes, const Array<std::uint32_t>& items, unsigned threads) {
+    if (items.size() == 0) return;
+    const std::size_t n = items.size();
     // Items in Morton order of their box centres (cubic cells, so the curve
-    // splits the longest extent first); a stable radix sort, so ties keep
-    // triangle order.
+    // splits the longest extent first); a stable sort, so ties keep item order.
+    std::vector<std::array<double, 6>> range(chunk_count(n));
+    for_chunks(n, threads, [&](std::size_t c, std::size_t begin, std::size_t end) {
+      auto& r = range[c];
+      for (int k = 0; k < 3; ++k) r[k] = r[k + 3] = centre(boxes[begin], k);
+      for (std::size_t i = begin; i < end; ++i)
+        for (int k = 0; k < 3; ++k) {
+          r[k] = std::min(r[k], centre(boxes[i], k));
+          r[k + 3] = std::max(r[k + 3], centre(boxes[i], k));
+        }
+    });
     double lo[3], hi[3];
-    for (int k = 0; k < 3; ++k) lo[k] = hi[k] = centre(boxes[0], k);
-    for (const Box& b : boxes)
-      for (int k = 0; k < 3; ++k) {
-        lo[k] = std::min(lo[k], centre(b, k));
-        hi[k] = std::max(hi[k], centre(b, k));
-      }
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = range[0][k], hi[k] = range[0][k + 3];
+      for (const auto& r : range) lo[k] = std::min(lo[k], r[k]), hi[k] = std::max(hi[k], r[k + 3]);
+    }
     const double size = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
     const double scale = size > 0 ? 2097151.0 / size : 0;  // 21 bits per axis
-    std::vector<Keyed> keyed(items.size()), spare(items.size());
-    for (std::size_t i = 0; i < items.size(); ++i) {
+    Array<Keyed> keyed(n), spare(n);
+    std::vector<std::uint64_t> varying(chunk_count(n), 0);
+    auto morton = [&](std::size_t i) {
       std::uint64_t code = 0;
       for (int k = 0; k < 3; ++k) {
         const double q = (centre(boxes[i], k) - lo[k]) * scale;  // NaN when infinities meet
         code |= spread_bits(q >= 0 ? static_cast<std::uint64_t>(std::min(q, 2097151.0)) : 0) << k;
       }
-      keyed[i] = {code, static_cast<std::uint32_t>(i)};
-    }
-    radix_sort(keyed, spare);
-    codes_.resize(keyed.size());
-    ids_.resize(keyed.size());
-    slot_boxes_.resize(keyed.size());
-    for (std::size_t i = 0; i < keyed.size(); ++i) {
-      codes_[i] = keyed[i].code;
-      ids_[i] = items[keyed[i].id];
-      slot_boxes_[i] = boxes[keyed[i].id];
-    }
-    nodes_.reserve(2 * items.size() / kLeafSize + 2);
+      return code;
+    };
+    const std::uint64_t code0 = morton(0);
+    for_chunks(n, threads, [&](std::size_t c, std::size_t begin, std::size_t end) {
+      for (std::size_t i = begin; i < end; ++i) {
+        keyed[i] = {morton(i), static_cast<std::uint32_t>(i)};
+        varying[c] |= keyed[i].code ^ code0;
+      }
+    });
+    std::uint64_t vary = 0;
+    for (auto v : varying) vary |= v;
+    sort_codes(keyed, spare, vary, threads);
+    codes_ = Array<std::uint64_t>(n);
+    ids_ = Array<std::uint32_t>(n);
+    slot_boxes_ = Array<Box>(n);
+    for_chunks(n, threads, [&](std::size_t, std::size_t begin, std::size_t end) {
+      for (std::size_t i = begin; i < end; ++i) {
+        codes_[i] = keyed[i].code;
+        ids_[i] = items[keyed[i].id];
+        slot_boxes_[i] = boxes[keyed[i].id];
+      }
+    });
+    nodes_.reserve(2 * n / kLeafSize + 2);
     nodes_.emplace_back();
-    build(0, 0, static_cast<std::uint32_t>(items.size()));
+    build(0, 0, static_cast<std::uint32_t>(n));
     codes_ = {};
   }
 
   // The item in each slot of the tree's order.
-  const std::vector<std::uint32_t>& ids() const { return ids_; }
+  const Array<std::uint32_t>& ids() const { return ids_; }
 
   // Calls f(si, sj) once for every unordered pair of slots whose boxes overlap;
   // the pairs are split into `jobs.size()` searches, search s calling
@@ -228,16 +286,62 @@ class Bvh {
     std::uint32_t id;  // index into the items
   };
 
-  // LSD, 8 bits a pass over the 63 bits; passes where every digit agrees are skipped.
-  static void radix_sort(std::vector<Keyed>& v, std::vector<Keyed>& spare) {
-    for (int shift = 0; shift < 64; shift += 8) {
-      std::size_t count[257] = {};
-      for (const Keyed& x : v) ++count[((x.code >> shift) & 0xff) + 1];
-      if (std::find(count + 1, count + 257, v.size()) != count + 257) continue;
-      for (int d = 0; d < 256; ++d) count[d + 1] += count[d];
-      for (const Keyed& x : v) spare[count[(x.code >> shift) & 0xff]++] = x;
-      v.swap(spare);
+  // Stable by code. The top 11 of the varying bits scatter the items into
+  // buckets (in parallel, stable), then each bucket gets an LSD radix sort on
+  // the bits below, 8 a pass, skipping passes where every digit agrees.
+  static void sort_codes(Array<Keyed>& v, Array<Keyed>& spare, std::uint64_t vary, unsigned threads) {
+    if (vary == 0) return;
+    const int top = 63 - std::countl_zero(vary);
+    const int shift = std::max(0, top - 10);
+    const std::size_t n = v.size(), chunks = chunk_count(n);
+    constexpr std::size_t kBuckets = 2048;
+    std::vector<std::uint32_t> count(chunks * kBuckets, 0);
+    auto bucket = [&](const Keyed& x) { return static_cast<std::size_t>((x.code >> shift) & (kBuckets - 1)); };
+    for_chunks(n, threads, [&](std::size_t c, std::size_t begin, std::size_t end) {
+      std::uint32_t* cnt = &count[c * kBuckets];
+      for (std::size_t i = begin; i < end; ++i) ++cnt[bucket(v[i])];
+    });
+    // Offsets: bucket-major, chunk order within a bucket (stable).
+    std::vector<std::uint32_t> bucket_start(kBuckets + 1, 0);
+    std::uint32_t sum = 0;
+    for (std::size_t d = 0; d < kBuckets; ++d) {
+      bucket_start[d] = sum;
+      for (std::size_t c = 0; c < chunks; ++c) {
+        const std::uint32_t k = count[c * kBuckets + d];
+        count[c * kBuckets + d] = sum;
+        sum += k;
+      }
     }
+    bucket_start[kBuckets] = sum;
+    for_chunks(n, threads, [&](std::size_t c, std::size_t begin, std::size_t end) {
+      std::uint32_t* next = &count[c * kBuckets];
+      for (std::size_t i = begin; i < end; ++i) spare[next[bucket(v[i])]++] = v[i];
+    });
+    std::swap(v, spare);
+    if (shift == 0) return;
+    parallel_for(kBuckets, n < 16384 ? 1 : threads, [&](std::size_t d) {
+      Keyed* a = v.data() + bucket_start[d];
+      Keyed* b = spare.data() + bucket_start[d];
+      const std::size_t m = bucket_start[d + 1] - bucket_start[d];
+      if (m < 2) return;
+      if (m <= 32) {  // insertion sort: stable
+        for (std::size_t i = 1; i < m; ++i)
+          for (std::size_t j = i; j > 0 && a[j - 1].code > a[j].code; --j) std::swap(a[j - 1], a[j]);
+        return;
+      }
+      bool in_a = true;
+      for (int s = 0; s < shift; s += 8) {
+        const std::uint64_t mask = (std::uint64_t{1} << std::min(8, shift - s)) - 1;
+        std::uint32_t cnt[257] = {};
+        for (std::size_t i = 0; i < m; ++i) ++cnt[((a[i].code >> s) & mask) + 1];
+        if (std::find(cnt + 1, cnt + 257, m) != cnt + 257) continue;
+        for (int k = 0; k < 256; ++k) cnt[k + 1] += cnt[k];
+        for (std::size_t i = 0; i < m; ++i) b[cnt[(a[i].code >> s) & mask]++] = a[i];
+        std::swap(a, b);
+        in_a = !in_a;
+      }
+      if (!in_a) std::copy(a, a + m, b);  // a is the spare's range: copy back into v
+    });
   }
 
   // Splits [lo, hi) where the highest bit in which its codes differ turns on
@@ -288,9 +392,9 @@ class Bvh {
   }
 
   std::vector<Node> nodes_;
-  std::vector<std::uint64_t> codes_;  // while building
-  std::vector<std::uint32_t> ids_;  // item in each slot
-  std::vector<Box> slot_boxes_;     // its box
+  Array<std::uint64_t> codes_;  // while building
+  Array<std::uint32_t> ids_;    // item in each slot
+  Array<Box> slot_boxes_;       // its box
   std::vector<std::pair<std::uint32_t, std::uint32_t>> starts_;
 };
 
@@ -573,35 +677,58 @@ MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
     tube_area.resize(r.tubes.size());
     tube_det.resize(r.tubes.size());
   }
+  // Per triangle in parallel; then each family of sums in triangle order, as
+  // the compensated sums depend on the order.
+  enum : std::uint8_t { kSkip, kSummed, kTestable };  // kTestable is summed too
+  std::vector<std::uint8_t> role(nt, kSkip);
+  Array<double> tri_area(nt), tri_det(nt);
+  const std::size_t chunks = chunk_count(nt);
+  std::vector<std::size_t> chunk_degenerate(chunks, 0), chunk_testable(chunks, 0);
+  std::vector<std::uint32_t> chunk_first_degenerate(chunks, kNone);
+  for_chunks(nt, options.threads, [&](std::size_t c, std::size_t begin, std::size_t end) {
+    for (std::size_t t = begin; t < end; ++t) {
+      if (kind[t] == TriKind::Invalid) continue;
+      if (kind[t] == TriKind::Repeated) {
+        if (chunk_degenerate[c]++ == 0) chunk_first_degenerate[c] = static_cast<std::uint32_t>(t);
+        continue;
+      }
+      detail::TrianglePoints p{pos[tris[t][0]], pos[tris[t][1]], pos[tris[t][2]]};
+      if (!finite(p[0]) || !finite(p[1]) || !finite(p[2])) continue;
+      if (detail::is_collinear(p)) {
+        if (chunk_degenerate[c]++ == 0) chunk_first_degenerate[c] = static_cast<std::uint32_t>(t);
+        role[t] = kSummed;
+      } else {
+        role[t] = kTestable;
+        ++chunk_testable[c];
+      }
+      tri_area[t] = 0.5 * norm(cross(p[1] - p[0], p[2] - p[0]));
+      tri_det[t] = dot(p[0] - ref, cross(p[1] - ref, p[2] - ref));
+    }
+  });
+  for (std::size_t c = 0; c < chunks; ++c)
+    if (chunk_degenerate[c] > 0) {
+      if (r.degenerate_triangles == 0) first_degenerate = chunk_first_degenerate[c];
+      r.degenerate_triangles += chunk_degenerate[c];
+    }
   Sum total_area, total_det;
-  std::vector<std::uint8_t> testable(nt, 0);
-  for (std::size_t t = 0; t < nt; ++t) {
-    if (kind[t] == TriKind::Invalid) continue;
-    if (kind[t] == TriKind::Repeated) {
-      if (r.degenerate_triangles++ == 0) first_degenerate = static_cast<std::uint32_t>(t);
-      continue;
+  parallel_for(3, nt < 16384 ? 1 : options.threads, [&](std::size_t family) {
+    for (std::size_t t = 0; t < nt; ++t) {
+      if (role[t] == kSkip) continue;
+      if (family == 0) {
+        total_area.add(tri_area[t]);
+        total_det.add(tri_det[t]);
+      } else if (family == 1) {
+        work[comp[t]].area.add(tri_area[t]);
+        work[comp[t]].det.add(tri_det[t]);
+      } else if (with_tubes) {
+        std::size_t tube = t < mesh.triangle_origins.size() ? mesh.triangle_origins[t].tube : 0;
+        if (tube >= mesh.tube_names.size()) tube = mesh.tube_names.size();
+        ++r.tubes[tube].triangles;
+        tube_area[tube].add(tri_area[t]);
+        tube_det[tube].add(tri_det[t]);
+      }
     }
-    detail::TrianglePoints p{pos[tris[t][0]], pos[tris[t][1]], pos[tris[t][2]]};
-    if (!finite(p[0]) || !finite(p[1]) || !finite(p[2])) continue;
-    if (detail::is_collinear(p)) {
-      if (r.degenerate_triangles++ == 0) first_degenerate = static_cast<std::uint32_t>(t);
-    } else {
-      testable[t] = 1;
-    }
-    double area = 0.5 * norm(cross(p[1] - p[0], p[2] - p[0]));
-    double det = dot(p[0] - ref, cross(p[1] - ref, p[2] - ref));
-    total_area.add(area);
-    total_det.add(det);
-    work[comp[t]].area.add(area);
-    work[comp[t]].det.add(det);
-    if (with_tubes) {
-      std::size_t tube = t < mesh.triangle_origins.size() ? mesh.triangle_origins[t].tube : 0;
-      if (tube >= mesh.tube_names.size()) tube = mesh.tube_names.size();
-      ++r.tubes[tube].triangles;
-      tube_area[tube].add(area);
-      tube_det[tube].add(det);
-    }
-  }
+  });
   r.area = total_area.value();
   r.volume = total_det.value() / 6;
   for (std::size_t c = 0; c < work.size(); ++c) {
@@ -619,26 +746,34 @@ MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
   // Self-intersections.
   if (options.check_self_intersections) {
     r.self_intersections_checked = true;
-    std::vector<Box> boxes;
-    std::vector<std::uint32_t> items;
-    for (std::size_t t = 0; t < nt; ++t) {
-      if (!testable[t]) continue;
-      boxes.push_back(box_of({pos[tris[t][0]], pos[tris[t][1]], pos[tris[t][2]]}));
-      items.push_back(static_cast<std::uint32_t>(t));
-    }
-    Bvh bvh(boxes, items);
+    std::vector<std::size_t> chunk_offset(chunks + 1, 0);
+    for (std::size_t c = 0; c < chunks; ++c) chunk_offset[c + 1] = chunk_offset[c] + chunk_testable[c];
+    Array<Box> boxes(chunk_offset[chunks]);
+    Array<std::uint32_t> items(chunk_offset[chunks]);
+    for_chunks(nt, options.threads, [&](std::size_t c, std::size_t begin, std::size_t end) {
+      std::size_t i = chunk_offset[c];
+      for (std::size_t t = begin; t < end; ++t) {
+        if (role[t] != kTestable) continue;
+        boxes[i] = box_of({pos[tris[t][0]], pos[tris[t][1]], pos[tris[t][2]]});
+        items[i++] = static_cast<std::uint32_t>(t);
+      }
+    });
+    Bvh bvh(boxes, items, options.threads);
+    boxes = {};
     // The triangles in the tree's order, with their planes: a pair's data is
     // two nearby slots, not indices into the mesh.
     const auto& ids = bvh.ids();
-    std::vector<detail::PreparedTriangle> prepared(ids.size());
-    for (std::size_t s = 0; s < ids.size(); ++s) {
-      const Triangle& tr = tris[ids[s]];
-      prepared[s] = detail::prepare({pos[tr[0]], pos[tr[1]], pos[tr[2]]}, tr);
-    }
+    Array<detail::PreparedTriangle> prepared(ids.size());
+    for_chunks(ids.size(), options.threads, [&](std::size_t, std::size_t begin, std::size_t end) {
+      for (std::size_t s = begin; s < end; ++s) {
+        const Triangle& tr = tris[ids[s]];
+        prepared[s] = detail::prepare({pos[tr[0]], pos[tr[1]], pos[tr[2]]}, tr);
+      }
+    });
     // Each search keeps its smallest pairs; together they hold the smallest overall.
     struct Search {
-      const std::vector<detail::PreparedTriangle>* prepared;
-      const std::vector<std::uint32_t>* ids;
+      const Array<detail::PreparedTriangle>* prepared;
+      const Array<std::uint32_t>* ids;
       std::size_t found = 0;
       std::vector<std::array<std::uint32_t, 2>> kept;
       void operator()(std::uint32_t si, std::uint32_t sj) {

@@ -34,11 +34,12 @@ bool triangles_intersect_improperly(const TrianglePoints& t, const Triangle& ti,
 
 // A mesh triangle with its plane computed once, for the checker's many tests
 // against the same triangle: side() is then a dot product and an error bound.
+// No default member values: arrays of them are filled in parallel.
 struct PreparedTriangle {
   TrianglePoints p;
   Vec3 n;             // (p1 - p0) x (p2 - p0), rounded
-  double bound = 0;   // Shewchuk's permanent bound per unit of |q - p0|; NaN: no filter
-  Triangle v{};
+  double bound;       // Shewchuk's permanent bound per unit of |q - p0|; NaN: no filter
+  Triangle v;
 };
 PreparedTriangle prepare(const TrianglePoints& t, const Triangle& ti);
 

@@ -485,3 +485,48 @@ TEST_CASE("self-intersection check on a large torus", "[mesh_check][.bench]") {
                      std::chrono::duration<double>(t1 - t0).count()));
   }
 }
+
+TEST_CASE("prepared triangle tests agree with the general ones", "[mesh_check]") {
+  // Random triangle pairs on a small lattice of a random plane or of space,
+  // sharing none, one, two or three vertex indices: exact coplanarity, touching,
+  // folds and duplicated positions are common. side() must be orient3d's sign
+  // and the prepared intersection test the general one's answer.
+  std::mt19937_64 rng(4242);
+  std::uniform_int_distribution<int> small(-3, 3);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  std::uniform_int_distribution<int> expo(-40, 40);
+  long hits = 0, coplanar = 0;
+  for (int iter = 0; iter < 40000; ++iter) {
+    const double scale = std::ldexp(1.0, expo(rng));
+    Vec3 o{unit(rng), unit(rng), unit(rng)};
+    Vec3 u{unit(rng), unit(rng), unit(rng)}, v{unit(rng), unit(rng), unit(rng)}, w{unit(rng), unit(rng), unit(rng)};
+    if (iter % 3 == 0) u = {1, 0.5, 0}, v = {0, 0.25, 1}, w = {0.5, 0, 0.125};  // dyadic: exact lattice
+    const bool flat = iter % 2 == 0;  // all six points on one lattice plane
+    std::vector<Vec3> pts;
+    for (int i = 0; i < 6; ++i) {
+      double k = flat ? 0 : small(rng);
+      pts.push_back(scale * (o + static_cast<double>(small(rng)) * u + static_cast<double>(small(rng)) * v + k * w));
+    }
+    // Indices 0..5; u's shares the first `shared` of t's, in a random order.
+    const int shared = iter % 4;
+    Triangle ti{0, 1, 2}, ui{3, 4, 5};
+    for (int i = 0; i < shared; ++i) ui[i] = ti[i];
+    std::shuffle(ui.begin(), ui.end(), rng);
+    if (iter % 5 == 0) pts[5] = pts[0];  // same position, different index
+    detail::TrianglePoints t{pts[ti[0]], pts[ti[1]], pts[ti[2]]}, s{pts[ui[0]], pts[ui[1]], pts[ui[2]]};
+    if (detail::is_collinear(t) || detail::is_collinear(s)) continue;
+    const auto pt = detail::prepare(t, ti), ps = detail::prepare(s, ui);
+    for (const Vec3& q : s) {
+      const int want = orient3d(t[0], t[1], t[2], q);
+      coplanar += want == 0;
+      REQUIRE(detail::side(pt, q) == want);
+    }
+    const bool want = detail::triangles_intersect_improperly(t, ti, s, ui);
+    hits += want;
+    INFO("iteration " << iter);
+    REQUIRE(detail::triangles_intersect_improperly(pt, ps) == want);
+    REQUIRE(detail::triangles_intersect_improperly(ps, pt) == want);
+  }
+  CHECK(hits > 1000);
+  CHECK(coplanar > 10000);
+}
