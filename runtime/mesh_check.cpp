@@ -475,15 +475,17 @@ MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
         uses[fill[std::min(a, b)]++] = {key, static_cast<std::uint32_t>(t), k, a < b};
       }
     }
-    for (std::size_t v = 0; v < nv; ++v) {
-      auto first = uses.begin() + start[v], last = uses.begin() + start[v + 1];
-      if (last - first < 2) continue;
-      if (last - first > 32)
-        std::stable_sort(first, last, [](const EdgeUse& x, const EdgeUse& y) { return x.key < y.key; });
-      else
-        for (auto i = first + 1; i < last; ++i)  // insertion sort: stable
-          for (auto j = i; j > first && (j - 1)->key > j->key; --j) std::iter_swap(j - 1, j);
-    }
+    for_chunks(nv, options.threads, [&](std::size_t, std::size_t begin, std::size_t end) {
+      for (std::size_t v = begin; v < end; ++v) {
+        auto first = uses.begin() + start[v], last = uses.begin() + start[v + 1];
+        if (last - first < 2) continue;
+        if (last - first > 32)
+          std::stable_sort(first, last, [](const EdgeUse& x, const EdgeUse& y) { return x.key < y.key; });
+        else
+          for (auto i = first + 1; i < last; ++i)  // insertion sort: stable
+            for (auto j = i; j > first && (j - 1)->key > j->key; --j) std::iter_swap(j - 1, j);
+      }
+    });
   }
 
   UnionFind tri_sets(nt);
@@ -587,52 +589,80 @@ MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
       if (kind[t] == TriKind::Proper)
         for (auto v : tris[t]) incident[fill[v]++] = static_cast<std::uint32_t>(t);
 
-    std::vector<std::uint32_t> link, parent, comps;
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> fans;  // (component, fan root)
-    auto local = [&](std::uint32_t w) {
-      return static_cast<std::uint32_t>(std::lower_bound(link.begin(), link.end(), w) - link.begin());
-    };
-    auto root = [&](std::uint32_t x) {
-      while (parent[x] != x) x = parent[x] = parent[parent[x]];
-      return x;
+    // The link's pieces around v, on the caller's scratch vectors.
+    struct Link {
+      std::vector<std::uint32_t> link, parent;
+      std::uint32_t local(std::uint32_t w) const {
+        return static_cast<std::uint32_t>(std::lower_bound(link.begin(), link.end(), w) - link.begin());
+      }
+      std::uint32_t root(std::uint32_t x) {
+        while (parent[x] != x) x = parent[x] = parent[parent[x]];
+        return x;
+      }
     };
     auto far_corners = [&](std::uint32_t t, std::size_t v) {
       const Triangle& tr = tris[t];
       int c = tr[0] == v ? 0 : tr[1] == v ? 1 : 2;
       return std::pair{tr[(c + 1) % 3], tr[(c + 2) % 3]};
     };
-    for (std::size_t v = 0; v < nv; ++v) {
-      if (start[v] == start[v + 1]) continue;
-      link.clear();
-      comps.clear();
-      fans.clear();
+    auto pieces_of = [&](std::size_t v, Link& l) {
+      l.link.clear();
       for (std::uint32_t i = start[v]; i < start[v + 1]; ++i) {
         auto [a, b] = far_corners(incident[i], v);
-        link.push_back(a);
-        link.push_back(b);
-        comps.push_back(comp[incident[i]]);
+        l.link.push_back(a);
+        l.link.push_back(b);
       }
-      std::sort(link.begin(), link.end());
-      link.erase(std::unique(link.begin(), link.end()), link.end());
-      parent.resize(link.size());
-      std::iota(parent.begin(), parent.end(), 0u);
-      std::size_t pieces = link.size();
+      std::sort(l.link.begin(), l.link.end());
+      l.link.erase(std::unique(l.link.begin(), l.link.end()), l.link.end());
+      l.parent.resize(l.link.size());
+      std::iota(l.parent.begin(), l.parent.end(), 0u);
+      std::size_t pieces = l.link.size();
       for (std::uint32_t i = start[v]; i < start[v + 1]; ++i) {
         auto [a, b] = far_corners(incident[i], v);
-        std::uint32_t ra = root(local(a)), rb = root(local(b));
+        std::uint32_t ra = l.root(l.local(a)), rb = l.root(l.local(b));
         if (ra != rb) {
-          parent[ra] = rb;
+          l.parent[ra] = rb;
           --pieces;
         }
       }
-      std::sort(comps.begin(), comps.end());
-      comps.erase(std::unique(comps.begin(), comps.end()), comps.end());
-      for (auto c : comps) ++work[c].vertices;
-      if (pieces == 1) continue;
+      return pieces;
+    };
+    // In parallel: whether each vertex's link is one piece, and its component
+    // when all its triangles share one (kNone otherwise, or when unused).
+    std::vector<std::uint8_t> one_piece(nv, 1);
+    std::vector<std::uint32_t> vertex_comp(nv, kNone);
+    for_chunks(nv, options.threads, [&](std::size_t, std::size_t begin, std::size_t end) {
+      Link l;
+      for (std::size_t v = begin; v < end; ++v) {
+        if (start[v] == start[v + 1]) continue;
+        one_piece[v] = pieces_of(v, l) == 1;
+        std::uint32_t c = comp[incident[start[v]]];
+        for (std::uint32_t i = start[v] + 1; i < start[v + 1] && c != kNone; ++i)
+          if (comp[incident[i]] != c) c = kNone;
+        vertex_comp[v] = c;
+      }
+    });
+    Link l;
+    std::vector<std::uint32_t> comps;
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> fans;  // (component, fan root)
+    for (std::size_t v = 0; v < nv; ++v) {
+      if (start[v] == start[v + 1]) continue;
+      if (vertex_comp[v] != kNone) {
+        ++work[vertex_comp[v]].vertices;
+      } else {
+        comps.clear();
+        for (std::uint32_t i = start[v]; i < start[v + 1]; ++i) comps.push_back(comp[incident[i]]);
+        std::sort(comps.begin(), comps.end());
+        comps.erase(std::unique(comps.begin(), comps.end()), comps.end());
+        for (auto c : comps) ++work[c].vertices;
+      }
+      if (one_piece[v]) continue;
       if (r.nonmanifold_vertices++ == 0) first_fan = static_cast<std::uint32_t>(v);
       // Fans of one component meeting here pinch it; fans of different ones only touch.
+      pieces_of(v, l);
+      fans.clear();
       for (std::uint32_t i = start[v]; i < start[v + 1]; ++i)
-        fans.push_back({comp[incident[i]], root(local(far_corners(incident[i], v).first))});
+        fans.push_back({comp[incident[i]], l.root(l.local(far_corners(incident[i], v).first))});
       std::sort(fans.begin(), fans.end());
       fans.erase(std::unique(fans.begin(), fans.end()), fans.end());
       for (std::size_t i = 1; i < fans.size(); ++i)
