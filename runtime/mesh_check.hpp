@@ -18,7 +18,7 @@ struct MeshCheckOptions {
   bool check_self_intersections = true; // exact, for meshes up to ~1e5-1e6 triangles
   bool allow_added_vertices = false;
   bool allow_unused_vertices = false;   // true: unused vertices are counted, not failures
-  unsigned threads = 0;                 // for the self-intersection test; 0 = all cores; same report
+  unsigned threads = 0;                 // for every pass that splits; 0 = all cores; same report
 };
 
 struct TubeStats {
@@ -71,9 +71,10 @@ struct MeshReport {
 // Checks everything above. Topology is O(n) in the number of triangles plus
 // a sort of each vertex's edges; self-intersections use a bounding-volume
 // hierarchy over a Morton order and exact predicates, O(n log n + k) for k
-// pairs with overlapping boxes, the pair search on `threads` threads: for the
-// 1.6e6-triangle tube of bench/mesh_driver, 0.3 s CPU for the topology and
-// 1.8 s CPU in all (1.3 s wall on 2 cores). Fans of long thin triangles
+// pairs with overlapping boxes, the pair search and the per-triangle and
+// per-vertex passes on `threads` threads: for the 1.6e6-triangle tube of
+// bench/mesh_driver, 0.3 s CPU for the topology and 1.5 s CPU in all (1.0 s
+// wall on 2 cores). Fans of long thin triangles
 // sharing a vertex give O(fan^2) pairs. Triangles with out-of-range indices are counted
 // and ignored; repeated-index triangles are degenerate and take no part in
 // topology; zero-area and non-finite triangles take no part in intersection tests.
