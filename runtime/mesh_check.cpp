@@ -1,7 +1,9 @@
 // The mesh checker. Topology comes from one sorted list of undirected edges;
 // geometry sums against a reference point at the centre of the bounding box;
 // self-intersections are found by a bounding-volume hierarchy over triangle
-// boxes and decided by exact predicates (runtime/tri_intersect.hpp).
+// boxes and decided by exact predicates (runtime/tri_intersect.hpp), unless
+// the mesh is clean and layered and runtime/layered_check.hpp proves there
+// are none.
 #include "runtime/mesh_check.hpp"
 #include "runtime/union_find.hpp"
 
@@ -13,6 +15,7 @@
 #include <memory>
 #include <numeric>
 
+#include "runtime/layered_check.hpp"
 #include "runtime/parallel.hpp"
 #include "runtime/tri_intersect.hpp"
 
@@ -773,8 +776,17 @@ MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
     if (r.tubes.back().triangles == 0) r.tubes.pop_back();
   }
 
-  // Self-intersections.
-  if (options.check_self_intersections) {
+  // Self-intersections. A clean layered mesh (what contour stacks make) is
+  // usually settled by the linear proof; anything it cannot prove goes to
+  // the exact pair search.
+  const bool clean = r.invalid_triangles == 0 && r.nonfinite_vertices == 0 && r.boundary_edges == 0 &&
+                     r.nonmanifold_edges == 0 && r.nonmanifold_vertices == 0 && r.misoriented_edges == 0 &&
+                     r.degenerate_triangles == 0;
+  if (options.check_self_intersections && options.layered_proof && clean &&
+      proven_free_of_self_intersections(mesh, options.threads)) {
+    r.self_intersections_checked = true;
+    r.self_intersections_proven_layered = true;
+  } else if (options.check_self_intersections) {
     r.self_intersections_checked = true;
     std::vector<std::size_t> chunk_offset(chunks + 1, 0);
     for (std::size_t c = 0; c < chunks; ++c) chunk_offset[c + 1] = chunk_offset[c] + chunk_testable[c];

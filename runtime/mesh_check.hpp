@@ -16,6 +16,9 @@ namespace sdl {
 struct MeshCheckOptions {
   bool require_closed = true;           // false: boundary loops are reported, not failures
   bool check_self_intersections = true; // exact, for meshes up to ~1e5-1e6 triangles
+  // Before the pair search, try the linear proof for layered meshes
+  // (runtime/layered_check.hpp); the same report either way.
+  bool layered_proof = true;
   bool allow_added_vertices = false;
   bool allow_unused_vertices = false;   // true: unused vertices are counted, not failures
   unsigned threads = 0;                 // for every pass that splits; 0 = all cores; same report
@@ -54,6 +57,7 @@ struct MeshReport {
   std::size_t invalid_triangles = 0;    // a vertex index out of range; ignored otherwise
   std::size_t nonfinite_vertices = 0;   // referenced, with a NaN or infinite coordinate
   bool self_intersections_checked = false;
+  bool self_intersections_proven_layered = false;  // decided by the layered proof, no pair search
   // The first few intersecting pairs (smallest triangle indices first), each {i, j} with i < j.
   std::vector<std::array<std::uint32_t, 2>> intersecting_pairs;
   std::size_t components = 0;

@@ -234,6 +234,24 @@ TEST_CASE("collinear in 3D is decided exactly", "[mesh_check]") {
   CHECK(!is_collinear({Vec3{0, 0, 0}, Vec3{1, 0, 0}, Vec3{0, 1, 0}}));
 }
 
+TEST_CASE("a clean layered mesh is settled by the layered proof, with the pair search's report", "[mesh_check]") {
+  Mesh m = sdl::test::prism(40, 6);
+  m.tube_names = {"prism"};
+  MeshCheckOptions search;
+  search.layered_proof = false;
+  const MeshReport proved = check_mesh(m), searched = check_mesh(m, search);
+  CHECK(proved.self_intersections_proven_layered);
+  CHECK_FALSE(searched.self_intersections_proven_layered);
+  CHECK(proved.self_intersections_checked);
+  CHECK(format_report(proved) == format_report(searched));
+  // Folded onto itself, it is not proven; the search finds what it always found.
+  for (std::uint32_t i = 0; i < 40; ++i) m.positions[2 * 40 + i].z = 0.05;
+  const MeshReport folded = check_mesh(m), folded_searched = check_mesh(m, search);
+  CHECK_FALSE(folded.self_intersections_proven_layered);
+  CHECK(folded.self_intersections > 0);
+  CHECK(format_report(folded) == format_report(folded_searched));
+}
+
 TEST_CASE("interpenetrating tetrahedra self-intersect", "[mesh_check]") {
   Mesh m = join(tetrahedron(), tetrahedron(1, {0.2, 0.2, 0.2}));
   MeshReport r = check_mesh(m);
