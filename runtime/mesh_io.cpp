@@ -251,6 +251,18 @@ struct ReadError {
   std::string message;
 };
 
+// What a read is for, formatted only when it fails: "property x of vertex 7".
+struct ReadWhat {
+  bool list;
+  const std::string& property;
+  const std::string& element;
+  std::uint64_t index;
+};
+
+std::string describe(const ReadWhat& w) {
+  return fmt::format("{} {} of {} {}", w.list ? "the list" : "property", w.property, w.element, w.index);
+}
+
 // Reads one value at a time, in either encoding, with the location of each read.
 class PlyBody {
  public:
@@ -264,33 +276,33 @@ class PlyBody {
   bool ascii() const { return format_ == PlyFormat::Ascii; }
 
   // Integer-typed value (list counts, indices); fails on a float type in text.
-  std::int64_t integer(PlyType type, const std::string& what) {
+  std::int64_t integer(PlyType type, const ReadWhat& what) {
     if (ascii()) {
       std::string_view tok = token(what);
       std::int64_t v = 0;
       if (!parse_number(tok, v) || !in_range(type, static_cast<double>(v)))
-        fail(fmt::format("'{}' is not a valid {} for {}", tok, type_label(type), what));
+        fail(fmt::format("'{}' is not a valid {} for {}", tok, type_label(type), describe(what)));
       return v;
     }
     return static_cast<std::int64_t>(binary(type, what));
   }
 
-  double number(PlyType type, const std::string& what) {
+  double number(PlyType type, const ReadWhat& what) {
     if (!ascii()) return binary(type, what);
     std::string_view tok = token(what);
     if (is_integer(type)) {
       std::int64_t v = 0;
       if (!parse_number(tok, v) || !in_range(type, static_cast<double>(v)))
-        fail(fmt::format("'{}' is not a valid {} for {}", tok, type_label(type), what));
+        fail(fmt::format("'{}' is not a valid {} for {}", tok, type_label(type), describe(what)));
       return static_cast<double>(v);
     }
     if (type == PlyType::F32) {
       float f = 0;
-      if (!parse_number(tok, f)) fail(fmt::format("'{}' is not a number for {}", tok, what));
+      if (!parse_number(tok, f)) fail(fmt::format("'{}' is not a number for {}", tok, describe(what)));
       return f;
     }
     double d = 0;
-    if (!parse_number(tok, d)) fail(fmt::format("'{}' is not a number for {}", tok, what));
+    if (!parse_number(tok, d)) fail(fmt::format("'{}' is not a number for {}", tok, describe(what)));
     return d;
   }
 
@@ -341,17 +353,17 @@ class PlyBody {
     }
   }
 
-  std::string_view token(const std::string& what) {
+  std::string_view token(const ReadWhat& what) {
     skip_space();
-    if (pos_ >= bytes_.size()) fail(fmt::format("file ends before {}", what));
+    if (pos_ >= bytes_.size()) fail(fmt::format("file ends before {}", describe(what)));
     std::size_t start = pos_;
     while (pos_ < bytes_.size() && !std::isspace(static_cast<unsigned char>(bytes_[pos_]))) ++pos_;
     return bytes_.substr(start, pos_ - start);
   }
 
-  double binary(PlyType type, const std::string& what) {
+  double binary(PlyType type, const ReadWhat& what) {
     std::size_t n = type_size(type);
-    if (remaining() < n) fail(fmt::format("file ends inside {}", what));
+    if (remaining() < n) fail(fmt::format("file ends inside {}", describe(what)));
     std::array<unsigned char, 8> b{};
     std::memcpy(b.data(), bytes_.data() + pos_, n);
     bool swap = (format_ == PlyFormat::Big) != (std::endian::native == std::endian::big);
@@ -522,7 +534,7 @@ Mesh read_ply_or_throw(std::string_view bytes) {
       for (std::size_t k = 0; k < e.props.size(); ++k) {
         const PlyProperty& p = e.props[k];
         if (!p.list) {
-          std::string what = fmt::format("property {} of {} {}", p.name, e.name, i);
+          const ReadWhat what{false, p.name, e.name, i};
           int ik = static_cast<int>(k);
           if (is_face && ik == ptube) {
             std::int64_t v = body.integer(p.type, what);
@@ -537,12 +549,13 @@ Mesh read_ply_or_throw(std::string_view bytes) {
           }
           continue;
         }
-        std::string what = fmt::format("the list {} of {} {}", p.name, e.name, i);
+        const ReadWhat what{true, p.name, e.name, i};
         std::int64_t n = body.integer(p.count_type, what);
-        if (n < 0) body.fail(fmt::format("negative list length {} in {}", n, what));
+        if (n < 0) body.fail(fmt::format("negative list length {} in {}", n, describe(what)));
         std::size_t item_min = body.ascii() ? 2 : type_size(p.type);
         if (static_cast<std::uint64_t>(n) > (body.remaining() + 1) / item_min)
-          body.fail(fmt::format("{} declares {} items but only {} bytes remain", what, n, body.remaining()));
+          body.fail(
+              fmt::format("{} declares {} items but only {} bytes remain", describe(what), n, body.remaining()));
         bool indices = is_face && static_cast<int>(k) == pidx;
         for (std::int64_t j = 0; j < n; ++j) {
           if (indices) items.push_back(body.integer(p.type, what));
