@@ -88,7 +88,11 @@ Frame make_frame(std::span<const Vec3> P, std::span<const Vec3> Q, bool normaliz
 // results.
 #if SDL_TILING_AVX2
 #define SDL_AVX2 __attribute__((target("avx2")))
+#if defined(__clang__)  // clang's target attribute knows no prefer-vector-width
+#define SDL_AVX512 __attribute__((target("avx2,avx512f,avx512dq,avx512vl")))
+#else
 #define SDL_AVX512 __attribute__((target("avx2,avx512f,avx512dq,avx512vl,prefer-vector-width=512")))
+#endif
 #endif
 
 // Square roots in place. SSE2 by hand: std::sqrt does not vectorise while it
