@@ -407,7 +407,7 @@ struct Checker {
     std::vector<DiagnosticEngine> local(n, DiagnosticEngine(local_options));
     std::vector<SectionGeom> geom(n);
     std::vector<std::uint8_t> ok(n, 0);
-    parallel_for(n, threads, [&](std::size_t k) {
+    parallel_for(n, threads_for(n, 64, threads), [&](std::size_t k) {
       Checker c{file, local[k], names_decided};
       ok[k] = c.check_section(f, k, geom[k]);
     });

@@ -46,7 +46,8 @@ void run_lower_to_ir(Unit& unit, const CompileOptions& options, DiagnosticEngine
   stack = ir::Stack{};
   stack.source = unit.source;
   stack.sections.resize(unit.ast.sections.size());
-  parallel_for(unit.ast.sections.size(), options.threads, [&](std::size_t k) {
+  const std::size_t n = unit.ast.sections.size();
+  parallel_for(n, threads_for(n, 64, options.threads), [&](std::size_t k) {
     const ast::Section& s = unit.ast.sections[k];
     ir::Section& sec = stack.sections[k];
     sec.name = s.name.text;

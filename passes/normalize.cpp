@@ -54,9 +54,10 @@ void assign_nesting(ir::Section& sec, const std::vector<std::vector<Vec2>>& ring
 void run_normalize(Unit& unit, const CompileOptions& options, DiagnosticEngine&) {
   ir::Stack& stack = unit.stack;
   const std::size_t n = stack.sections.size();
+  const unsigned threads = threads_for(n, 64, options.threads);
   std::vector<Vec3> centroid(n);
   std::vector<std::uint8_t> filled(n, 0);
-  parallel_for(n, options.threads, [&](std::size_t k) {
+  parallel_for(n, threads, [&](std::size_t k) {
     auto& sec = stack.sections[k];
     std::vector<Vec3> all;
     for (const auto& c : sec.contours) all.insert(all.end(), c.points.begin(), c.points.end());
@@ -81,7 +82,7 @@ void run_normalize(Unit& unit, const CompileOptions& options, DiagnosticEngine&)
       }
   }
   stack.up = up;
-  parallel_for(n, options.threads, [&](std::size_t k) {
+  parallel_for(n, threads, [&](std::size_t k) {
     auto& sec = stack.sections[k];
     auto& pl = sec.plane;
     if (dot(pl.normal, up) < 0) {

@@ -475,7 +475,8 @@ bool check_slab(const Context& c, std::uint32_t L, Buffers& buf) {
 constexpr std::size_t kChunks = 16;
 template <typename F>
 void chunked(std::size_t n, unsigned threads, F&& f) {
-  parallel_for(kChunks, threads, [&](std::size_t ch) { f(ch, n * ch / kChunks, n * (ch + 1) / kChunks); });
+  parallel_for(kChunks, threads_for(n, 16384, threads),
+               [&](std::size_t ch) { f(ch, n * ch / kChunks, n * (ch + 1) / kChunks); });
 }
 
 bool proven_free_of_self_intersections(const Mesh& mesh, unsigned threads) {
@@ -588,7 +589,7 @@ bool proven_free_of_self_intersections(const Mesh& mesh, unsigned threads) {
   const std::size_t chunk = std::max<std::size_t>(1, tasks / 64);
   const std::size_t chunks = (tasks + chunk - 1) / chunk;
   std::atomic<bool> failed{false};
-  parallel_for(chunks, threads, [&](std::size_t ch) {
+  parallel_for(chunks, threads_for(nt, 16384, threads), [&](std::size_t ch) {
     Buffers buf;
     for (std::size_t task = ch * chunk; task < std::min(tasks, (ch + 1) * chunk); ++task) {
       if (failed.load(std::memory_order_relaxed)) return;

@@ -12,6 +12,12 @@
 
 namespace sdl {
 
+// `threads` when `work` is at least twice `min_work` per thread's share is
+// worth it, else 1: starting threads costs more than small inputs take.
+inline unsigned threads_for(std::size_t work, std::size_t min_work, unsigned threads) {
+  return work < 2 * min_work ? 1u : threads;
+}
+
 template <typename F>
 void parallel_for(std::size_t n, unsigned threads, F&& f) {
   if (threads == 0) threads = std::thread::hardware_concurrency();
