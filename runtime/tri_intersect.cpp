@@ -183,6 +183,22 @@ bool is_collinear(const TrianglePoints& t) {
   return true;
 }
 
+namespace {
+
+// Triangles in crossing planes, ot / ou the sides of t's vertices to u's plane
+// and of u's to t's: a common point is on the boundary of the (convex)
+// intersection, hence on an edge of one triangle lying in the other.
+bool edges_meet(const TrianglePoints& t, const TrianglePoints& u, const int (&ot)[3], const int (&ou)[3]) {
+  for (int i = 0; i < 3; ++i) {
+    int j = (i + 1) % 3;
+    if (segment_meets_triangle(u[i], u[j], ou[i], ou[j], t)) return true;
+    if (segment_meets_triangle(t[i], t[j], ot[i], ot[j], u)) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
 bool segment_meets_triangle(Vec3 p, Vec3 q, const TrianglePoints& t) {
   return segment_meets_triangle(p, q, orient3d_fast(t[0], t[1], t[2], p),
                                 orient3d_fast(t[0], t[1], t[2], q), t);
@@ -195,14 +211,7 @@ bool triangles_meet(const TrianglePoints& t, const TrianglePoints& u) {
   if (ou[0] == 0 && ou[1] == 0 && ou[2] == 0) return coplanar_triangles_meet(t, u);
   for (int i = 0; i < 3; ++i) ot[i] = orient3d_fast(u[0], u[1], u[2], t[i]);
   if (same_strict_sign(ot)) return false;
-  // A common point is on the boundary of the (convex) intersection, hence
-  // on an edge of one triangle lying in the other.
-  for (int i = 0; i < 3; ++i) {
-    int j = (i + 1) % 3;
-    if (segment_meets_triangle(u[i], u[j], ou[i], ou[j], t)) return true;
-    if (segment_meets_triangle(t[i], t[j], ot[i], ot[j], u)) return true;
-  }
-  return false;
+  return edges_meet(t, u, ot, ou);
 }
 
 bool triangles_intersect_improperly(const TrianglePoints& t, const Triangle& ti,
@@ -302,12 +311,7 @@ bool triangles_intersect_improperly(const PreparedTriangle& pt, const PreparedTr
     if (ou[0] == 0 && ou[1] == 0 && ou[2] == 0) return coplanar_triangles_meet(t, u);
     for (int i = 0; i < 3; ++i) ot[i] = side(pu, t[i]);
     if (same_strict_sign(ot)) return false;
-    for (int i = 0; i < 3; ++i) {
-      int j = (i + 1) % 3;
-      if (segment_meets_triangle(u[i], u[j], ou[i], ou[j], t)) return true;
-      if (segment_meets_triangle(t[i], t[j], ot[i], ot[j], u)) return true;
-    }
-    return false;
+    return edges_meet(t, u, ot, ou);
   }
   if (shared == 3) return true;
   if (shared == 2) {
