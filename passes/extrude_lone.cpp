@@ -5,7 +5,8 @@
 // the section normal (toward the stack's `up`) is the top, one added vertex
 // per point, flagged as added in the mesh IR; the side is a strip of quads
 // split into two triangles each; both ends are capped in their planes (ear
-// clipping and Delaunay flips, around the contour's own lone holes).
+// clipping and Delaunay flips, around the contour's own lone holes) unless
+// --caps=none.
 //
 // Thickness: --slab-thickness, else the section thickness the importer read
 // from the series, else half the spacing to the nearest section, so a slab
@@ -121,6 +122,10 @@ void run_extrude_lone(Unit& unit, const CompileOptions& options, DiagnosticEngin
           mesh.add_triangle({bottom[r][i], top[r][j], top[r][i]}, side);
         }
       }
+      diags.report(DiagKind::LoneSlab, c.name_range,
+                   "{}/{} is linked to nothing; extruded into a slab {:.6g} thick ({}), adding {} points", sec.name,
+                   c.name, t.value, t.why, added);
+      if (options.caps == CapMode::None) continue;  // open, like every tube end under --caps=none
       // Caps: one triangulation of the face, facing down at the bottom and up at the top.
       std::vector<Tri> tris;
       if (rings.size() == 1) {
@@ -150,9 +155,6 @@ void run_extrude_lone(Unit& unit, const CompileOptions& options, DiagnosticEngin
         mesh.add_triangle({flat_bottom[tr[0]], flat_bottom[tr[2]], flat_bottom[tr[1]]}, cap);
         mesh.add_triangle({flat_top[tr[0]], flat_top[tr[1]], flat_top[tr[2]]}, cap);
       }
-      diags.report(DiagKind::LoneSlab, c.name_range,
-                   "{}/{} is linked to nothing; extruded into a slab {:.6g} thick ({}), adding {} points", sec.name,
-                   c.name, t.value, t.why, added);
     }
   }
 }

@@ -31,6 +31,13 @@ TEST_CASE("a one-section contour extrudes into a closed slab of the given thickn
   CHECK_THAT(r.err, Catch::Contains("[lone-slab]") && Catch::Contains("0.5 thick (--slab-thickness)"));
 }
 
+TEST_CASE("under --caps=none the slab is open like every tube end", "[lone]") {
+  auto r = run_sdlc({"-", "--lone=slab", "--slab-thickness=0.5", "--caps=none", "--emit=none", "--stats"}, kSquare);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  CHECK_THAT(r.out, Catch::Contains("boundary edges 8 in 2 loops") && Catch::Contains("mesh check: ok"));
+}
+
 TEST_CASE("without --lone=slab a one-section stack still has nothing to mesh", "[lone]") {
   auto r = run_sdlc({"-", "--emit=none"}, kSquare);
   CHECK(r.code == 1);
