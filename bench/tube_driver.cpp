@@ -3,26 +3,20 @@
 // drift smoothly along the stack, with a slight twist and uneven sampling),
 // writes it to a temporary file and times sdl::run_driver in-process
 // (parse -> check -> passes -> mesh checker -> PLY write), once per search,
-// best of --runs, with the phases of that run from --time-passes; the mesh
-// checker is also timed alone on the written mesh, with and without its
-// self-intersection test.
+// best of --runs, with the phases of that run from --time-passes. The mesh
+// checker and the writers alone on this tube: bench/mesh_driver.
 //
 //   tube_driver [--sections N] [--points N] [--runs N] [--threads N] [--write FILE]
 //
 // Target (2 cores): 2000 x 400 in <= 1 s with exact, <= 0.5 s with fixed-start.
-#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
-#include <numbers>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -32,8 +26,6 @@
 #include "bench/wavy_tube.hpp"
 #include "compiler/pipeline.hpp"
 #include "compiler/driver.hpp"
-#include "runtime/mesh_check.hpp"
-#include "runtime/mesh_io.hpp"
 
 namespace {
 
@@ -98,32 +90,6 @@ int main(int argc, char** argv) {
     std::printf("  end to end (parse .. PLY write) %7.3f s (%.3f)\n", full.wall, full.cpu);
     std::printf("  the fastest run's --time-passes:\n%s", full.phases.c_str());
   }
-  // The mesh checker alone on the last mesh written, with and without the
-  // self-intersection test.
-  std::ifstream f(ply, std::ios::binary);
-  const std::string bytes{std::istreambuf_iterator<char>(f), {}};
-  std::string error;
-  const auto mesh = sdl::read_ply(bytes, error);
-  if (!mesh) {
-    std::fprintf(stderr, "reading %s: %s\n", ply.c_str(), error.c_str());
-    return 1;
-  }
-  for (bool si : {true, false}) {
-    sdl::MeshCheckOptions o;
-    o.check_self_intersections = si;
-    double best = 1e300;
-    std::size_t tris = 0, hits = 0;
-    for (int i = 0; i < runs; ++i) {
-      const double t0 = sdl::wall_clock();
-      const sdl::MeshReport r = sdl::check_mesh(*mesh, o);
-      best = std::min(best, sdl::wall_clock() - t0);
-      tris = r.triangles;
-      hits = r.self_intersections;
-    }
-    std::printf("\ncheck_mesh alone (%zu triangles, self-intersections %s): %.3f s%s", tris, si ? "on" : "off",
-                best, si ? fmt::format(", {} found", hits).c_str() : "");
-  }
-  std::printf("\n");
   std::filesystem::remove_all(dir);
   return 0;
 }

@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "bench/wavy_tube.hpp"
 #include "compiler/pipeline.hpp"
 #include "grammar/parser.hpp"
 #include "runtime/band_certificate.hpp"
@@ -100,23 +101,6 @@ std::vector<Vec3> rotate_axes(std::vector<Vec3> ring) {
   return ring;
 }
 
-// The wavy, drifting outline of bench/tube_driver, section s of `sections`.
-std::vector<Vec3> bench_tube_section(int s, int sections, int points) {
-  constexpr double pi = std::numbers::pi;
-  const double u = static_cast<double>(s) / sections;
-  const double radius = 10 * (1 + 0.3 * std::sin(2 * pi * 3 * u) + 0.1 * std::sin(2 * pi * 11 * u));
-  const double cx = 4 * std::sin(2 * pi * 2 * u), cy = 3 * std::cos(2 * pi * 1.5 * u);
-  const double twist = 0.002 * s, lobes = 0.2 + 0.05 * std::sin(2 * pi * 5 * u), wob = 2 * pi * 7 * u;
-  std::vector<Vec3> ring;
-  for (int i = 0; i < points; ++i) {
-    const double a = 2 * pi * i / points;
-    const double t = a + 0.1 * std::sin(3 * a + wob);
-    const double r = radius * (1 + lobes * std::sin(5 * t + wob) + 0.04 * std::sin(13 * t - wob));
-    ring.push_back({cx + r * std::cos(t + twist), cy + 0.85 * r * std::sin(t + twist), 0.05 * s});
-  }
-  return ring;
-}
-
 }  // namespace
 
 TEST_CASE("a band the certificate accepts has no two triangles that cross", "[check-tiling][property]") {
@@ -197,7 +181,7 @@ TEST_CASE("the certificate accepts the bands of ordinary tubes, holes included",
   };
   for (int s = 0; s < 2000; s += 250) {  // pairs of neighbours along the bench tube
     test::Shape pair{fmt::format("bench tube at {}", s), {}};
-    for (int k : {s, s + 1}) pair.sections.push_back(bench_tube_section(k, 2000, 400));
+    for (int k : {s, s + 1}) pair.sections.push_back(sdl::bench::wavy_tube_ring(k, 2000, 400));
     shapes.push_back(pair);
   }
   const std::size_t plain = shapes.size();
@@ -220,7 +204,7 @@ TEST_CASE("check-tiling sees its bands as the certificate wants them", "[check-t
   // The bands tile-contours leaves in the mesh: one contour each side,
   // contiguous vertex ids, triangles in walk order.
   test::Shape bench{"bench tube", {}};
-  for (int s = 0; s < 6; ++s) bench.sections.push_back(bench_tube_section(s, 2000, 400));
+  for (int s = 0; s < 6; ++s) bench.sections.push_back(sdl::bench::wavy_tube_ring(s, 2000, 400));
   for (const test::Shape& shape : {bench, test::reversed(test::twisted(16, 8, 0.25))}) {
     SourceFile source("shape.sdl", test::to_sdl(shape));
     DiagnosticEngine diags;
