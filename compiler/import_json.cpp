@@ -34,15 +34,9 @@ bool name_member(const json& obj, const std::string& where, std::string& out, Re
 
 Result import_json(const std::string& path, const ImportOptions& options, DiagnosticEngine& diags) {
   Reporter rep(diags, path);
-  auto text = read_file(path, diags);
-  if (!text) return std::nullopt;
-  json top;
-  try {
-    top = json::parse(*text);
-  } catch (const json::parse_error& e) {
-    rep.error("byte {}: malformed JSON: {}", e.byte, plain(e.what()));
-    return std::nullopt;
-  }
+  auto parsed = read_json(path, rep, diags);
+  if (!parsed) return std::nullopt;
+  json& top = *parsed;
   if (!top.is_object() || !top.contains("sections") || !top["sections"].is_array()) {
     rep.error("expected an object with a \"sections\" list at the top");
     return std::nullopt;

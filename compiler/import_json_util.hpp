@@ -5,6 +5,8 @@
 #include <optional>
 #include <string>
 
+#include "compiler/import_detail.hpp"
+
 namespace sdl::import_detail {
 
 using json = nlohmann::json;
@@ -15,6 +17,18 @@ inline std::string plain(const char* what) {
   std::string s = what;
   std::size_t k = s.find("] ");
   return k == std::string::npos ? s : s.substr(k + 2);
+}
+
+// The file parsed as JSON; a malformed one is reported (at its byte) through rep.
+inline std::optional<json> read_json(const std::string& path, Reporter& rep, DiagnosticEngine& diags) {
+  auto text = read_file(path, diags);
+  if (!text) return std::nullopt;
+  try {
+    return json::parse(*text);
+  } catch (const json::parse_error& e) {
+    rep.error("byte {}: malformed JSON: {}", e.byte, plain(e.what()));
+    return std::nullopt;
+  }
 }
 
 inline std::optional<double> finite_number(const json& j) {

@@ -23,15 +23,9 @@ struct ObjectStats {
 
 Result import_pyreconstruct(const std::string& path, const ImportOptions& options, DiagnosticEngine& diags) {
   Reporter rep(diags, path);
-  auto text = read_file(path, diags);
-  if (!text) return std::nullopt;
-  json top;
-  try {
-    top = json::parse(*text);
-  } catch (const json::parse_error& e) {
-    rep.error("byte {}: malformed JSON: {}", e.byte, plain(e.what()));
-    return std::nullopt;
-  }
+  auto parsed = read_json(path, rep, diags);
+  if (!parsed) return std::nullopt;
+  json& top = *parsed;
   if (!top.is_object()) {
     rep.error("not a PyReconstruct series: expected a JSON object at the top");
     return std::nullopt;
