@@ -55,22 +55,17 @@ void run_normalize(Unit& unit, const CompileOptions& options, DiagnosticEngine&)
   ir::Stack& stack = unit.stack;
   const std::size_t n = stack.sections.size();
   const unsigned threads = threads_for(n, 64, options.threads);
-  std::vector<Vec3> centroid(n);
-  std::vector<std::uint8_t> filled(n, 0);
   parallel_for(n, threads, [&](std::size_t k) {
     auto& sec = stack.sections[k];
     std::vector<Vec3> all;
     for (const auto& c : sec.contours) all.insert(all.end(), c.points.begin(), c.points.end());
-    if (all.empty()) return;
-    sec.plane = fit_plane(all).plane;
-    Vec3 sum{};
-    for (auto p : all) sum += p;
-    centroid[k] = (1.0 / static_cast<double>(all.size())) * sum;
-    filled[k] = 1;
+    if (!all.empty()) sec.plane = fit_plane(all).plane;
   });
+  // A fitted plane's origin is the centroid of its points.
   std::vector<Vec3> centroids;
-  for (std::size_t k = 0; k < n; ++k)
-    if (filled[k]) centroids.push_back(centroid[k]);
+  for (const auto& sec : stack.sections)
+    if (std::any_of(sec.contours.begin(), sec.contours.end(), [](const ir::Contour& c) { return !c.points.empty(); }))
+      centroids.push_back(sec.plane.origin);
   Vec3 up{0, 0, 1};
   if (centroids.size() >= 2 && norm(centroids.back() - centroids.front()) > 0) {
     up = normalized(centroids.back() - centroids.front());
