@@ -71,15 +71,6 @@ struct Band {
   std::vector<std::size_t> triangles;  // indices into mesh.triangles
 };
 
-std::vector<std::uint32_t> ring_of(const ir::Stack& s, std::uint32_t section, const std::vector<std::uint32_t>& group,
-                                   const std::vector<std::uint32_t>& composite) {
-  if (group.size() != 1) return composite;
-  const ir::Contour& c = s.sections[section].contours[group[0]];
-  std::vector<std::uint32_t> ids(c.points.size());
-  for (std::uint32_t i = 0; i < ids.size(); ++i) ids[i] = c.first_vertex + i;
-  return ids;
-}
-
 struct Box {
   std::array<double, 3> lo, hi;
 };
@@ -230,8 +221,7 @@ void run_check_tiling(Unit& unit, const CompileOptions& options, DiagnosticEngin
     const ir::Link& link = stack.links[i];
     if (link.lower_section + 1 >= stack.sections.size()) continue;
     Band b{i,
-           ring_of(stack, link.lower_section, link.lower, link.lower_ring),
-           ring_of(stack, link.lower_section + 1, link.upper, link.upper_ring),
+           ir::side_ring(stack, link, false), ir::side_ring(stack, link, true),
            {}};
     if (b.lower.empty() || b.upper.empty()) continue;
     for (std::uint32_t v : b.lower)

@@ -16,18 +16,6 @@
 namespace sdl {
 namespace {
 
-// The mesh vertex ids of one side of a link, counter-clockwise; empty when
-// the side is a composite that was not built.
-std::vector<std::uint32_t> side_ring(const ir::Stack& s, std::uint32_t section, const std::vector<std::uint32_t>& group,
-                                     const std::vector<std::uint32_t>& composite) {
-  if (group.size() != 1) return composite;
-  assert(group[0] < s.sections[section].contours.size());
-  const ir::Contour& c = s.sections[section].contours[group[0]];
-  std::vector<std::uint32_t> ids(c.points.size());
-  for (std::uint32_t i = 0; i < ids.size(); ++i) ids[i] = c.first_vertex + i;
-  return ids;
-}
-
 // More than triangulate-canyons and cap-ends will append: a canyon gets
 // fewer triangles than its points, each capped side (top, bottom) of a
 // section fewer than twice its points plus four per contour (a ring is in at
@@ -62,8 +50,7 @@ void run_tile_contours(Unit& unit, const CompileOptions& options, DiagnosticEngi
   for (std::size_t i = 0; i < stack.links.size(); ++i) {
     const ir::Link& link = stack.links[i];
     assert(link.lower_section + 1 < stack.sections.size());
-    Work w{i, side_ring(stack, link.lower_section, link.lower, link.lower_ring),
-           side_ring(stack, link.lower_section + 1, link.upper, link.upper_ring)};
+    Work w{i, ir::side_ring(stack, link, false), ir::side_ring(stack, link, true)};
     if (w.lower.empty() || w.upper.empty()) continue;
     work.push_back(std::move(w));
   }

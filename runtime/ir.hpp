@@ -103,4 +103,16 @@ struct Stack {
   Mesh mesh;
 };
 
+// The mesh vertex ids of one side of a link, counter-clockwise: the contour's
+// own vertices, or the composite ring lower-branches built for a side of
+// several contours (empty when it could not be built).
+inline std::vector<std::uint32_t> side_ring(const Stack& s, const Link& link, bool upper) {
+  const std::vector<std::uint32_t>& group = upper ? link.upper : link.lower;
+  if (group.size() != 1) return upper ? link.upper_ring : link.lower_ring;
+  const Contour& c = s.sections[link.lower_section + (upper ? 1 : 0)].contours[group[0]];
+  std::vector<std::uint32_t> ids(c.points.size());
+  for (std::uint32_t i = 0; i < ids.size(); ++i) ids[i] = c.first_vertex + i;
+  return ids;
+}
+
 }  // namespace sdl::ir
