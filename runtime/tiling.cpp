@@ -61,16 +61,18 @@ Vec3 area_vector(std::span<const Vec3> pts) {
 struct Frame {
   std::vector<Vec3> p, q;
   Vec3 reference;  // for the volume metric
+  Vec3 axis;       // unit: the stacking direction (see TilingOptions::normalize)
 };
 
 Frame make_frame(std::span<const Vec3> P, std::span<const Vec3> Q, bool normalize) {
-  Frame f{{P.begin(), P.end()}, {Q.begin(), Q.end()}, {}};
+  Frame f{{P.begin(), P.end()}, {Q.begin(), Q.end()}, {}, {}};
+  const Vec3 cp = centroid(P), cq = centroid(Q);
+  Vec3 axis = normalized(area_vector(P) + area_vector(Q));
+  if (norm(axis) == 0) axis = normalized(cq - cp);
+  if (norm(axis) == 0) axis = {0, 0, 1};
+  f.axis = axis;
   if (normalize) {
-    const Vec3 cp = centroid(P), cq = centroid(Q);
     const double sp = mean_radius(P, cp), sq = mean_radius(Q, cq);
-    Vec3 axis = normalized(area_vector(P) + area_vector(Q));
-    if (norm(axis) == 0) axis = normalized(cq - cp);
-    if (norm(axis) == 0) axis = {0, 0, 1};
     const double lift = dot(cq - cp, axis) / (0.5 * (sp + sq));
     for (Vec3& x : f.p) x = (1.0 / sp) * (x - cp);
     for (Vec3& x : f.q) x = (1.0 / sq) * (x - cq) + lift * axis;
@@ -108,9 +110,11 @@ void sqrt_in_place(double* v, int n) {
 // Area costs of one row (see Grid::prepare_area): c[t] for the column arcs at
 // Y = y and, with rc, rc[a] for the row arcs (f, g). Twice-area squared,
 // quartered, then the square root.
-[[gnu::always_inline]] inline void area_col_body(const double* b, int M, Vec3 y, double* c) {
-  const double *ex = b, *ey = b + M, *ez = b + 2 * M, *cx = b + 3 * M, *cy = b + 4 * M, *cz = b + 5 * M;
-  for (int t = 0; t < M; ++t) {
+// Columns t0 .. t0 + n - 1 of arrays of `stride` doubles, written to c[0..n).
+[[gnu::always_inline]] inline void area_col_body(const double* b, int M, int t0, int n, Vec3 y, double* c) {
+  const double *ex = b + t0, *ey = b + M + t0, *ez = b + 2 * M + t0;
+  const double *cx = b + 3 * M + t0, *cy = b + 4 * M + t0, *cz = b + 5 * M + t0;
+  for (int t = 0; t < n; ++t) {
     const double vx = ey[t] * y.z - ez[t] * y.y - cx[t];
     const double vy = ez[t] * y.x - ex[t] * y.z - cy[t];
     const double vz = ex[t] * y.y - ey[t] * y.x - cz[t];
@@ -118,9 +122,9 @@ void sqrt_in_place(double* v, int n) {
   }
 }
 
-[[gnu::always_inline]] inline void area_row_body(const double* b, int M, Vec3 f, Vec3 g, double* rc) {
-  const double *px = b + 6 * M, *py = b + 7 * M, *pz = b + 8 * M;
-  for (int a = 0; a < M; ++a) {
+[[gnu::always_inline]] inline void area_row_body(const double* b, int M, int t0, int n, Vec3 f, Vec3 g, double* rc) {
+  const double *px = b + 6 * M + t0, *py = b + 7 * M + t0, *pz = b + 8 * M + t0;
+  for (int a = 0; a < n; ++a) {
     const double vx = g.x - (py[a] * f.z - pz[a] * f.y);
     const double vy = g.y - (pz[a] * f.x - px[a] * f.z);
     const double vz = g.z - (px[a] * f.y - py[a] * f.x);
@@ -128,12 +132,12 @@ void sqrt_in_place(double* v, int n) {
   }
 }
 
-void area_baseline(const double* b, int M, Vec3 y, Vec3 f, Vec3 g, double* c, double* rc) {
-  area_col_body(b, M, y, c);
-  sqrt_in_place(c, M);
+void area_baseline(const double* b, int M, int t0, int n, Vec3 y, Vec3 f, Vec3 g, double* c, double* rc) {
+  area_col_body(b, M, t0, n, y, c);
+  sqrt_in_place(c, n);
   if (!rc) return;
-  area_row_body(b, M, f, g, rc);
-  sqrt_in_place(rc, M);
+  area_row_body(b, M, t0, n, f, g, rc);
+  sqrt_in_place(rc, n);
 }
 
 // Span length: distances from X_a to y.
@@ -162,12 +166,12 @@ SDL_AVX2 void sqrt_in_place_avx2(double* v, int n) {
   for (; i + 4 <= n; i += 4) _mm256_storeu_pd(v + i, _mm256_sqrt_pd(_mm256_loadu_pd(v + i)));
   for (; i < n; ++i) v[i] = _mm_cvtsd_f64(_mm_sqrt_sd(_mm_setzero_pd(), _mm_set_sd(v[i])));
 }
-SDL_AVX2 void area_avx2(const double* b, int M, Vec3 y, Vec3 f, Vec3 g, double* c, double* rc) {
-  area_col_body(b, M, y, c);
-  sqrt_in_place_avx2(c, M);
+SDL_AVX2 void area_avx2(const double* b, int M, int t0, int n, Vec3 y, Vec3 f, Vec3 g, double* c, double* rc) {
+  area_col_body(b, M, t0, n, y, c);
+  sqrt_in_place_avx2(c, n);
   if (!rc) return;
-  area_row_body(b, M, f, g, rc);
-  sqrt_in_place_avx2(rc, M);
+  area_row_body(b, M, t0, n, f, g, rc);
+  sqrt_in_place_avx2(rc, n);
 }
 SDL_AVX2 void span_avx2(const double* b, int M, Vec3 y, double* d) {
   span_body(b, M, y, d);
@@ -195,14 +199,15 @@ SDL_AVX512 inline __m512d quarter_sqrt(__m512d vx, __m512d vy, __m512d vz) {
   return _mm512_sqrt_pd(_mm512_mul_pd(_mm512_set1_pd(0.25), s));
 }
 
-SDL_AVX512 void area_avx512(const double* b, int M, Vec3 y, Vec3 f, Vec3 g, double* c, double* rc) {
-  const double *ex = b, *ey = b + M, *ez = b + 2 * M, *cx = b + 3 * M, *cy = b + 4 * M, *cz = b + 5 * M;
-  const double *px = b + 6 * M, *py = b + 7 * M, *pz = b + 8 * M;
+SDL_AVX512 void area_avx512(const double* b, int M, int t0, int n, Vec3 y, Vec3 f, Vec3 g, double* c, double* rc) {
+  const double *ex = b + t0, *ey = b + M + t0, *ez = b + 2 * M + t0;
+  const double *cx = b + 3 * M + t0, *cy = b + 4 * M + t0, *cz = b + 5 * M + t0;
+  const double *px = b + 6 * M + t0, *py = b + 7 * M + t0, *pz = b + 8 * M + t0;
   const __m512d yx = _mm512_set1_pd(y.x), yy = _mm512_set1_pd(y.y), yz = _mm512_set1_pd(y.z);
   const __m512d fx = _mm512_set1_pd(f.x), fy = _mm512_set1_pd(f.y), fz = _mm512_set1_pd(f.z);
   const __m512d gx = _mm512_set1_pd(g.x), gy = _mm512_set1_pd(g.y), gz = _mm512_set1_pd(g.z);
-  for (int t = 0; t < M; t += 8) {
-    const __mmask8 k = lanes(M - t);
+  for (int t = 0; t < n; t += 8) {
+    const __mmask8 k = lanes(n - t);
     const __m512d exv = _mm512_maskz_loadu_pd(k, ex + t), eyv = _mm512_maskz_loadu_pd(k, ey + t);
     const __m512d ezv = _mm512_maskz_loadu_pd(k, ez + t);
     const __m512d vx = _mm512_sub_pd(_mm512_sub_pd(_mm512_mul_pd(eyv, yz), _mm512_mul_pd(ezv, yy)),
@@ -505,7 +510,7 @@ SDL_AVX512 std::size_t closest_avx512(const Vec3* p, std::size_t m, const double
 using RowScan = double (*)(double*, const double*, const double*, std::uint8_t*, int, double);
 
 struct Kernels {
-  void (*area)(const double* b, int M, Vec3 y, Vec3 f, Vec3 g, double* c, double* rc);
+  void (*area)(const double* b, int M, int t0, int n, Vec3 y, Vec3 f, Vec3 g, double* c, double* rc);
   void (*span)(const double* b, int M, Vec3 y, double* d);
   double (*max_abs)(const double*, int);
   RowScan row_scan;
@@ -554,6 +559,11 @@ struct Workspace {
   std::vector<std::uint8_t> bp;  // (N + 1) rows of 2M + 1: 1 = reached from the left
   std::vector<int> paths;
   std::vector<double> costs;
+  // The plain DP (Grid::pruned_search).
+  std::vector<double> lbx, lby, hc, hr, cc, rc;
+  std::vector<std::uint8_t> pbp;
+  std::vector<int> row_first, row_end;
+  std::vector<std::size_t> row_at;
 };
 
 // The grid for one search. Columns a in [0, 2M] walk X (index a mod M), rows
@@ -618,9 +628,6 @@ class Grid {
     });
   }
 
-  int M() const { return M_; }
-  int N() const { return N_; }
-
   // A monotone path: its start column and its last column in each row.
   struct Path {
     int start = 0;
@@ -630,6 +637,264 @@ class Grid {
   struct Vertex {
     int a = 0, r = 0;
   };
+
+  // Lower bounds on every arc's cost for the pruned search (Area only):
+  // ws.lbx[t] for the triangles on edge t of X, ws.lby[j] for those on edge
+  // j of Y (unshifted). A triangle with its edge e on one contour and its
+  // apex on the other, v from the edge's first point to the apex, has twice
+  // its area |e x v| >= |e| |u.v| - |u.e| |v| for the unit axis u (project
+  // on u x e), and |u.v| >= the gap along u between the contours, |v| <=
+  // dmax. Shrunk by 1e-9 for rounding. Returns false when the contours are
+  // not apart along u (no useful bound). `mag` bounds the row sums the full
+  // sweeps add up (for rounding margins).
+  double area_bounds(Vec3 u) {
+    const int M = M_, N = N_;
+    double xlo = kInf, xhi = -kInf, ylo = kInf, yhi = -kInf;
+    Vec3 blo{kInf, kInf, kInf}, bhi{-kInf, -kInf, -kInf}, clo = blo, chi = bhi;
+    for (Vec3 x : x_) {
+      const double z = dot(u, x);
+      xlo = std::min(xlo, z), xhi = std::max(xhi, z);
+      blo = {std::min(blo.x, x.x), std::min(blo.y, x.y), std::min(blo.z, x.z)};
+      bhi = {std::max(bhi.x, x.x), std::max(bhi.y, x.y), std::max(bhi.z, x.z)};
+    }
+    for (Vec3 y : y_) {
+      const double z = dot(u, y);
+      ylo = std::min(ylo, z), yhi = std::max(yhi, z);
+      clo = {std::min(clo.x, y.x), std::min(clo.y, y.y), std::min(clo.z, y.z)};
+      chi = {std::max(chi.x, y.x), std::max(chi.y, y.y), std::max(chi.z, y.z)};
+    }
+    // Apart along u: which side Y is on; else no bound from the gap (0).
+    const double sign = ylo > xhi ? 1 : xlo > yhi ? -1 : 0;
+    const Vec3 span{std::max(chi.x - blo.x, bhi.x - clo.x), std::max(chi.y - blo.y, bhi.y - clo.y),
+                    std::max(chi.z - blo.z, bhi.z - clo.z)};
+    const double dmax = norm(span) * (1 + 1e-9);
+    const double yend = sign > 0 ? ylo : yhi, xend = sign > 0 ? xhi : xlo;
+    constexpr double shrink = 1 - 1e-9;
+    double px = 0, py = 0;
+    ws_.lbx.resize(static_cast<std::size_t>(M));
+    ws_.lby.resize(static_cast<std::size_t>(N));
+    for (int t = 0; t < M; ++t) {
+      const Vec3 x0 = x_[static_cast<std::size_t>(t)], e = x_[static_cast<std::size_t>((t + 1) % M)] - x0;
+      const double gap = sign * (yend - dot(u, x0)), len = norm(e);
+      px += len;
+      ws_.lbx[static_cast<std::size_t>(t)] = std::max(0.0, 0.5 * shrink * (len * gap - std::abs(dot(u, e)) * dmax));
+    }
+    for (int j = 0; j < N; ++j) {
+      const Vec3 y0 = y_[static_cast<std::size_t>(j)], f = y_[static_cast<std::size_t>((j + 1) % N)] - y0;
+      const double gap = sign * (dot(u, y0) - xend), len = norm(f);
+      py += len;
+      ws_.lby[static_cast<std::size_t>(j)] = std::max(0.0, 0.5 * shrink * (len * gap - std::abs(dot(u, f)) * dmax));
+    }
+    return 0.5 * dmax * (2 * px + py);
+  }
+
+  // Area cost of the column arc (a, r) -> (a + 1, r) and of the row arc
+  // (a, r - 1) -> (a, r), in scalar form (the greedy bound's path).
+  double column_arc(int a, int r) const {
+    const Vec3 x0 = x_[static_cast<std::size_t>(a % M_)], x1 = x_[static_cast<std::size_t>((a + 1) % M_)];
+    return 0.5 * norm(cross(x1 - x0, Y(r) - x0));
+  }
+  double row_arc(int a, int r) const {
+    const Vec3 x = x_[static_cast<std::size_t>(a % M_)];
+    return 0.5 * norm(cross(Y(r - 1) - x, Y(r) - x));
+  }
+
+  // The potential of starts klo..khi for a relaxed pruned_search: phi(klo)
+  // = 0, each step the seam row's own arc cost inside columns [wlo, wlo +
+  // wn), the arc's lower bound outside.
+  std::vector<double> seam_potential(int klo, int khi, int wlo, int wn) {
+    std::vector<double> row(static_cast<std::size_t>(wn)), phi(static_cast<std::size_t>(khi - klo + 1));
+    const double* b = ws_.soa.data();
+    for (int c = 0; c < wn;) {
+      const int t0 = (wlo + c) % M_, n = std::min(wn - c, M_ - t0);
+      k_.area(b, M_, t0, n, Y(0), {}, {}, row.data() + c, nullptr);
+      c += n;
+    }
+    phi[0] = 0;
+    for (int a = klo; a < khi; ++a) {
+      const double step = a >= wlo && a < wlo + wn ? row[static_cast<std::size_t>(a - wlo)]
+                                                   : ws_.lbx[static_cast<std::size_t>(a % M_)];
+      phi[static_cast<std::size_t>(a - klo + 1)] = phi[static_cast<std::size_t>(a - klo)] + step;
+    }
+    return phi;
+  }
+
+  // Area of the path from start k with last columns right[0..N].
+  double path_area(int k, const int* right) const {
+    double c = 0;
+    int a = k;
+    for (int r = 0; r <= N_; ++r) {
+      if (r > 0) c += row_arc(a, r);
+      for (; a < right[r]; ++a) c += column_arc(a, r);
+    }
+    return c;
+  }
+
+  // An upper bound on the cost of the best path from start k: a greedy path
+  // taking the cheaper arc at each vertex, its cost rounded up.
+  double greedy_bound(int k) const {
+    double c = 0;
+    int a = k, r = 0;
+    double px = 0, py = 0, lx = 0, ly = 0;
+    for (int t = 0; t < M_; ++t) px += norm(x_[(t + 1) % M_] - x_[t]);
+    for (int t = 0; t < N_; ++t) py += norm(Y(t + 1) - Y(t));
+    // Fractions of each contour walked; by point count when one has no length.
+    const bool by_length = px > 0 && py > 0 && std::isfinite(px + py);
+    while (a < k + M_ || r < N_) {
+      bool along = r == N_;
+      if (a < k + M_ && r < N_) {
+        const double ex = norm(x_[static_cast<std::size_t>((a + 1) % M_)] - x_[static_cast<std::size_t>(a % M_)]);
+        const double ey = norm(Y(r + 1) - Y(r));
+        const double fx = by_length ? lx / px : double(a - k) / M_, fy = by_length ? ly / py : double(r) / N_;
+        const double nx = by_length ? (lx + ex) / px : double(a + 1 - k) / M_;
+        const double ny = by_length ? (ly + ey) / py : double(r + 1) / N_;
+        along = nx - fy <= ny - fx;
+        if (along) lx += ex;
+        else ly += ey;
+      }
+      if (along) c += column_arc(a, r), ++a;
+      else c += row_arc(a, r + 1), ++r;
+    }
+    return c * (1 + 1e-9 + 4.0 * (M_ + N_) * std::numeric_limits<double>::epsilon());
+  }
+
+  // The region of a pruned search (see pruned_search): starts klo..khi
+  // (columns of row 0, khi - klo < M), each with potential phi[b - klo];
+  // paths weakly right of `lo` and weakly left of `hi` when those are set.
+  struct Region {
+    int klo = 0, khi = 0;
+    const double* phi = nullptr;
+    Path lo, hi;
+  };
+
+  // Shortest path (Area only) from some (a, 0), a in [klo, khi], reached at
+  // cost phi(a), to some (b + M, N), b in [klo, khi], less phi(b): one start
+  // with phi = 0 is the best path from it; a range of starts with a
+  // potential is a relaxation whose optimum bounds every cycle with a start
+  // in the range from below (a cycle has a == b). Plain DP, each vertex the
+  // cheaper of its two arcs (ties to the one from below), but only vertices
+  // that can lie on a path of cost <= limit are visited: with g the cost to a
+  // vertex and h the sum of the arcs' lower bounds (area_bounds) any path
+  // from it still takes, less the best phi at an end, a vertex with g + h >
+  // limit is dropped (h is consistent, so whatever is reached only through
+  // it is too). Row r's live vertices form one run, from the first live one
+  // of row r - 1 to where a run along the row stops being live; each arc's
+  // cost is computed only there. Dropping vertices changes nothing else: on
+  // the optimal path every value and choice is what the full DP computes.
+  // Returns +inf when no end is within the limit; else writes the path's
+  // last column of rows 0..N to right[] and its start to *start.
+  double pruned_search(const Region& rg, double limit, int* right, int* start) {
+    const int M = M_, N = N_, klo = rg.klo, khi = rg.khi;
+    const int W = khi - klo + M + 1;  // columns klo .. khi + M, at index c - klo
+    const std::size_t w = static_cast<std::size_t>(W);
+    ws_.hc.resize(w + 1);
+    ws_.hr.resize(static_cast<std::size_t>(N) + 1);
+    ws_.cc.resize(w);
+    ws_.rc.resize(w);
+    ws_.row_first.resize(static_cast<std::size_t>(N) + 1);
+    ws_.row_end.resize(static_cast<std::size_t>(N) + 1);
+    ws_.row_at.resize(static_cast<std::size_t>(N) + 1);
+    ws_.D.resize(std::max(ws_.D.size(), w));
+    double* hp = ws_.hc.data();  // lower bounds summed from klo: hp[c - klo]
+    double* hr = ws_.hr.data();
+    double* D = ws_.D.data() - klo;
+    double* cc = ws_.cc.data() - klo;
+    double* rc = ws_.rc.data() - klo;
+    const double* lbx = ws_.lbx.data();
+    hp[0] = 0;
+    for (int i = 0; i + 1 < W; ++i) hp[i + 1] = hp[i] + lbx[(klo + i) % M];
+    hr[N] = 0;
+    for (int r = N - 1; r >= 0; --r)
+      hr[r] = hr[r + 1] + ws_.lby[(static_cast<std::size_t>(r) + shift_) % static_cast<std::size_t>(N)];
+    double fmin = kInf;
+    for (int b = klo; b <= khi; ++b) fmin = std::min(fmin, hp[b + M - klo] - rg.phi[b - klo]);
+    // h(c, r) = hr[r] + fmin - hp[c - klo]
+    auto live = [&](double g, int c, double h) { return g + (h - hp[c - klo]) <= limit; };
+    auto lo_bound = [&](int r) { return rg.lo.right ? std::max(klo, rg.lo.left(r)) : klo; };
+    auto hi_bound = [&](int r) { return rg.hi.right ? std::min(khi + M, rg.hi.right[r]) : khi + M; };
+    const double* b = ws_.soa.data();
+    // Costs of columns [c0, c1) in row r: cc[c] the arcs along the row, and
+    // with `rows` rc[c] the arcs into row r from below.
+    auto costs = [&](int r, int c0, int c1, bool rows) {
+      const Vec3 y = Y(r);
+      Vec3 f, g;
+      if (rows) {
+        const Vec3 y0 = Y(r - 1);
+        f = y - y0, g = cross(y0, y);
+      }
+      while (c0 < c1) {
+        const int t0 = c0 % M, n = std::min(c1 - c0, M - t0);
+        k_.area(b, M, t0, n, y, f, g, cc + c0, rows ? rc + c0 : nullptr);
+        c0 += n;
+      }
+    };
+    constexpr int kChunk = 16;
+    std::vector<std::uint8_t>& bp = ws_.pbp;  // 1: reached along the row
+    bp.clear();
+    int lo = 0, hi = -1;  // the live run of the row before
+    for (int r = 0; r <= N; ++r) {
+      const double h = hr[r] + fmin;
+      const int first = r == 0 ? klo : std::max(lo, lo_bound(r)), last = hi_bound(r);
+      const int below_end = r == 0 ? std::min(khi, last) : std::min(hi, last);
+      if (first > below_end) return kInf;
+      const std::size_t at = bp.size();
+      ws_.row_at[static_cast<std::size_t>(r)] = at;
+      bp.resize(at + static_cast<std::size_t>(last - first + 1));
+      std::uint8_t* rb = bp.data() + at - first;  // rb[c]
+      int have = std::min(last, below_end + 1);
+      costs(r, first, have, r > 0);
+      if (r > 0 && below_end >= have) costs(r, have, below_end + 1, true), have = below_end + 1;
+      double cur = kInf;
+      int c = first;
+      for (; c <= below_end; ++c) {
+        const double entry = r == 0 ? rg.phi[c - klo] : D[c] + rc[c];
+        const double left = c > first ? cur + cc[c - 1] : kInf;
+        const bool from_left = left < entry;
+        cur = from_left ? left : entry;
+        D[c] = cur;
+        rb[c] = from_left;
+      }
+      for (; c <= last; ++c) {  // along the row past the last entry from below
+        if (c - 1 >= have) {
+          const int e = std::min(last, have + kChunk);
+          costs(r, have, e, false), have = e;
+        }
+        const double v = cur + cc[c - 1];
+        if (!live(v, c, h)) break;
+        cur = v;
+        D[c] = v;
+        rb[c] = 1;
+      }
+      const int end = c - 1;
+      ws_.row_first[static_cast<std::size_t>(r)] = first;
+      ws_.row_end[static_cast<std::size_t>(r)] = end;
+      bp.resize(at + static_cast<std::size_t>(end - first + 1));
+      lo = first, hi = end;
+      while (lo <= hi && !live(D[lo], lo, h)) ++lo;
+      while (hi >= lo && !live(D[hi], hi, h)) --hi;
+      if (lo > hi) return kInf;
+    }
+    double best = kInf;
+    int c = 0;
+    for (int e = std::max(lo, klo + M), stop = std::min(hi, khi + M); e <= stop; ++e) {
+      const double v = D[e] - rg.phi[e - M - klo];
+      if (v < best) best = v, c = e;
+    }
+    if (!(best < kInf)) return kInf;
+    right[N] = c;
+    for (int r = N; r >= 0; --r) {
+      const int first = ws_.row_first[static_cast<std::size_t>(r)];
+      const std::uint8_t* rb = bp.data() + ws_.row_at[static_cast<std::size_t>(r)] - first;
+      while (c > first && rb[c]) --c;
+      if (r > 0) right[r - 1] = c;
+    }
+    *start = c;
+    return best;
+  }
+
+  int M() const { return M_; }
+  int N() const { return N_; }
+
 
   // Shortest path from src (reached at cost d0) to dst among the paths with a
   // start in [klo, khi] weakly right of `lo` and left of `hi`. Writes the
@@ -849,7 +1114,7 @@ class Grid {
           const Vec3 y0 = Y(r - 1);
           f = y - y0, g = cross(y0, y);
         }
-        k_.area(b, M, y, f, g, c, rc);
+        k_.area(b, M, 0, M, y, f, g, c, rc);
         prefix_sum(c, s, M);
         return s[M];
       }
@@ -1074,15 +1339,17 @@ Tiling tile_contours(std::span<const Vec3> P, std::span<const Vec3> Q, const Til
 
   const Kernels& k = kernels(options.isa);
 
-  if (options.search == TilingSearch::Exact) {
+  auto full_exact = [&] {
     Grid g(ws, k, f, options.metric, transposed, 0);
     Exact e(ws, g, options.bound);
     out.cost = e.run();
     out.triangles = g.triangles(e.best_start(), e.best_right());
     return out;
-  }
+  };
+  const bool pruned = options.plan != TilingPlan::Tables && options.metric == TilingMetric::Area;
+  if (options.search == TilingSearch::Exact && !pruned) return full_exact();
 
-  // FixedStart: the closest pair of points in the costing frame.
+  // The closest pair of points in the costing frame: FixedStart's start.
   ws.tmp.resize(3 * f.q.size() + 6 * ((f.q.size() + 63) / 64 * 8));  // points, then boxes (closest_avx512)
   double* q = ws.tmp.data();
   for (std::size_t j = 0, n = f.q.size(); j < n; ++j) q[j] = f.q[j].x, q[n + j] = f.q[j].y, q[2 * n + j] = f.q[j].z;
@@ -1091,10 +1358,67 @@ Tiling tile_contours(std::span<const Vec3> P, std::span<const Vec3> Q, const Til
   const std::size_t start_x = transposed ? bj : bi;
   const std::size_t shift = transposed ? bi : bj;
   Grid g(ws, k, f, options.metric, transposed, shift);
-  const int k0 = static_cast<int>(start_x);
-  std::vector<int> right(static_cast<std::size_t>(g.N()) + 1);
-  right.back() = k0 + g.M();
-  out.cost = g.stream_sweep(k0, right.data());
+  const int k0 = static_cast<int>(start_x), M = g.M(), N = g.N();
+  std::vector<int> right(static_cast<std::size_t>(N) + 1);
+  right.back() = k0 + M;
+  if (!pruned) {
+    out.cost = g.stream_sweep(k0, right.data());
+    out.triangles = g.triangles(k0, right.data());
+    return out;
+  }
+
+  const double mag = g.area_bounds(f.axis);
+  double limit = g.greedy_bound(k0);
+  // Every figure compared is a sum along a path of at most 2M + N arcs
+  // (potentials included), each term below mag.
+  const double tol = 64.0 * (2.0 * M + N + 2) * std::numeric_limits<double>::epsilon() * (mag + limit);
+  if (!std::isfinite(tol) && options.search == TilingSearch::Exact) return full_exact();
+  if (options.plan == TilingPlan::Full) limit = kInf;
+  const double zero = 0;
+  int s = k0;
+  double c = g.pruned_search({k0, k0, &zero, {}, {}}, limit + tol, right.data(), &s);
+  if (!(c < kInf)) {  // only if the greedy path's bound was wrong: never expected
+    if (options.search == TilingSearch::Exact) return full_exact();
+    out.cost = g.stream_sweep(k0, right.data());
+    out.triangles = g.triangles(k0, right.data());
+    return out;
+  }
+  if (options.search == TilingSearch::Exact) {
+    // Every other start's best cycle lies between the path of k0 and its copy
+    // one turn on (Fuchs, Kedem & Uselton); bound the starts just after k0
+    // and those just before k0 + M by the relaxation, each with the seam row's
+    // own costs as potential near k0 (so a relaxed path that is a cycle costs
+    // what the cycle does) and the lower bounds further out (so h stays
+    // tight). A cycle cheaper than k0's by more than rounding is taken when
+    // the relaxed optimum is one; else the full search decides.
+    std::vector<int> lo_right(right), hi_right(right), pk(right.size());
+    for (int& x : hi_right) x += M;
+    const Grid::Path lo{k0, lo_right.data()}, hi{k0 + M, hi_right.data()};
+    std::vector<int> best_right(right);
+    int best_start = k0;
+    const int half = (M - 1) / 2;
+    for (int part = 0; part < 2; ++part) {
+      const int klo = part == 0 ? k0 + 1 : k0 + half + 1, khi = part == 0 ? k0 + half : k0 + M - 1;
+      if (klo > khi) continue;
+      const int window = std::min(khi - klo, 32);
+      std::vector<double> phi = g.seam_potential(klo, khi, part == 0 ? klo : khi - window, window);
+      int a = klo;
+      const double bound = g.pruned_search({klo, khi, phi.data(), lo, hi}, options.plan == TilingPlan::Full ? kInf : c + tol, pk.data(), &a);
+      if (!(bound < c - tol)) continue;
+      // A cycle: the relaxed path leaves row 0 at pk[0] and reaches row N at
+      // pk[N - 1], so any start between pk[N - 1] - M and pk[0] closes it.
+      const int cs = std::max(klo, pk[static_cast<std::size_t>(N) - 1] - M);
+      if (cs > std::min(khi, pk[0])) return full_exact();
+      pk.back() = cs + M;
+      const double cycle = g.path_area(cs, pk.data());
+      if (!(cycle <= bound + tol)) return full_exact();
+      if (cycle < c - tol) c = cycle, best_start = cs, best_right = pk;
+    }
+    out.cost = c;
+    out.triangles = g.triangles(best_start, best_right.data());
+    return out;
+  }
+  out.cost = c;
   out.triangles = g.triangles(k0, right.data());
   return out;
 }

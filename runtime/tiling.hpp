@@ -31,23 +31,43 @@ enum class TilingMetric : std::uint8_t {
 enum class TilingIsa : std::uint8_t { Baseline, Avx2, Avx512, Best };
 
 enum class TilingSearch : std::uint8_t {
-  // The global optimum over all tilings (Fuchs, Kedem & Uselton divide and
-  // conquer over the starts along the smaller contour, with branch and bound,
-  // see TilingOptions::bound): O(mn log min(m, n)) time in the worst case;
-  // similar contours usually take 2-4 band sweeps after the arc-cost tables,
-  // the first sweep fused with building them (~0.9 ms CPU for 400 x 400 on
-  // one core of the dev machine with AVX-512, about half the tables' square
-  // roots and half the later sweeps, which read the tables from L3). Memory
-  // about 18 bytes per grid cell (tabulated arc costs and 1-byte
-  // back-pointers), e.g. 2.9 MB for 400 x 400, kept per thread between calls
-  // and freed when the thread ends.
+  // The global optimum over all tilings. Area (TilingPlan::Pruned): the
+  // FixedStart tiling, then a lower bound on every cycle from any other start
+  // (the relaxation of Fuchs, Kedem & Uselton's divide and conquer, between
+  // the first path and its copy one turn on, with the seam row's costs as
+  // potential), pruned like FixedStart's DP; a cycle cheaper by more than
+  // rounding (about 1e-9 relative) is taken when the relaxed optimum is one,
+  // otherwise the tabulated search decides. Similar contours: about 3x
+  // FixedStart's vertices (~0.2 ms for 400 x 400 on one core of the dev
+  // machine). Other metrics, or TilingPlan::Tables: Fuchs-Kedem-Uselton with
+  // branch and bound (TilingOptions::bound) over tabulated arc costs,
+  // O(mn log min(m, n)) in the worst case, similar contours 2-4 band sweeps
+  // (~0.9 ms for 400 x 400), about 18 bytes per grid cell (2.9 MB at
+  // 400 x 400) kept per thread.
   Exact,
   // One DP from the span joining the closest pair of points (in the costing
-  // frame; the first such pair by P index, then Q index): O(mn) time, each
-  // row's costs computed just before the sweep needs them (~0.5 ms for
-  // 400 x 400, mostly the two square roots per cell). Memory about 1 byte
-  // per cell (back-pointers), e.g. 0.16 MB for 400 x 400.
+  // frame; the first such pair by P index, then Q index). Area
+  // (TilingPlan::Pruned): only the grid vertices that lower bounds on the
+  // arcs still to take cannot rule out, against the cost of a path that keeps
+  // both contours' arc length in step; similar contours visit ~6% of the
+  // grid (~0.1 ms for 400 x 400). O(mn) time in the worst case; memory about
+  // 1 byte per visited vertex. Other metrics or TilingPlan::Tables: every
+  // vertex, costs computed a row at a time (~0.5 ms for 400 x 400).
   FixedStart,
+};
+
+// How the Area metric's searches run; the other metrics always use Tables.
+enum class TilingPlan : std::uint8_t {
+  // Plain DP (each vertex the cheaper of its two arcs, ties to the arc from
+  // the other contour's side) over the vertices that can still lie on a
+  // path within the bound; each arc costed only there.
+  Pruned,
+  // The same DP over every vertex: bitwise the same tiling as Pruned. For
+  // tests, and to measure what pruning saves.
+  Full,
+  // Tabulated prefix-sum searches: the optimum up to rounding ties, which
+  // they may break differently from the plain DP.
+  Tables,
 };
 
 struct TilingOptions {
@@ -63,10 +83,11 @@ struct TilingOptions {
   // So the lateral offset and the sizes drop out, the stack spacing relative
   // to size stays. Without it the costing frame is the input itself.
   bool normalize = true;
-  // Exact only: branch and bound over the ranges of starts (see tiling.cpp).
+  // Exact over tables only: branch and bound over the ranges of starts (see tiling.cpp).
   // The same optimum either way (up to ties within rounding); off only to
   // test that, or to measure it.
   bool bound = true;
+  TilingPlan plan = TilingPlan::Pruned;
   // The highest kernel level to use (capped by the CPU): for tests only.
   TilingIsa isa = TilingIsa::Best;
 };

@@ -10,6 +10,7 @@
 #include <random>
 #include <utility>
 
+#include "bench/wavy_tube.hpp"
 #include "runtime/tiling.hpp"
 
 using namespace sdl;
@@ -237,6 +238,7 @@ TEST_CASE("branch and bound never cuts the optimum", "[tiling]") {
     for (TilingMetric metric : kMetrics) {
       INFO("trial " << trial << " m " << m << " n " << n << " metric " << metric_name(metric));
       TilingOptions opt{metric, TilingSearch::Exact, true};
+      opt.plan = TilingPlan::Tables;  // the only search with the bound
       const Tiling bounded = tile_contours(P, Q, opt);
       opt.bound = false;
       const Tiling plain = tile_contours(P, Q, opt);
@@ -358,16 +360,64 @@ TEST_CASE("every kernel level gives bitwise the same tiling", "[tiling]") {
         for (bool normalize : {true, false}) {
           INFO("trial " << trial << " m " << m << " n " << n << " " << metric_name(metric) << " "
                         << search_name(search) << " normalize " << normalize);
-          TilingOptions opt{metric, search, normalize};
-          opt.isa = TilingIsa::Baseline;
-          const Tiling base = tile_contours(P, Q, opt);
-          for (TilingIsa isa : {TilingIsa::Avx2, TilingIsa::Avx512, TilingIsa::Best}) {
-            opt.isa = isa;
-            const Tiling t = tile_contours(P, Q, opt);
-            REQUIRE(std::memcmp(&t.cost, &base.cost, sizeof(double)) == 0);
-            REQUIRE(t.triangles == base.triangles);
+          for (TilingPlan plan : {TilingPlan::Pruned, TilingPlan::Tables}) {
+            TilingOptions opt{metric, search, normalize};
+            opt.plan = plan;
+            opt.isa = TilingIsa::Baseline;
+            const Tiling base = tile_contours(P, Q, opt);
+            for (TilingIsa isa : {TilingIsa::Avx2, TilingIsa::Avx512, TilingIsa::Best}) {
+              opt.isa = isa;
+              const Tiling t = tile_contours(P, Q, opt);
+              REQUIRE(std::memcmp(&t.cost, &base.cost, sizeof(double)) == 0);
+              REQUIRE(t.triangles == base.triangles);
+            }
           }
         }
+  }
+}
+
+TEST_CASE("pruning the grid changes no tiling", "[tiling]") {
+  // Pruned visits only the vertices its lower bounds cannot rule out; Full
+  // runs the same DP over all of them. Same bits, for both searches, on
+  // pairs that are close (the bounds prune hard), far, offset, scaled, not
+  // apart along the axis (no bound from the gap), with ties (equal circles,
+  // repeated points) and on the benchmark tube's rings.
+  std::mt19937 rng(99);
+  std::uniform_int_distribution<int> size(3, 120);
+  std::uniform_real_distribution<double> u(-1, 1);
+  auto same = [](const std::vector<Vec3>& P, const std::vector<Vec3>& Q, bool normalize) {
+    for (TilingSearch search : {TilingSearch::Exact, TilingSearch::FixedStart}) {
+      INFO(search_name(search) << " normalize " << normalize);
+      TilingOptions opt{TilingMetric::Area, search, normalize};
+      const Tiling pruned = tile_contours(P, Q, opt);
+      opt.plan = TilingPlan::Full;
+      const Tiling full = tile_contours(P, Q, opt);
+      REQUIRE(std::memcmp(&pruned.cost, &full.cost, sizeof(double)) == 0);
+      REQUIRE(pruned.triangles == full.triangles);
+      opt.plan = TilingPlan::Tables;
+      REQUIRE(tile_contours(P, Q, opt).cost == Approx(full.cost).margin(tolerance(full.cost)));
+    }
+  };
+  for (int trial = 0; trial < 300; ++trial) {
+    const int m = size(rng), n = trial % 3 == 0 ? m : size(rng);
+    INFO("trial " << trial << " m " << m << " n " << n);
+    std::vector<Vec3> P, Q;
+    const double scale = std::exp2(20 * u(rng));
+    if (trial % 6 == 0) {
+      P = circle(m, scale, 0.0), Q = circle(n, scale, 0.02 * scale);
+    } else {
+      P = random_ring(rng, m, trial % 4 == 0, {0, 0, 0}, scale);
+      const double spacing = trial % 5 == 0 ? 0 : trial % 2 ? 0.03 : 0.8;  // 0: the same plane
+      Q = random_ring(rng, n, trial % 4 == 1, {0.2 * u(rng) * scale, 0.2 * u(rng) * scale, spacing * scale},
+                      scale * (1 + 0.3 * u(rng)));
+      if (trial % 7 == 0) Q[static_cast<std::size_t>(n / 2)] = Q[0];
+    }
+    same(P, Q, trial % 8 != 7);
+  }
+  for (int s = 0; s < 40; s += 3) {
+    const auto P = bench::wavy_tube_ring(s, 40, 200), Q = bench::wavy_tube_ring(s + 1, 40, 200);
+    INFO("tube section " << s);
+    same(P, Q, true);
   }
 }
 
