@@ -560,7 +560,7 @@ struct Workspace {
   std::vector<int> paths;
   std::vector<double> costs;
   // The plain DP (Grid::pruned_search).
-  std::vector<double> lbx, lby, hc, hr, cc, rc;
+  std::vector<double> lbx, lby, lenx, leny, hc, hr, cc, rc;
   std::vector<std::uint8_t> pbp;
   std::vector<int> row_first, row_end;
   std::vector<std::size_t> row_at;
@@ -673,23 +673,27 @@ class Grid {
     double px = 0, py = 0;
     ws_.lbx.resize(static_cast<std::size_t>(M));
     ws_.lby.resize(static_cast<std::size_t>(N));
+    ws_.lenx.resize(static_cast<std::size_t>(M));
+    ws_.leny.resize(static_cast<std::size_t>(N));
     for (int t = 0; t < M; ++t) {
       const Vec3 x0 = x_[static_cast<std::size_t>(t)], e = x_[static_cast<std::size_t>((t + 1) % M)] - x0;
       const double gap = sign * (yend - dot(u, x0)), len = norm(e);
       px += len;
+      ws_.lenx[static_cast<std::size_t>(t)] = len;
       ws_.lbx[static_cast<std::size_t>(t)] = std::max(0.0, 0.5 * shrink * (len * gap - std::abs(dot(u, e)) * dmax));
     }
     for (int j = 0; j < N; ++j) {
       const Vec3 y0 = y_[static_cast<std::size_t>(j)], f = y_[static_cast<std::size_t>((j + 1) % N)] - y0;
       const double gap = sign * (dot(u, y0) - xend), len = norm(f);
       py += len;
+      ws_.leny[static_cast<std::size_t>(j)] = len;
       ws_.lby[static_cast<std::size_t>(j)] = std::max(0.0, 0.5 * shrink * (len * gap - std::abs(dot(u, f)) * dmax));
     }
     return 0.5 * dmax * (2 * px + py);
   }
 
   // Area cost of the column arc (a, r) -> (a + 1, r) and of the row arc
-  // (a, r - 1) -> (a, r), in scalar form (the greedy bound's path).
+  // (a, r - 1) -> (a, r), in scalar form (step_bound's path).
   double column_arc(int a, int r) const {
     const Vec3 x0 = x_[static_cast<std::size_t>(a % M_)], x1 = x_[static_cast<std::size_t>((a + 1) % M_)];
     return 0.5 * norm(cross(x1 - x0, Y(r) - x0));
@@ -730,21 +734,23 @@ class Grid {
     return c;
   }
 
-  // An upper bound on the cost of the best path from start k: a greedy path
-  // taking the cheaper arc at each vertex, its cost rounded up.
-  double greedy_bound(int k) const {
+  // An upper bound on the cost of the best path from start k (after
+  // area_bounds, whose edge lengths it reads): the cost, rounded up, of the
+  // path that keeps the fractions of both contours' lengths walked in step.
+  // Near the optimum for similar contours, so the pruning is tight.
+  double step_bound(int k) const {
     double c = 0;
     int a = k, r = 0;
     double px = 0, py = 0, lx = 0, ly = 0;
-    for (int t = 0; t < M_; ++t) px += norm(x_[(t + 1) % M_] - x_[t]);
-    for (int t = 0; t < N_; ++t) py += norm(Y(t + 1) - Y(t));
+    for (double l : ws_.lenx) px += l;
+    for (double l : ws_.leny) py += l;
     // Fractions of each contour walked; by point count when one has no length.
     const bool by_length = px > 0 && py > 0 && std::isfinite(px + py);
     while (a < k + M_ || r < N_) {
       bool along = r == N_;
       if (a < k + M_ && r < N_) {
-        const double ex = norm(x_[static_cast<std::size_t>((a + 1) % M_)] - x_[static_cast<std::size_t>(a % M_)]);
-        const double ey = norm(Y(r + 1) - Y(r));
+        const double ex = ws_.lenx[static_cast<std::size_t>(a % M_)];
+        const double ey = ws_.leny[(static_cast<std::size_t>(r) + shift_) % static_cast<std::size_t>(N_)];
         const double fx = by_length ? lx / px : double(a - k) / M_, fy = by_length ? ly / py : double(r) / N_;
         const double nx = by_length ? (lx + ex) / px : double(a + 1 - k) / M_;
         const double ny = by_length ? (ly + ey) / py : double(r + 1) / N_;
@@ -1368,7 +1374,7 @@ Tiling tile_contours(std::span<const Vec3> P, std::span<const Vec3> Q, const Til
   }
 
   const double mag = g.area_bounds(f.axis);
-  double limit = g.greedy_bound(k0);
+  double limit = g.step_bound(k0);
   // Every figure compared is a sum along a path of at most 2M + N arcs
   // (potentials included), each term below mag.
   const double tol = 64.0 * (2.0 * M + N + 2) * std::numeric_limits<double>::epsilon() * (mag + limit);
@@ -1377,7 +1383,7 @@ Tiling tile_contours(std::span<const Vec3> P, std::span<const Vec3> Q, const Til
   const double zero = 0;
   int s = k0;
   double c = g.pruned_search({k0, k0, &zero, {}, {}}, limit + tol, right.data(), &s);
-  if (!(c < kInf)) {  // only if the greedy path's bound was wrong: never expected
+  if (!(c < kInf)) {  // only if step_bound was wrong: never expected
     if (options.search == TilingSearch::Exact) return full_exact();
     out.cost = g.stream_sweep(k0, right.data());
     out.triangles = g.triangles(k0, right.data());
