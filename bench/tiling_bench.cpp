@@ -24,11 +24,13 @@ std::vector<sdl::Vec3> wavy(int n, double z, double turn, double wobble) {
   return ring;
 }
 
-void run(benchmark::State& state, sdl::TilingSearch search, sdl::TilingMetric metric) {
+void run(benchmark::State& state, sdl::TilingSearch search, sdl::TilingMetric metric,
+         sdl::TilingPlan plan = sdl::TilingPlan::Pruned) {
   const int m = static_cast<int>(state.range(0)), n = static_cast<int>(state.range(1));
   const auto P = wavy(m, 0.0, 0.0, 0.0);
   const auto Q = wavy(n, 0.05, 0.04, 0.3);
-  const sdl::TilingOptions options{metric, search, true};
+  sdl::TilingOptions options{metric, search, true};
+  options.plan = plan;
   for (auto _ : state) {
     auto t = sdl::tile_contours(P, Q, options);
     benchmark::DoNotOptimize(t.cost);
@@ -39,6 +41,13 @@ void run(benchmark::State& state, sdl::TilingSearch search, sdl::TilingMetric me
 
 void BM_Exact(benchmark::State& s) { run(s, sdl::TilingSearch::Exact, sdl::TilingMetric::Area); }
 void BM_FixedStart(benchmark::State& s) { run(s, sdl::TilingSearch::FixedStart, sdl::TilingMetric::Area); }
+// The tabulated searches (what Pruned replaced for Area; the other metrics' only ones).
+void BM_ExactTables(benchmark::State& s) {
+  run(s, sdl::TilingSearch::Exact, sdl::TilingMetric::Area, sdl::TilingPlan::Tables);
+}
+void BM_FixedStartTables(benchmark::State& s) {
+  run(s, sdl::TilingSearch::FixedStart, sdl::TilingMetric::Area, sdl::TilingPlan::Tables);
+}
 void BM_ExactSpan(benchmark::State& s) { run(s, sdl::TilingSearch::Exact, sdl::TilingMetric::SpanLength); }
 void BM_ExactVolume(benchmark::State& s) { run(s, sdl::TilingSearch::Exact, sdl::TilingMetric::Volume); }
 
@@ -50,5 +59,7 @@ void sizes(benchmark::internal::Benchmark* b) {
 
 BENCHMARK(BM_Exact)->Apply(sizes);
 BENCHMARK(BM_FixedStart)->Apply(sizes);
+BENCHMARK(BM_ExactTables)->Apply(sizes);
+BENCHMARK(BM_FixedStartTables)->Apply(sizes);
 BENCHMARK(BM_ExactSpan)->Args({400, 400})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ExactVolume)->Args({400, 400})->Unit(benchmark::kMicrosecond);

@@ -307,8 +307,12 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
                "       sdlc infer FILE [--method=M] -o OUT.sdl  infer correspondence, write annotated SDL\n",
                "sdlc"};
   app.footer("Passes, in order (for --stop-after / --dump-after):\n" + pass_list() +
-             "\nTiling costs: --search=exact finds the optimum over all tilings in O(mn log m) per contour pair;\n"
-             "--search=fixed-start runs one O(mn) search from the closest pair of points (faster, may be worse).\n"
+             "\nTiling costs per contour pair of m and n points: --search=fixed-start runs one DP from the\n"
+             "closest pair of points, O(mn) at worst; with the area metric it visits only the grid cells\n"
+             "lower bounds cannot rule out (about 6% for similar sections: ~0.1 ms at 400 x 400).\n"
+             "--search=exact finds the optimum over all tilings: the fixed-start tiling unless a bound over\n"
+             "every other start says otherwise, about 2x fixed-start for similar sections, O(mn log m) at\n"
+             "worst (the other metrics always take that tabulated search, ~0.9 ms at 400 x 400).\n"
              "Warnings: -W<code> enables, -Wno-<code> disables, -Werror makes them errors (sdlc --list-diagnostics).");
   std::string input, output, emit, metric = "area", search = "exact", caps = "flat", stop_after;
   std::string ply_encoding = "binary", canyon_score = "delaunay", roi, infer = "name", lone = "skip";
