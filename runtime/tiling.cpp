@@ -644,10 +644,11 @@ class Grid {
   // apex on the other, v from the edge's first point to the apex, has twice
   // its area |e x v| >= |e| |u.v| - |u.e| |v| for the unit axis u (project
   // on u x e), and |u.v| >= the gap along u between the contours, |v| <=
-  // dmax. Shrunk by 1e-9 for rounding. Returns false when the contours are
-  // not apart along u (no useful bound). `mag` bounds the row sums the full
-  // sweeps add up (for rounding margins).
-  double area_bounds(Vec3 u) {
+  // dmax (also the edge lengths, ws.lenx and ws.leny). Shrunk by 1e-9 for
+  // rounding. All 0 when the contours are not apart along u. Returns a bound
+  // on any sum of arc costs along a row or a path (for rounding margins), and
+  // in `apart` whether they are.
+  double area_bounds(Vec3 u, bool& apart) {
     const int M = M_, N = N_;
     double xlo = kInf, xhi = -kInf, ylo = kInf, yhi = -kInf;
     Vec3 blo{kInf, kInf, kInf}, bhi{-kInf, -kInf, -kInf}, clo = blo, chi = bhi;
@@ -665,6 +666,7 @@ class Grid {
     }
     // Apart along u: which side Y is on; else no bound from the gap (0).
     const double sign = ylo > xhi ? 1 : xlo > yhi ? -1 : 0;
+    apart = sign != 0;
     const Vec3 span{std::max(chi.x - blo.x, bhi.x - clo.x), std::max(chi.y - blo.y, bhi.y - clo.y),
                     std::max(chi.z - blo.z, bhi.z - clo.z)};
     const double dmax = norm(span) * (1 + 1e-9);
@@ -1367,13 +1369,17 @@ Tiling tile_contours(std::span<const Vec3> P, std::span<const Vec3> Q, const Til
   const int k0 = static_cast<int>(start_x), M = g.M(), N = g.N();
   std::vector<int> right(static_cast<std::size_t>(N) + 1);
   right.back() = k0 + M;
-  if (!pruned) {
+  bool apart = false;
+  const double mag = pruned ? g.area_bounds(f.axis, apart) : 0;
+  // Contours not apart along the axis give no bounds: the plain DP would
+  // visit nearly every vertex, the tabulated searches do that faster.
+  if (!pruned || !apart) {
+    if (options.search == TilingSearch::Exact) return full_exact();
     out.cost = g.stream_sweep(k0, right.data());
     out.triangles = g.triangles(k0, right.data());
     return out;
   }
 
-  const double mag = g.area_bounds(f.axis);
   double limit = g.step_bound(k0);
   // Every figure compared is a sum along a path of at most 2M + N arcs
   // (potentials included), each term below mag.

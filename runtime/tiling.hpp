@@ -56,7 +56,8 @@ enum class TilingSearch : std::uint8_t {
   FixedStart,
 };
 
-// How the Area metric's searches run; the other metrics always use Tables.
+// How the Area metric's searches run; the other metrics, and contours that
+// are not apart along the stacking axis (no lower bounds), always use Tables.
 enum class TilingPlan : std::uint8_t {
   // Plain DP (each vertex the cheaper of its two arcs, ties to the arc from
   // the other contour's side) over the vertices that can still lie on a
