@@ -73,22 +73,29 @@ void run_tile_contours(Unit& unit, const CompileOptions& options, DiagnosticEngi
   parallel_for(work.size(), options.threads, tile);
 
   // Room for the later passes too: growing past the bands would copy them all.
-  std::size_t total = later_triangles(stack);
-  for (const Tiling& t : tilings) total += t.triangles.size();
+  // Each band's slot is known up front, so they are filled on the workers.
+  std::vector<std::size_t> at(work.size() + 1, stack.mesh.triangles.size());
+  for (std::size_t w = 0; w < work.size(); ++w) at[w + 1] = at[w] + tilings[w].triangles.size();
+  const std::size_t bands = at.back() - at.front(), total = bands + later_triangles(stack);
   stack.mesh.triangles.reserve(stack.mesh.triangles.size() + total);
   stack.mesh.triangle_origins.reserve(stack.mesh.triangle_origins.size() + total);
-  for (std::size_t w = 0; w < work.size(); ++w) {
+  stack.mesh.triangles.resize(at.back());
+  stack.mesh.triangle_origins.resize(at.back());
+  auto place = [&](std::size_t w) {
     const ir::Link& link = stack.links[work[w].link];
     const auto& lo = work[w].lower;
     const auto& hi = work[w].upper;
     const auto m = static_cast<std::uint32_t>(lo.size());
     const TriangleOrigin origin{TrianglePass::Tile, link.tube, link.lower_section};
+    std::size_t i = at[w];
     for (const Triangle& t : tilings[w].triangles) {
       Triangle g;
       for (int e = 0; e < 3; ++e) g[e] = t[e] < m ? lo[t[e]] : hi[t[e] - m];
-      stack.mesh.add_triangle(g, origin);
+      stack.mesh.triangles[i] = g;
+      stack.mesh.triangle_origins[i++] = origin;
     }
-  }
+  };
+  parallel_for(work.size(), threads_for(bands, 1 << 16, options.threads), place);
 }
 
 }  // namespace sdl
