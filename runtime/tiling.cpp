@@ -805,9 +805,10 @@ class Grid {
     ws_.D.resize(std::max(ws_.D.size(), w));
     double* hp = ws_.hc.data();  // lower bounds summed from klo: hp[c - klo]
     double* hr = ws_.hr.data();
-    double* D = ws_.D.data() - klo;
-    double* cc = ws_.cc.data() - klo;
-    double* rc = ws_.rc.data() - klo;
+    // Indexed by column less klo; bp rows by column less the row's first.
+    double* D = ws_.D.data();
+    double* cc = ws_.cc.data();
+    double* rc = ws_.rc.data();
     const double* lbx = ws_.lbx.data();
     hp[0] = 0;
     for (int i = 0; i + 1 < W; ++i) hp[i + 1] = hp[i] + lbx[(klo + i) % M];
@@ -821,8 +822,8 @@ class Grid {
     auto lo_bound = [&](int r) { return rg.lo.right ? std::max(klo, rg.lo.left(r)) : klo; };
     auto hi_bound = [&](int r) { return rg.hi.right ? std::min(khi + M, rg.hi.right[r]) : khi + M; };
     const double* b = ws_.soa.data();
-    // Costs of columns [c0, c1) in row r: cc[c] the arcs along the row, and
-    // with `rows` rc[c] the arcs into row r from below.
+    // Costs of columns [c0, c1) in row r: cc[c - klo] the arcs along the row,
+    // and with `rows` rc[c - klo] the arcs into row r from below.
     auto costs = [&](int r, int c0, int c1, bool rows) {
       const Vec3 y = Y(r);
       Vec3 f, g;
@@ -832,7 +833,7 @@ class Grid {
       }
       while (c0 < c1) {
         const int t0 = c0 % M, n = std::min(c1 - c0, M - t0);
-        k_.area(b, M, t0, n, y, f, g, cc + c0, rows ? rc + c0 : nullptr);
+        k_.area(b, M, t0, n, y, f, g, cc + (c0 - klo), rows ? rc + (c0 - klo) : nullptr);
         c0 += n;
       }
     };
@@ -848,52 +849,52 @@ class Grid {
       const std::size_t at = bp.size();
       ws_.row_at[static_cast<std::size_t>(r)] = at;
       bp.resize(at + static_cast<std::size_t>(last - first + 1));
-      std::uint8_t* rb = bp.data() + at - first;  // rb[c]
+      std::uint8_t* rb = bp.data() + at;
       int have = std::min(last, below_end + 1);
       costs(r, first, have, r > 0);
       if (r > 0 && below_end >= have) costs(r, have, below_end + 1, true), have = below_end + 1;
       double cur = kInf;
       int c = first;
       for (; c <= below_end; ++c) {
-        const double entry = r == 0 ? rg.phi[c - klo] : D[c] + rc[c];
-        const double left = c > first ? cur + cc[c - 1] : kInf;
+        const double entry = r == 0 ? rg.phi[c - klo] : D[c - klo] + rc[c - klo];
+        const double left = c > first ? cur + cc[c - 1 - klo] : kInf;
         const bool from_left = left < entry;
         cur = from_left ? left : entry;
-        D[c] = cur;
-        rb[c] = from_left;
+        D[c - klo] = cur;
+        rb[c - first] = from_left;
       }
       for (; c <= last; ++c) {  // along the row past the last entry from below
         if (c - 1 >= have) {
           const int e = std::min(last, have + kChunk);
           costs(r, have, e, false), have = e;
         }
-        const double v = cur + cc[c - 1];
+        const double v = cur + cc[c - 1 - klo];
         if (!live(v, c, h)) break;
         cur = v;
-        D[c] = v;
-        rb[c] = 1;
+        D[c - klo] = v;
+        rb[c - first] = 1;
       }
       const int end = c - 1;
       ws_.row_first[static_cast<std::size_t>(r)] = first;
       ws_.row_end[static_cast<std::size_t>(r)] = end;
       bp.resize(at + static_cast<std::size_t>(end - first + 1));
       lo = first, hi = end;
-      while (lo <= hi && !live(D[lo], lo, h)) ++lo;
-      while (hi >= lo && !live(D[hi], hi, h)) --hi;
+      while (lo <= hi && !live(D[lo - klo], lo, h)) ++lo;
+      while (hi >= lo && !live(D[hi - klo], hi, h)) --hi;
       if (lo > hi) return kInf;
     }
     double best = kInf;
     int c = 0;
     for (int e = std::max(lo, klo + M), stop = std::min(hi, khi + M); e <= stop; ++e) {
-      const double v = D[e] - rg.phi[e - M - klo];
+      const double v = D[e - klo] - rg.phi[e - M - klo];
       if (v < best) best = v, c = e;
     }
     if (!(best < kInf)) return kInf;
     right[N] = c;
     for (int r = N; r >= 0; --r) {
       const int first = ws_.row_first[static_cast<std::size_t>(r)];
-      const std::uint8_t* rb = bp.data() + ws_.row_at[static_cast<std::size_t>(r)] - first;
-      while (c > first && rb[c]) --c;
+      const std::uint8_t* rb = bp.data() + ws_.row_at[static_cast<std::size_t>(r)];
+      while (c > first && rb[c - first]) --c;
       if (r > 0) right[r - 1] = c;
     }
     *start = c;
