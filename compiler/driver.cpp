@@ -463,8 +463,13 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
       PlyOptions o;
       o.encoding = ply_encoding == "ascii" ? PlyEncoding::Ascii : PlyEncoding::BinaryLittleEndian;
       o.double_precision = !ply_float;
+      // Streamed to the file: a large mesh's PLY is never one block in memory.
+      std::string error;
       Mesh storage;
-      bytes = write_ply(compacted(lf.unit.stack.mesh, storage), o);
+      const Mesh& mesh = compacted(lf.unit.stack.mesh, storage);
+      if (!write_output(output, [&](ByteSink& sink) { write_ply(mesh, o, sink); }, out, error))
+        diags.report(DiagKind::IoError, SourceRange{}, "{}", error);
+      return;
     } else if (emit == "sdl") {
       annotate_bridges(lf.unit);
       bytes = print_sdl(lf.unit.ast);

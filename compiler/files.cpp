@@ -9,6 +9,7 @@
 #include <iostream>
 #include <iterator>
 #include <sstream>
+#include <fcntl.h>
 #include <unistd.h>
 
 namespace sdl {
@@ -47,9 +48,85 @@ std::optional<std::string> read_input(const std::string& path, std::istream& in,
   return text;
 }
 
+namespace {
+
+class StreamSink final : public ByteSink {
+ public:
+  explicit StreamSink(std::ostream& out) : out_(out) {}
+  void append(std::string_view bytes) override { out_.write(bytes.data(), static_cast<std::streamsize>(bytes.size())); }
+
+ private:
+  std::ostream& out_;
+};
+
+// The temporary file, written with write(2) straight from the caller's
+// bytes; removed unless commit() renames it onto the target.
+class TempFileSink final : public ByteSink {
+ public:
+  explicit TempFileSink(std::string path) : path_(std::move(path)) {
+    fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+    if (fd_ < 0) errno_ = errno;
+    created_ = fd_ >= 0;
+  }
+  ~TempFileSink() override {
+    if (fd_ >= 0) ::close(fd_);
+    if (created_ && !committed_) std::remove(path_.c_str());
+  }
+  bool opened() const { return created_; }
+  int error() const { return errno_; }
+
+  // Blocks reserved up front (the size stays what is written): on ext4 a
+  // file with delayed allocation is flushed when renamed over an existing
+  // one, which made writing a 46 MB PLY wait on the disk.
+  void expect(std::size_t total) override {
+#ifdef FALLOC_FL_KEEP_SIZE
+    if (fd_ >= 0 && total > 0) (void)::fallocate(fd_, FALLOC_FL_KEEP_SIZE, 0, static_cast<off_t>(total));
+#else
+    (void)total;
+#endif
+  }
+  void append(std::string_view bytes) override {
+    while (fd_ >= 0 && errno_ == 0 && !bytes.empty()) {
+      const ssize_t n = ::write(fd_, bytes.data(), bytes.size());
+      if (n < 0) {
+        if (errno != EINTR) errno_ = errno;
+        continue;
+      }
+      bytes.remove_prefix(static_cast<std::size_t>(n));
+    }
+  }
+  // Closes the file; true when every byte reached it.
+  bool finish() {
+    if (fd_ >= 0 && ::close(fd_) != 0 && errno_ == 0) errno_ = errno;
+    fd_ = -1;
+    return errno_ == 0;
+  }
+  void commit() { committed_ = true; }
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+  int errno_ = 0;
+  bool created_ = false, committed_ = false;
+};
+
+}  // namespace
+
 bool write_output(const std::string& path, std::string_view bytes, std::ostream& out, std::string& error) {
+  return write_output(
+      path,
+      [&](ByteSink& sink) {
+        sink.expect(bytes.size());
+        sink.append(bytes);
+      },
+      out, error);
+}
+
+bool write_output(const std::string& path, const std::function<void(ByteSink&)>& produce, std::ostream& out,
+                  std::string& error) {
   if (path == "-") {
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    StreamSink sink(out);
+    produce(sink);
     out.flush();
     return static_cast<bool>(out);
   }
@@ -61,29 +138,23 @@ bool write_output(const std::string& path, std::string_view bytes, std::ostream&
   leaf += target.filename().string();
   leaf += ".tmp.";
   leaf += std::to_string(::getpid());
-  std::string tmp = (dir / leaf).string();
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) {
-      error = "cannot write '" + path + "': " + std::strerror(errno);
-      return false;
-    }
-    f.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    f.flush();
-    if (!f) {
-      error = "cannot write '" + path + "': " + std::strerror(errno);
-      f.close();
-      std::remove(tmp.c_str());
-      return false;
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    error = "cannot write '" + path + "': " + ec.message();
-    std::remove(tmp.c_str());
+  TempFileSink sink((dir / leaf).string());
+  if (!sink.opened()) {
+    error = "cannot write '" + path + "': " + std::strerror(sink.error());
     return false;
   }
+  produce(sink);
+  if (!sink.finish()) {
+    error = "cannot write '" + path + "': " + std::strerror(sink.error());
+    return false;
+  }
+  std::error_code ec;
+  fs::rename((dir / leaf), target, ec);
+  if (ec) {
+    error = "cannot write '" + path + "': " + ec.message();
+    return false;
+  }
+  sink.commit();
   return true;
 }
 

@@ -118,12 +118,13 @@ std::string write_obj(const Mesh& mesh, const ObjOptions& options) {
   return out.take();
 }
 
-std::string write_ply(const Mesh& mesh, const PlyOptions& options) {
-  const bool ascii = options.encoding == PlyEncoding::Ascii;
+namespace {
+
+std::string ply_header(const Mesh& mesh, const PlyOptions& options) {
   const bool dbl = options.double_precision;
   std::string s;
   s += "ply\n";
-  s += ascii ? "format ascii 1.0\n" : "format binary_little_endian 1.0\n";
+  s += options.encoding == PlyEncoding::Ascii ? "format ascii 1.0\n" : "format binary_little_endian 1.0\n";
   s += fmt::format("comment sdlc mesh: {} vertices, {} triangles\n", mesh.positions.size(),
                    mesh.triangles.size());
   for (std::size_t i = 0; i < mesh.tube_names.size(); ++i)
@@ -134,50 +135,101 @@ std::string write_ply(const Mesh& mesh, const PlyOptions& options) {
   s += "property list uchar uint vertex_indices\n";
   if (options.tube_ids) s += "property int tube\n";
   s += "end_header\n";
+  return s;
+}
 
-  if (ascii) {
-    Lines out(std::move(s), mesh.positions.size() * 36 + mesh.triangles.size() * 24);
-    for (const Vec3& p : mesh.positions) {
-      if (dbl)
-        out.add(3 + 3 * kReal, FMT_COMPILE("{} {} {}\n"), p.x, p.y, p.z);
-      else
-        out.add(3 + 3 * kReal, FMT_COMPILE("{} {} {}\n"), static_cast<float>(p.x), static_cast<float>(p.y),
-                static_cast<float>(p.z));
-    }
-    for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
-      const Triangle& tr = mesh.triangles[t];
-      if (options.tube_ids)
-        out.add(6 + 4 * kInt, FMT_COMPILE("3 {} {} {} {}\n"), tr[0], tr[1], tr[2],
-                static_cast<std::int32_t>(tube_of(mesh, t)));
-      else
-        out.add(6 + 3 * kInt, FMT_COMPILE("3 {} {} {}\n"), tr[0], tr[1], tr[2]);
-    }
-    return out.take();
-  }
-
-  // Sized once and filled through a pointer: appending value by value costs
-  // a capacity check and a size update per byte group.
-  const std::size_t header = s.size();
-  const std::size_t vertex_bytes = 3 * (dbl ? 8 : 4), face_bytes = 1 + 12 + (options.tube_ids ? 4 : 0);
-  s.resize(header + mesh.positions.size() * vertex_bytes + mesh.triangles.size() * face_bytes);
-  char* out = s.data() + header;
+std::string ascii_ply(std::string header, const Mesh& mesh, const PlyOptions& options) {
+  const bool dbl = options.double_precision;
+  Lines out(std::move(header), mesh.positions.size() * 36 + mesh.triangles.size() * 24);
   for (const Vec3& p : mesh.positions) {
-    if (dbl) {
-      out = put<double>(out, p.x);
-      out = put<double>(out, p.y);
-      out = put<double>(out, p.z);
-    } else {
-      out = put<float>(out, static_cast<float>(p.x));
-      out = put<float>(out, static_cast<float>(p.y));
-      out = put<float>(out, static_cast<float>(p.z));
-    }
+    if (dbl)
+      out.add(3 + 3 * kReal, FMT_COMPILE("{} {} {}\n"), p.x, p.y, p.z);
+    else
+      out.add(3 + 3 * kReal, FMT_COMPILE("{} {} {}\n"), static_cast<float>(p.x), static_cast<float>(p.y),
+              static_cast<float>(p.z));
   }
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
-    out = put<std::uint8_t>(out, 3);
-    for (auto v : mesh.triangles[t]) out = put<std::uint32_t>(out, v);
-    if (options.tube_ids) out = put<std::int32_t>(out, static_cast<std::int32_t>(tube_of(mesh, t)));
+    const Triangle& tr = mesh.triangles[t];
+    if (options.tube_ids)
+      out.add(6 + 4 * kInt, FMT_COMPILE("3 {} {} {} {}\n"), tr[0], tr[1], tr[2],
+              static_cast<std::int32_t>(tube_of(mesh, t)));
+    else
+      out.add(6 + 3 * kInt, FMT_COMPILE("3 {} {} {}\n"), tr[0], tr[1], tr[2]);
   }
+  return out.take();
+}
+
+// Binary records, filled through a pointer: appending value by value costs
+// a capacity check and a size update per byte group.
+struct BinaryBody {
+  const Mesh& mesh;
+  bool dbl, tube_ids;
+
+  std::size_t vertex_bytes() const { return 3 * (dbl ? 8 : 4); }
+  std::size_t face_bytes() const { return 1 + 12 + (tube_ids ? 4 : 0); }
+  std::size_t size() const { return mesh.positions.size() * vertex_bytes() + mesh.triangles.size() * face_bytes(); }
+
+  char* vertices(char* out, std::size_t from, std::size_t to) const {
+    for (std::size_t v = from; v < to; ++v) {
+      const Vec3& p = mesh.positions[v];
+      if (dbl) {
+        out = put<double>(out, p.x);
+        out = put<double>(out, p.y);
+        out = put<double>(out, p.z);
+      } else {
+        out = put<float>(out, static_cast<float>(p.x));
+        out = put<float>(out, static_cast<float>(p.y));
+        out = put<float>(out, static_cast<float>(p.z));
+      }
+    }
+    return out;
+  }
+  char* faces(char* out, std::size_t from, std::size_t to) const {
+    for (std::size_t t = from; t < to; ++t) {
+      out = put<std::uint8_t>(out, 3);
+      for (auto v : mesh.triangles[t]) out = put<std::uint32_t>(out, v);
+      if (tube_ids) out = put<std::int32_t>(out, static_cast<std::int32_t>(tube_of(mesh, t)));
+    }
+    return out;
+  }
+};
+
+}  // namespace
+
+std::string write_ply(const Mesh& mesh, const PlyOptions& options) {
+  std::string s = ply_header(mesh, options);
+  if (options.encoding == PlyEncoding::Ascii) return ascii_ply(std::move(s), mesh, options);
+  const BinaryBody body{mesh, options.double_precision, options.tube_ids};
+  const std::size_t header = s.size();
+  s.resize(header + body.size());
+  char* out = body.vertices(s.data() + header, 0, mesh.positions.size());
+  body.faces(out, 0, mesh.triangles.size());
   return s;
+}
+
+void write_ply(const Mesh& mesh, const PlyOptions& options, ByteSink& sink) {
+  if (options.encoding == PlyEncoding::Ascii) {
+    const std::string s = write_ply(mesh, options);
+    sink.expect(s.size());
+    sink.append(s);
+    return;
+  }
+  const std::string header = ply_header(mesh, options);
+  const BinaryBody body{mesh, options.double_precision, options.tube_ids};
+  sink.expect(header.size() + body.size());
+  sink.append(header);
+  // One buffer that stays in cache, refilled per piece.
+  constexpr std::size_t kPiece = 256 << 10;
+  std::vector<char> buffer(kPiece);
+  auto pieces = [&](std::size_t count, std::size_t record, auto fill) {
+    const std::size_t per = kPiece / record;
+    for (std::size_t i = 0; i < count; i += per) {
+      const char* end = (body.*fill)(buffer.data(), i, std::min(count, i + per));
+      sink.append({buffer.data(), static_cast<std::size_t>(end - buffer.data())});
+    }
+  };
+  pieces(mesh.positions.size(), body.vertex_bytes(), &BinaryBody::vertices);
+  pieces(mesh.triangles.size(), body.face_bytes(), &BinaryBody::faces);
 }
 
 // ---------------------------------------------------------------- PLY reader

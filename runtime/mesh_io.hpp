@@ -8,6 +8,7 @@
 #include <string>
 #include <string_view>
 
+#include "runtime/byte_sink.hpp"
 #include "runtime/mesh.hpp"
 
 namespace sdl {
@@ -30,6 +31,9 @@ struct PlyOptions {
 // `comment tube <name>` per tube in order, `element vertex` (x, y, z),
 // `element face` (`list uchar uint vertex_indices`, then `int tube`).
 std::string write_ply(const Mesh& mesh, const PlyOptions& options = {});
+// The same bytes to a sink, its total size announced first; binary bodies
+// go in pieces of a few hundred KiB, never as one block.
+void write_ply(const Mesh& mesh, const PlyOptions& options, ByteSink& sink);
 
 // Readers for `sdlc check-mesh`: positions and triangles only (polygons with
 // more sides are fan-split). On failure, returns nullopt and sets `error`
