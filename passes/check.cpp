@@ -113,7 +113,7 @@ struct Checker {
   // Per-contour polygon checks. Returns the effective points projected onto
   // the contour's plane when the contour is a valid polygon, for nesting.
   bool check_polygon(const ast::Section& s, const ast::Contour& c, std::vector<Vec2>& ring2d,
-                     std::vector<Vec3>& pts, ir::Plane& plane) {
+                     std::vector<Vec3>& pts, PlaneFit& fit) {
     for (std::size_t i = 1; i < c.points.size(); ++i) {
       const auto& p = c.points[i - 1];
       const auto& q = c.points[i];
@@ -137,8 +137,8 @@ struct Checker {
                    pts.size() == 1 ? "" : "s");
       return false;
     }
-    PlaneFit fit = fit_plane(pts);
-    plane = fit.plane;
+    fit = fit_plane(pts);
+    const ir::Plane& plane = fit.plane;
     ring2d = project(plane, pts);
     if (all_collinear(ring2d)) {
       diags.report(DiagKind::DegenerateContour, at(c.name.span),
@@ -179,12 +179,22 @@ struct Checker {
 
   // Exactly: every point on the line through the first point and the one
   // farthest from it. (A zero signed area alone would also flag a bow tie.)
+  // Which point defines the line does not matter: on finite points any one
+  // apart from the first gives the same answer, found without hypot.
   static bool all_collinear(const std::vector<Vec2>& r) {
     std::size_t far = 0;
-    double best = -1;
-    for (std::size_t i = 1; i < r.size(); ++i)
-      if (double d = norm(r[i] - r[0]); d > best) best = d, far = i;
-    if (!(best > 0)) return true;
+    bool finite = true;
+    for (std::size_t i = 0; i < r.size() && finite; ++i) finite = std::isfinite(r[i].x) && std::isfinite(r[i].y);
+    if (finite) {
+      for (std::size_t i = 1; i < r.size() && far == 0; ++i)
+        if (!(r[i] == r[0])) far = i;
+      if (far == 0) return true;
+    } else {
+      double best = -1;
+      for (std::size_t i = 1; i < r.size(); ++i)
+        if (double d = norm(r[i] - r[0]); d > best) best = d, far = i;
+      if (!(best > 0)) return true;
+    }
     for (const auto& p : r)
       if (orient2d(r[0], r[far], p) != 0) return false;
     return true;
@@ -208,17 +218,26 @@ struct Checker {
   struct ContourGeom {
     const ast::Contour* contour = nullptr;
     std::vector<Vec3> points;
+    PlaneFit fit;  // of `points` alone
     bool valid = false;
   };
 
   void check_section_geometry(const ast::Section& s, std::vector<ContourGeom>& geoms, PlaneFit& section_fit,
                               bool& section_ok) {
-    std::vector<Vec3> all;
+    std::size_t valid = 0;
+    const ContourGeom* only = nullptr;
     for (auto& g : geoms)
-      if (g.valid) all.insert(all.end(), g.points.begin(), g.points.end());
-    section_ok = !all.empty();
+      if (g.valid) ++valid, only = &g;
+    section_ok = valid > 0;
     if (!section_ok) return;
-    section_fit = fit_plane(all);
+    if (valid == 1) {
+      section_fit = only->fit;  // the section's points are that contour's
+    } else {
+      std::vector<Vec3> all;
+      for (auto& g : geoms)
+        if (g.valid) all.insert(all.end(), g.points.begin(), g.points.end());
+      section_fit = fit_plane(all);
+    }
     const auto& plane = section_fit.plane;
     if (geoms.size() > 1 && section_fit.max_deviation > kPlanarityTolerance * section_fit.extent) {
       const ast::Contour* worst_c = nullptr;
@@ -239,6 +258,7 @@ struct Checker {
                      s.name.text, worst, label(s, *worst_c), dev, kPlanarityTolerance * section_fit.extent,
                      kPlanarityTolerance * 100, section_fit.extent);
     }
+    if (valid < 2) return;
     // Nesting and crossings between contours, in the section's plane.
     std::vector<std::vector<Vec2>> rings(geoms.size());
     std::vector<std::array<double, 4>> boxes(geoms.size());
@@ -301,7 +321,7 @@ struct Checker {
 
   // Consecutive sections must lie strictly on one side of each other, in
   // the direction the stack goes from first to last.
-  void check_stack(const std::vector<SectionGeom>& secs) {
+  void check_stack(const std::vector<SectionGeom>& secs, unsigned threads) {
     if (secs.size() < 2) return;
     Vec3 up = secs.back().centroid - secs.front().centroid;
     Vec3 mean_normal{};
@@ -312,26 +332,36 @@ struct Checker {
     }
     if (norm(up) == 0) up = mean_normal;
     up = normalized(up);
-    for (std::size_t k = 0; k + 1 < secs.size(); ++k) {
+    // Each pair measured on worker threads, reported in order after.
+    struct Side {
+      std::size_t below = 0, total = 0;
+      const ast::Contour* worst_c = nullptr;
+      std::size_t worst_i = 0;
+      double worst = INFINITY, tol = 0;
+    };
+    std::vector<Side> sides(secs.size() - 1);
+    parallel_for(sides.size(), threads_for(sides.size(), 64, threads), [&](std::size_t k) {
       const auto& lo = secs[k];
       const auto& hi = secs[k + 1];
       Vec3 n = lo.fit.plane.normal;
       if (dot(n, up) < 0) n = -n;
       double scale = std::max(lo.fit.extent, hi.fit.extent);
-      double tol = 1e-9 * scale;
-      std::size_t below = 0, total = 0;
-      const ast::Contour* worst_c = nullptr;
-      std::size_t worst_i = 0;
-      double worst = INFINITY;
+      Side& side = sides[k];
+      side.tol = 1e-9 * scale;
       for (const auto* c : hi.contours) {
         for (std::size_t i = 0; i < c->points.size(); ++i) {
           const auto& p = c->points[i];
           double d = dot(Vec3{p.x, p.y, p.z} - lo.fit.plane.origin, n);
-          ++total;
-          if (d <= tol) ++below;
-          if (d < worst) worst = d, worst_c = c, worst_i = i;
+          ++side.total;
+          if (d <= side.tol) ++side.below;
+          if (d < side.worst) side.worst = d, side.worst_c = c, side.worst_i = i;
         }
       }
+    });
+    for (std::size_t k = 0; k + 1 < secs.size(); ++k) {
+      const auto& lo = secs[k];
+      const auto& hi = secs[k + 1];
+      const auto& [below, total, worst_c, worst_i, worst, tol] = sides[k];
       if (!worst_c || below == 0) continue;
       const auto& ls = *lo.section;
       const auto& hs = *hi.section;
@@ -383,9 +413,8 @@ struct Checker {
     std::vector<ContourGeom> geoms(s.contours.size());
     for (std::size_t i = 0; i < s.contours.size(); ++i) {
       std::vector<Vec2> ring;
-      ir::Plane plane;
       geoms[i].contour = &s.contours[i];
-      geoms[i].valid = check_polygon(s, s.contours[i], ring, geoms[i].points, plane);
+      geoms[i].valid = check_polygon(s, s.contours[i], ring, geoms[i].points, geoms[i].fit);
     }
     sg.section = &s;
     bool ok = false;
@@ -422,7 +451,7 @@ struct Checker {
       diags.replay(local[k]);
       if (ok[k]) stack.push_back(std::move(geom[k]));
     }
-    check_stack(stack);
+    check_stack(stack, threads);
     if (names_decided) check_name_gaps(f);
   }
 };

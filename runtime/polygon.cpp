@@ -151,13 +151,22 @@ PlaneFit fit_plane(std::span<const Vec3> points) {
     // Sign rule 1: the points taken in order as a ring turn counter-clockwise
     // about the normal (their vector area points along it), so a contour
     // projects with the orientation it has in space about its own normal.
+    // Each point's offset and its norm once (no modulo, half the square
+    // roots); the same values and sums as taking them per edge.
     Vec3 area{};
     double bound = 0;
-    for (std::size_t i = 0; i < points.size(); ++i) {
-      const Vec3 a = inv * (points[i] - centroid);
-      const Vec3 b = inv * (points[(i + 1) % points.size()] - centroid);
+    const Vec3 first = inv * (points[0] - centroid);
+    const double first_norm = norm(first);
+    Vec3 a = first;
+    double a_norm = first_norm;
+    for (std::size_t i = 1; i <= points.size(); ++i) {
+      const bool wrap = i == points.size();
+      const Vec3 b = wrap ? first : inv * (points[i] - centroid);
+      const double b_norm = wrap ? first_norm : norm(b);
       area += cross(a, b);
-      bound += norm(a) * norm(b);
+      bound += a_norm * b_norm;
+      a = b;
+      a_norm = b_norm;
     }
     const double along = dot(area, normal);
     if (std::abs(along) > 1e-12 * bound) {
@@ -236,6 +245,48 @@ std::optional<Vec2> fold_back(Vec2 a, Vec2 b, Vec2 c) {
   return dot(da, da) <= dot(dc, dc) ? a : c;
 }
 
+// Sorts by a strict total order, merging the runs the sequence already has:
+// a ring's edges come in a few monotone runs along any axis, so this is near
+// linear where std::sort is n log n. The order is total, so the result is
+// std::sort's.
+template <typename T, typename Less>
+void sort_by_runs(std::vector<T>& v, Less less) {
+  const std::size_t n = v.size();
+  std::vector<std::size_t> bounds{0};
+  for (std::size_t i = 0; i < n;) {
+    std::size_t j = i + 1;
+    if (j < n && less(v[j], v[i])) {
+      while (j < n && less(v[j], v[j - 1])) ++j;
+      std::reverse(v.begin() + static_cast<std::ptrdiff_t>(i), v.begin() + static_cast<std::ptrdiff_t>(j));
+    } else {
+      while (j < n && !less(v[j], v[j - 1])) ++j;
+    }
+    bounds.push_back(j);
+    i = j;
+  }
+  if (bounds.size() > 2 + n / 16) {  // jagged: runs do not pay
+    std::sort(v.begin(), v.end(), less);
+    return;
+  }
+  std::vector<T> merged(n);
+  while (bounds.size() > 2) {
+    std::vector<std::size_t> next{0};
+    std::size_t k = 0;
+    for (; k + 2 < bounds.size(); k += 2) {
+      std::merge(v.begin() + static_cast<std::ptrdiff_t>(bounds[k]), v.begin() + static_cast<std::ptrdiff_t>(bounds[k + 1]),
+                 v.begin() + static_cast<std::ptrdiff_t>(bounds[k + 1]), v.begin() + static_cast<std::ptrdiff_t>(bounds[k + 2]),
+                 merged.begin() + static_cast<std::ptrdiff_t>(bounds[k]), less);
+      next.push_back(bounds[k + 2]);
+    }
+    if (k + 1 < bounds.size()) {  // an odd run out
+      std::copy(v.begin() + static_cast<std::ptrdiff_t>(bounds[k]), v.end(), merged.begin() + static_cast<std::ptrdiff_t>(bounds[k]));
+      next.push_back(n);
+    }
+    v.swap(merged);
+    bounds.swap(next);
+  }
+}
+
 struct Seg {
   Vec2 a, b;
   std::uint32_t ring = 0, edge = 0;
@@ -270,9 +321,24 @@ void sweep_pairs(std::vector<Seg>& segs, Test&& test) {
     s.lo2 = std::min(a.y, b.y);
     s.hi2 = std::max(a.y, b.y);
   }
-  std::sort(segs.begin(), segs.end(), [](const Seg& p, const Seg& q) {
-    return p.lo != q.lo ? p.lo < q.lo : p.ring != q.ring ? p.ring < q.ring : p.edge < q.edge;
-  });
+  // Sorted by (lo, ring, edge) through 16-byte keys, then laid out in that
+  // order: moving the segments themselves dominated on contours. The order
+  // is total, so the sweep meets the same pairs in the same order.
+  struct Key {
+    double lo;
+    std::uint64_t tag;  // ring, then edge
+    std::uint32_t at;
+  };
+  std::vector<Key> keys(segs.size());
+  for (std::size_t i = 0; i < segs.size(); ++i)
+    keys[i] = {segs[i].lo, (std::uint64_t{segs[i].ring} << 32) | segs[i].edge, static_cast<std::uint32_t>(i)};
+  sort_by_runs(keys, [](const Key& p, const Key& q) { return p.lo != q.lo ? p.lo < q.lo : p.tag < q.tag; });
+  {
+    std::vector<Seg> sorted;
+    sorted.reserve(segs.size());
+    for (const Key& k : keys) sorted.push_back(segs[k.at]);
+    segs.swap(sorted);
+  }
   for (std::size_t i = 0; i < segs.size(); ++i) {
     const Seg& s = segs[i];
     for (std::size_t j = i + 1; j < segs.size() && segs[j].lo <= s.hi; ++j) {
@@ -289,7 +355,7 @@ bool finite(Vec2 p) { return std::isfinite(p.x) && std::isfinite(p.y); }
 void add_ring(std::vector<Seg>& segs, std::span<const Vec2> ring, std::uint32_t tag) {
   const std::size_t n = ring.size();
   for (std::size_t i = 0; i < n; ++i) {
-    const Vec2 a = ring[i], b = ring[(i + 1) % n];
+    const Vec2 a = ring[i], b = ring[i + 1 < n ? i + 1 : 0];
     if (finite(a) && finite(b)) segs.push_back({a, b, tag, static_cast<std::uint32_t>(i)});
   }
 }

@@ -244,6 +244,21 @@ TEST_CASE("find_self_intersections agrees with all-pairs on random integer rings
   }
 }
 
+// Smooth curves that loop over themselves: their edges come in few monotone
+// runs along each axis (the sweep's sort merges runs on such input).
+TEST_CASE("find_self_intersections agrees with all-pairs on looping curves", "[polygon][simple]") {
+  for (int trial = 0; trial < 24; ++trial) {
+    const int n = 40 + 17 * trial, a = 1 + trial % 4, b = 2 + trial % 3;
+    std::vector<Vec2> ring;
+    for (int i = 0; i < n; ++i) {
+      const double t = 2 * M_PI * i / n;
+      ring.push_back({std::round(1000 * std::cos(a * t + 0.3)), std::round(1000 * std::sin(b * t))});
+    }
+    INFO("trial " << trial);
+    CHECK(pairs_of(find_self_intersections(ring, 0)) == brute_force_self(ring));
+  }
+}
+
 TEST_CASE("find_crossings reports edges of two rings that meet", "[polygon][simple]") {
   const std::vector<Vec2> a{{0, 0}, {2, 0}, {2, 2}, {0, 2}};
   const auto moved = [&](Vec2 d) { return transformed(a, 1, 0, d); };
