@@ -32,6 +32,11 @@ void reverse_contour(ir::Contour& c, std::vector<ir::Bridge>& bridges, std::uint
 // is the innermost enclosing contour.
 void assign_nesting(ir::Section& sec, const std::vector<std::vector<Vec2>>& rings) {
   const auto n = sec.contours.size();
+  if (n == 1) {  // the usual case: nothing to nest in
+    sec.contours[0].depth = 0;
+    sec.contours[0].parent = -1;
+    return;
+  }
   std::vector<double> area(n);
   for (std::size_t i = 0; i < n; ++i) area[i] = signed_area(rings[i]);
   for (std::size_t i = 0; i < n; ++i) {
@@ -57,6 +62,10 @@ void run_normalize(Unit& unit, const CompileOptions& options, DiagnosticEngine&)
   const unsigned threads = threads_for(n, 64, options.threads);
   parallel_for(n, threads, [&](std::size_t k) {
     auto& sec = stack.sections[k];
+    if (sec.contours.size() == 1) {  // its points as they are, not a copy
+      if (!sec.contours[0].points.empty()) sec.plane = fit_plane(sec.contours[0].points).plane;
+      return;
+    }
     std::vector<Vec3> all;
     for (const auto& c : sec.contours) all.insert(all.end(), c.points.begin(), c.points.end());
     if (!all.empty()) sec.plane = fit_plane(all).plane;
@@ -77,6 +86,20 @@ void run_normalize(Unit& unit, const CompileOptions& options, DiagnosticEngine&)
       }
   }
   stack.up = up;
+  // Vertices numbered in section order here, filled per section by the
+  // workers once the section's contours face their way: the same mesh as
+  // adding them one by one.
+  stack.mesh = Mesh{};
+  std::size_t points = 0;
+  for (auto& sec : stack.sections)
+    for (auto& c : sec.contours) {
+      c.first_vertex = static_cast<std::uint32_t>(points);
+      points += c.points.size();
+    }
+  Mesh& mesh = stack.mesh;
+  mesh.positions.resize(points);
+  mesh.origins.resize(points);
+  mesh.added.assign(points, 0);
   parallel_for(n, threads, [&](std::size_t k) {
     auto& sec = stack.sections[k];
     auto& pl = sec.plane;
@@ -97,24 +120,12 @@ void run_normalize(Unit& unit, const CompileOptions& options, DiagnosticEngine&)
     for (std::uint32_t i = 0; i < sec.contours.size(); ++i) {
       auto& c = sec.contours[i];
       if (c.depth % 2 == 1) reverse_contour(c, sec.bridges, i);
+      for (std::size_t j = 0; j < c.points.size(); ++j) {
+        mesh.positions[c.first_vertex + j] = c.points[j];
+        mesh.origins[c.first_vertex + j] = VertexOrigin{static_cast<std::uint32_t>(k), i, c.file_index[j]};
+      }
     }
   });
-  stack.mesh = Mesh{};
-  std::size_t points = 0;
-  for (const auto& sec : stack.sections)
-    for (const auto& c : sec.contours) points += c.points.size();
-  stack.mesh.positions.reserve(points);
-  stack.mesh.origins.reserve(points);
-  stack.mesh.added.reserve(points);
-  for (std::uint32_t k = 0; k < n; ++k) {
-    auto& sec = stack.sections[k];
-    for (std::uint32_t i = 0; i < sec.contours.size(); ++i) {
-      auto& c = sec.contours[i];
-      c.first_vertex = static_cast<std::uint32_t>(stack.mesh.positions.size());
-      for (std::size_t j = 0; j < c.points.size(); ++j)
-        stack.mesh.add_vertex(c.points[j], VertexOrigin{k, i, c.file_index[j]});
-    }
-  }
 }
 
 }  // namespace sdl

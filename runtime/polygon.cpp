@@ -113,21 +113,54 @@ PlaneFit fit_plane(std::span<const Vec3> points) {
   fit.extent = norm(hi - lo);
 
   // Centred and scaled to unit size, so 1e-6 and 1e6 data behave alike.
-  double scale = 0;
+  // Per axis, then together: the largest of a set, however grouped, without
+  // one chain of three dependent maxima per point.
+  double sx = 0, sy = 0, sz = 0;
   for (Vec3 p : points) {
     const Vec3 d = p - centroid;
-    scale = std::max({scale, std::abs(d.x), std::abs(d.y), std::abs(d.z)});
+    sx = std::max(sx, std::abs(d.x));
+    sy = std::max(sy, std::abs(d.y));
+    sz = std::max(sz, std::abs(d.z));
   }
+  const double scale = std::max({sx, sy, sz});
   Vec3 normal{0, 0, 1};
   if (scale > 0 && std::isfinite(scale)) {
     const double inv = 1 / scale;
+    // One pass for the covariance and for the ring's vector area (`area`,
+    // with `bound` to judge it against, summed edge by edge in ring order
+    // for sign rule 1 below).
     Mat3 c{};
-    for (Vec3 p : points) {
-      const Vec3 d = inv * (p - centroid);
-      const double dv[3] = {d.x, d.y, d.z};
-      for (int i = 0; i < 3; ++i)
-        for (int j = i; j < 3; ++j) c[i][j] += dv[i] * dv[j];
+    Vec3 area{};
+    double bound = 0;
+    const Vec3 first = inv * (points[0] - centroid);
+    const double first_norm = norm(first);
+    Vec3 prev = first;
+    double prev_norm = first_norm;
+    // Named sums, not c[i][j] through an array of d: that array cost a
+    // stalled store-to-load forward per point.
+    double xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      const Vec3 d = k == 0 ? first : inv * (points[k] - centroid);
+      xx += d.x * d.x;
+      xy += d.x * d.y;
+      xz += d.x * d.z;
+      yy += d.y * d.y;
+      yz += d.y * d.z;
+      zz += d.z * d.z;
+      if (k > 0) {
+        const double d_norm = norm(d);
+        area += cross(prev, d);
+        bound += prev_norm * d_norm;
+        prev = d;
+        prev_norm = d_norm;
+      }
     }
+    area += cross(prev, first);
+    bound += prev_norm * first_norm;
+    c[0] = {xx, xy, xz};
+    c[1][1] = yy;
+    c[1][2] = yz;
+    c[2][2] = zz;
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < i; ++j) c[i][j] = c[j][i];
     Mat3 vec;
@@ -151,23 +184,6 @@ PlaneFit fit_plane(std::span<const Vec3> points) {
     // Sign rule 1: the points taken in order as a ring turn counter-clockwise
     // about the normal (their vector area points along it), so a contour
     // projects with the orientation it has in space about its own normal.
-    // Each point's offset and its norm once (no modulo, half the square
-    // roots); the same values and sums as taking them per edge.
-    Vec3 area{};
-    double bound = 0;
-    const Vec3 first = inv * (points[0] - centroid);
-    const double first_norm = norm(first);
-    Vec3 a = first;
-    double a_norm = first_norm;
-    for (std::size_t i = 1; i <= points.size(); ++i) {
-      const bool wrap = i == points.size();
-      const Vec3 b = wrap ? first : inv * (points[i] - centroid);
-      const double b_norm = wrap ? first_norm : norm(b);
-      area += cross(a, b);
-      bound += a_norm * b_norm;
-      a = b;
-      a_norm = b_norm;
-    }
     const double along = dot(area, normal);
     if (std::abs(along) > 1e-12 * bound) {
       if (along < 0) normal = -normal;
@@ -376,13 +392,14 @@ std::vector<EdgeCrossing> find_self_intersections(std::span<const Vec2> ring,
   add_ring(segs, ring, 0);
   sweep_pairs(segs, [&](const Seg& s, const Seg& t) {
     const std::uint32_t i = std::min(s.edge, t.edge), j = std::max(s.edge, t.edge);
+    const std::size_t after_j = j + 1 < n ? j + 1 : 0;  // (j + 1) % n without a division
     std::optional<Vec2> hit;
     if (j == i + 1) {
-      hit = fold_back(ring[i], ring[j], ring[(j + 1) % n]);
+      hit = fold_back(ring[i], ring[j], ring[after_j]);
     } else if (i == 0 && j == n - 1) {
       hit = fold_back(ring[1], ring[0], ring[n - 1]);
     } else {
-      hit = segment_intersection(ring[i], ring[i + 1], ring[j], ring[(j + 1) % n]);
+      hit = segment_intersection(ring[i], ring[i + 1], ring[j], ring[after_j]);
     }
     if (hit) out.push_back({i, j, *hit});
     return max_reports == 0 || out.size() < max_reports;
@@ -416,7 +433,7 @@ int point_in_polygon(Vec2 p, std::span<const Vec2> ring) {
   const std::size_t n = ring.size();
   bool inside = false;
   for (std::size_t i = 0; i < n; ++i) {
-    const Vec2 a = ring[i], b = ring[(i + 1) % n];
+    const Vec2 a = ring[i], b = ring[i + 1 < n ? i + 1 : 0];
     const int o = orient2d(a, b, p);
     if (o == 0 && within(a, b, p)) return 0;
     // Crossing number with a rightward ray; half-open in y so that a vertex
