@@ -92,7 +92,7 @@ const char* parse_sections(grammar::ParseState& state, const char* it, const cha
 // comment, any syntax error) the caller parses serially, so the result and
 // every diagnostic are always the serial parse's.
 bool parse_in_pieces(const SourceFile& source, const char* base, const char* begin, const char* end,
-                     unsigned threads, std::vector<ast::Section>& out) {
+                     unsigned threads, ast::File& out) {
   constexpr std::size_t kMinPiece = 4u << 20;
   const auto size = static_cast<std::size_t>(end - begin);
   if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
@@ -108,9 +108,13 @@ bool parse_in_pieces(const SourceFile& source, const char* base, const char* beg
   }
   cut.push_back(end);
   std::vector<std::vector<ast::Section>> parts(pieces);
+  std::vector<std::vector<ast::Comment>> comments(pieces);
   std::vector<const char*> reached(pieces);
   std::vector<std::size_t> reports(pieces);
   parallel_for(pieces, threads, [&](std::size_t j) {
+    // A piece starts at a '{' outside any comment (or at the text's start),
+    // so its comments are the serial scan's from there on.
+    collect_comments(base, cut[j], cut[j + 1], comments[j]);
     DiagnosticEngine local;
     grammar::ParseState state{source, local, base, end};
     reached[j] = parse_sections(state, cut[j], cut[j + 1], parts[j]);
@@ -118,10 +122,13 @@ bool parse_in_pieces(const SourceFile& source, const char* base, const char* beg
   });
   for (std::size_t j = 0; j < pieces; ++j)
     if (reports[j] != 0 || reached[j] != cut[j + 1]) return false;
-  std::size_t total = 0;
+  std::size_t total = 0, total_comments = 0;
   for (const auto& p : parts) total += p.size();
-  out.reserve(total);
-  for (auto& p : parts) std::move(p.begin(), p.end(), std::back_inserter(out));
+  for (const auto& c : comments) total_comments += c.size();
+  out.sections.reserve(total);
+  for (auto& p : parts) std::move(p.begin(), p.end(), std::back_inserter(out.sections));
+  out.comments.reserve(total_comments);
+  for (auto& c : comments) std::move(c.begin(), c.end(), std::back_inserter(out.comments));
   return true;
 }
 
@@ -140,9 +147,9 @@ ast::File parse_sdl(const SourceFile& source, DiagnosticEngine& diags, unsigned 
   grammar::ParseState state{source, diags, base, end};
   try {
     const char* it = grammar::lex::skip_bom(base, end);
+    if (threads != 1 && parse_in_pieces(source, base, it, end, threads, file)) return file;
+    file = ast::File{};
     collect_comments(base, it, end, file.comments);
-    if (threads != 1 && parse_in_pieces(source, base, it, end, threads, file.sections)) return file;
-    file.sections.clear();
     parse_sections(state, it, end, file.sections);
   } catch (const std::bad_alloc&) {
     diags.report(DiagKind::InputTooLarge, {&source, {}}, "not enough memory to parse {}", source.name());

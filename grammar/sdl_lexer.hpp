@@ -3,6 +3,7 @@
 // the diagnostics all scan with these, so there is one definition of what a
 // token is.
 #pragma once
+#include <bit>
 #include <charconv>
 #include <cstdint>
 #include <cstring>
@@ -144,6 +145,39 @@ inline bool is_non_finite_word(const char* b, const char* e) {
          detail::iequals(b, paren, "nan");
 }
 
+namespace detail {
+
+// Digit runs measured and converted eight bytes at a time (little-endian
+// words; callers check `swar`): per-character loops mispredict their exit
+// on nearly every number.
+inline constexpr bool swar = std::endian::native == std::endian::little;
+inline std::uint64_t load8(const char* p) {
+  std::uint64_t v;
+  std::memcpy(&v, p, 8);
+  return v;
+}
+// How many of the eight bytes of v, first ones first, are ASCII digits.
+inline unsigned digit_run(std::uint64_t v) {
+  constexpr std::uint64_t high = 0x8080808080808080u;
+  const std::uint64_t at_least_0 = ((v | high) - 0x3030303030303030u) & high;  // (b & 0x7f) >= '0'
+  const std::uint64_t above_9 = ((v | high) - 0x3A3A3A3A3A3A3A3Au) & high;     // (b & 0x7f) > '9'
+  const std::uint64_t digit = ~v & at_least_0 & ~above_9 & high;
+  const std::uint64_t other = ~digit & high;
+  return other ? static_cast<unsigned>(std::countr_zero(other)) / 8 : 8;
+}
+// The value of the first k (< 8) bytes of v, all digits.
+inline std::uint64_t digits_value(std::uint64_t v, unsigned k) {
+  if (k == 0) return 0;
+  const unsigned shift = 64 - 8 * k;  // the k digits to the top, zeros before them
+  v = (v << shift) - (0x3030303030303030u << shift);
+  v = v * 10 + (v >> 8);
+  v = (((v & 0x000000FF000000FFu) * 0x000F424000000064u) + (((v >> 16) & 0x000000FF000000FFu) * 0x0000271000000001u)) >> 32;
+  return v;
+}
+inline constexpr std::uint64_t pow10_int[] = {1, 10, 100, 1000, 10000, 100000, 1000000, 10000000};
+
+}  // namespace detail
+
 // Number: [+-]? (digits ('.' digits?)? | '.' digits) ([eE] [+-]? digits)?
 // `1.` is a number. Conversion is correctly rounded, so the printer's
 // shortest form reads back to the same double: a short mantissa with a small
@@ -168,17 +202,44 @@ inline NumberScan scan_number(const char* p, const char* end) {
     }
   };
   const char* int_begin = q;
-  while (q != end && is_digit(*q)) take(*q++);
   const char* int_end = q;
   const char* frac_begin = q;
   const char* frac_end = q;
-  if (q != end && *q == '.') {
-    frac_begin = ++q;
-    while (q != end && is_digit(*q)) {
-      take(*q++);
-      if (exact) --scale;
+  // Word at a time when each digit run ends within its word (at most 7 + 7
+  // digits: every one is taken, as the loops below would take them).
+  bool taken = false;
+  if (detail::swar && end - q >= 8) {
+    const std::uint64_t iw = detail::load8(q);
+    const unsigned ki = detail::digit_run(iw);
+    const char* f = q + ki;
+    if (ki < 8 && *f != '.') {
+      mantissa = detail::digits_value(iw, ki);
+      q = int_end = frac_begin = frac_end = f;
+      taken = true;
+    } else if (ki < 8 && end - (f + 1) >= 8) {
+      const std::uint64_t fw = detail::load8(f + 1);
+      const unsigned kf = detail::digit_run(fw);
+      if (kf < 8) {
+        mantissa = detail::digits_value(iw, ki) * detail::pow10_int[kf] + detail::digits_value(fw, kf);
+        scale = -static_cast<int>(kf);
+        int_end = f;
+        frac_begin = f + 1;
+        q = frac_end = f + 1 + kf;
+        taken = true;
+      }
     }
-    frac_end = q;
+  }
+  if (!taken) {
+    while (q != end && is_digit(*q)) take(*q++);
+    int_end = frac_begin = frac_end = q;
+    if (q != end && *q == '.') {
+      frac_begin = ++q;
+      while (q != end && is_digit(*q)) {
+        take(*q++);
+        if (exact) --scale;
+      }
+      frac_end = q;
+    }
   }
   if (int_end == int_begin && frac_end == frac_begin) {
     const char* word = word_end(p, end);

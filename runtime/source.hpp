@@ -3,6 +3,7 @@
 #pragma once
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -30,12 +31,17 @@ class SourceFile {
   LineCol line_col(std::uint32_t offset) const;
   // The text of the line holding offset, without its line terminator.
   std::string_view line_text(std::uint32_t line) const;
-  std::uint32_t line_count() const { return static_cast<std::uint32_t>(line_starts_.size()); }
+  std::uint32_t line_count() const { return static_cast<std::uint32_t>(line_starts().size()); }
 
  private:
+  // Built on first use (thread-safe): only a diagnostic needs lines, and on
+  // a large file the index costs as much as a fifth of parsing it.
+  const std::vector<std::uint32_t>& line_starts() const;
+
   std::string name_;
   std::string text_;
-  std::vector<std::uint32_t> line_starts_;
+  mutable std::once_flag indexed_;
+  mutable std::vector<std::uint32_t> line_starts_;
 };
 
 // Where a diagnostic points: a file (may be null for command-line problems) and a span.

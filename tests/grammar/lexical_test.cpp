@@ -224,5 +224,33 @@ TEST_CASE("the number fast path agrees with from_chars", "[lexical][number][rand
     double expected = 0;
     std::from_chars(s.data(), s.data() + s.size(), expected);
     REQUIRE(same_bits(r.value, expected));
+    // With text after it (as in a file), digit runs are read a word at a time.
+    const std::string padded = s + " } { 1 2 3 }\n";
+    auto q = sdl::grammar::lex::scan_number(padded.data(), padded.data() + padded.size());
+    REQUIRE(q.status == sdl::grammar::lex::ScanStatus::Ok);
+    REQUIRE(q.end == padded.data() + s.size());
+    REQUIRE(same_bits(q.value, expected));
+  }
+}
+
+TEST_CASE("numbers read the same at the end of the text and before more of it", "[lexical][number][random]") {
+  // Word-at-a-time reads apply only with eight bytes to spare: status, end
+  // and value must not depend on that, for numbers and near-numbers alike.
+  std::mt19937_64 rng(11);
+  const std::string alphabet = "0123456789000.-+eE_x}{% \n";
+  for (int i = 0; i < 200000; ++i) {
+    std::string s;
+    const int n = 1 + static_cast<int>(rng() % 20);
+    for (int k = 0; k < n; ++k) s += alphabet[rng() % alphabet.size()];
+    INFO(s);
+    const auto r = sdl::grammar::lex::scan_number(s.data(), s.data() + s.size());
+    for (const std::string tail : {"        ", " }        ", "}{%\n\n\n\n\n\n\n\n"}) {
+      const std::string padded = s + tail;  // a boundary first: the token stays s's
+      const auto q = sdl::grammar::lex::scan_number(padded.data(), padded.data() + padded.size());
+      REQUIRE(static_cast<int>(q.status) == static_cast<int>(r.status));
+      if (r.status == sdl::grammar::lex::ScanStatus::None) continue;
+      REQUIRE(q.end - padded.data() == r.end - s.data());
+      if (r.status == sdl::grammar::lex::ScanStatus::Ok) REQUIRE(same_bits(q.value, r.value));
+    }
   }
 }

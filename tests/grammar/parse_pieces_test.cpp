@@ -44,7 +44,12 @@ void same_either_way(const std::string& text) {
   REQUIRE(serial.sections.size() == pieces.sections.size());
   CHECK(print_sdl(serial) == print_sdl(pieces));
   CHECK(spans(serial) == spans(pieces));
-  CHECK(serial.comments.size() == pieces.comments.size());
+  REQUIRE(serial.comments.size() == pieces.comments.size());
+  for (std::size_t i = 0; i < serial.comments.size(); ++i) {
+    CHECK(serial.comments[i].text == pieces.comments[i].text);
+    CHECK(serial.comments[i].span == pieces.comments[i].span);
+    CHECK(serial.comments[i].own_line == pieces.comments[i].own_line);
+  }
   REQUIRE(one.diagnostics().size() == two.diagnostics().size());
   for (std::size_t i = 0; i < one.diagnostics().size(); ++i) {
     CHECK(one.diagnostics()[i].message == two.diagnostics()[i].message);
@@ -62,6 +67,22 @@ TEST_CASE("comments that look like section starts do not move the cuts", "[parse
   same_either_way(big_file(13, [](int k) {
     return k % 50 == 0 ? std::string("% a long comment { SECTION X 1 { CONTOUR c 3 } } that is not one\n") : "";
   }));
+}
+
+TEST_CASE("comments on their own lines and after tokens are collected as the serial parse collects them",
+          "[parser][threads]") {
+  const std::string text = big_file(13, [](int k) {
+    switch (k % 3) {
+      case 0: return std::string("% own line\n  %   indented, trailing blanks  \t\n");
+      case 1: return fmt::format("{{ SECTION T{} % after a name\n}} % after a brace\n", k);
+      default: return std::string();
+    }
+  });
+  SourceFile source("big.sdl", text);
+  DiagnosticEngine diags;
+  parse_sdl(source, diags, 1);
+  REQUIRE(diags.diagnostics().empty());  // else the pieces are not kept, and this tests nothing
+  same_either_way(text);
 }
 
 TEST_CASE("errors anywhere in a big file are reported as the serial parse reports them", "[parser][threads]") {
