@@ -105,6 +105,7 @@ constexpr name_parser name{};
 constexpr integer_parser count{false};
 constexpr integer_parser index{true};
 constexpr number_parser number{};
+constexpr quick_point_parser quick_point{};
 }  // namespace tok
 
 namespace act {
@@ -163,9 +164,11 @@ const auto section_rule_def = tok::lbrace[act::open] > kw_section_rule[act::set_
 
 // contour   := '{' 'CONTOUR' name count? item* '}'
 // `{ SECTION` ends the section instead: the driver reports the missing '}'.
+// quick_point takes the well-formed points; point_rule has the rest.
 const auto contour_rule_def = (tok::lbrace[act::open] >> !tok::section) > kw_contour_rule[act::set_keyword] >
                               contour_name_rule[act::set_name] > -tok::count[act::set_contour_count] >
-                              *(point_rule[act::push_point] | adjacency_rule[act::push_adjacency]) >
+                              *(tok::quick_point[act::push_point] | point_rule[act::push_point] |
+                                adjacency_rule[act::push_adjacency]) >
                               close_contour_rule[act::close];
 
 // point     := '{' number number number '}'

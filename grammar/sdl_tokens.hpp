@@ -128,4 +128,36 @@ struct number_parser : x3::parser<number_parser> {
   }
 };
 
+// `{ x y z }` when it is exactly a well-formed point, read straight off the
+// text; fails without moving or reporting otherwise, and the point rule then
+// parses it (or reports it) as if this were not there. Nearly every item of
+// a contour is a point, and X3's sequence costs as much as the numbers.
+struct quick_point_parser : x3::parser<quick_point_parser> {
+  using attribute_type = ast::Point;
+  static bool const has_attribute = true;
+
+  template <typename It, typename Ctx, typename RCtx, typename Attr>
+  bool parse(It& first, const It& last, const Ctx& ctx, RCtx&, Attr& attr) const {
+    const char* open = lex::skip_blank(first, last);
+    if (open == last || *open != '{') return false;
+    const char* q = open + 1;
+    double xyz[3];
+    for (double& v : xyz) {
+      q = lex::skip_blank(q, last);
+      const lex::NumberScan s = lex::scan_number(q, last);
+      if (s.status != lex::ScanStatus::Ok) return false;
+      v = s.value;
+      q = s.end;
+    }
+    q = lex::skip_blank(q, last);
+    if (q == last || *q != '}') return false;
+    ++q;
+    // The rule's span: from the '{' (past the blanks) to after the '}'.
+    if constexpr (!std::is_same_v<Attr, x3::unused_type>)
+      attr = ast::Point{xyz[0], xyz[1], xyz[2], state_of(ctx).span(open, q)};
+    first = q;
+    return true;
+  }
+};
+
 }  // namespace sdl::grammar
