@@ -32,11 +32,6 @@ void reverse_contour(ir::Contour& c, std::vector<ir::Bridge>& bridges, std::uint
 // is the innermost enclosing contour.
 void assign_nesting(ir::Section& sec, const std::vector<std::vector<Vec2>>& rings) {
   const auto n = sec.contours.size();
-  if (n == 1) {  // the usual case: nothing to nest in
-    sec.contours[0].depth = 0;
-    sec.contours[0].parent = -1;
-    return;
-  }
   std::vector<double> area(n);
   for (std::size_t i = 0; i < n; ++i) area[i] = signed_area(rings[i]);
   for (std::size_t i = 0; i < n; ++i) {
@@ -51,17 +46,50 @@ void assign_nesting(ir::Section& sec, const std::vector<std::vector<Vec2>>& ring
   }
 }
 
+// signed_area(project(pl, points)) without the projected copy: the same
+// projections and sums, in the same order.
+double projected_area(const ir::Plane& pl, const std::vector<Vec3>& points) {
+  const std::size_t n = points.size();
+  if (n < 3) return 0;
+  const Vec2 o = pl.project(points[0]);
+  double twice = 0;
+  Vec2 a = pl.project(points[1]);
+  for (std::size_t i = 1; i + 1 < n; ++i) {
+    const Vec2 b = pl.project(points[i + 1]);
+    twice += cross(a - o, b - o);
+    a = b;
+  }
+  return 0.5 * twice;
+}
+
 }  // namespace
 
 // Sections are independent but for `up` and the vertex numbering: planes,
-// orientation and nesting are found on worker threads, vertices laid out in
-// section order after.
+// orientation, nesting and the section's vertices are done on worker threads.
 void run_normalize(Unit& unit, const CompileOptions& options, DiagnosticEngine&) {
   ir::Stack& stack = unit.stack;
   const std::size_t n = stack.sections.size();
   const unsigned threads = threads_for(n, 64, options.threads);
-  parallel_for(n, threads, [&](std::size_t k) {
-    auto& sec = stack.sections[k];
+  // Vertices are numbered in section order now and filled per section by
+  // the workers once the section's contours face their way: the same mesh as
+  // adding them one by one. Item 0 allocates the mesh's arrays (first touch
+  // of tens of MB) while the other workers fit planes.
+  std::size_t points = 0;
+  for (auto& sec : stack.sections)
+    for (auto& c : sec.contours) {
+      c.first_vertex = static_cast<std::uint32_t>(points);
+      points += c.points.size();
+    }
+  Mesh& mesh = stack.mesh;
+  parallel_for(n + 1, threads, [&](std::size_t item) {
+    if (item == 0) {
+      mesh = Mesh{};
+      mesh.positions.resize(points);
+      mesh.origins.resize(points);
+      mesh.added.assign(points, 0);
+      return;
+    }
+    auto& sec = stack.sections[item - 1];
     if (sec.contours.size() == 1) {  // its points as they are, not a copy
       if (!sec.contours[0].points.empty()) sec.plane = fit_plane(sec.contours[0].points).plane;
       return;
@@ -86,20 +114,6 @@ void run_normalize(Unit& unit, const CompileOptions& options, DiagnosticEngine&)
       }
   }
   stack.up = up;
-  // Vertices numbered in section order here, filled per section by the
-  // workers once the section's contours face their way: the same mesh as
-  // adding them one by one.
-  stack.mesh = Mesh{};
-  std::size_t points = 0;
-  for (auto& sec : stack.sections)
-    for (auto& c : sec.contours) {
-      c.first_vertex = static_cast<std::uint32_t>(points);
-      points += c.points.size();
-    }
-  Mesh& mesh = stack.mesh;
-  mesh.positions.resize(points);
-  mesh.origins.resize(points);
-  mesh.added.assign(points, 0);
   parallel_for(n, threads, [&](std::size_t k) {
     auto& sec = stack.sections[k];
     auto& pl = sec.plane;
@@ -107,16 +121,23 @@ void run_normalize(Unit& unit, const CompileOptions& options, DiagnosticEngine&)
       pl.normal = -pl.normal;
       std::swap(pl.u, pl.v);  // keeps cross(u, v) == normal
     }
-    std::vector<std::vector<Vec2>> rings;
-    for (std::uint32_t i = 0; i < sec.contours.size(); ++i) {
-      auto& c = sec.contours[i];
-      rings.push_back(project(pl, c.points));
-      if (signed_area(rings.back()) < 0) {
-        reverse_contour(c, sec.bridges, i);
-        std::reverse(rings.back().begin(), rings.back().end());
+    if (sec.contours.size() == 1) {  // counter-clockwise, and nothing to nest in
+      auto& c = sec.contours[0];
+      if (projected_area(pl, c.points) < 0) reverse_contour(c, sec.bridges, 0);
+      c.depth = 0;
+      c.parent = -1;
+    } else {
+      std::vector<std::vector<Vec2>> rings;
+      for (std::uint32_t i = 0; i < sec.contours.size(); ++i) {
+        auto& c = sec.contours[i];
+        rings.push_back(project(pl, c.points));
+        if (signed_area(rings.back()) < 0) {
+          reverse_contour(c, sec.bridges, i);
+          std::reverse(rings.back().begin(), rings.back().end());
+        }
       }
+      assign_nesting(sec, rings);
     }
-    assign_nesting(sec, rings);
     for (std::uint32_t i = 0; i < sec.contours.size(); ++i) {
       auto& c = sec.contours[i];
       if (c.depth % 2 == 1) reverse_contour(c, sec.bridges, i);
