@@ -16,6 +16,9 @@ namespace {
 // maps to the point it repeats).
 std::vector<std::uint32_t> lower_points(const ast::Contour& c, ir::Contour& out) {
   std::vector<std::uint32_t> map(c.points.size(), 0);
+  out.points.reserve(c.points.size());  // one allocation each, not a doubling series
+  out.file_index.reserve(c.points.size());
+  out.point_offsets.reserve(c.points.size());
   for (std::uint32_t i = 0; i < c.points.size(); ++i) {
     const auto& p = c.points[i];
     Vec3 v{p.x, p.y, p.z};
