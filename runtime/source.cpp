@@ -8,16 +8,19 @@ namespace sdl {
 SourceFile::SourceFile(std::string name, std::string text) : name_(std::move(name)), text_(std::move(text)) {}
 
 const std::vector<std::uint32_t>& SourceFile::line_starts() const {
-  std::call_once(indexed_, [this] {
-    line_starts_.push_back(0);
+  std::lock_guard<std::mutex> lock(lines_.mutex);
+  if (!lines_.built) {
+    auto& starts = lines_.starts;
+    starts.push_back(0);
     // Offsets are 32-bit: the driver refuses larger files before they get here.
     const std::size_t n = std::min<std::size_t>(text_.size(), 0xFFFFFFFFu);
     const char* const begin = text_.data();
     for (const char* p = begin;
          (p = static_cast<const char*>(std::memchr(p, '\n', n - static_cast<std::size_t>(p - begin)))); ++p)
-      line_starts_.push_back(static_cast<std::uint32_t>(p - begin + 1));
-  });
-  return line_starts_;
+      starts.push_back(static_cast<std::uint32_t>(p - begin + 1));
+    lines_.built = true;
+  }
+  return lines_.starts;
 }
 
 LineCol SourceFile::line_col(std::uint32_t offset) const {

@@ -34,14 +34,27 @@ class SourceFile {
   std::uint32_t line_count() const { return static_cast<std::uint32_t>(line_starts().size()); }
 
  private:
-  // Built on first use (thread-safe): only a diagnostic needs lines, and on
-  // a large file the index costs as much as a fifth of parsing it.
+  // Built on first use, under a lock (workers may report at once): only a
+  // diagnostic needs lines, and on a large file the index costs as much as a
+  // fifth of parsing it. A copy builds its own.
+  struct LineIndex {
+    std::mutex mutex;
+    bool built = false;
+    std::vector<std::uint32_t> starts;
+    LineIndex() = default;
+    LineIndex(const LineIndex&) {}
+    LineIndex& operator=(const LineIndex&) {
+      std::lock_guard<std::mutex> lock(mutex);
+      built = false;
+      starts.clear();
+      return *this;
+    }
+  };
   const std::vector<std::uint32_t>& line_starts() const;
 
   std::string name_;
   std::string text_;
-  mutable std::once_flag indexed_;
-  mutable std::vector<std::uint32_t> line_starts_;
+  mutable LineIndex lines_;
 };
 
 // Where a diagnostic points: a file (may be null for command-line problems) and a span.
