@@ -1,6 +1,7 @@
 // Time of the phases around tiling on one SDL file, best of N, each piece
-// alone: reading, the line index, parsing (serial and in pieces), the passes
-// before tile-contours, check-tiling, and the PLY write (build, then file).
+// alone: reading, the line index (which only diagnostics build), parsing
+// (serial and in pieces), the passes before tile-contours, check-tiling, and
+// the PLY write (built in memory then written, and streamed).
 // With --profile PHASE, that phase alone is timed and runs 20 times per run
 // (a pass then reruns on its own output), for `perf record`.
 //
@@ -11,7 +12,6 @@
 #include <cstring>
 #include <filesystem>
 #include <functional>
-#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -68,7 +68,8 @@ int main(int argc, char** argv) {
     std::string error, text;
     timed("read", [&] { text = *sdl::read_input(path, no_input, error); });
     std::optional<sdl::SourceFile> source;
-    timed("line index", [&] { source.emplace(path, text); });
+    source.emplace(path, std::move(text));
+    timed("line index", [&] { (void)source->line_count(); });  // built on first use
     sdl::Unit unit;
     unit.source = &*source;
     sdl::DiagnosticEngine diags;
