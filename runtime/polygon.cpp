@@ -113,21 +113,54 @@ PlaneFit fit_plane(std::span<const Vec3> points) {
   fit.extent = norm(hi - lo);
 
   // Centred and scaled to unit size, so 1e-6 and 1e6 data behave alike.
-  double scale = 0;
+  // Per axis, then together: the largest of a set, however grouped, without
+  // one chain of three dependent maxima per point.
+  double sx = 0, sy = 0, sz = 0;
   for (Vec3 p : points) {
     const Vec3 d = p - centroid;
-    scale = std::max({scale, std::abs(d.x), std::abs(d.y), std::abs(d.z)});
+    sx = std::max(sx, std::abs(d.x));
+    sy = std::max(sy, std::abs(d.y));
+    sz = std::max(sz, std::abs(d.z));
   }
+  const double scale = std::max({sx, sy, sz});
   Vec3 normal{0, 0, 1};
   if (scale > 0 && std::isfinite(scale)) {
     const double inv = 1 / scale;
+    // One pass for the covariance and for the ring's vector area (`area`,
+    // with `bound` to judge it against, summed edge by edge in ring order
+    // for sign rule 1 below).
     Mat3 c{};
-    for (Vec3 p : points) {
-      const Vec3 d = inv * (p - centroid);
-      const double dv[3] = {d.x, d.y, d.z};
-      for (int i = 0; i < 3; ++i)
-        for (int j = i; j < 3; ++j) c[i][j] += dv[i] * dv[j];
+    Vec3 area{};
+    double bound = 0;
+    const Vec3 first = inv * (points[0] - centroid);
+    const double first_norm = norm(first);
+    Vec3 prev = first;
+    double prev_norm = first_norm;
+    // Named sums, not c[i][j] through an array of d: that array cost a
+    // stalled store-to-load forward per point.
+    double xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      const Vec3 d = k == 0 ? first : inv * (points[k] - centroid);
+      xx += d.x * d.x;
+      xy += d.x * d.y;
+      xz += d.x * d.z;
+      yy += d.y * d.y;
+      yz += d.y * d.z;
+      zz += d.z * d.z;
+      if (k > 0) {
+        const double d_norm = norm(d);
+        area += cross(prev, d);
+        bound += prev_norm * d_norm;
+        prev = d;
+        prev_norm = d_norm;
+      }
     }
+    area += cross(prev, first);
+    bound += prev_norm * first_norm;
+    c[0] = {xx, xy, xz};
+    c[1][1] = yy;
+    c[1][2] = yz;
+    c[2][2] = zz;
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < i; ++j) c[i][j] = c[j][i];
     Mat3 vec;
@@ -151,14 +184,6 @@ PlaneFit fit_plane(std::span<const Vec3> points) {
     // Sign rule 1: the points taken in order as a ring turn counter-clockwise
     // about the normal (their vector area points along it), so a contour
     // projects with the orientation it has in space about its own normal.
-    Vec3 area{};
-    double bound = 0;
-    for (std::size_t i = 0; i < points.size(); ++i) {
-      const Vec3 a = inv * (points[i] - centroid);
-      const Vec3 b = inv * (points[(i + 1) % points.size()] - centroid);
-      area += cross(a, b);
-      bound += norm(a) * norm(b);
-    }
     const double along = dot(area, normal);
     if (std::abs(along) > 1e-12 * bound) {
       if (along < 0) normal = -normal;
@@ -236,6 +261,48 @@ std::optional<Vec2> fold_back(Vec2 a, Vec2 b, Vec2 c) {
   return dot(da, da) <= dot(dc, dc) ? a : c;
 }
 
+// Sorts by a strict total order, merging the runs the sequence already has:
+// a ring's edges come in a few monotone runs along any axis, so this is near
+// linear where std::sort is n log n. The order is total, so the result is
+// std::sort's.
+template <typename T, typename Less>
+void sort_by_runs(std::vector<T>& v, Less less) {
+  const std::size_t n = v.size();
+  std::vector<std::size_t> bounds{0};
+  for (std::size_t i = 0; i < n;) {
+    std::size_t j = i + 1;
+    if (j < n && less(v[j], v[i])) {
+      while (j < n && less(v[j], v[j - 1])) ++j;
+      std::reverse(v.begin() + static_cast<std::ptrdiff_t>(i), v.begin() + static_cast<std::ptrdiff_t>(j));
+    } else {
+      while (j < n && !less(v[j], v[j - 1])) ++j;
+    }
+    bounds.push_back(j);
+    i = j;
+  }
+  if (bounds.size() > 2 + n / 16) {  // jagged: runs do not pay
+    std::sort(v.begin(), v.end(), less);
+    return;
+  }
+  std::vector<T> merged(n);
+  while (bounds.size() > 2) {
+    std::vector<std::size_t> next{0};
+    std::size_t k = 0;
+    for (; k + 2 < bounds.size(); k += 2) {
+      std::merge(v.begin() + static_cast<std::ptrdiff_t>(bounds[k]), v.begin() + static_cast<std::ptrdiff_t>(bounds[k + 1]),
+                 v.begin() + static_cast<std::ptrdiff_t>(bounds[k + 1]), v.begin() + static_cast<std::ptrdiff_t>(bounds[k + 2]),
+                 merged.begin() + static_cast<std::ptrdiff_t>(bounds[k]), less);
+      next.push_back(bounds[k + 2]);
+    }
+    if (k + 1 < bounds.size()) {  // an odd run out
+      std::copy(v.begin() + static_cast<std::ptrdiff_t>(bounds[k]), v.end(), merged.begin() + static_cast<std::ptrdiff_t>(bounds[k]));
+      next.push_back(n);
+    }
+    v.swap(merged);
+    bounds.swap(next);
+  }
+}
+
 struct Seg {
   Vec2 a, b;
   std::uint32_t ring = 0, edge = 0;
@@ -270,9 +337,24 @@ void sweep_pairs(std::vector<Seg>& segs, Test&& test) {
     s.lo2 = std::min(a.y, b.y);
     s.hi2 = std::max(a.y, b.y);
   }
-  std::sort(segs.begin(), segs.end(), [](const Seg& p, const Seg& q) {
-    return p.lo != q.lo ? p.lo < q.lo : p.ring != q.ring ? p.ring < q.ring : p.edge < q.edge;
-  });
+  // Sorted by (lo, ring, edge) through 16-byte keys, then laid out in that
+  // order: moving the segments themselves dominated on contours. The order
+  // is total, so the sweep meets the same pairs in the same order.
+  struct Key {
+    double lo;
+    std::uint64_t tag;  // ring, then edge
+    std::uint32_t at;
+  };
+  std::vector<Key> keys(segs.size());
+  for (std::size_t i = 0; i < segs.size(); ++i)
+    keys[i] = {segs[i].lo, (std::uint64_t{segs[i].ring} << 32) | segs[i].edge, static_cast<std::uint32_t>(i)};
+  sort_by_runs(keys, [](const Key& p, const Key& q) { return p.lo != q.lo ? p.lo < q.lo : p.tag < q.tag; });
+  {
+    std::vector<Seg> sorted;
+    sorted.reserve(segs.size());
+    for (const Key& k : keys) sorted.push_back(segs[k.at]);
+    segs.swap(sorted);
+  }
   for (std::size_t i = 0; i < segs.size(); ++i) {
     const Seg& s = segs[i];
     for (std::size_t j = i + 1; j < segs.size() && segs[j].lo <= s.hi; ++j) {
@@ -289,7 +371,7 @@ bool finite(Vec2 p) { return std::isfinite(p.x) && std::isfinite(p.y); }
 void add_ring(std::vector<Seg>& segs, std::span<const Vec2> ring, std::uint32_t tag) {
   const std::size_t n = ring.size();
   for (std::size_t i = 0; i < n; ++i) {
-    const Vec2 a = ring[i], b = ring[(i + 1) % n];
+    const Vec2 a = ring[i], b = ring[i + 1 < n ? i + 1 : 0];
     if (finite(a) && finite(b)) segs.push_back({a, b, tag, static_cast<std::uint32_t>(i)});
   }
 }
@@ -310,13 +392,14 @@ std::vector<EdgeCrossing> find_self_intersections(std::span<const Vec2> ring,
   add_ring(segs, ring, 0);
   sweep_pairs(segs, [&](const Seg& s, const Seg& t) {
     const std::uint32_t i = std::min(s.edge, t.edge), j = std::max(s.edge, t.edge);
+    const std::size_t after_j = j + 1 < n ? j + 1 : 0;  // (j + 1) % n without a division
     std::optional<Vec2> hit;
     if (j == i + 1) {
-      hit = fold_back(ring[i], ring[j], ring[(j + 1) % n]);
+      hit = fold_back(ring[i], ring[j], ring[after_j]);
     } else if (i == 0 && j == n - 1) {
       hit = fold_back(ring[1], ring[0], ring[n - 1]);
     } else {
-      hit = segment_intersection(ring[i], ring[i + 1], ring[j], ring[(j + 1) % n]);
+      hit = segment_intersection(ring[i], ring[i + 1], ring[j], ring[after_j]);
     }
     if (hit) out.push_back({i, j, *hit});
     return max_reports == 0 || out.size() < max_reports;
@@ -350,7 +433,7 @@ int point_in_polygon(Vec2 p, std::span<const Vec2> ring) {
   const std::size_t n = ring.size();
   bool inside = false;
   for (std::size_t i = 0; i < n; ++i) {
-    const Vec2 a = ring[i], b = ring[(i + 1) % n];
+    const Vec2 a = ring[i], b = ring[i + 1 < n ? i + 1 : 0];
     const int o = orient2d(a, b, p);
     if (o == 0 && within(a, b, p)) return 0;
     // Crossing number with a rightward ray; half-open in y so that a vertex
