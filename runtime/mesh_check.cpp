@@ -8,6 +8,7 @@
 #include "runtime/union_find.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <cmath>
 #include <fmt/format.h>
@@ -407,21 +408,194 @@ std::string plural(std::size_t n, const char* one, const char* many) {
 
 bool finite(Vec3 p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
 
-// One side of an undirected edge: which triangle, which of its edges, which way.
-struct EdgeUse {
-  std::uint64_t key;  // (min vertex << 32) | max vertex
-  std::uint32_t tri;
-  std::uint8_t k;     // edge from corner k to corner k + 1
-  bool forward;       // traversed from the smaller vertex to the larger
-};
+// True when the triangle's projection along the axis of n's largest component
+// is surely not collinear: its orientation, in floating point, clears an error
+// bound (Shewchuk's, with margin; no underflow or overflow). A cheap inline
+// answer for nearly every triangle; is_collinear decides the rest exactly.
+bool surely_not_collinear(const detail::TrianglePoints& p, Vec3 n) {
+  const double mx = std::fabs(n.x), my = std::fabs(n.y), mz = std::fabs(n.z);
+  const int axis = mx >= my ? (mx >= mz ? 0 : 2) : (my >= mz ? 1 : 2);
+  auto at = [](Vec3 q, int k) { return k == 0 ? q.x : k == 1 ? q.y : q.z; };
+  const int i = (axis + 1) % 3, j = (axis + 2) % 3;
+  const double d[4] = {at(p[0], i) - at(p[2], i), at(p[1], j) - at(p[2], j), at(p[0], j) - at(p[2], j),
+                       at(p[1], i) - at(p[2], i)};
+  for (double x : d)
+    if (x != 0 && std::fabs(x) < 1e-150) return false;
+  const double l = d[0] * d[1], r = d[2] * d[3], permanent = std::fabs(l) + std::fabs(r);
+  if (!(permanent > 1e-250 && permanent < 1e250)) return false;
+  return std::fabs(l - r) > 4 * std::numeric_limits<double>::epsilon() * permanent;
+}
 
 enum class TriKind : std::uint8_t { Proper, Invalid, Repeated };
 
+// The first offender of one kind and how many, per chunk; chunks merge in order.
+struct Tally {
+  std::size_t count = 0;
+  std::uint64_t first = kNone;
+  void add(std::uint64_t x) {
+    if (count++ == 0) first = x;
+  }
+  void merge(const Tally& o) {
+    if (count == 0) first = o.first;
+    count += o.count;
+  }
+};
+
+struct TriangleChunk {
+  Tally invalid;
+  std::size_t proper = 0, repeated = 0;
+  std::uint32_t lo = kNone, hi = 0;  // the vertices of its proper triangles lie in [lo, hi]
+};
+
+struct VertexChunk {
+  Tally unused, nonfinite, added, boundary, nonmanifold, misoriented;
+  std::size_t vertices = 0, fan_vertices = 0, edges = 0;
+  Vec3 lo{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+          std::numeric_limits<double>::infinity()};
+  Vec3 hi = -lo;
+  // The rare kinds, for the serial steps after: (edge, a triangle of it), (a triangle, uses).
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> boundary_edges;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> nonmanifold_edges;
+  std::vector<std::uint32_t> pinched;  // vertices whose link is not one piece, ascending
+};
+
 struct ComponentWork {
-  std::size_t vertices = 0, edges = 0, boundary_edges = 0;
+  std::size_t vertices = 0, boundary_edges = 0;
+  std::size_t nonmanifold_edges = 0, nonmanifold_uses = 0;  // edges in 3 or more triangles; their uses
   bool nonmanifold = false, nonorientable = false;
   Sum area, det;
 };
+
+// Disjoint sets over triangles that threads unite concurrently. A link goes
+// from the larger root to the smaller by compare-and-swap, so a set's root is
+// its smallest member whatever the order of the unions, as in UnionFind.
+class ConcurrentSets {
+ public:
+  explicit ConcurrentSets(std::uint32_t* parent) : p_(parent) {}
+  std::uint32_t find(std::uint32_t x) const {
+    for (std::uint32_t p; (p = load(x)) != x;) {
+      const std::uint32_t g = load(p);
+      if (g != p) store(x, g);  // path halving: any ancestor is a valid parent
+      x = g;
+    }
+    return x;
+  }
+  void unite(std::uint32_t a, std::uint32_t b) const {
+    for (;;) {
+      a = find(a);
+      b = find(b);
+      if (a == b) return;
+      if (a < b) std::swap(a, b);
+      std::uint32_t expected = a;
+      if (std::atomic_ref(p_[a]).compare_exchange_weak(expected, b, std::memory_order_relaxed)) return;
+    }
+  }
+  // The root, which x then points at directly.
+  std::uint32_t flatten(std::uint32_t x) const {
+    const std::uint32_t r = find(x);
+    if (r != x) store(x, r);
+    return r;
+  }
+
+ private:
+  std::uint32_t load(std::uint32_t x) const { return std::atomic_ref(p_[x]).load(std::memory_order_relaxed); }
+  void store(std::uint32_t x, std::uint32_t v) const { std::atomic_ref(p_[x]).store(v, std::memory_order_relaxed); }
+  std::uint32_t* p_;
+};
+
+// The proper triangles at each vertex v, in triangle order: incident[start[v]]
+// .. incident[start[v + 1] - 1]. A counting sort; in parallel when the chunks
+// of triangles each use a narrow range of vertices (layered meshes do), with
+// per-chunk counters over that range.
+void build_incidence(const std::vector<Triangle>& tris, const Array<TriKind>& kind, std::size_t nv,
+                     const std::vector<TriangleChunk>& tc, unsigned threads, Array<std::uint32_t>& start,
+                     Array<std::uint32_t>& incident) {
+  const std::size_t nt = tris.size(), chunks = tc.size();
+  std::vector<std::size_t> base(chunks + 1, 0);
+  for (std::size_t c = 0; c < chunks; ++c)
+    base[c + 1] = base[c] + (tc[c].lo <= tc[c].hi ? std::size_t{tc[c].hi} - tc[c].lo + 1 : 0);
+  start[0] = 0;
+  if (chunks == 1 || threads == 1 || base[chunks] > 4 * nv) {
+    for (std::size_t v = 0; v < nv; ++v) start[v + 1] = 0;
+    for (std::size_t t = 0; t < nt; ++t)
+      if (kind[t] == TriKind::Proper)
+        for (auto v : tris[t]) ++start[v + 1];
+    for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t t = 0; t < nt; ++t)
+      if (kind[t] == TriKind::Proper)
+        for (auto v : tris[t]) incident[fill[v]++] = static_cast<std::uint32_t>(t);
+    return;
+  }
+  Array<std::uint32_t> count(base[chunks]);
+  for_chunks(nt, threads, [&](std::size_t c, std::size_t begin, std::size_t end) {
+    std::fill(count.data() + base[c], count.data() + base[c + 1], 0u);
+    for (std::size_t t = begin; t < end; ++t)
+      if (kind[t] == TriKind::Proper)
+        for (auto v : tris[t]) ++count[base[c] + v - tc[c].lo];
+  });
+  // Per vertex: its degree, and each chunk's counter becomes where that
+  // chunk's triangles start in the vertex's list (chunk order, so triangle order).
+  std::vector<std::uint32_t> chunk_sum(chunk_count(nv));
+  for_chunks(nv, threads, [&](std::size_t vc, std::size_t begin, std::size_t end) {
+    for (std::size_t v = begin; v < end; ++v) start[v + 1] = 0;
+    for (std::size_t c = 0; c < chunks; ++c) {
+      if (tc[c].lo > tc[c].hi || tc[c].hi < begin || tc[c].lo >= end) continue;
+      const std::size_t lo = std::max<std::size_t>(begin, tc[c].lo), hi = std::min<std::size_t>(end - 1, tc[c].hi);
+      for (std::size_t v = lo; v <= hi; ++v) {
+        std::uint32_t& k = count[base[c] + v - tc[c].lo];
+        const std::uint32_t x = k;
+        k = start[v + 1];
+        start[v + 1] += x;
+      }
+    }
+    std::uint32_t sum = 0;
+    for (std::size_t v = begin; v < end; ++v) start[v + 1] = sum += start[v + 1];
+    chunk_sum[vc] = sum;
+  });
+  std::vector<std::uint32_t> offset(chunk_sum.size(), 0);
+  for (std::size_t vc = 1; vc < offset.size(); ++vc) offset[vc] = offset[vc - 1] + chunk_sum[vc - 1];
+  for_chunks(nv, threads, [&](std::size_t vc, std::size_t begin, std::size_t end) {
+    for (std::size_t v = begin; v < end; ++v) start[v + 1] += offset[vc];
+  });
+  for_chunks(nt, threads, [&](std::size_t c, std::size_t begin, std::size_t end) {
+    for (std::size_t t = begin; t < end; ++t)
+      if (kind[t] == TriKind::Proper)
+        for (auto v : tris[t]) incident[start[v] + count[base[c] + v - tc[c].lo]++] = static_cast<std::uint32_t>(t);
+  });
+}
+
+// One vertex's fan: per incident triangle, its corner after the vertex and
+// the one before (it runs v -> a and b -> v), on scratch vectors.
+struct Fan {
+  std::vector<std::uint32_t> tri, a, b, next, lid, parent;
+  std::vector<std::uint64_t> keys;
+  void resize(std::size_t d) {
+    if (tri.size() >= d) return;
+    for (auto* x : {&tri, &a, &b, &next}) x->resize(d);
+  }
+  std::uint32_t root(std::uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  }
+};
+
+// True when each edge at the fan's vertex is in exactly two of its d
+// triangles, run opposite ways (the usual case: no sort needed); next[i] is
+// then the triangle across the edge v -> a[i].
+bool closed_fan(Fan& f, std::uint32_t d) {
+  if (d > 64) return false;
+  std::uint64_t hit = 0;
+  for (std::uint32_t i = 0; i < d; ++i) {
+    std::uint32_t n = 0, k = 0;
+    for (std::uint32_t j = 0; j < d; ++j)
+      if (f.b[j] == f.a[i]) ++n, k = j;
+    if (n != 1 || (hit >> k & 1)) return false;
+    hit |= std::uint64_t{1} << k;
+    f.next[i] = k;
+  }
+  return true;
+}
 
 }  // namespace
 
@@ -431,168 +605,337 @@ MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
   const auto& tris = mesh.triangles;
   const std::size_t nv = pos.size(), nt = tris.size();
   r.triangles = nt;
+  const unsigned threads = options.threads;
+  const std::size_t chunks = chunk_count(nt), vchunks = chunk_count(nv);
 
-  // Classify triangles and mark referenced vertices.
-  std::vector<TriKind> kind(nt, TriKind::Proper);
-  std::vector<std::uint8_t> used(nv, 0);
-  std::uint32_t first_invalid = kNone, first_degenerate = kNone;
-  for (std::size_t t = 0; t < nt; ++t) {
-    const Triangle& tr = tris[t];
-    if (tr[0] >= nv || tr[1] >= nv || tr[2] >= nv) {
-      kind[t] = TriKind::Invalid;
-      if (r.invalid_triangles++ == 0) first_invalid = static_cast<std::uint32_t>(t);
-      continue;
-    }
-    for (auto v : tr) used[v] = 1;
-    if (tr[0] == tr[1] || tr[1] == tr[2] || tr[2] == tr[0]) kind[t] = TriKind::Repeated;
-  }
-  std::uint32_t first_unused = kNone, first_nonfinite = kNone, first_added = kNone;
-  for (std::size_t v = 0; v < nv; ++v) {
-    if (!used[v]) {
-      if (r.unused_vertices++ == 0) first_unused = static_cast<std::uint32_t>(v);
-    } else {
-      ++r.vertices;
-      if (!finite(pos[v]) && r.nonfinite_vertices++ == 0) first_nonfinite = static_cast<std::uint32_t>(v);
-    }
-    if (v < mesh.added.size() && mesh.added[v] && r.added_vertices++ == 0)
-      first_added = static_cast<std::uint32_t>(v);
-  }
-
-  // Undirected edges of the proper triangles, sorted so that uses of one edge are adjacent.
-  // A counting sort by the smaller vertex (stable, so triangle order stays),
-  // then each vertex's few uses by the larger: O(n), unlike a general sort.
-  std::vector<EdgeUse> uses;
-  {
-    std::vector<std::uint32_t> start(nv + 1, 0);
-    for (std::size_t t = 0; t < nt; ++t)
-      if (kind[t] == TriKind::Proper)
-        for (std::uint8_t k = 0; k < 3; ++k) ++start[std::min(tris[t][k], tris[t][(k + 1) % 3]) + std::size_t{1}];
-    for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
-    uses.resize(start[nv]);
-    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-    for (std::size_t t = 0; t < nt; ++t) {
-      if (kind[t] != TriKind::Proper) continue;
-      for (std::uint8_t k = 0; k < 3; ++k) {
-        std::uint32_t a = tris[t][k], b = tris[t][(k + 1) % 3];
-        std::uint64_t key = (std::uint64_t{std::min(a, b)} << 32) | std::max(a, b);
-        uses[fill[std::min(a, b)]++] = {key, static_cast<std::uint32_t>(t), k, a < b};
-      }
-    }
-    for_chunks(nv, options.threads, [&](std::size_t, std::size_t begin, std::size_t end) {
-      for (std::size_t v = begin; v < end; ++v) {
-        auto first = uses.begin() + start[v], last = uses.begin() + start[v + 1];
-        if (last - first < 2) continue;
-        if (last - first > 32)
-          std::stable_sort(first, last, [](const EdgeUse& x, const EdgeUse& y) { return x.key < y.key; });
-        else
-          for (auto i = first + 1; i < last; ++i)  // insertion sort: stable
-            for (auto j = i; j > first && (j - 1)->key > j->key; --j) std::iter_swap(j - 1, j);
-      }
-    });
-  }
-
-  UnionFind tri_sets(nt);
-  UnionFind boundary_sets(nv);
-  std::vector<std::uint8_t> on_boundary(nv, 0);
-  // Across each manifold edge: the neighbour, and whether it runs the same way.
-  std::vector<std::uint32_t> neighbour(3 * nt, kNone);
-  std::vector<std::uint8_t> same_way(3 * nt, 0);
-  std::uint64_t first_boundary = 0, first_nonmanifold = 0, first_misoriented = 0;
-  for (std::size_t g = 0; g < uses.size();) {
-    std::size_t h = g;
-    while (h < uses.size() && uses[h].key == uses[g].key) ++h;
-    ++r.edges;
-    for (std::size_t i = g + 1; i < h; ++i) tri_sets.unite(uses[g].tri, uses[i].tri);
-    std::uint64_t key = uses[g].key;
-    if (h - g == 1) {
-      if (r.boundary_edges++ == 0) first_boundary = key;
-      auto a = static_cast<std::uint32_t>(key >> 32), b = static_cast<std::uint32_t>(key);
-      boundary_sets.unite(a, b);
-      on_boundary[a] = on_boundary[b] = 1;
-    } else if (h - g == 2) {
-      const EdgeUse& x = uses[g];
-      const EdgeUse& y = uses[g + 1];
-      bool same = x.forward == y.forward;
-      if (same && r.misoriented_edges++ == 0) first_misoriented = key;
-      neighbour[3 * x.tri + x.k] = y.tri;
-      neighbour[3 * y.tri + y.k] = x.tri;
-      same_way[3 * x.tri + x.k] = same_way[3 * y.tri + y.k] = same;
-    } else {
-      if (r.nonmanifold_edges++ == 0) first_nonmanifold = key;
-    }
-    g = h;
-  }
-  for (std::size_t v = 0; v < nv; ++v)
-    if (on_boundary[v] && boundary_sets.find(static_cast<std::uint32_t>(v)) == v) ++r.boundary_loops;
-
-  // Components, numbered in order of their first triangle.
-  std::vector<std::uint32_t> comp(nt, kNone);
-  std::vector<ComponentWork> work;
-  for (std::size_t t = 0; t < nt; ++t) {
-    if (kind[t] != TriKind::Proper) continue;
-    std::uint32_t root = tri_sets.find(static_cast<std::uint32_t>(t));
-    if (root == t) {
-      comp[t] = static_cast<std::uint32_t>(r.component_stats.size());
-      r.component_stats.push_back({});
-      r.component_stats.back().first_triangle = static_cast<std::uint32_t>(t);
-      work.emplace_back();
-    } else {
-      comp[t] = comp[root];
-    }
-    ++r.component_stats[comp[t]].triangles;
-  }
-  r.components = r.component_stats.size();
-  for (std::size_t g = 0; g < uses.size();) {
-    std::size_t h = g;
-    while (h < uses.size() && uses[h].key == uses[g].key) ++h;
-    ComponentWork& w = work[comp[uses[g].tri]];
-    ++w.edges;
-    if (h - g == 1) ++w.boundary_edges;
-    if (h - g > 2) w.nonmanifold = true;
-    g = h;
-  }
-
-  // Orientability: propagate a flip bit across manifold edges.
-  {
-    std::vector<std::int8_t> flip(nt, -1);
-    std::vector<std::uint32_t> queue;
-    for (std::size_t s = 0; s < nt; ++s) {
-      if (kind[s] != TriKind::Proper || flip[s] >= 0) continue;
-      flip[s] = 0;
-      queue.assign(1, static_cast<std::uint32_t>(s));
-      while (!queue.empty()) {
-        std::uint32_t t = queue.back();
-        queue.pop_back();
-        for (int k = 0; k < 3; ++k) {
-          std::uint32_t u = neighbour[3 * t + k];
-          if (u == kNone) continue;
-          auto want = static_cast<std::int8_t>(flip[t] ^ same_way[3 * t + k]);
-          if (flip[u] < 0) {
-            flip[u] = want;
-            queue.push_back(u);
-          } else if (flip[u] != want) {
-            work[comp[t]].nonorientable = true;
-          }
+  // Classify triangles.
+  Array<TriKind> kind(nt);
+  Array<std::uint32_t> parent(nt);  // of the triangles' sets (components)
+  std::vector<TriangleChunk> tc(chunks);
+  // A run of consecutive proper triangles each sharing an edge with the one
+  // before (a tiled strip) is one set from the start, under its first: the
+  // unions across edges then mostly find their triangles already joined.
+  for_chunks(nt, threads, [&](std::size_t c, std::size_t begin, std::size_t end) {
+    TriangleChunk& ch = tc[c];
+    std::uint32_t run = kNone;
+    for (std::size_t t = begin; t < end; ++t) {
+      const Triangle& tr = tris[t];
+      parent[t] = static_cast<std::uint32_t>(t);
+      if (tr[0] >= nv || tr[1] >= nv || tr[2] >= nv) {
+        kind[t] = TriKind::Invalid;
+        ch.invalid.add(t);
+        run = kNone;
+      } else if (tr[0] == tr[1] || tr[1] == tr[2] || tr[2] == tr[0]) {
+        kind[t] = TriKind::Repeated;
+        ++ch.repeated;
+        run = kNone;
+      } else {
+        kind[t] = TriKind::Proper;
+        ++ch.proper;
+        ch.lo = std::min({ch.lo, tr[0], tr[1], tr[2]});
+        ch.hi = std::max({ch.hi, tr[0], tr[1], tr[2]});
+        if (run != kNone) {
+          const Triangle& pr = tris[t - 1];
+          int shared = 0;
+          for (auto v : tr) shared += (v == pr[0]) + (v == pr[1]) + (v == pr[2]);
+          if (shared >= 2) parent[t] = run;
+          else run = static_cast<std::uint32_t>(t);
+        } else {
+          run = static_cast<std::uint32_t>(t);
         }
       }
     }
+  });
+  Tally invalid;
+  std::size_t proper = 0, repeated = 0;
+  for (const auto& ch : tc) {
+    invalid.merge(ch.invalid);
+    proper += ch.proper;
+    repeated += ch.repeated;
+  }
+  r.invalid_triangles = invalid.count;
+  // Vertices used only by repeated-index triangles, which take no part in topology.
+  std::vector<std::uint8_t> repeated_used(repeated > 0 ? nv : 0, 0);
+  if (repeated > 0)
+    for (std::size_t t = 0; t < nt; ++t)
+      if (kind[t] == TriKind::Repeated)
+        for (auto v : tris[t]) repeated_used[v] = 1;
+
+  Array<std::uint32_t> start(nv + 1), incident(3 * proper);
+  build_incidence(tris, kind, nv, tc, threads, start, incident);
+
+  // Per vertex, in parallel: the vertex counts and bounding box, and from its
+  // fan the undirected edges {v, w} with w > v (an edge's uses are the
+  // triangles at v that also hold w), uniting triangles across them, and
+  // whether the link (the fan's far edges) is one piece.
+  const ConcurrentSets sets(parent.data());
+  std::vector<VertexChunk> vcs(vchunks);
+  for_chunks(nv, threads, [&](std::size_t vc, std::size_t begin, std::size_t end) {
+    VertexChunk& ch = vcs[vc];
+    Fan f;
+    for (std::size_t v = begin; v < end; ++v) {
+      const std::uint32_t s = start[v], d = start[v + 1] - s;
+      const auto u = static_cast<std::uint32_t>(v);
+      if (d == 0 && (repeated_used.empty() || !repeated_used[v])) {
+        ch.unused.add(v);
+      } else {
+        ++ch.vertices;
+        const Vec3 p = pos[v];
+        if (!finite(p)) {
+          ch.nonfinite.add(v);
+        } else {
+          ch.lo = {std::min(ch.lo.x, p.x), std::min(ch.lo.y, p.y), std::min(ch.lo.z, p.z)};
+          ch.hi = {std::max(ch.hi.x, p.x), std::max(ch.hi.y, p.y), std::max(ch.hi.z, p.z)};
+        }
+      }
+      if (v < mesh.added.size() && mesh.added[v]) ch.added.add(v);
+      if (d == 0) continue;
+      ++ch.fan_vertices;
+      f.resize(d);
+      for (std::uint32_t i = 0; i < d; ++i) {
+        const std::uint32_t t = incident[s + i];
+        const Triangle& tr = tris[t];
+        const int c = tr[0] == u ? 0 : tr[1] == u ? 1 : 2;
+        f.tri[i] = t;
+        f.a[i] = tr[(c + 1) % 3];
+        f.b[i] = tr[(c + 2) % 3];
+      }
+      if (closed_fan(f, d)) {
+        for (std::uint32_t i = 0; i < d; ++i)
+          if (f.a[i] > u) {
+            ++ch.edges;
+            sets.unite(f.tri[i], f.tri[f.next[i]]);
+          }
+        // The link's pieces are the cycles of next.
+        std::uint32_t len = 1;
+        for (std::uint32_t j = f.next[0]; j != 0; j = f.next[j]) ++len;
+        if (len != d) ch.pinched.push_back(u);
+        continue;
+      }
+      // Otherwise group the far corners by vertex: (w << 32) | (2 i + side),
+      // side 0 for a[i] (the triangle runs v -> w), 1 for b[i] (w -> v).
+      f.keys.clear();
+      for (std::uint32_t i = 0; i < d; ++i) {
+        f.keys.push_back(std::uint64_t{f.a[i]} << 32 | (2 * i));
+        f.keys.push_back(std::uint64_t{f.b[i]} << 32 | (2 * i + 1));
+      }
+      const std::size_t n = f.keys.size();
+      if (n > 32) {
+        std::sort(f.keys.begin(), f.keys.end());
+      } else {
+        for (std::size_t i = 1; i < n; ++i)
+          for (std::size_t j = i; j > 0 && f.keys[j - 1] > f.keys[j]; --j) std::swap(f.keys[j - 1], f.keys[j]);
+      }
+      f.lid.resize(n);
+      std::uint32_t groups = 0;
+      for (std::size_t g = 0; g < n;) {
+        const auto w = static_cast<std::uint32_t>(f.keys[g] >> 32);
+        std::size_t h = g;
+        while (h < n && static_cast<std::uint32_t>(f.keys[h] >> 32) == w) f.lid[f.keys[h++] & 0xffffffffu] = groups;
+        ++groups;
+        if (w > u) {
+          ++ch.edges;
+          const std::uint64_t key = std::uint64_t{u} << 32 | w;
+          auto use = [&](std::size_t i) { return f.tri[(f.keys[i] & 0xffffffffu) >> 1]; };
+          if (h - g == 1) {
+            ch.boundary.add(key);
+            ch.boundary_edges.push_back({key, use(g)});
+          } else if (h - g == 2) {
+            if (((f.keys[g] ^ f.keys[g + 1]) & 1) == 0) ch.misoriented.add(key);
+            sets.unite(use(g), use(g + 1));
+          } else {
+            ch.nonmanifold.add(key);
+            ch.nonmanifold_edges.push_back({use(g), static_cast<std::uint32_t>(h - g)});
+            for (std::size_t i = g + 1; i < h; ++i) sets.unite(use(g), use(i));
+          }
+        }
+        g = h;
+      }
+      f.parent.resize(groups);
+      std::iota(f.parent.begin(), f.parent.end(), 0u);
+      std::uint32_t pieces = groups;
+      for (std::uint32_t i = 0; i < d; ++i) {
+        const std::uint32_t ra = f.root(f.lid[2 * i]), rb = f.root(f.lid[2 * i + 1]);
+        if (ra != rb) {
+          f.parent[ra] = rb;
+          --pieces;
+        }
+      }
+      if (pieces != 1) ch.pinched.push_back(u);
+    }
+  });
+  Tally unused, nonfinite, added, boundary, nonmanifold, misoriented;
+  std::size_t fan_vertices = 0;
+  Vec3 lo = vcs[0].lo, hi = vcs[0].hi;
+  for (const auto& ch : vcs) {
+    unused.merge(ch.unused);
+    nonfinite.merge(ch.nonfinite);
+    added.merge(ch.added);
+    boundary.merge(ch.boundary);
+    nonmanifold.merge(ch.nonmanifold);
+    misoriented.merge(ch.misoriented);
+    r.vertices += ch.vertices;
+    r.edges += ch.edges;
+    fan_vertices += ch.fan_vertices;
+    // In chunk order, like one pass over the vertices (which of -0 and +0 is kept).
+    lo = {std::min(lo.x, ch.lo.x), std::min(lo.y, ch.lo.y), std::min(lo.z, ch.lo.z)};
+    hi = {std::max(hi.x, ch.hi.x), std::max(hi.y, ch.hi.y), std::max(hi.z, ch.hi.z)};
+  }
+  r.unused_vertices = unused.count;
+  r.nonfinite_vertices = nonfinite.count;
+  r.added_vertices = added.count;
+  r.boundary_edges = boundary.count;
+  r.nonmanifold_edges = nonmanifold.count;
+  r.misoriented_edges = misoriented.count;
+  const auto first_invalid = static_cast<std::uint32_t>(invalid.first);
+  const auto first_unused = static_cast<std::uint32_t>(unused.first);
+  const auto first_nonfinite = static_cast<std::uint32_t>(nonfinite.first);
+  const auto first_added = static_cast<std::uint32_t>(added.first);
+  const std::uint64_t first_boundary = boundary.first, first_nonmanifold = nonmanifold.first,
+                      first_misoriented = misoriented.first;
+
+  if (r.boundary_edges > 0) {
+    UnionFind boundary_sets(nv);
+    std::vector<std::uint8_t> on_boundary(nv, 0);
+    for (const auto& ch : vcs)
+      for (auto [key, t] : ch.boundary_edges) {
+        auto a = static_cast<std::uint32_t>(key >> 32), b = static_cast<std::uint32_t>(key);
+        boundary_sets.unite(a, b);
+        on_boundary[a] = on_boundary[b] = 1;
+      }
+    for (std::size_t v = 0; v < nv; ++v)
+      if (on_boundary[v] && boundary_sets.find(static_cast<std::uint32_t>(v)) == v) ++r.boundary_loops;
   }
 
-  // Vertex fans: the link of each vertex (opposite edges of its triangles) must be connected.
+  // Geometry per triangle, in parallel, against the centre of the bounding
+  // box; with each triangle's component root. The sums come after, in
+  // triangle order, as the compensated sums depend on the order.
+  Vec3 ref = lo.x <= hi.x ? 0.5 * lo + 0.5 * hi : Vec3{};
+  const bool with_tubes = !mesh.tube_names.empty();
+  auto tube_of = [&](std::size_t t) {
+    std::size_t tube = t < mesh.triangle_origins.size() ? mesh.triangle_origins[t].tube : 0;
+    return static_cast<std::uint32_t>(std::min(tube, mesh.tube_names.size()));
+  };
+  constexpr std::uint32_t kMixed = kNone - 1;  // a chunk's summed triangles are in several tubes
+  enum : std::uint8_t { kSkip, kSummed, kTestable };  // kTestable is summed too
+  Array<std::uint8_t> role(nt);
+  Array<double> tri_area(nt), tri_det(nt);
+  std::vector<std::size_t> chunk_degenerate(chunks, 0), chunk_testable(chunks, 0), chunk_summed(chunks, 0),
+      chunk_roots(chunks, 0);
+  std::vector<std::uint32_t> chunk_first_degenerate(chunks, kNone), chunk_first_root(chunks, kNone),
+      chunk_tube(chunks, kNone);
+  for_chunks(nt, threads, [&](std::size_t c, std::size_t begin, std::size_t end) {
+    for (std::size_t t = begin; t < end; ++t) {
+      role[t] = kSkip;
+      if (kind[t] == TriKind::Invalid) continue;
+      if (kind[t] == TriKind::Repeated) {
+        if (chunk_degenerate[c]++ == 0) chunk_first_degenerate[c] = static_cast<std::uint32_t>(t);
+        continue;
+      }
+      if (sets.flatten(static_cast<std::uint32_t>(t)) == t && chunk_roots[c]++ == 0)
+        chunk_first_root[c] = static_cast<std::uint32_t>(t);
+      detail::TrianglePoints p{pos[tris[t][0]], pos[tris[t][1]], pos[tris[t][2]]};
+      if (!finite(p[0]) || !finite(p[1]) || !finite(p[2])) continue;
+      const Vec3 n = cross(p[1] - p[0], p[2] - p[0]);
+      if (!surely_not_collinear(p, n) && detail::is_collinear(p)) {
+        if (chunk_degenerate[c]++ == 0) chunk_first_degenerate[c] = static_cast<std::uint32_t>(t);
+        role[t] = kSummed;
+      } else {
+        role[t] = kTestable;
+        ++chunk_testable[c];
+      }
+      tri_area[t] = 0.5 * norm(n);
+      tri_det[t] = dot(p[0] - ref, cross(p[1] - ref, p[2] - ref));
+      ++chunk_summed[c];
+      if (with_tubes && chunk_tube[c] != kMixed) {
+        const std::uint32_t tube = tube_of(t);
+        chunk_tube[c] = chunk_tube[c] == kNone || chunk_tube[c] == tube ? tube : kMixed;
+      }
+    }
+  });
+  std::uint32_t first_degenerate = kNone;
+  for (std::size_t c = 0; c < chunks; ++c)
+    if (chunk_degenerate[c] > 0) {
+      if (r.degenerate_triangles == 0) first_degenerate = chunk_first_degenerate[c];
+      r.degenerate_triangles += chunk_degenerate[c];
+    }
+
+  // Components, numbered in order of their first triangle (the root).
+  std::vector<std::size_t> comp_base(chunks + 1, 0);
+  for (std::size_t c = 0; c < chunks; ++c) comp_base[c + 1] = comp_base[c] + chunk_roots[c];
+  r.components = comp_base[chunks];
+  r.component_stats.resize(r.components);
+  std::vector<ComponentWork> work(r.components);
+  Array<std::uint32_t> comp;  // only with two or more components; else 0 for every proper triangle
+  if (r.components == 1) {
+    for (std::size_t c = 0; c < chunks; ++c)
+      if (chunk_roots[c] > 0) r.component_stats[0].first_triangle = chunk_first_root[c];
+    r.component_stats[0].triangles = proper;
+  } else if (r.components > 1) {
+    comp = Array<std::uint32_t>(nt);
+    for_chunks(nt, threads, [&](std::size_t c, std::size_t begin, std::size_t end) {
+      std::size_t id = comp_base[c];
+      for (std::size_t t = begin; t < end; ++t)
+        if (kind[t] == TriKind::Proper && parent[t] == t) {
+          comp[t] = static_cast<std::uint32_t>(id);
+          r.component_stats[id++].first_triangle = static_cast<std::uint32_t>(t);
+        }
+    });
+    std::vector<std::vector<std::pair<std::uint32_t, std::size_t>>> runs(chunks);  // (component, triangles)
+    for_chunks(nt, threads, [&](std::size_t c, std::size_t begin, std::size_t end) {
+      auto& run = runs[c];
+      for (std::size_t t = begin; t < end; ++t) {
+        if (kind[t] != TriKind::Proper) {
+          comp[t] = kNone;
+          continue;
+        }
+        if (parent[t] != t) comp[t] = comp[parent[t]];
+        if (!run.empty() && run.back().first == comp[t]) ++run.back().second;
+        else run.push_back({comp[t], 1});
+      }
+    });
+    for (const auto& run : runs)
+      for (auto [c, k] : run) r.component_stats[c].triangles += k;
+  }
+  auto comp_of = [&](std::uint32_t t) { return r.components == 1 ? 0u : comp[t]; };
+
+  for (const auto& ch : vcs) {
+    for (auto [key, t] : ch.boundary_edges) ++work[comp_of(t)].boundary_edges;
+    for (auto [t, uses] : ch.nonmanifold_edges) {
+      ComponentWork& w = work[comp_of(t)];
+      w.nonmanifold = true;
+      ++w.nonmanifold_edges;
+      w.nonmanifold_uses += uses;
+    }
+  }
+
+  // Vertices per component: a vertex whose link is one piece is in the
+  // component of any of its triangles; pinched ones are counted below.
+  if (r.components == 1) {
+    work[0].vertices = fan_vertices;
+  } else if (r.components > 1) {
+    std::vector<std::vector<std::pair<std::uint32_t, std::size_t>>> runs(vchunks);  // (component, vertices)
+    for_chunks(nv, threads, [&](std::size_t vc, std::size_t begin, std::size_t end) {
+      auto& run = runs[vc];
+      auto pinched = vcs[vc].pinched.begin();
+      for (std::size_t v = begin; v < end; ++v) {
+        if (start[v] == start[v + 1]) continue;
+        if (pinched != vcs[vc].pinched.end() && *pinched == v) {
+          ++pinched;
+          continue;
+        }
+        const std::uint32_t c = comp[incident[start[v]]];
+        if (!run.empty() && run.back().first == c) ++run.back().second;
+        else run.push_back({c, 1});
+      }
+    });
+    for (const auto& run : runs)
+      for (auto [c, k] : run) work[c].vertices += k;
+  }
+
+  // Pinched vertices: the link's pieces around v, as fans.
   std::uint32_t first_fan = kNone;
   {
-    std::vector<std::uint32_t> start(nv + 1, 0), incident;
-    for (std::size_t t = 0; t < nt; ++t)
-      if (kind[t] == TriKind::Proper)
-        for (auto v : tris[t]) ++start[v + 1];
-    for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
-    incident.resize(start[nv]);
-    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-    for (std::size_t t = 0; t < nt; ++t)
-      if (kind[t] == TriKind::Proper)
-        for (auto v : tris[t]) incident[fill[v]++] = static_cast<std::uint32_t>(t);
-
-    // The link's pieces around v, on the caller's scratch vectors.
     struct Link {
       std::vector<std::uint32_t> link, parent;
       std::uint32_t local(std::uint32_t w) const {
@@ -608,81 +951,100 @@ MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
       int c = tr[0] == v ? 0 : tr[1] == v ? 1 : 2;
       return std::pair{tr[(c + 1) % 3], tr[(c + 2) % 3]};
     };
-    auto pieces_of = [&](std::size_t v, Link& l) {
-      l.link.clear();
-      for (std::uint32_t i = start[v]; i < start[v + 1]; ++i) {
-        auto [a, b] = far_corners(incident[i], v);
-        l.link.push_back(a);
-        l.link.push_back(b);
-      }
-      std::sort(l.link.begin(), l.link.end());
-      l.link.erase(std::unique(l.link.begin(), l.link.end()), l.link.end());
-      l.parent.resize(l.link.size());
-      std::iota(l.parent.begin(), l.parent.end(), 0u);
-      std::size_t pieces = l.link.size();
-      for (std::uint32_t i = start[v]; i < start[v + 1]; ++i) {
-        auto [a, b] = far_corners(incident[i], v);
-        std::uint32_t ra = l.root(l.local(a)), rb = l.root(l.local(b));
-        if (ra != rb) {
-          l.parent[ra] = rb;
-          --pieces;
-        }
-      }
-      return pieces;
-    };
-    // In parallel: whether each vertex's link is one piece, and its component
-    // when all its triangles share one (kNone otherwise, or when unused).
-    std::vector<std::uint8_t> one_piece(nv, 1);
-    std::vector<std::uint32_t> vertex_comp(nv, kNone);
-    for_chunks(nv, options.threads, [&](std::size_t, std::size_t begin, std::size_t end) {
-      Link l;
-      for (std::size_t v = begin; v < end; ++v) {
-        if (start[v] == start[v + 1]) continue;
-        one_piece[v] = pieces_of(v, l) == 1;
-        std::uint32_t c = comp[incident[start[v]]];
-        for (std::uint32_t i = start[v] + 1; i < start[v + 1] && c != kNone; ++i)
-          if (comp[incident[i]] != c) c = kNone;
-        vertex_comp[v] = c;
-      }
-    });
     Link l;
     std::vector<std::uint32_t> comps;
     std::vector<std::pair<std::uint32_t, std::uint32_t>> fans;  // (component, fan root)
-    for (std::size_t v = 0; v < nv; ++v) {
-      if (start[v] == start[v + 1]) continue;
-      if (vertex_comp[v] != kNone) {
-        ++work[vertex_comp[v]].vertices;
-      } else {
-        comps.clear();
-        for (std::uint32_t i = start[v]; i < start[v + 1]; ++i) comps.push_back(comp[incident[i]]);
-        std::sort(comps.begin(), comps.end());
-        comps.erase(std::unique(comps.begin(), comps.end()), comps.end());
-        for (auto c : comps) ++work[c].vertices;
+    for (const auto& ch : vcs)
+      for (std::uint32_t v : ch.pinched) {
+        if (r.nonmanifold_vertices++ == 0) first_fan = v;
+        if (r.components > 1) {
+          comps.clear();
+          for (std::uint32_t i = start[v]; i < start[v + 1]; ++i) comps.push_back(comp[incident[i]]);
+          std::sort(comps.begin(), comps.end());
+          comps.erase(std::unique(comps.begin(), comps.end()), comps.end());
+          for (auto c : comps) ++work[c].vertices;
+        }
+        l.link.clear();
+        for (std::uint32_t i = start[v]; i < start[v + 1]; ++i) {
+          auto [a, b] = far_corners(incident[i], v);
+          l.link.push_back(a);
+          l.link.push_back(b);
+        }
+        std::sort(l.link.begin(), l.link.end());
+        l.link.erase(std::unique(l.link.begin(), l.link.end()), l.link.end());
+        l.parent.resize(l.link.size());
+        std::iota(l.parent.begin(), l.parent.end(), 0u);
+        for (std::uint32_t i = start[v]; i < start[v + 1]; ++i) {
+          auto [a, b] = far_corners(incident[i], v);
+          std::uint32_t ra = l.root(l.local(a)), rb = l.root(l.local(b));
+          if (ra != rb) l.parent[ra] = rb;
+        }
+        // Fans of one component meeting here pinch it; fans of different ones only touch.
+        fans.clear();
+        for (std::uint32_t i = start[v]; i < start[v + 1]; ++i)
+          fans.push_back({comp_of(incident[i]), l.root(l.local(far_corners(incident[i], v).first))});
+        std::sort(fans.begin(), fans.end());
+        fans.erase(std::unique(fans.begin(), fans.end()), fans.end());
+        for (std::size_t i = 1; i < fans.size(); ++i)
+          if (fans[i].first == fans[i - 1].first) work[fans[i].first].nonmanifold = true;
       }
-      if (one_piece[v]) continue;
-      if (r.nonmanifold_vertices++ == 0) first_fan = static_cast<std::uint32_t>(v);
-      // Fans of one component meeting here pinch it; fans of different ones only touch.
-      pieces_of(v, l);
-      fans.clear();
-      for (std::uint32_t i = start[v]; i < start[v + 1]; ++i)
-        fans.push_back({comp[incident[i]], l.root(l.local(far_corners(incident[i], v).first))});
-      std::sort(fans.begin(), fans.end());
-      fans.erase(std::unique(fans.begin(), fans.end()), fans.end());
-      for (std::size_t i = 1; i < fans.size(); ++i)
-        if (fans[i].first == fans[i - 1].first) work[fans[i].first].nonmanifold = true;
+  }
+
+  // Orientability: propagate a flip bit across manifold edges. With no
+  // misoriented edge, flipping nothing is consistent: no search.
+  if (r.misoriented_edges > 0) {
+    // The other triangle of edge k of t when the edge is in exactly two, and
+    // whether it runs the edge the same way.
+    auto across = [&](std::uint32_t t, int k) {
+      const std::uint32_t a = tris[t][k], b = tris[t][(k + 1) % 3];
+      std::uint32_t other = kNone, n = 0;
+      bool same = false;
+      for (std::uint32_t i = start[a]; i < start[a + 1]; ++i) {
+        const std::uint32_t o = incident[i];
+        const Triangle& tr = tris[o];
+        const int c = tr[0] == a ? 0 : tr[1] == a ? 1 : 2;
+        if (o == t || (tr[(c + 1) % 3] != b && tr[(c + 2) % 3] != b)) continue;
+        ++n;
+        other = o;
+        same = tr[(c + 1) % 3] == b;
+      }
+      return std::pair{n == 1 ? other : kNone, same};
+    };
+    std::vector<std::int8_t> flip(nt, -1);
+    std::vector<std::uint32_t> queue;
+    for (std::size_t s = 0; s < nt; ++s) {
+      if (kind[s] != TriKind::Proper || flip[s] >= 0) continue;
+      flip[s] = 0;
+      queue.assign(1, static_cast<std::uint32_t>(s));
+      while (!queue.empty()) {
+        std::uint32_t t = queue.back();
+        queue.pop_back();
+        for (int k = 0; k < 3; ++k) {
+          auto [u, same] = across(t, k);
+          if (u == kNone) continue;
+          auto want = static_cast<std::int8_t>(flip[t] ^ same);
+          if (flip[u] < 0) {
+            flip[u] = want;
+            queue.push_back(u);
+          } else if (flip[u] != want) {
+            work[comp_of(t)].nonorientable = true;
+          }
+        }
+      }
     }
   }
 
-  // Euler characteristic and genus.
-  std::size_t proper = 0;
-  for (auto k : kind) proper += k == TriKind::Proper;
+  // Euler characteristic and genus. A component's edges from its uses: 3 per
+  // triangle, one per boundary edge, two per other manifold edge.
   r.euler = static_cast<long>(r.vertices) - static_cast<long>(r.edges) + static_cast<long>(proper);
   bool all_genus = !work.empty();
   long genus_sum = 0;
   for (std::size_t c = 0; c < work.size(); ++c) {
     ComponentStats& cs = r.component_stats[c];
     const ComponentWork& w = work[c];
-    cs.euler = static_cast<long>(w.vertices) - static_cast<long>(w.edges) + static_cast<long>(cs.triangles);
+    const std::size_t edges = w.boundary_edges + w.nonmanifold_edges +
+                              (3 * cs.triangles - w.boundary_edges - w.nonmanifold_uses) / 2;
+    cs.euler = static_cast<long>(w.vertices) - static_cast<long>(edges) + static_cast<long>(cs.triangles);
     if (w.boundary_edges == 0 && !w.nonmanifold && !w.nonorientable && cs.euler % 2 == 0 && cs.euler <= 2)
       cs.genus = (2 - cs.euler) / 2;
     if (cs.genus < 0) all_genus = false;
@@ -690,19 +1052,15 @@ MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
   }
   r.genus = all_genus ? genus_sum : -1;
 
-  // Geometry: area and signed volume against the centre of the bounding box.
-  Vec3 lo{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
-          std::numeric_limits<double>::infinity()};
-  Vec3 hi = -lo;
-  for (std::size_t v = 0; v < nv; ++v) {
-    if (!used[v] || !finite(pos[v])) continue;
-    lo = {std::min(lo.x, pos[v].x), std::min(lo.y, pos[v].y), std::min(lo.z, pos[v].z)};
-    hi = {std::max(hi.x, pos[v].x), std::max(hi.y, pos[v].y), std::max(hi.z, pos[v].z)};
-  }
-  Vec3 ref = lo.x <= hi.x ? 0.5 * lo + 0.5 * hi : Vec3{};
-
-  const bool with_tubes = !mesh.tube_names.empty();
+  // The sums, each family in triangle order. With one component its sums are
+  // the totals; with every summed triangle in one tube, so are that tube's.
   std::vector<Sum> tube_area, tube_det;
+  std::uint32_t one_tube = kNone;  // kNone: no summed triangle; kMixed: several tubes
+  std::size_t summed = 0;
+  for (std::size_t c = 0; c < chunks; ++c) {
+    summed += chunk_summed[c];
+    if (chunk_tube[c] != kNone) one_tube = one_tube == kNone || one_tube == chunk_tube[c] ? chunk_tube[c] : kMixed;
+  }
   if (with_tubes) {
     r.tubes.resize(mesh.tube_names.size() + 1);
     for (std::size_t i = 0; i < mesh.tube_names.size(); ++i) r.tubes[i].name = mesh.tube_names[i];
@@ -710,41 +1068,10 @@ MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
     tube_area.resize(r.tubes.size());
     tube_det.resize(r.tubes.size());
   }
-  // Per triangle in parallel; then each family of sums in triangle order, as
-  // the compensated sums depend on the order.
-  enum : std::uint8_t { kSkip, kSummed, kTestable };  // kTestable is summed too
-  std::vector<std::uint8_t> role(nt, kSkip);
-  Array<double> tri_area(nt), tri_det(nt);
-  const std::size_t chunks = chunk_count(nt);
-  std::vector<std::size_t> chunk_degenerate(chunks, 0), chunk_testable(chunks, 0);
-  std::vector<std::uint32_t> chunk_first_degenerate(chunks, kNone);
-  for_chunks(nt, options.threads, [&](std::size_t c, std::size_t begin, std::size_t end) {
-    for (std::size_t t = begin; t < end; ++t) {
-      if (kind[t] == TriKind::Invalid) continue;
-      if (kind[t] == TriKind::Repeated) {
-        if (chunk_degenerate[c]++ == 0) chunk_first_degenerate[c] = static_cast<std::uint32_t>(t);
-        continue;
-      }
-      detail::TrianglePoints p{pos[tris[t][0]], pos[tris[t][1]], pos[tris[t][2]]};
-      if (!finite(p[0]) || !finite(p[1]) || !finite(p[2])) continue;
-      if (detail::is_collinear(p)) {
-        if (chunk_degenerate[c]++ == 0) chunk_first_degenerate[c] = static_cast<std::uint32_t>(t);
-        role[t] = kSummed;
-      } else {
-        role[t] = kTestable;
-        ++chunk_testable[c];
-      }
-      tri_area[t] = 0.5 * norm(cross(p[1] - p[0], p[2] - p[0]));
-      tri_det[t] = dot(p[0] - ref, cross(p[1] - ref, p[2] - ref));
-    }
-  });
-  for (std::size_t c = 0; c < chunks; ++c)
-    if (chunk_degenerate[c] > 0) {
-      if (r.degenerate_triangles == 0) first_degenerate = chunk_first_degenerate[c];
-      r.degenerate_triangles += chunk_degenerate[c];
-    }
+  const bool per_component = r.components > 1, per_tube = with_tubes && one_tube == kMixed;
   Sum total_area, total_det;
-  parallel_for(3, nt < 16384 ? 1 : options.threads, [&](std::size_t family) {
+  parallel_for(3, nt < 16384 ? 1 : threads, [&](std::size_t family) {
+    if ((family == 1 && !per_component) || (family == 2 && !per_tube)) return;
     for (std::size_t t = 0; t < nt; ++t) {
       if (role[t] == kSkip) continue;
       if (family == 0) {
@@ -753,15 +1080,23 @@ MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
       } else if (family == 1) {
         work[comp[t]].area.add(tri_area[t]);
         work[comp[t]].det.add(tri_det[t]);
-      } else if (with_tubes) {
-        std::size_t tube = t < mesh.triangle_origins.size() ? mesh.triangle_origins[t].tube : 0;
-        if (tube >= mesh.tube_names.size()) tube = mesh.tube_names.size();
+      } else {
+        const std::uint32_t tube = tube_of(t);
         ++r.tubes[tube].triangles;
         tube_area[tube].add(tri_area[t]);
         tube_det[tube].add(tri_det[t]);
       }
     }
   });
+  if (r.components == 1) {
+    work[0].area = total_area;
+    work[0].det = total_det;
+  }
+  if (with_tubes && one_tube != kMixed && one_tube != kNone) {
+    r.tubes[one_tube].triangles = summed;
+    tube_area[one_tube] = total_area;
+    tube_det[one_tube] = total_det;
+  }
   r.area = total_area.value();
   r.volume = total_det.value() / 6;
   for (std::size_t c = 0; c < work.size(); ++c) {
@@ -775,7 +1110,6 @@ MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
     }
     if (r.tubes.back().triangles == 0) r.tubes.pop_back();
   }
-
   // Self-intersections. A clean layered mesh (what contour stacks make) is
   // usually settled by the linear proof; anything it cannot prove goes to
   // the exact pair search.
