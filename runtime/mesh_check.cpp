@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <numeric>
 
 #include "runtime/layered_check.hpp"
@@ -94,16 +95,23 @@ Box box_of(const detail::TrianglePoints& t) {
   return b;
 }
 
-// Calls f(chunk, begin, end) for a split of [0, n) into chunks on `threads`
-// threads. The split depends on n alone, so per-chunk results combined in
-// chunk order do not depend on the thread count; small n is one chunk, inline.
-template <class F>
-void for_chunks(std::size_t n, unsigned threads, F&& f) {
-  const std::size_t chunks = std::clamp<std::size_t>(n / 16384, 1, 64);
-  parallel_for(chunks, threads, [&](std::size_t c) { f(c, n * c / chunks, n * (c + 1) / chunks); });
+// The split of [0, n) into chunks: how many, and chunk c as [first, second).
+std::size_t chunk_count(std::size_t n) { return std::clamp<std::size_t>(n / 16384, 1, 64); }
+std::pair<std::size_t, std::size_t> chunk_bounds(std::size_t n, std::size_t c) {
+  const std::size_t chunks = chunk_count(n);
+  return {n * c / chunks, n * (c + 1) / chunks};
 }
 
-std::size_t chunk_count(std::size_t n) { return std::clamp<std::size_t>(n / 16384, 1, 64); }
+// Calls f(chunk, begin, end) for each chunk of [0, n) on `threads` threads.
+// The split depends on n alone, so per-chunk results combined in chunk order
+// do not depend on the thread count; small n is one chunk, inline.
+template <class F>
+void for_chunks(std::size_t n, unsigned threads, F&& f) {
+  parallel_for(chunk_count(n), threads, [&](std::size_t c) {
+    auto [begin, end] = chunk_bounds(n, c);
+    f(c, begin, end);
+  });
+}
 
 // A binary tree of boxes over the Morton order of their centres (a sort and
 // a linear build, not a median split per node). The pair search is split into
@@ -472,15 +480,19 @@ struct ComponentWork {
 class ConcurrentSets {
  public:
   explicit ConcurrentSets(std::uint32_t* parent) : p_(parent) {}
+  // Path halving, except at x itself: a triangle keeps pointing at its
+  // strip's first (see check_mesh), so unite's test of the parents stays cheap.
   std::uint32_t find(std::uint32_t x) const {
+    if (const std::uint32_t p = load(x); p != x) x = p;
     for (std::uint32_t p; (p = load(x)) != x;) {
       const std::uint32_t g = load(p);
-      if (g != p) store(x, g);  // path halving: any ancestor is a valid parent
+      if (g != p) store(x, g);  // any ancestor is a valid parent
       x = g;
     }
     return x;
   }
   void unite(std::uint32_t a, std::uint32_t b) const {
+    if (load(a) == load(b)) return;  // the same parent: one set already
     for (;;) {
       a = find(a);
       b = find(b);
@@ -585,14 +597,26 @@ struct Fan {
 // then the triangle across the edge v -> a[i].
 bool closed_fan(Fan& f, std::uint32_t d) {
   if (d > 64) return false;
+  // next[i] = the first j with b[j] == a[i]. When that is one-to-one, the a[i]
+  // are distinct (equal ones would share their first j), so the b[j] are the
+  // same vertices once each: every edge v-w has one use each way.
   std::uint64_t hit = 0;
+  // The usual small fan padded with kNone (no vertex): a fixed-length loop the compiler vectorises.
+  std::uint32_t b8[8];
+  std::fill(b8, b8 + 8, kNone);
+  std::copy(f.b.begin(), f.b.begin() + std::min(d, 8u), b8);
   for (std::uint32_t i = 0; i < d; ++i) {
-    std::uint32_t n = 0, k = 0;
-    for (std::uint32_t j = 0; j < d; ++j)
-      if (f.b[j] == f.a[i]) ++n, k = j;
-    if (n != 1 || (hit >> k & 1)) return false;
-    hit |= std::uint64_t{1} << k;
-    f.next[i] = k;
+    std::uint64_t m = 0;
+    if (d <= 8) {
+      for (std::uint32_t j = 0; j < 8; ++j) m |= std::uint64_t{b8[j] == f.a[i]} << j;
+    } else {
+      for (std::uint32_t j = 0; j < d; ++j) m |= std::uint64_t{f.b[j] == f.a[i]} << j;
+    }
+    if (m == 0) return false;
+    const std::uint64_t first = m & (~m + 1);
+    if (hit & first) return false;
+    hit |= first;
+    f.next[i] = static_cast<std::uint32_t>(std::countr_zero(first));
   }
   return true;
 }
@@ -695,10 +719,10 @@ MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
       for (std::uint32_t i = 0; i < d; ++i) {
         const std::uint32_t t = incident[s + i];
         const Triangle& tr = tris[t];
-        const int c = tr[0] == u ? 0 : tr[1] == u ? 1 : 2;
+        const int c = (tr[1] == u) | (tr[2] == u) << 1;  // the corner at v, without branches
         f.tri[i] = t;
-        f.a[i] = tr[(c + 1) % 3];
-        f.b[i] = tr[(c + 2) % 3];
+        f.a[i] = tr[c == 2 ? 0 : c + 1];
+        f.b[i] = tr[c == 0 ? 2 : c - 1];
       }
       if (closed_fan(f, d)) {
         for (std::uint32_t i = 0; i < d; ++i)
@@ -824,6 +848,21 @@ MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
       chunk_roots(chunks, 0);
   std::vector<std::uint32_t> chunk_first_degenerate(chunks, kNone), chunk_first_root(chunks, kNone),
       chunk_tube(chunks, kNone);
+  // The total sums run alongside: whoever finishes a chunk adds, in order,
+  // the finished chunks next in line (while its data is still in cache).
+  Sum total_area, total_det;
+  std::mutex sum_mutex;
+  std::size_t next_sum = 0;
+  bool summing = false;
+  std::vector<std::uint8_t> chunk_done(chunks, 0);
+  auto sum_chunk = [&](std::size_t c) {
+    auto [begin, end] = chunk_bounds(nt, c);
+    for (std::size_t t = begin; t < end; ++t)
+      if (role[t] != kSkip) {
+        total_area.add(tri_area[t]);
+        total_det.add(tri_det[t]);
+      }
+  };
   for_chunks(nt, threads, [&](std::size_t c, std::size_t begin, std::size_t end) {
     for (std::size_t t = begin; t < end; ++t) {
       role[t] = kSkip;
@@ -852,6 +891,17 @@ MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
         chunk_tube[c] = chunk_tube[c] == kNone || chunk_tube[c] == tube ? tube : kMixed;
       }
     }
+    std::unique_lock lock(sum_mutex);
+    chunk_done[c] = 1;
+    if (summing) return;  // the one summing takes this chunk when its turn comes
+    summing = true;
+    while (next_sum < chunks && chunk_done[next_sum]) {
+      const std::size_t k = next_sum++;
+      lock.unlock();
+      sum_chunk(k);
+      lock.lock();
+    }
+    summing = false;
   });
   std::uint32_t first_degenerate = kNone;
   for (std::size_t c = 0; c < chunks; ++c)
@@ -1052,8 +1102,8 @@ MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
   }
   r.genus = all_genus ? genus_sum : -1;
 
-  // The sums, each family in triangle order. With one component its sums are
-  // the totals; with every summed triangle in one tube, so are that tube's.
+  // The other sums, each family in triangle order. With one component its
+  // sums are the totals; with every summed triangle in one tube, so are that tube's.
   std::vector<Sum> tube_area, tube_det;
   std::uint32_t one_tube = kNone;  // kNone: no summed triangle; kMixed: several tubes
   std::size_t summed = 0;
@@ -1069,15 +1119,11 @@ MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
     tube_det.resize(r.tubes.size());
   }
   const bool per_component = r.components > 1, per_tube = with_tubes && one_tube == kMixed;
-  Sum total_area, total_det;
-  parallel_for(3, nt < 16384 ? 1 : threads, [&](std::size_t family) {
-    if ((family == 1 && !per_component) || (family == 2 && !per_tube)) return;
+  parallel_for(2, nt < 16384 || !per_component || !per_tube ? 1 : threads, [&](std::size_t family) {
+    if ((family == 0 && !per_component) || (family == 1 && !per_tube)) return;
     for (std::size_t t = 0; t < nt; ++t) {
       if (role[t] == kSkip) continue;
       if (family == 0) {
-        total_area.add(tri_area[t]);
-        total_det.add(tri_det[t]);
-      } else if (family == 1) {
         work[comp[t]].area.add(tri_area[t]);
         work[comp[t]].det.add(tri_det[t]);
       } else {
