@@ -453,6 +453,8 @@ struct TriangleChunk {
   Tally invalid;
   std::size_t proper = 0, repeated = 0;
   std::uint32_t lo = kNone, hi = 0;  // the vertices of its proper triangles lie in [lo, hi]
+  std::vector<std::uint32_t> count;   // of vertex lo + i: its proper triangles here (parallel incidence)
+  bool counted = false;
 };
 
 struct VertexChunk {
@@ -516,22 +518,16 @@ class ConcurrentSets {
 };
 
 // The proper triangles at each vertex v, in triangle order: incident[start[v]]
-// .. incident[start[v + 1] - 1]. A counting sort; in parallel when the chunks
-// of triangles each use a narrow range of vertices (layered meshes do), with
-// per-chunk counters over that range.
+// .. incident[start[v + 1] - 1], a counting sort. The counts come with the
+// triangles' classification: either in start[v + 1] (serial), or, when each
+// chunk of triangles uses a narrow range of vertices (layered meshes do), in
+// per-chunk counters over that range, and then it runs in parallel.
 void build_incidence(const std::vector<Triangle>& tris, const Array<TriKind>& kind, std::size_t nv,
-                     const std::vector<TriangleChunk>& tc, unsigned threads, Array<std::uint32_t>& start,
+                     std::vector<TriangleChunk>& tc, bool local, unsigned threads, Array<std::uint32_t>& start,
                      Array<std::uint32_t>& incident) {
   const std::size_t nt = tris.size(), chunks = tc.size();
-  std::vector<std::size_t> base(chunks + 1, 0);
-  for (std::size_t c = 0; c < chunks; ++c)
-    base[c + 1] = base[c] + (tc[c].lo <= tc[c].hi ? std::size_t{tc[c].hi} - tc[c].lo + 1 : 0);
   start[0] = 0;
-  if (chunks == 1 || threads == 1 || base[chunks] > 4 * nv) {
-    for (std::size_t v = 0; v < nv; ++v) start[v + 1] = 0;
-    for (std::size_t t = 0; t < nt; ++t)
-      if (kind[t] == TriKind::Proper)
-        for (auto v : tris[t]) ++start[v + 1];
+  if (!local) {
     for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
     std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
     for (std::size_t t = 0; t < nt; ++t)
@@ -539,23 +535,16 @@ void build_incidence(const std::vector<Triangle>& tris, const Array<TriKind>& ki
         for (auto v : tris[t]) incident[fill[v]++] = static_cast<std::uint32_t>(t);
     return;
   }
-  Array<std::uint32_t> count(base[chunks]);
-  for_chunks(nt, threads, [&](std::size_t c, std::size_t begin, std::size_t end) {
-    std::fill(count.data() + base[c], count.data() + base[c + 1], 0u);
-    for (std::size_t t = begin; t < end; ++t)
-      if (kind[t] == TriKind::Proper)
-        for (auto v : tris[t]) ++count[base[c] + v - tc[c].lo];
-  });
   // Per vertex: its degree, and each chunk's counter becomes where that
   // chunk's triangles start in the vertex's list (chunk order, so triangle order).
   std::vector<std::uint32_t> chunk_sum(chunk_count(nv));
   for_chunks(nv, threads, [&](std::size_t vc, std::size_t begin, std::size_t end) {
     for (std::size_t v = begin; v < end; ++v) start[v + 1] = 0;
     for (std::size_t c = 0; c < chunks; ++c) {
-      if (tc[c].lo > tc[c].hi || tc[c].hi < begin || tc[c].lo >= end) continue;
+      if (!tc[c].counted || tc[c].hi < begin || tc[c].lo >= end) continue;
       const std::size_t lo = std::max<std::size_t>(begin, tc[c].lo), hi = std::min<std::size_t>(end - 1, tc[c].hi);
       for (std::size_t v = lo; v <= hi; ++v) {
-        std::uint32_t& k = count[base[c] + v - tc[c].lo];
+        std::uint32_t& k = tc[c].count[v - tc[c].lo];
         const std::uint32_t x = k;
         k = start[v + 1];
         start[v + 1] += x;
@@ -573,7 +562,8 @@ void build_incidence(const std::vector<Triangle>& tris, const Array<TriKind>& ki
   for_chunks(nt, threads, [&](std::size_t c, std::size_t begin, std::size_t end) {
     for (std::size_t t = begin; t < end; ++t)
       if (kind[t] == TriKind::Proper)
-        for (auto v : tris[t]) incident[start[v] + count[base[c] + v - tc[c].lo]++] = static_cast<std::uint32_t>(t);
+        for (auto v : tris[t]) incident[start[v] + tc[c].count[v - tc[c].lo]++] = static_cast<std::uint32_t>(t);
+    tc[c].count = {};
   });
 }
 
@@ -636,6 +626,11 @@ MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
   Array<TriKind> kind(nt);
   Array<std::uint32_t> parent(nt);  // of the triangles' sets (components)
   std::vector<TriangleChunk> tc(chunks);
+  Array<std::uint32_t> start(nv + 1);  // of the incidence lists; first each vertex's count in start[v + 1]
+  const bool serial_counts = threads == 1 || chunks == 1;
+  if (serial_counts)
+    for (std::size_t v = 0; v <= nv; ++v) start[v] = 0;
+  std::atomic<std::size_t> counters{0};  // given to chunks for the parallel incidence; at most 4 nv
   // A run of consecutive proper triangles each sharing an edge with the one
   // before (a tiled strip) is one set from the start, under its first: the
   // unions across edges then mostly find their triangles already joined.
@@ -658,6 +653,8 @@ MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
         ++ch.proper;
         ch.lo = std::min({ch.lo, tr[0], tr[1], tr[2]});
         ch.hi = std::max({ch.hi, tr[0], tr[1], tr[2]});
+        if (serial_counts)
+          for (auto v : tr) ++start[v + 1];
         if (run != kNone) {
           const Triangle& pr = tris[t - 1];
           int shared = 0;
@@ -669,6 +666,14 @@ MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
         }
       }
     }
+    if (serial_counts || ch.proper == 0) return;
+    const std::size_t span = std::size_t{ch.hi} - ch.lo + 1;
+    if (counters.fetch_add(span, std::memory_order_relaxed) + span > 4 * nv) return;
+    ch.count.assign(span, 0);
+    for (std::size_t t = begin; t < end; ++t)  // again, from cache
+      if (kind[t] == TriKind::Proper)
+        for (auto v : tris[t]) ++ch.count[v - ch.lo];
+    ch.counted = true;
   });
   Tally invalid;
   std::size_t proper = 0, repeated = 0;
@@ -685,8 +690,16 @@ MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
       if (kind[t] == TriKind::Repeated)
         for (auto v : tris[t]) repeated_used[v] = 1;
 
-  Array<std::uint32_t> start(nv + 1), incident(3 * proper);
-  build_incidence(tris, kind, nv, tc, threads, start, incident);
+  bool local = !serial_counts;
+  for (const auto& ch : tc) local = local && (ch.counted || ch.proper == 0);
+  if (!serial_counts && !local) {  // too wide a spread of vertices: count here after all
+    for (std::size_t v = 0; v <= nv; ++v) start[v] = 0;
+    for (std::size_t t = 0; t < nt; ++t)
+      if (kind[t] == TriKind::Proper)
+        for (auto v : tris[t]) ++start[v + 1];
+  }
+  Array<std::uint32_t> incident(3 * proper);
+  build_incidence(tris, kind, nv, tc, local, threads, start, incident);
 
   // Per vertex, in parallel: the vertex counts and bounding box, and from its
   // fan the undirected edges {v, w} with w > v (an edge's uses are the
