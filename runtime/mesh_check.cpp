@@ -1,4 +1,4 @@
-// The mesh checker. Topology comes from one sorted list of undirected edges;
+// The mesh checker. Topology comes from each vertex's list of triangles;
 // geometry sums against a reference point at the centre of the bounding box;
 // self-intersections are found by a bounding-volume hierarchy over triangle
 // boxes and decided by exact predicates (runtime/tri_intersect.hpp), unless
@@ -591,7 +591,7 @@ bool closed_fan(Fan& f, std::uint32_t d) {
   // are distinct (equal ones would share their first j), so the b[j] are the
   // same vertices once each: every edge v-w has one use each way.
   std::uint64_t hit = 0;
-  // The usual small fan padded with kNone (no vertex): a fixed-length loop the compiler vectorises.
+  // The usual small fan padded to a fixed-length row, which the compiler vectorises.
   std::uint32_t b8[8];
   std::fill(b8, b8 + 8, kNone);
   std::copy(f.b.begin(), f.b.begin() + std::min(d, 8u), b8);
@@ -599,6 +599,7 @@ bool closed_fan(Fan& f, std::uint32_t d) {
     std::uint64_t m = 0;
     if (d <= 8) {
       for (std::uint32_t j = 0; j < 8; ++j) m |= std::uint64_t{b8[j] == f.a[i]} << j;
+      m &= (std::uint64_t{1} << d) - 1;  // should kNone be a vertex after all
     } else {
       for (std::uint32_t j = 0; j < d; ++j) m |= std::uint64_t{f.b[j] == f.a[i]} << j;
     }

@@ -72,19 +72,20 @@ struct MeshReport {
   bool ok() const { return problems.empty(); }
 };
 
-// Checks everything above. Topology is O(n) in the number of triangles plus
-// a sort of each vertex's edges. Self-intersections: on a clean layered mesh
-// (runtime/layered_check.hpp) first the linear proof; otherwise, or when it
-// cannot prove, a bounding-volume hierarchy over a Morton order and exact
-// predicates, O(n log n + k) for k pairs with overlapping boxes. The
-// per-triangle and per-vertex passes and the pair search run on `threads`
-// threads. For the 1.6e6-triangle tube of bench/mesh_driver: 0.3 s CPU for
-// the topology, 0.39 s wall on 2 cores in all (the pair search alone, with
-// layered_proof off, 1.0 s wall). Fans of long thin triangles sharing a
-// vertex give O(fan^2) pairs. Triangles with out-of-range indices are
-// counted and ignored; repeated-index triangles are degenerate and take no
-// part in topology; zero-area and non-finite triangles take no part in
-// intersection tests.
+// Checks everything above. Topology is O(n) in the number of triangles: each
+// vertex's fan (its triangles) gives its edges and its link, with a sort only
+// where the fan is not a closed, consistently oriented disc. Self-
+// intersections: on a clean layered mesh (runtime/layered_check.hpp) first
+// the linear proof; otherwise, or when it cannot prove, a bounding-volume
+// hierarchy over a Morton order and exact predicates, O(n log n + k) for k
+// pairs with overlapping boxes. The per-triangle and per-vertex passes and
+// the pair search run on `threads` threads. For the 1.6e6-triangle tube of
+// bench/mesh_driver: 0.1 s CPU for topology and geometry, as much for the
+// layered proof (the pair search alone, with layered_proof off, 1.0 s wall).
+// Fans of long thin triangles sharing a vertex give O(fan^2) pairs.
+// Triangles with out-of-range indices are counted and ignored; repeated-index
+// triangles are degenerate and take no part in topology; zero-area and
+// non-finite triangles take no part in intersection tests.
 MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options = {});
 
 // Multi-line human-readable report (what `sdlc --stats` and `check-mesh` print),
