@@ -636,7 +636,7 @@ MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
   // before (a tiled strip) is one set from the start, under its first: the
   // unions across edges then mostly find their triangles already joined.
   for_chunks(nt, threads, [&](std::size_t c, std::size_t begin, std::size_t end) {
-    TriangleChunk& ch = tc[c];
+    TriangleChunk ch;  // filled here, stored at the end: no false sharing between chunks
     std::uint32_t run = kNone;
     for (std::size_t t = begin; t < end; ++t) {
       const Triangle& tr = tris[t];
@@ -667,14 +667,15 @@ MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
         }
       }
     }
-    if (serial_counts || ch.proper == 0) return;
-    const std::size_t span = std::size_t{ch.hi} - ch.lo + 1;
-    if (counters.fetch_add(span, std::memory_order_relaxed) + span > 4 * nv) return;
-    ch.count.assign(span, 0);
-    for (std::size_t t = begin; t < end; ++t)  // again, from cache
-      if (kind[t] == TriKind::Proper)
-        for (auto v : tris[t]) ++ch.count[v - ch.lo];
-    ch.counted = true;
+    const std::size_t span = ch.proper > 0 ? std::size_t{ch.hi} - ch.lo + 1 : 0;
+    if (!serial_counts && span > 0 && counters.fetch_add(span, std::memory_order_relaxed) + span <= 4 * nv) {
+      ch.count.assign(span, 0);
+      for (std::size_t t = begin; t < end; ++t)  // again, from cache
+        if (kind[t] == TriKind::Proper)
+          for (auto v : tris[t]) ++ch.count[v - ch.lo];
+      ch.counted = true;
+    }
+    tc[c] = std::move(ch);
   });
   Tally invalid;
   std::size_t proper = 0, repeated = 0;
@@ -709,7 +710,7 @@ MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
   const ConcurrentSets sets(parent.data());
   std::vector<VertexChunk> vcs(vchunks);
   for_chunks(nv, threads, [&](std::size_t vc, std::size_t begin, std::size_t end) {
-    VertexChunk& ch = vcs[vc];
+    VertexChunk ch;  // stored at the end, as the triangles' chunks
     Fan f;
     for (std::size_t v = begin; v < end; ++v) {
       const std::uint32_t s = start[v], d = start[v + 1] - s;
@@ -801,6 +802,7 @@ MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
       }
       if (pieces != 1) ch.pinched.push_back(u);
     }
+    vcs[vc] = std::move(ch);
   });
   Tally unused, nonfinite, added, boundary, nonmanifold, misoriented;
   std::size_t fan_vertices = 0;
@@ -878,33 +880,42 @@ MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
       }
   };
   for_chunks(nt, threads, [&](std::size_t c, std::size_t begin, std::size_t end) {
+    // Counted in locals, stored at the end: no false sharing between chunks.
+    std::size_t degenerate = 0, testable = 0, summed_here = 0, roots = 0;
+    std::uint32_t first_degenerate_here = kNone, first_root = kNone, tube_here = kNone;
     for (std::size_t t = begin; t < end; ++t) {
       role[t] = kSkip;
       if (kind[t] == TriKind::Invalid) continue;
       if (kind[t] == TriKind::Repeated) {
-        if (chunk_degenerate[c]++ == 0) chunk_first_degenerate[c] = static_cast<std::uint32_t>(t);
+        if (degenerate++ == 0) first_degenerate_here = static_cast<std::uint32_t>(t);
         continue;
       }
-      if (sets.flatten(static_cast<std::uint32_t>(t)) == t && chunk_roots[c]++ == 0)
-        chunk_first_root[c] = static_cast<std::uint32_t>(t);
+      if (sets.flatten(static_cast<std::uint32_t>(t)) == t && roots++ == 0) first_root = static_cast<std::uint32_t>(t);
       detail::TrianglePoints p{pos[tris[t][0]], pos[tris[t][1]], pos[tris[t][2]]};
       if (!finite(p[0]) || !finite(p[1]) || !finite(p[2])) continue;
       const Vec3 n = cross(p[1] - p[0], p[2] - p[0]);
       if (!surely_not_collinear(p, n) && detail::is_collinear(p)) {
-        if (chunk_degenerate[c]++ == 0) chunk_first_degenerate[c] = static_cast<std::uint32_t>(t);
+        if (degenerate++ == 0) first_degenerate_here = static_cast<std::uint32_t>(t);
         role[t] = kSummed;
       } else {
         role[t] = kTestable;
-        ++chunk_testable[c];
+        ++testable;
       }
       tri_area[t] = 0.5 * norm(n);
       tri_det[t] = dot(p[0] - ref, cross(p[1] - ref, p[2] - ref));
-      ++chunk_summed[c];
-      if (with_tubes && chunk_tube[c] != kMixed) {
+      ++summed_here;
+      if (with_tubes && tube_here != kMixed) {
         const std::uint32_t tube = tube_of(t);
-        chunk_tube[c] = chunk_tube[c] == kNone || chunk_tube[c] == tube ? tube : kMixed;
+        tube_here = tube_here == kNone || tube_here == tube ? tube : kMixed;
       }
     }
+    chunk_degenerate[c] = degenerate;
+    chunk_first_degenerate[c] = first_degenerate_here;
+    chunk_testable[c] = testable;
+    chunk_summed[c] = summed_here;
+    chunk_roots[c] = roots;
+    chunk_first_root[c] = first_root;
+    chunk_tube[c] = tube_here;
     std::unique_lock lock(sum_mutex);
     chunk_done[c] = 1;
     if (summing) return;  // the one summing takes this chunk when its turn comes
