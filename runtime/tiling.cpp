@@ -1,10 +1,14 @@
 // Tiling search on the toroidal graph. The torus is cut open along the
 // smaller contour X (M points) into a grid doubled in that direction:
 // columns a in [0, 2M), rows r in [0, N] over the other contour Y. A tiling is
-// a monotone path from (k, 0) to (k + M, N) for some start k < M. Exact runs
-// Fuchs-Kedem-Uselton: optimal paths for different starts can be chosen not
-// to cross, so the path for the middle start of (lo, hi) is searched only
-// between the paths of lo and hi, and each level of the recursion costs O(MN).
+// a monotone path from (k, 0) to (k + M, N) for some start k < M. The
+// tabulated Exact runs Fuchs-Kedem-Uselton: optimal paths for different starts
+// can be chosen not to cross, so the path for the middle start of (lo, hi) is
+// searched only between the paths of lo and hi, and each level of the
+// recursion costs O(MN). The Area metric's default searches
+// (Grid::pruned_search) visit only the vertices that lower bounds on the
+// remaining arcs cannot rule out, and bound all other starts at once by the
+// same non-crossing argument.
 #include "runtime/tiling.hpp"
 
 #include <algorithm>
