@@ -1357,6 +1357,7 @@ Tiling tile_contours(std::span<const Vec3> P, std::span<const Vec3> Q, const Til
     Exact e(ws, g, options.bound);
     out.cost = e.run();
     out.triangles = g.triangles(e.best_start(), e.best_right());
+    out.tabulated = true;
     return out;
   };
   const bool pruned = options.plan != TilingPlan::Tables && options.metric == TilingMetric::Area;
@@ -1378,12 +1379,13 @@ Tiling tile_contours(std::span<const Vec3> P, std::span<const Vec3> Q, const Til
   const double mag = pruned ? g.area_bounds(f.axis, apart) : 0;
   // Contours not apart along the axis give no bounds: the plain DP would
   // visit nearly every vertex, the tabulated searches do that faster.
-  if (!pruned || !apart) {
-    if (options.search == TilingSearch::Exact) return full_exact();
+  auto full_fixed = [&] {
     out.cost = g.stream_sweep(k0, right.data());
     out.triangles = g.triangles(k0, right.data());
+    out.tabulated = true;
     return out;
-  }
+  };
+  if (!pruned || !apart) return options.search == TilingSearch::Exact ? full_exact() : full_fixed();
 
   double limit = g.step_bound(k0);
   // Every figure compared is a sum along a path of at most 2M + N arcs
@@ -1394,12 +1396,8 @@ Tiling tile_contours(std::span<const Vec3> P, std::span<const Vec3> Q, const Til
   const double zero = 0;
   int s = k0;
   double c = g.pruned_search({k0, k0, &zero, {}, {}}, limit + tol, right.data(), &s);
-  if (!(c < kInf)) {  // only if step_bound was wrong: never expected
-    if (options.search == TilingSearch::Exact) return full_exact();
-    out.cost = g.stream_sweep(k0, right.data());
-    out.triangles = g.triangles(k0, right.data());
-    return out;
-  }
+  if (!(c < kInf))  // only if step_bound was wrong: never expected
+    return options.search == TilingSearch::Exact ? full_exact() : full_fixed();
   if (options.search == TilingSearch::Exact) {
     // Every other start's best cycle lies between the path of k0 and its copy
     // one turn on (Fuchs, Kedem & Uselton); bound the starts just after k0
@@ -1420,7 +1418,8 @@ Tiling tile_contours(std::span<const Vec3> P, std::span<const Vec3> Q, const Til
       const int window = std::min(khi - klo, 32);
       std::vector<double> phi = g.seam_potential(klo, khi, part == 0 ? klo : khi - window, window);
       int a = klo;
-      const double bound = g.pruned_search({klo, khi, phi.data(), lo, hi}, options.plan == TilingPlan::Full ? kInf : c + tol, pk.data(), &a);
+      const double bound = g.pruned_search({klo, khi, phi.data(), lo, hi},
+                                           options.plan == TilingPlan::Full ? kInf : c + tol, pk.data(), &a);
       if (!(bound < c - tol)) continue;
       // A cycle: the relaxed path leaves row 0 at pk[0] and reaches row N at
       // pk[N - 1], so any start between pk[N - 1] - M and pk[0] closes it.

@@ -97,6 +97,10 @@ struct TilingOptions {
 struct Tiling {
   std::vector<Triangle> triangles;  // m + n triangles
   double cost = 0;                  // in the metric (normalised coordinates)
+  // Found by the tabulated search: TilingPlan::Tables, the other metrics,
+  // contours not apart along the axis, or an Exact whose relaxed bound did
+  // not settle it.
+  bool tabulated = false;
 };
 
 // P and Q are closed rings with the same orientation (counter-clockwise seen

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <map>
@@ -33,6 +34,23 @@ std::vector<Vec3> random_ring(std::mt19937& rng, int n, bool convex, Vec3 centre
     const double x = ex * r * std::cos(a), y = ey * r * std::sin(a);
     ring.push_back({centre.x + size * (x * std::cos(rot) - y * std::sin(rot)),
                     centre.y + size * (x * std::sin(rot) + y * std::cos(rot)), centre.z});
+  }
+  return ring;
+}
+
+// A smooth lobed outline r(t) = 1 + sum a_k sin((k + 1) t), turned by `turn`,
+// sampled at n sorted random angles.
+std::vector<Vec3> smooth_ring(std::mt19937& rng, int n, const std::array<double, 4>& a, double turn, Vec3 centre,
+                              double size) {
+  std::uniform_real_distribution<double> u(0, 2 * std::numbers::pi);
+  std::vector<double> angles(static_cast<std::size_t>(n));
+  for (double& t : angles) t = u(rng);
+  std::sort(angles.begin(), angles.end());
+  std::vector<Vec3> ring;
+  for (double t : angles) {
+    double r = 1;
+    for (std::size_t k = 0; k < a.size(); ++k) r += a[k] * std::sin(static_cast<double>(k + 1) * t);
+    ring.push_back({centre.x + size * r * std::cos(t + turn), centre.y + size * r * std::sin(t + turn), centre.z});
   }
   return ring;
 }
@@ -385,17 +403,24 @@ TEST_CASE("pruning the grid changes no tiling", "[tiling]") {
   std::mt19937 rng(99);
   std::uniform_int_distribution<int> size(3, 120);
   std::uniform_real_distribution<double> u(-1, 1);
-  auto same = [](const std::vector<Vec3>& P, const std::vector<Vec3>& Q, bool normalize) {
+  int kept = 0, handed_over = 0;
+  auto same = [&](const std::vector<Vec3>& P, const std::vector<Vec3>& Q, bool normalize) {
     for (TilingSearch search : {TilingSearch::Exact, TilingSearch::FixedStart}) {
       INFO(search_name(search) << " normalize " << normalize);
       TilingOptions opt{TilingMetric::Area, search, normalize};
       const Tiling pruned = tile_contours(P, Q, opt);
       opt.plan = TilingPlan::Full;
       const Tiling full = tile_contours(P, Q, opt);
-      REQUIRE(std::memcmp(&pruned.cost, &full.cost, sizeof(double)) == 0);
-      REQUIRE(pruned.triangles == full.triangles);
       opt.plan = TilingPlan::Tables;
-      REQUIRE(tile_contours(P, Q, opt).cost == Approx(full.cost).margin(tolerance(full.cost)));
+      const Tiling tables = tile_contours(P, Q, opt);
+      REQUIRE(tables.tabulated);
+      // Where the bounds do not apply (or do not settle Exact) both take the tables.
+      REQUIRE(full.tabulated == pruned.tabulated);
+      const Tiling& twin = pruned.tabulated ? tables : full;
+      REQUIRE(std::memcmp(&pruned.cost, &twin.cost, sizeof(double)) == 0);
+      REQUIRE(pruned.triangles == twin.triangles);
+      REQUIRE(tables.cost == Approx(full.cost).margin(tolerance(full.cost)));
+      ++(pruned.tabulated ? handed_over : kept);
     }
   };
   for (int trial = 0; trial < 300; ++trial) {
@@ -405,6 +430,11 @@ TEST_CASE("pruning the grid changes no tiling", "[tiling]") {
     const double scale = std::exp2(20 * u(rng));
     if (trial % 6 == 0) {
       P = circle(m, scale, 0.0), Q = circle(n, scale, 0.02 * scale);
+    } else if (trial % 2 == 0) {  // neighbouring sections of one smooth shape
+      const std::array<double, 4> a{0.2 * u(rng), 0.1 * u(rng), 0.05 * u(rng), 0.03 * u(rng)};
+      const double turn = 0.05 * u(rng), grow = 1 + 0.05 * u(rng);
+      P = smooth_ring(rng, m, a, 0, {0, 0, 0}, scale);
+      Q = smooth_ring(rng, n, a, turn, {0.05 * u(rng) * scale, 0.05 * u(rng) * scale, 0.04 * scale}, grow * scale);
     } else {
       P = random_ring(rng, m, trial % 4 == 0, {0, 0, 0}, scale);
       const double spacing = trial % 5 == 0 ? 0 : trial % 2 ? 0.03 : 0.8;  // 0: the same plane
@@ -419,6 +449,10 @@ TEST_CASE("pruning the grid changes no tiling", "[tiling]") {
     INFO("tube section " << s);
     same(P, Q, true);
   }
+  // Both ways are exercised: most pairs stay pruned, the same-plane ones go
+  // to the tables.
+  CHECK(kept > 400);
+  CHECK(handed_over > 30);
 }
 
 TEST_CASE("metric and search names", "[tiling]") {
