@@ -564,9 +564,9 @@ struct Workspace {
   std::vector<int> paths;
   std::vector<double> costs;
   // The plain DP (Grid::pruned_search).
-  std::vector<double> lbx, lby, lenx, leny, hc, hr, cc, rc;
+  std::vector<double> lbx, lby, lenx, leny, hp, hr, cc, rc;
   std::vector<std::uint8_t> pbp;
-  std::vector<int> row_first, row_end;
+  std::vector<int> row_first;
   std::vector<std::size_t> row_at;
 };
 
@@ -799,15 +799,14 @@ class Grid {
     const int M = M_, N = N_, klo = rg.klo, khi = rg.khi;
     const int W = khi - klo + M + 1;  // columns klo .. khi + M, at index c - klo
     const std::size_t w = static_cast<std::size_t>(W);
-    ws_.hc.resize(w + 1);
+    ws_.hp.resize(w + 1);
     ws_.hr.resize(static_cast<std::size_t>(N) + 1);
     ws_.cc.resize(w);
     ws_.rc.resize(w);
     ws_.row_first.resize(static_cast<std::size_t>(N) + 1);
-    ws_.row_end.resize(static_cast<std::size_t>(N) + 1);
     ws_.row_at.resize(static_cast<std::size_t>(N) + 1);
     ws_.D.resize(std::max(ws_.D.size(), w));
-    double* hp = ws_.hc.data();  // lower bounds summed from klo: hp[c - klo]
+    double* hp = ws_.hp.data();  // lower bounds summed from klo: hp[c - klo]
     double* hr = ws_.hr.data();
     // Indexed by column less klo; bp rows by column less the row's first.
     double* D = ws_.D.data();
@@ -880,7 +879,6 @@ class Grid {
       }
       const int end = c - 1;
       ws_.row_first[static_cast<std::size_t>(r)] = first;
-      ws_.row_end[static_cast<std::size_t>(r)] = end;
       bp.resize(at + static_cast<std::size_t>(end - first + 1));
       lo = first, hi = end;
       while (lo <= hi && !live(D[lo - klo], lo, h)) ++lo;
