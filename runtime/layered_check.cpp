@@ -234,9 +234,22 @@ std::span<const std::uint32_t> bucket(const Context& c, std::size_t b) {
   return {c.tris.data() + c.tri_start[b], c.tris.data() + c.tri_start[b + 1]};
 }
 
+// f(a, b) for each directed edge a -> b of bucket b's triangles with both
+// ends on level L, in triangle order; false from f stops it and is returned.
+template <class F>
+bool each_level_edge(const Context& c, std::size_t b, std::uint32_t L, F&& f) {
+  const auto& lev = c.layers.level;
+  const auto& tris = c.mesh.triangles;
+  for (std::uint32_t t : bucket(c, b))
+    for (int e = 0; e < 3; ++e) {
+      const std::uint32_t x = tris[t][e], y = tris[t][(e + 1) % 3];
+      if (lev[x] == L && lev[y] == L && !f(x, y)) return false;
+    }
+  return true;
+}
+
 // Step 2 of the header for level L.
 bool check_level(const Context& c, std::uint32_t L, Buffers& buf) {
-  const auto& lev = c.layers.level;
   const auto& tris = c.mesh.triangles;
   // In-plane edges: lower edges of slab L, upper edges of slab L-1, flat
   // edges. A ring edge is in one triangle of each slab, a -> b in the one
@@ -253,19 +266,16 @@ bool check_level(const Context& c, std::uint32_t L, Buffers& buf) {
     if (!isolated) {
       std::size_t lower = 0, extra = 0;
       if (has_above)
-        for (std::uint32_t t : bucket(c, above))
-          for (int e = 0; e < 3; ++e) {
-            const std::uint32_t a = tris[t][e], b = tris[t][(e + 1) % 3];
-            if (lev[a] != L || lev[b] != L) continue;
-            if (c.out[a] == kNone) c.out[a] = b;
-            ++lower;
-          }
+        each_level_edge(c, above, L, [&](std::uint32_t a, std::uint32_t b) {
+          if (c.out[a] == kNone) c.out[a] = b;
+          ++lower;
+          return true;
+        });
       if (L > 0 && lower > 0)
-        for (std::uint32_t t : bucket(c, std::size_t{2} * L - 1))
-          for (int e = 0; e < 3; ++e) {
-            const std::uint32_t a = tris[t][e], b = tris[t][(e + 1) % 3];
-            extra += lev[a] == L && lev[b] == L && c.out[b] != a;
-          }
+        each_level_edge(c, std::size_t{2} * L - 1, L, [&](std::uint32_t a, std::uint32_t b) {
+          extra += c.out[b] != a;
+          return true;
+        });
       if (extra == 0) return true;
     }
   }
@@ -278,21 +288,14 @@ bool check_level(const Context& c, std::uint32_t L, Buffers& buf) {
   };
   // Marked ring edges go in once; others may come twice, which costs only
   // time (improper() skips equal keys).
-  if (has_above)
-    for (std::uint32_t t : bucket(c, above))
-      for (int e = 0; e < 3; ++e) {
-        const std::uint32_t a = tris[t][e], b = tris[t][(e + 1) % 3];
-        if (lev[a] != L || lev[b] != L) continue;
+  if (has_above && !each_level_edge(c, above, L, [&](std::uint32_t a, std::uint32_t b) {
         if (c.out[a] == kNone) c.out[a] = b;
-        if (!add_edge(a, b)) return false;
-      }
-  if (L > 0)
-    for (std::uint32_t t : bucket(c, std::size_t{2} * L - 1))
-      for (int e = 0; e < 3; ++e) {
-        const std::uint32_t a = tris[t][e], b = tris[t][(e + 1) % 3];
-        if (lev[a] != L || lev[b] != L || c.out[b] == a) continue;
-        if (!add_edge(a, b)) return false;
-      }
+        return add_edge(a, b);
+      }))
+    return false;
+  if (L > 0 && !each_level_edge(c, std::size_t{2} * L - 1, L,
+                                [&](std::uint32_t a, std::uint32_t b) { return c.out[b] == a || add_edge(a, b); }))
+    return false;
   auto& flats = buf.flats;
   flats.clear();
   for (std::uint32_t t : bucket(c, std::size_t{2} * L)) {
