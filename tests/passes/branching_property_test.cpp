@@ -12,6 +12,7 @@
 #include "compiler/pipeline.hpp"
 #include "grammar/parser.hpp"
 #include "tests/support.hpp"
+#include "tests/support_pipeline.hpp"
 #include "tests/support_branching.hpp"
 
 using namespace sdl;
@@ -19,27 +20,9 @@ using namespace sdl::test;
 
 namespace {
 
-struct Compiled {
-  std::unique_ptr<SourceFile> source;
-  Unit unit;
-  std::string diagnostics;
-  bool ok = false;
-};
-
 Compiled compile(const std::string& text, CompileOptions options = {}) {
-  Compiled c;
-  c.source = std::make_unique<SourceFile>("gen.sdl", text);
-  DiagnosticEngine diags;
-  c.unit.source = c.source.get();
-  c.unit.ast = parse_sdl(*c.source, diags);
   options.verify_each = true;
-  std::ostringstream dump;
-  if (!diags.has_errors()) run_pipeline(c.unit, options, PipelineOptions{}, diags, dump);
-  std::ostringstream ss;
-  print_text(ss, diags.diagnostics());
-  c.diagnostics = ss.str();
-  c.ok = !diags.has_errors();
-  return c;
+  return compile_in_process(text, options);
 }
 
 struct Scene {

@@ -20,6 +20,7 @@
 #include "runtime/band_certificate.hpp"
 #include "runtime/tiling.hpp"
 #include "runtime/tri_intersect.hpp"
+#include "support_pipeline.hpp"
 #include "support_shapes.hpp"
 
 using namespace sdl;
@@ -206,19 +207,14 @@ TEST_CASE("check-tiling sees its bands as the certificate wants them", "[check-t
   test::Shape bench{"bench tube", {}};
   for (int s = 0; s < 6; ++s) bench.sections.push_back(sdl::bench::wavy_tube_ring(s, 2000, 400));
   for (const test::Shape& shape : {bench, test::reversed(test::twisted(16, 8, 0.25))}) {
-    SourceFile source("shape.sdl", test::to_sdl(shape));
-    DiagnosticEngine diags;
-    Unit unit;
-    unit.source = &source;
-    unit.ast = parse_sdl(source, diags);
-    std::ostringstream dump;
     PipelineOptions pipeline;
     pipeline.stop_after = "tile-contours";
     CompileOptions options;
     options.tiling.search = TilingSearch::FixedStart;
-    run_pipeline(unit, options, pipeline, diags, dump);
-    REQUIRE(!diags.has_errors());
-    const ir::Stack& stack = unit.stack;
+    const test::Compiled c = test::compile_in_process(test::to_sdl(shape), options, pipeline);
+    INFO(c.diagnostics);
+    REQUIRE(c.ok);
+    const ir::Stack& stack = c.unit.stack;
     REQUIRE(stack.links.size() == shape.sections.size() - 1);
     for (const ir::Link& link : stack.links) {
       const ir::Contour& lo = stack.sections[link.lower_section].contours[link.lower[0]];

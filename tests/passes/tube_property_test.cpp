@@ -15,6 +15,7 @@
 #include "grammar/parser.hpp"
 #include "runtime/mesh_io.hpp"
 #include "support.hpp"
+#include "support_pipeline.hpp"
 #include "support_shapes.hpp"
 
 using namespace sdl;
@@ -56,17 +57,12 @@ Mesh compile_with_driver(const Shape& shape, const std::vector<std::string>& ext
 
 // The same input through the pass pipeline, for the vertex origins.
 void check_origins(const Shape& shape, const CompileOptions& options) {
-  SourceFile source("shape.sdl", test::to_sdl(shape));
-  DiagnosticEngine diags;
-  Unit unit;
-  unit.source = &source;
-  unit.ast = parse_sdl(source, diags);
-  std::ostringstream dump;
   PipelineOptions pipeline;
   pipeline.verify_each = true;
-  run_pipeline(unit, options, pipeline, diags, dump);
-  REQUIRE(!diags.has_errors());
-  const Mesh mesh = compact_mesh(unit.stack.mesh);
+  const test::Compiled c = test::compile_in_process(test::to_sdl(shape), options, pipeline);
+  INFO(c.diagnostics);
+  REQUIRE(c.ok);
+  const Mesh mesh = compact_mesh(c.unit.stack.mesh);
   CHECK(mesh.added_vertex_count() == 0);
   REQUIRE(mesh.positions.size() == shape.points());
   std::size_t mismatched = 0;
