@@ -9,17 +9,8 @@
 #include <unistd.h>
 
 #include "runtime/mesh_io.hpp"
+#include "tests/support.hpp"
 
-namespace {
-
-std::string slurp(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-}  // namespace
 
 TEST_CASE("a streamed PLY is the PLY built in memory, in a file or on a stream", "[files]") {
   sdl::Mesh m;
@@ -41,10 +32,10 @@ TEST_CASE("a streamed PLY is the PLY built in memory, in a file or on a stream",
       CHECK(sdl::write_output("-", [&](sdl::ByteSink& k) { sdl::write_ply(m, o, k); }, out, error));
       CHECK(out.str() == whole);
       CHECK(sdl::write_output(path, [&](sdl::ByteSink& k) { sdl::write_ply(m, o, k); }, out, error));
-      CHECK(slurp(path) == whole);
+      CHECK(sdl::test::read_file(path) == whole);
       // Replacing it with something shorter leaves no trace of the old file.
       CHECK(sdl::write_output(path, "short", out, error));
-      CHECK(slurp(path) == "short");
+      CHECK(sdl::test::read_file(path) == "short");
     }
   std::filesystem::remove(path);
 }
