@@ -38,9 +38,10 @@ if(SDLC_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# One library per top-level folder; sources are globbed so a new pass is one new file.
+# One library per top-level folder (its subfolders included); sources are globbed
+# so a new pass is one new file.
 function(sdlc_library name dir)
-  file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+  file(GLOB_RECURSE _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
   add_library(${name} STATIC ${_srcs})
   target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE sdlc_warnings)
@@ -50,7 +51,7 @@ sdlc_library(sdl_runtime runtime)
 target_link_libraries(sdl_runtime PUBLIC Boost::headers fmt::fmt Threads::Threads)
 # The tiling kernels exist per instruction set and must agree bitwise: no
 # FMA contraction (AVX-512 implies FMA).
-set_source_files_properties(runtime/tiling.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+set_source_files_properties(runtime/tiling/tiling.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 
 sdlc_library(sdl_grammar grammar)
 target_link_libraries(sdl_grammar PUBLIC sdl_runtime)
@@ -58,8 +59,8 @@ target_link_libraries(sdl_grammar PUBLIC sdl_runtime)
 sdlc_library(sdl_passes passes)
 target_link_libraries(sdl_passes PUBLIC sdl_grammar sdl_runtime)
 
-file(GLOB _compiler_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/compiler/*.cpp)
-list(FILTER _compiler_srcs EXCLUDE REGEX "/main\\.cpp$")
+file(GLOB_RECURSE _compiler_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/compiler/*.cpp)
+list(FILTER _compiler_srcs EXCLUDE REGEX "/compiler/main\\.cpp$")
 add_library(sdl_compiler STATIC ${_compiler_srcs})
 target_include_directories(sdl_compiler PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sdl_compiler PUBLIC sdl_passes PRIVATE sdlc_warnings)

@@ -20,7 +20,7 @@
 #include "compiler/pipeline.hpp"
 #include "grammar/parser.hpp"
 #include "passes/registry.hpp"
-#include "runtime/mesh_io.hpp"
+#include "runtime/mesh/mesh_io.hpp"
 
 namespace {
 

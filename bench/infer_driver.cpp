@@ -8,7 +8,7 @@
 #include <string>
 
 #include "compiler/driver.hpp"
-#include "runtime/correspondence.hpp"
+#include "runtime/correspondence/correspondence.hpp"
 #include "tests/passes/infer_shapes.hpp"
 
 using namespace sdl;

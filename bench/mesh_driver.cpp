@@ -27,9 +27,9 @@
 #include "compiler/pipeline.hpp"
 #include "compiler/driver.hpp"
 #include "compiler/files.hpp"
-#include "runtime/layered_check.hpp"
-#include "runtime/mesh_check.hpp"
-#include "runtime/mesh_io.hpp"
+#include "runtime/mesh/layered_check.hpp"
+#include "runtime/mesh/mesh_check.hpp"
+#include "runtime/mesh/mesh_io.hpp"
 
 namespace {
 

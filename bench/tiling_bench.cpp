@@ -8,7 +8,7 @@
 #include <numbers>
 #include <vector>
 
-#include "runtime/tiling.hpp"
+#include "runtime/tiling/tiling.hpp"
 
 namespace {
 

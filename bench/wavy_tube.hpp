@@ -12,7 +12,7 @@
 
 #include <fmt/format.h>
 
-#include "runtime/vec.hpp"
+#include "runtime/geometry/vec.hpp"
 
 namespace sdl::bench {
 

@@ -14,13 +14,13 @@
 
 #include "compiler/annotate.hpp"
 #include "compiler/files.hpp"
-#include "compiler/import.hpp"
+#include "compiler/import/import.hpp"
 #include "compiler/pipeline.hpp"
 #include "grammar/parser.hpp"
 #include "grammar/printer.hpp"
 #include "passes/registry.hpp"
-#include "runtime/mesh_check.hpp"
-#include "runtime/mesh_io.hpp"
+#include "runtime/mesh/mesh_check.hpp"
+#include "runtime/mesh/mesh_io.hpp"
 
 namespace sdl {
 namespace {

@@ -8,7 +8,7 @@
 #include <string>
 #include <string_view>
 
-#include "runtime/byte_sink.hpp"
+#include "runtime/mesh/byte_sink.hpp"
 
 namespace sdl {
 

@@ -13,7 +13,7 @@
 #include <set>
 #include <unistd.h>
 
-#include "compiler/import_detail.hpp"
+#include "compiler/import/detail.hpp"
 
 namespace sdl {
 namespace {

@@ -10,15 +10,15 @@
 #include "grammar/ast.hpp"
 #include "runtime/diagnostics.hpp"
 #include "runtime/ir.hpp"
-#include "runtime/mesh_check.hpp"
-#include "runtime/tiling.hpp"
+#include "runtime/mesh/mesh_check.hpp"
+#include "runtime/tiling/tiling.hpp"
 
 namespace sdl {
 
 enum class CapMode : std::uint8_t { Flat, None };
 
 // Contours linked to nothing in either neighbouring section: left out
-// (warned), or each extruded into a slab (passes/extrude_lone.cpp).
+// (warned), or each extruded into a slab (passes/topology/extrude_lone.cpp).
 enum class LoneMode : std::uint8_t { Skip, Slab };
 
 // The evaluation function that edge flips minimise in canyon triangulations.
@@ -28,7 +28,7 @@ enum class CanyonScore : std::uint8_t {
 };
 
 // How contours of consecutive sections are put in correspondence
-// (passes/infer_correspondence.cpp): by name as written, or inferred.
+// (passes/input/infer_correspondence.cpp): by name as written, or inferred.
 enum class InferMethod : std::uint8_t { Name, Mst, Cylinders, Overlap, Auto };
 std::optional<InferMethod> infer_method_from_name(std::string_view name);
 std::string_view infer_method_name(InferMethod method);

@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "runtime/mesh.hpp"
+#include "runtime/mesh/mesh.hpp"
 #include "runtime/source.hpp"
-#include "runtime/vec.hpp"
+#include "runtime/geometry/vec.hpp"
 
 namespace sdl::ir {
 

@@ -13,7 +13,7 @@
 #include <utility>
 #include <vector>
 
-#include "runtime/vec.hpp"
+#include "runtime/geometry/vec.hpp"
 
 namespace sdl::test {
 

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "runtime/vec.hpp"
+#include "runtime/geometry/vec.hpp"
 
 namespace sdl::test {
 

@@ -8,7 +8,7 @@
 #include <sstream>
 #include <unistd.h>
 
-#include "runtime/mesh_io.hpp"
+#include "runtime/mesh/mesh_io.hpp"
 #include "tests/support.hpp"
 
 

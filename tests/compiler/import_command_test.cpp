@@ -1,7 +1,7 @@
 #include <catch2/catch.hpp>
 #include <sstream>
 
-#include "compiler/import.hpp"
+#include "compiler/import/import.hpp"
 #include "import_test_helpers.hpp"
 
 using namespace sdl;

@@ -1,7 +1,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "compiler/import_detail.hpp"
+#include "compiler/import/detail.hpp"
 
 using namespace sdl;
 using namespace sdl::import_detail;

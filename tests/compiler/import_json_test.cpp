@@ -1,6 +1,6 @@
 #include <catch2/catch.hpp>
 
-#include "compiler/import.hpp"
+#include "compiler/import/import.hpp"
 #include "import_test_helpers.hpp"
 
 using namespace sdl;

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <map>
 
-#include "compiler/import.hpp"
+#include "compiler/import/import.hpp"
 #include "import_test_helpers.hpp"
 
 using namespace sdl;

@@ -7,7 +7,7 @@
 #include <string>
 #include <unistd.h>
 
-#include "compiler/import.hpp"
+#include "compiler/import/import.hpp"
 
 namespace sdl::import_test {
 

@@ -7,8 +7,8 @@
 #include <map>
 #include <regex>
 
-#include "compiler/import.hpp"
-#include "runtime/polygon.hpp"
+#include "compiler/import/import.hpp"
+#include "runtime/geometry/polygon.hpp"
 #include "tests/support.hpp"
 
 using namespace sdl;

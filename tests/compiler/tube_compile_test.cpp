@@ -9,8 +9,8 @@
 #include <fmt/format.h>
 #include <regex>
 
-#include "runtime/mesh_check.hpp"
-#include "runtime/mesh_io.hpp"
+#include "runtime/mesh/mesh_check.hpp"
+#include "runtime/mesh/mesh_io.hpp"
 #include "support.hpp"
 #include "support_shapes.hpp"
 

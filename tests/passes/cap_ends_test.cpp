@@ -1,4 +1,4 @@
-// Contract of passes/cap_ends.cpp on hand-built stacks: which contours get
+// Contract of passes/surface/cap_ends.cpp on hand-built stacks: which contours get
 // caps, which way each cap faces, what the triangles record, and that a
 // contour that cannot be triangulated is reported and skipped.
 #include <catch2/catch.hpp>
@@ -9,7 +9,7 @@
 #include <string>
 
 #include "passes/pass.hpp"
-#include "runtime/polygon.hpp"
+#include "runtime/geometry/polygon.hpp"
 
 using namespace sdl;
 

@@ -1,4 +1,4 @@
-// check-tiling's linear-time certificate (runtime/band_certificate.hpp)
+// check-tiling's linear-time certificate (runtime/mesh/band_certificate.hpp)
 // against the exact test of every pair of triangles: a band it accepts has no
 // crossing pair, on random, folded and near-degenerate bands alike; it accepts
 // the bands of ordinary tubes, holes included, so check-tiling skips its
@@ -17,9 +17,9 @@
 #include "bench/wavy_tube.hpp"
 #include "compiler/pipeline.hpp"
 #include "grammar/parser.hpp"
-#include "runtime/band_certificate.hpp"
-#include "runtime/tiling.hpp"
-#include "runtime/tri_intersect.hpp"
+#include "runtime/mesh/band_certificate.hpp"
+#include "runtime/tiling/tiling.hpp"
+#include "runtime/geometry/tri_intersect.hpp"
 #include "support_pipeline.hpp"
 #include "support_shapes.hpp"
 

@@ -9,9 +9,9 @@
 #include <functional>
 #include <numbers>
 
-#include "runtime/mesh_check.hpp"
-#include "runtime/mesh_io.hpp"
-#include "runtime/triangulate.hpp"
+#include "runtime/mesh/mesh_check.hpp"
+#include "runtime/mesh/mesh_io.hpp"
+#include "runtime/geometry/triangulate.hpp"
 #include "support.hpp"
 
 using namespace sdl;

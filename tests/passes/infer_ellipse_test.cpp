@@ -1,11 +1,11 @@
-// runtime/ellipse.hpp: the principal-axis fit recovers exact ellipses (centre,
+// runtime/geometry/ellipse.hpp: the principal-axis fit recovers exact ellipses (centre,
 // diameters A and B, angle θ) and tells elliptical contours from complex ones.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <numbers>
 
-#include "runtime/ellipse.hpp"
-#include "runtime/overlap.hpp"
+#include "runtime/geometry/ellipse.hpp"
+#include "runtime/geometry/overlap.hpp"
 
 using namespace sdl;
 

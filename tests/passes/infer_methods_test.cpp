@@ -1,4 +1,4 @@
-// runtime/correspondence.hpp on generated stacks with known correspondence:
+// runtime/correspondence/correspondence.hpp on generated stacks with known correspondence:
 // what each method gets right, where it is known to fall short, and that no
 // decision depends on the order contours are written in.
 #include <catch2/catch.hpp>

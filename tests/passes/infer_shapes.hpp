@@ -14,7 +14,7 @@
 #include <tuple>
 #include <vector>
 
-#include "runtime/correspondence.hpp"
+#include "runtime/correspondence/correspondence.hpp"
 
 namespace sdl::test {
 

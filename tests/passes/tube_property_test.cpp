@@ -13,7 +13,7 @@
 
 #include "compiler/pipeline.hpp"
 #include "grammar/parser.hpp"
-#include "runtime/mesh_io.hpp"
+#include "runtime/mesh/mesh_io.hpp"
 #include "support.hpp"
 #include "support_pipeline.hpp"
 #include "support_shapes.hpp"

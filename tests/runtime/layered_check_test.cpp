@@ -1,4 +1,4 @@
-#include "runtime/layered_check.hpp"
+#include "runtime/mesh/layered_check.hpp"
 
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "runtime/mesh_check.hpp"
-#include "runtime/mesh_io.hpp"
-#include "runtime/tiling.hpp"
+#include "runtime/mesh/mesh_check.hpp"
+#include "runtime/mesh/mesh_io.hpp"
+#include "runtime/tiling/tiling.hpp"
 #include "tests/runtime/mesh_test_shapes.hpp"
 #include "tests/support.hpp"
 

@@ -1,4 +1,4 @@
-#include "runtime/mesh_check.hpp"
+#include "runtime/mesh/mesh_check.hpp"
 
 #include <catch2/catch.hpp>
 #include <chrono>
@@ -6,9 +6,9 @@
 #include <fmt/format.h>
 #include <random>
 
-#include "runtime/predicates.hpp"
+#include "runtime/geometry/predicates.hpp"
 
-#include "runtime/tri_intersect.hpp"
+#include "runtime/geometry/tri_intersect.hpp"
 #include "tests/runtime/mesh_test_shapes.hpp"
 
 using namespace sdl;

@@ -1,10 +1,10 @@
-#include "runtime/mesh_io.hpp"
+#include "runtime/mesh/mesh_io.hpp"
 
 #include <catch2/catch.hpp>
 #include <cstring>
 #include <fmt/format.h>
 
-#include "runtime/mesh_check.hpp"
+#include "runtime/mesh/mesh_check.hpp"
 #include "tests/runtime/mesh_test_shapes.hpp"
 
 using namespace sdl;

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <vector>
 
-#include "runtime/mesh.hpp"
+#include "runtime/mesh/mesh.hpp"
 
 namespace sdl::test {
 

@@ -1,6 +1,6 @@
-// Contracts of runtime/polygon.hpp: area and orientation, the least-squares
+// Contracts of runtime/geometry/polygon.hpp: area and orientation, the least-squares
 // plane, exact self-intersection and crossing reports, containment.
-#include "runtime/polygon.hpp"
+#include "runtime/geometry/polygon.hpp"
 
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include <set>
 #include <utility>
 
-#include "runtime/predicates.hpp"
+#include "runtime/geometry/predicates.hpp"
 #include "tests/runtime/test_shapes.hpp"
 
 using namespace sdl;

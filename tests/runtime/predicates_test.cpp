@@ -3,7 +3,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "runtime/predicates.hpp"
+#include "runtime/geometry/predicates.hpp"
 
 using namespace sdl;
 

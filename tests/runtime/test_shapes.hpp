@@ -12,7 +12,7 @@
 #include <random>
 #include <vector>
 
-#include "runtime/vec.hpp"
+#include "runtime/geometry/vec.hpp"
 
 namespace sdl::test {
 

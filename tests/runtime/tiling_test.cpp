@@ -12,7 +12,7 @@
 #include <utility>
 
 #include "bench/wavy_tube.hpp"
-#include "runtime/tiling.hpp"
+#include "runtime/tiling/tiling.hpp"
 
 using namespace sdl;
 

@@ -1,11 +1,11 @@
-// Contracts of runtime/triangulate.hpp: a triangulation of a simple polygon
+// Contracts of runtime/geometry/triangulate.hpp: a triangulation of a simple polygon
 // is n-2 counter-clockwise triangles of its own vertices that use every
 // polygon edge once and every interior edge twice, once each way. With all
 // triangles positive, that edge pairing alone rules out overlaps (the
 // triangles' coverage equals the polygon's winding number, 1 inside); the
 // tests also sum areas and, for small cases, probe overlaps directly. Flips
 // must keep all of that and end with no improving flip left.
-#include "runtime/triangulate.hpp"
+#include "runtime/geometry/triangulate.hpp"
 
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -13,8 +13,8 @@
 #include <random>
 #include <string>
 
-#include "runtime/polygon.hpp"
-#include "runtime/predicates.hpp"
+#include "runtime/geometry/polygon.hpp"
+#include "runtime/geometry/predicates.hpp"
 #include "tests/runtime/test_shapes.hpp"
 
 using namespace sdl;

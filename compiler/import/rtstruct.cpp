@@ -1,0 +1,212 @@
+// DICOM RT Structure Set → SDL, one structure per ROI. Names come from
+// StructureSetROISequence, polygons from ROIContourSequence; a section is a
+// plane of constant z (patient coordinates, mm). Keyhole contours, which some
+// planning systems use to draw a hole, are split so that the hole is a nested
+// contour as SDL expects.
+#include <dcmtk/config/osconfig.h>
+#include <dcmtk/dcmdata/dctk.h>
+#include <dcmtk/oflog/oflog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "compiler/import/detail.hpp"
+
+namespace sdl::import_detail {
+namespace {
+
+constexpr double kPlaneTolerance = 0.01;    // mm: contours this close in z share a section
+constexpr double kKeyholeTolerance = 1e-3;  // mm: channel points this close are the same point
+
+struct RoiStats {
+  std::size_t number = 0;
+  std::size_t keyholes = 0;
+  std::size_t repeats = 0;
+};
+
+std::string get_string(DcmItem* item, const DcmTagKey& tag) {
+  OFString s;
+  if (item->findAndGetOFString(tag, s).bad()) return {};
+  std::string r = s.c_str();
+  while (!r.empty() && (r.back() == ' ' || r.back() == '\0')) r.pop_back();
+  while (!r.empty() && r.front() == ' ') r.erase(r.begin());
+  return r;
+}
+
+std::optional<long> get_integer(DcmItem* item, const DcmTagKey& tag) {
+  Sint32 v = 0;
+  if (item->findAndGetSint32(tag, v).bad()) return std::nullopt;
+  return v;
+}
+
+}  // namespace
+
+Result import_rtstruct(const std::string& path, const ImportOptions& options, DiagnosticEngine& diags) {
+  Reporter rep(diags, path);
+  // DCMTK would otherwise log its own warnings to stderr.
+  OFLog::configure(OFLogger::OFF_LOG_LEVEL);
+  DcmFileFormat ff;
+  OFCondition cond = ff.loadFile(OFFilename(path.c_str()));
+  if (cond.bad()) {
+    rep.error("cannot read as DICOM: {}", cond.text());
+    return std::nullopt;
+  }
+  DcmDataset* ds = ff.getDataset();
+  std::string modality = get_string(ds, DCM_Modality);
+  if (modality != "RTSTRUCT") {
+    rep.error("not an RT Structure Set (Modality is '{}', expected 'RTSTRUCT')", modality);
+    return std::nullopt;
+  }
+
+  DcmSequenceOfItems* rois = nullptr;
+  if (ds->findAndGetSequence(DCM_StructureSetROISequence, rois).bad() || !rois) {
+    rep.error("StructureSetROISequence (3006,0020) is missing");
+    return std::nullopt;
+  }
+  std::map<long, std::string> roi_names;
+  StackBuilder builder(options.select);
+  for (unsigned long i = 0; i < rois->card(); ++i) {
+    DcmItem* it = rois->getItem(i);
+    auto number = get_integer(it, DCM_ROINumber);
+    if (!number) {
+      rep.error("StructureSetROISequence item {}: ROINumber (3006,0022) is missing", i + 1);
+      continue;
+    }
+    std::string name = get_string(it, DCM_ROIName);
+    if (name.empty()) name = fmt::format("ROI{}", *number);
+    if (!roi_names.emplace(*number, name).second) {
+      rep.error("StructureSetROISequence item {}: ROINumber {} is used twice", i + 1, *number);
+      continue;
+    }
+    builder.declare(name);
+  }
+
+  DcmSequenceOfItems* rcs = nullptr;
+  if (ds->findAndGetSequence(DCM_ROIContourSequence, rcs).bad() || !rcs) {
+    rep.error("ROIContourSequence (3006,0039) is missing");
+    return std::nullopt;
+  }
+  std::map<std::string, RoiStats> stats;
+  for (unsigned long i = 0; i < rcs->card() && !rep.stop(); ++i) {
+    DcmItem* it = rcs->getItem(i);
+    auto ref = get_integer(it, DCM_ReferencedROINumber);
+    if (!ref) {
+      rep.error("ROIContourSequence item {}: ReferencedROINumber (3006,0084) is missing", i + 1);
+      continue;
+    }
+    auto found = roi_names.find(*ref);
+    if (found == roi_names.end()) {
+      rep.skipped("ROIContourSequence item {} refers to ROI {}, which StructureSetROISequence does not define",
+                  i + 1, *ref);
+      continue;
+    }
+    const std::string& roi = found->second;
+    if (!builder.wanted(roi)) continue;
+    auto& st = stats[roi];
+    st.number = static_cast<std::size_t>(*ref);
+    DcmSequenceOfItems* cs = nullptr;
+    if (it->findAndGetSequence(DCM_ContourSequence, cs).bad() || !cs) continue;  // an empty ROI
+
+    std::map<std::string, std::size_t> other_types;
+    std::size_t not_axial = 0, too_small = 0;
+    std::vector<std::pair<double, std::vector<ast::Point>>> planar;
+    for (unsigned long j = 0; j < cs->card() && !rep.stop(); ++j) {
+      DcmItem* c = cs->getItem(j);
+      auto where = [&] { return fmt::format("ROI '{}', ContourSequence item {}", roi, j + 1); };
+      std::string type = get_string(c, DCM_ContourGeometricType);
+      if (type != "CLOSED_PLANAR") {
+        ++other_types[type.empty() ? std::string("(no ContourGeometricType)") : type];
+        continue;
+      }
+      DcmElement* el = nullptr;
+      if (c->findAndGetElement(DCM_ContourData, el).bad() || !el) {
+        rep.error("{}: ContourData (3006,0050) is missing", where());
+        continue;
+      }
+      OFVector<Float64> v;
+      auto* dsel = dynamic_cast<DcmDecimalString*>(el);
+      OFCondition vc = dsel ? dsel->getFloat64Vector(v) : EC_IllegalCall;
+      if (vc.bad()) {
+        rep.error("{}: ContourData is not a list of decimal numbers ({})", where(), vc.text());
+        continue;
+      }
+      if (v.size() % 3 != 0) {
+        rep.error("{}: ContourData holds {} numbers, not a multiple of 3 (x, y, z)", where(), v.size());
+        continue;
+      }
+      std::vector<ast::Point> pts;
+      bool finite = true;
+      for (std::size_t k = 0; k + 2 < v.size(); k += 3) {
+        if (!std::isfinite(v[k]) || !std::isfinite(v[k + 1]) || !std::isfinite(v[k + 2])) finite = false;
+        pts.push_back(ast::Point{v[k], v[k + 1], v[k + 2], {}});
+      }
+      if (!finite) {
+        rep.error("{}: ContourData holds a value that is not a finite number", where());
+        continue;
+      }
+      if (pts.empty()) {
+        ++too_small;
+        continue;
+      }
+      auto [lo, hi] = std::minmax_element(pts.begin(), pts.end(),
+                                          [](const ast::Point& p, const ast::Point& q) { return p.z < q.z; });
+      if (hi->z - lo->z > kPlaneTolerance) {
+        ++not_axial;
+        continue;
+      }
+      double z = pts.front().z;
+      st.repeats += clean_polygon(pts);
+      auto loops = split_keyholes(pts, kKeyholeTolerance);
+      if (loops.size() > 1) ++st.keyholes;
+      if (loops.empty()) ++too_small;
+      for (auto& l : loops) {
+        if (degenerate(l).empty())
+          planar.emplace_back(z, std::move(l));
+        else
+          ++too_small;
+      }
+    }
+    for (auto& [type, n] : other_types)
+      rep.skipped("ROI '{}': {} {} contour{} skipped; only CLOSED_PLANAR contours make surfaces", roi, n, type,
+                  n == 1 ? "" : "s");
+    if (not_axial)
+      rep.skipped("ROI '{}': {} contour{} not in a plane of constant z skipped", roi, not_axial,
+                  not_axial == 1 ? "" : "s");
+    if (too_small)
+      rep.skipped("ROI '{}': {} contour{} with fewer than 3 distinct points or no area skipped", roi, too_small,
+                  too_small == 1 ? "" : "s");
+    if (st.keyholes)
+      rep.report(DiagKind::ImportKeyhole, "ROI '{}': {} keyhole contour{} split into outer contours and holes", roi,
+                 st.keyholes, st.keyholes == 1 ? "" : "s");
+
+    // Planes: sorted by z, a new plane wherever z moves by more than the tolerance.
+    std::stable_sort(planar.begin(), planar.end(), [](const auto& p, const auto& q) { return p.first < q.first; });
+    double plane_z = 0;
+    for (std::size_t k = 0; k < planar.size(); ++k) {
+      if (k == 0 || planar[k].first - plane_z > kPlaneTolerance) plane_z = planar[k].first;
+      builder.add(roi, plane_z, section_name_z(plane_z), std::move(planar[k].second));
+    }
+  }
+  if (rep.failed()) return std::nullopt;
+
+  auto out = builder.build(rep, "ROI", "mm");
+  if (rep.failed()) return std::nullopt;
+  std::string label = get_string(ds, DCM_StructureSetLabel);
+  std::string leaf = path.substr(path.find_last_of('/') + 1);
+  for (auto& s : out) {
+    const auto& st = stats[s.name];
+    s.header.push_back(fmt::format("imported by sdlc from {} (DICOM RT Structure Set{})", leaf,
+                                   label.empty() ? "" : ", label '" + label + "'"));
+    s.header.push_back(fmt::format("ROI {} '{}': contours named {}", st.number, s.name, sdl_name(s.name)));
+    s.header.push_back("units: mm, DICOM patient coordinates");
+    s.header.push_back("sections: planes of constant z, named z<mm>, in increasing z");
+    if (st.keyholes)
+      s.header.push_back(fmt::format("{} keyhole contour{} split into outer contour and hole{}", st.keyholes,
+                                     st.keyholes == 1 ? "" : "s", st.keyholes == 1 ? "" : "s"));
+    if (st.repeats) s.header.push_back(fmt::format("{} repeated or closing points dropped", st.repeats));
+  }
+  return out;
+}
+
+}  // namespace sdl::import_detail

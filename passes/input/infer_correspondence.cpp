@@ -1,0 +1,325 @@
+// infer-correspondence: for stacks written without correspondence (every
+// contour its own name, or all one name), decide which contours of
+// consecutive sections belong together and write the decision back into the
+// syntax tree: contour names (a contour continues the name of the one it is
+// linked to), ADJNEXT/ADJPREV bridges without points where several contours
+// meet one (lower-branches chooses the points), and a `%` comment at each
+// contour saying why. Everything after it works from names and bridges as
+// written, and `sdlc infer` prints the tree as annotated SDL.
+// The methods are in runtime/correspondence/correspondence.hpp; --infer=name (the default)
+// leaves the tree alone.
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <set>
+
+#include "passes/input/contour_points.hpp"
+#include "passes/pass.hpp"
+#include "runtime/union_find.hpp"
+#include "runtime/correspondence/correspondence.hpp"
+#include "runtime/geometry/polygon.hpp"
+
+namespace sdl {
+
+std::optional<InferMethod> infer_method_from_name(std::string_view name) {
+  if (name == "name") return InferMethod::Name;
+  if (name == "mst") return InferMethod::Mst;
+  if (name == "cylinders") return InferMethod::Cylinders;
+  if (name == "overlap") return InferMethod::Overlap;
+  if (name == "auto") return InferMethod::Auto;
+  return std::nullopt;
+}
+
+std::string_view infer_method_name(InferMethod m) {
+  switch (m) {
+    case InferMethod::Name: return "name";
+    case InferMethod::Mst: return "mst";
+    case InferMethod::Cylinders: return "cylinders";
+    case InferMethod::Overlap: return "overlap";
+    case InferMethod::Auto: return "auto";
+  }
+  return "?";
+}
+
+namespace {
+
+
+// Every contour projected into one plane perpendicular to the mean section
+// normal, heights along that normal.
+CorrStack project_stack(const ast::File& file) {
+  std::vector<std::vector<std::vector<Vec3>>> pts(file.sections.size());
+  std::vector<Vec3> normals, centres;
+  for (std::size_t k = 0; k < file.sections.size(); ++k) {
+    std::vector<Vec3> all;
+    for (const auto& c : file.sections[k].contours) {
+      pts[k].push_back(effective_points(c));
+      all.insert(all.end(), pts[k].back().begin(), pts[k].back().end());
+    }
+    if (all.size() < 3) continue;
+    auto fit = fit_plane(all).plane;
+    normals.push_back(fit.normal);
+    centres.push_back(fit.origin);
+  }
+  Vec3 n{0, 0, 0};
+  for (auto v : normals) n += dot(v, normals.front()) < 0 ? -v : v;
+  n = norm(n) > 0 ? normalized(n) : Vec3{0, 0, 1};
+  if (centres.size() >= 2 && dot(centres.back() - centres.front(), n) < 0) n = -n;
+  const Vec3 e = std::abs(n.x) < 0.6 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
+  const Vec3 u = normalized(cross(n, e)), v = cross(n, u);
+  CorrStack s;
+  s.rings.resize(pts.size());
+  s.heights.resize(pts.size(), 0);
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    double h = 0;
+    std::size_t count = 0;
+    for (const auto& c : pts[k]) {
+      std::vector<Vec2> ring;
+      for (auto p : c) ring.push_back({dot(p, u), dot(p, v)}), h += dot(p, n), ++count;
+      s.rings[k].push_back(std::move(ring));
+    }
+    s.heights[k] = count ? h / static_cast<double>(count) : (k ? s.heights[k - 1] : 0);
+  }
+  return s;
+}
+
+double ring_gap(const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
+  double best = std::numeric_limits<double>::infinity();
+  for (auto p : a)
+    for (auto q : b) best = std::min(best, norm(p - q));
+  return best;
+}
+
+std::string label(const ast::Section& s, const std::string& name) { return s.name.text + "/" + name; }
+
+}  // namespace
+
+void run_infer_correspondence(Unit& unit, const CompileOptions& options, DiagnosticEngine& diags) {
+  if (options.infer == InferMethod::Name) return;
+  ast::File& file = unit.ast;
+  const auto nsec = file.sections.size();
+  const SourceFile* src = unit.source;
+
+  std::size_t written_bridges = 0;
+  const ast::Adjacency* first_adj = nullptr;
+  for (const auto& s : file.sections)
+    for (const auto& c : s.contours)
+      for (const auto& a : c.adjacencies) {
+        written_bridges += a.bridges.size();
+        if (!first_adj) first_adj = &a;
+      }
+  if (first_adj)
+    diags.report(DiagKind::InferReplacesBridges, {src, first_adj->keyword},
+                 "--infer={} replaces the {} bridge{} written in the input with its own", infer_method_name(options.infer),
+                 written_bridges, written_bridges == 1 ? "" : "s");
+
+  // One contour a section, all of one name: the names already say all there
+  // is to say, however far the contours move (small markers do).
+  if (options.infer == InferMethod::Auto && nsec > 0) {
+    bool single = true;
+    for (const auto& s : file.sections)
+      single = single && s.contours.size() == 1 && s.contours[0].name.text == file.sections[0].contours[0].name.text;
+    if (single) {
+      diags.report(DiagKind::InferMethodChosen, SourceRange{src, file.sections[0].name.span},
+                   "--infer=auto chose name: every section holds one contour and all are named {}",
+                   file.sections[0].contours[0].name.text);
+      return;
+    }
+  }
+
+  const CorrStack stack = project_stack(file);
+  const auto shapes = describe(stack);
+  InferMethod method = options.infer;
+  if (method == InferMethod::Auto) {
+    auto choice = choose_method(stack);
+    method = choice.overlap ? InferMethod::Overlap : InferMethod::Mst;
+    diags.report(DiagKind::InferMethodChosen, nsec ? SourceRange{src, file.sections[0].name.span} : SourceRange{},
+                 "--infer=auto chose {}: {:.0f}% of the {} links of a spanning tree join overlapping contours "
+                 "(overlap needs {:.0f}%)",
+                 infer_method_name(method), 100 * choice.share, choice.mst_links, 100 * kAutoOverlapShare);
+  }
+  CorrResult result = method == InferMethod::Mst         ? infer_mst(stack)
+                      : method == InferMethod::Cylinders ? infer_cylinders(stack)
+                                                         : infer_overlap(stack);
+  const auto mname = infer_method_name(method);
+
+  if (!result.rejected.empty()) {
+    auto rej = result.rejected;
+    std::stable_sort(rej.begin(), rej.end(), [](const CorrLink& a, const CorrLink& b) { return a.cost < b.cost; });
+    const auto& f = rej.front();
+    const auto& lo = file.sections[f.section].contours[f.lower];
+    auto d = diags.report(DiagKind::InferFarLink, {src, lo.name.span},
+                          "{} left out {} link{} between contours more than {} diameters apart; the nearest: {} to {} "
+                          "({})",
+                          mname, rej.size(), rej.size() == 1 ? "" : "s", kMaxLinkSpan,
+                          label(file.sections[f.section], lo.name.text),
+                          label(file.sections[f.section + 1], file.sections[f.section + 1].contours[f.upper].name.text),
+                          f.why);
+    d.note({src, file.sections[f.section + 1].contours[f.upper].name.span}, "the contour it would have joined");
+  }
+
+  // Gaps: a contour with nothing linked above it and one two sections up
+  // lying over it (or the same downward). In serial sections that is most
+  // often a trace missing from the section between; the surface closes the
+  // end flat there, so say so.
+  {
+    std::vector<std::vector<std::uint8_t>> up(nsec), down(nsec);
+    for (std::uint32_t k = 0; k < nsec; ++k) up[k].assign(shapes[k].size(), 0), down[k].assign(shapes[k].size(), 0);
+    for (const auto& l : result.links) up[l.section][l.lower] = 1, down[l.section + 1][l.upper] = 1;
+    for (std::uint32_t k = 0; k + 2 < nsec; ++k)
+      for (std::uint32_t i = 0; i < shapes[k].size(); ++i) {
+        for (std::uint32_t j = 0; j < shapes[k + 2].size(); ++j) {
+          if ((up[k][i] && down[k + 2][j]) || !shapes[k][i].box.overlaps(shapes[k + 2][j].box)) continue;
+          const double r = overlap_ratio(stack.rings[k][i], shapes[k][i], stack.rings[k + 2][j], shapes[k + 2][j]);
+          if (r < kMinOverlap) continue;
+          const auto& lo = file.sections[k].contours[i];
+          const auto& hi = file.sections[k + 2].contours[j];
+          diags
+              .report(DiagKind::InferGap, {src, lo.name.span},
+                      "{} and {} overlap ({:.0f}%) two sections apart, but {} has nothing linking them: a missing "
+                      "trace? {} closed flat there",
+                      label(file.sections[k], lo.name.text), label(file.sections[k + 2], hi.name.text), 100 * r,
+                      file.sections[k + 1].name.text,
+                      up[k][i] ? "The upper one is" : down[k + 2][j] ? "The lower one is" : "Both are")
+              .note({src, hi.name.span}, "the contour two sections up");
+        }
+      }
+  }
+
+  // Components of each section pair: contours that tile together.
+  struct Pair {
+    std::vector<std::vector<std::uint32_t>> lower, upper;  // per component
+    std::vector<const CorrLink*> best;                     // per component: the link that carries the name
+  };
+  std::vector<Pair> pairs(nsec ? nsec - 1 : 0);
+  for (std::uint32_t k = 0; k + 1 < nsec; ++k) {
+    const auto nlo = static_cast<std::uint32_t>(shapes[k].size()), nhi = static_cast<std::uint32_t>(shapes[k + 1].size());
+    UnionFind uf(nlo + nhi);
+    std::vector<const CorrLink*> links;
+    for (const auto& l : result.links)
+      if (l.section == k) uf.unite(l.lower, nlo + l.upper), links.push_back(&l);
+    std::map<std::uint32_t, std::size_t> comp;
+    auto& p = pairs[k];
+    for (const auto* l : links) {
+      auto [it, fresh] = comp.emplace(uf.find(l->lower), p.best.size());
+      if (fresh) p.lower.emplace_back(), p.upper.emplace_back(), p.best.push_back(l);
+      auto& b = p.best[it->second];
+      auto key = [&](const CorrLink* x) {
+        return std::tuple(x->cost, shapes[k][x->lower].rank, shapes[k + 1][x->upper].rank);
+      };
+      if (key(l) < key(b)) b = l;
+    }
+    for (std::uint32_t i = 0; i < nlo + nhi; ++i) {
+      auto it = comp.find(uf.find(i));
+      if (it == comp.end()) continue;
+      (i < nlo ? p.lower : p.upper)[it->second].push_back(i < nlo ? i : i - nlo);
+    }
+  }
+
+  // Names: a contour continues the name of the contour it is best linked to
+  // below; others start a new name. Original names are kept where they are
+  // unique in the whole file; otherwise names are numbered in canonical order.
+  std::set<std::string> originals;
+  std::size_t total = 0;
+  for (const auto& s : file.sections)
+    for (const auto& c : s.contours) originals.insert(c.name.text), ++total;
+  const bool keep = originals.size() == total;
+  const std::string prefix = originals.size() == 1 ? *originals.begin() + "." : "c";
+  std::vector<std::vector<std::string>> names(nsec);
+  std::size_t counter = 0;
+  for (std::uint32_t k = 0; k < nsec; ++k) {
+    names[k].assign(shapes[k].size(), {});
+    if (k > 0)
+      for (const auto* b : pairs[k - 1].best) names[k][b->upper] = names[k - 1][b->lower];
+    std::vector<std::uint32_t> order(shapes[k].size());
+    for (std::uint32_t i = 0; i < order.size(); ++i) order[shapes[k][i].rank] = i;
+    for (auto i : order)
+      if (names[k][i].empty())
+        names[k][i] = keep ? file.sections[k].contours[i].name.text : fmt::format("{}{}", prefix, ++counter);
+  }
+
+  // Why, per contour.
+  std::vector<std::vector<std::vector<std::string>>> why(nsec);
+  for (std::uint32_t k = 0; k < nsec; ++k) why[k].resize(shapes[k].size());
+  for (const auto& l : result.links)
+    why[l.section + 1][l.upper].push_back(
+        fmt::format("from {} ({})", label(file.sections[l.section], names[l.section][l.lower]), l.why));
+
+  // Bridges: within each component side of two or more contours, a
+  // spanning tree by closest approach, so bridges stay short.
+  std::vector<std::vector<std::vector<std::pair<ast::AdjacencyKind, std::string>>>> bridges(nsec);
+  for (std::uint32_t k = 0; k < nsec; ++k) bridges[k].resize(shapes[k].size());
+  auto bridge_side = [&](std::uint32_t k, const std::vector<std::uint32_t>& group, ast::AdjacencyKind kind,
+                         std::size_t other_count) {
+    if (group.size() < 2) return;
+    struct E {
+      double d;
+      std::uint32_t ra, rb, a, b;
+    };
+    std::vector<E> edges;
+    for (std::size_t x = 0; x < group.size(); ++x)
+      for (std::size_t y = x + 1; y < group.size(); ++y) {
+        auto a = group[x], b = group[y];
+        if (shapes[k][a].rank > shapes[k][b].rank) std::swap(a, b);
+        edges.push_back({ring_gap(stack.rings[k][a], stack.rings[k][b]), shapes[k][a].rank, shapes[k][b].rank, a, b});
+      }
+    std::sort(edges.begin(), edges.end(),
+              [](const E& p, const E& q) { return std::tie(p.d, p.ra, p.rb) < std::tie(q.d, q.ra, q.rb); });
+    UnionFind uf(shapes[k].size());
+    for (const auto& e : edges) {
+      if (uf.find(e.a) == uf.find(e.b)) continue;
+      uf.unite(e.a, e.b);
+      bridges[k][e.a].push_back({kind, names[k][e.b]});
+      const bool next = kind == ast::AdjacencyKind::Next;
+      why[k][e.a].push_back(fmt::format("{} bridge to {}: {} contours here meet {} {}", next ? "ADJNEXT" : "ADJPREV",
+                                        names[k][e.b], group.size(), other_count, next ? "above" : "below"));
+    }
+  };
+  for (std::uint32_t k = 0; k + 1 < nsec; ++k)
+    for (std::size_t c = 0; c < pairs[k].best.size(); ++c) {
+      bridge_side(k, pairs[k].lower[c], ast::AdjacencyKind::Next, pairs[k].upper[c].size());
+      bridge_side(k + 1, pairs[k].upper[c], ast::AdjacencyKind::Prev, pairs[k].lower[c].size());
+    }
+
+  // Write back.
+  std::vector<ast::Comment> comments;
+  for (std::uint32_t k = 0; k < nsec; ++k) {
+    auto& sec = file.sections[k];
+    for (std::uint32_t i = 0; i < sec.contours.size(); ++i) {
+      auto& c = sec.contours[i];
+      c.name.text = names[k][i];
+      c.adjacencies.clear();
+      const Span at{c.span.begin + 2, c.span.begin + 3};
+      for (auto kind : {ast::AdjacencyKind::Prev, ast::AdjacencyKind::Next}) {
+        ast::Adjacency adj;
+        adj.kind = kind;
+        adj.position = 0;
+        adj.keyword = adj.span = at;
+        for (const auto& [bk, to] : bridges[k][i])
+          if (bk == kind) {
+            ast::Bridge b;
+            b.contour.text = to;
+            b.contour.span = b.span = at;
+            adj.bridges.push_back(std::move(b));
+          }
+        if (!adj.bridges.empty()) c.adjacencies.push_back(std::move(adj));
+      }
+      std::string text = fmt::format(" infer {}: ", mname);
+      if (why[k][i].empty()) text += "starts here, nothing below links to it";
+      for (std::size_t w = 0; w < why[k][i].size(); ++w) text += (w ? "; " : "") + why[k][i][w];
+      comments.push_back({std::move(text), {c.span.begin + 1, c.span.begin + 1}, true});
+    }
+  }
+  if (!result.notes.empty() && nsec) {
+    std::string text = fmt::format(" infer {}:", mname);
+    for (const auto& n : result.notes) text += " " + n + ";";
+    text.pop_back();
+    const std::uint32_t at = file.sections[0].span.begin ? file.sections[0].span.begin - 1 : 0;
+    comments.push_back({std::move(text), {at, at}, true});
+  }
+  auto& all = file.comments;
+  all.insert(all.end(), comments.begin(), comments.end());
+  std::stable_sort(all.begin(), all.end(), [](const ast::Comment& a, const ast::Comment& b) { return a.span.begin < b.span.begin; });
+}
+
+}  // namespace sdl

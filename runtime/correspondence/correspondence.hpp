@@ -1,0 +1,93 @@
+// Correspondence inference: which contours of consecutive sections belong to
+// one surface. Input is the stack's contours projected into one plane with
+// their heights; output is a set of contour-to-contour links between
+// consecutive sections, with what each method measured. The methods:
+//
+//   mst        Meyers, Skinner & Sloan §2.1: a minimum spanning tree over the
+//              contours at (x, y, A, B), edges between consecutive sections
+//              weighted by squared distance; edges longer than
+//              kMaxLinkSpan contour diameters are left out of the graph, so
+//              the tree is a forest where objects are far apart.
+//   cylinders  Soroka's local processor, bounded: elliptical cylinders grown
+//              through elliptical contours and elliptical sub-contours of
+//              complex ones, then joined into objects at branch points.
+//   overlap    contours linked when their projected interiors overlap; allows
+//              cycles (a torus on its side keeps its hole).
+//
+// Every method is independent of the order contours are written in: ties
+// are broken by a canonical rank (centroid, then area).
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "runtime/geometry/ellipse.hpp"
+#include "runtime/geometry/overlap.hpp"
+
+namespace sdl {
+
+struct CorrStack {
+  std::vector<std::vector<std::vector<Vec2>>> rings;  // [section][contour], one common plane
+  std::vector<double> heights;                          // section heights along the stack axis
+};
+
+struct CorrLink {
+  std::uint32_t section = 0;  // the lower section k; the link joins k and k+1
+  std::uint32_t lower = 0;    // contour index in section k
+  std::uint32_t upper = 0;    // contour index in section k+1
+  double cost = 0;            // mst: squared (x, y, A, B) distance; others: their own measure
+  double overlap = 0;         // intersection area / the smaller contour's area
+  std::string why;            // a few words for the annotated SDL
+  friend bool operator<(const CorrLink& a, const CorrLink& b) {
+    if (a.section != b.section) return a.section < b.section;
+    if (a.lower != b.lower) return a.lower < b.lower;
+    return a.upper < b.upper;
+  }
+};
+
+struct CorrResult {
+  std::vector<CorrLink> links;     // sorted, no duplicates
+  std::vector<CorrLink> rejected;  // candidate links the method refused as absurd
+  std::vector<std::string> notes;  // what the method found (cylinders, branch points)
+};
+
+// Geometry shared by the methods: one fit per contour, and nesting.
+struct ContourShape {
+  EllipseFit fit;
+  Box2 box;
+  int depth = 0;           // contours of its section enclosing it; odd = hole
+  std::uint32_t rank = 0;  // canonical position in its section
+};
+std::vector<std::vector<ContourShape>> describe(const CorrStack& stack);
+
+// A link whose centres lie more than this many mean diameters of the larger
+// contour apart is absurd: no method makes it. Two diameters lets a thin
+// oblique tube move well clear of itself between sections.
+inline constexpr double kMaxLinkSpan = 2.0;
+// Overlap (intersection over the smaller area) needed for an overlap link.
+inline constexpr double kMinOverlap = 0.1;
+// Shift tolerance: contours left unlinked on a side are retried grown by
+// this fraction about their centroids.
+inline constexpr double kOverlapSlack = 0.3;
+
+CorrResult infer_mst(const CorrStack& stack);
+CorrResult infer_overlap(const CorrStack& stack);
+CorrResult infer_cylinders(const CorrStack& stack);
+
+// --infer=auto: overlap when at least kAutoOverlapShare of the links mst
+// would make also overlap, else mst.
+inline constexpr double kAutoOverlapShare = 0.9;
+struct AutoChoice {
+  bool overlap = false;
+  double share = 0;  // fraction of mst's links whose contours overlap
+  std::size_t mst_links = 0;
+};
+AutoChoice choose_method(const CorrStack& stack);
+
+// Intersection area over the smaller area, 0 for contours of different
+// nesting depth (a hole never links to an outer contour, nor an island in a
+// hole to the contour around that hole).
+double overlap_ratio(const std::vector<Vec2>& a, const ContourShape& sa, const std::vector<Vec2>& b,
+                     const ContourShape& sb);
+
+}  // namespace sdl

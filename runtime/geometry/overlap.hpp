@@ -1,0 +1,27 @@
+// Areas of intersection of simple polygons (Boost.Geometry overlay), and
+// half-plane clipping. Rings are closed implicitly, either orientation.
+#pragma once
+#include <span>
+#include <vector>
+
+#include "runtime/geometry/vec.hpp"
+
+namespace sdl {
+
+// Area of the intersection of two simple polygons; 0 when they are
+// disjoint or when the overlay rejects the input. O((n + m) log(n + m)).
+double intersection_area(std::span<const Vec2> a, std::span<const Vec2> b);
+
+// The pieces of a simple polygon on the left of the directed line through
+// `p` along `dir` (counter-clockwise rings, largest first).
+std::vector<std::vector<Vec2>> clip_left(std::span<const Vec2> ring, Vec2 p, Vec2 dir);
+
+struct Box2 {
+  Vec2 lo, hi;
+  bool overlaps(const Box2& o) const {
+    return lo.x <= o.hi.x && o.lo.x <= hi.x && lo.y <= o.hi.y && o.lo.y <= hi.y;
+  }
+};
+Box2 bounding_box(std::span<const Vec2> ring);
+
+}  // namespace sdl

@@ -1,0 +1,607 @@
+#include "runtime/mesh/layered_check.hpp"
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <memory>
+#include <span>
+#include <unordered_map>
+#include <vector>
+
+#include "runtime/mesh/band_certificate.hpp"
+#include "runtime/parallel.hpp"
+#include "runtime/geometry/predicates.hpp"
+#include "runtime/geometry/tri_intersect.hpp"
+
+namespace sdl {
+namespace {
+
+constexpr std::uint32_t kNone = 0xffffffffu;
+
+double coord(const Vec3& p, int k) { return k == 0 ? p.x : k == 1 ? p.y : p.z; }
+
+// The in-plane coordinates when axis k is constant.
+Vec2 plane_of(const Vec3& p, int k) {
+  return k == 2 ? Vec2{p.x, p.y} : k == 0 ? Vec2{p.y, p.z} : Vec2{p.z, p.x};
+}
+
+std::uint64_t bits_of(double d) {
+  d += 0.0;  // -0 and +0 are one level
+  std::uint64_t b;
+  std::memcpy(&b, &d, sizeof b);
+  return b;
+}
+
+struct Layers {
+  int axis = 2;
+  std::uint32_t levels = 0;
+  std::vector<std::uint32_t> level;  // per vertex, kNone when unused
+};
+
+// Levels along axis k, or false when they are too many to be tiled rings.
+bool layer(const Mesh& mesh, const std::vector<std::uint8_t>& used, std::size_t used_count, int k, Layers& out) {
+  const auto& pos = mesh.positions;
+  std::unordered_map<std::uint64_t, std::uint32_t> ids;
+  std::vector<double> values;
+  std::vector<std::uint32_t> level(pos.size(), kNone);
+  std::uint64_t last_bits = 0;
+  std::uint32_t last_id = kNone;
+  // Each level needs three vertices (a ring or a flat triangle) to be proven.
+  const std::size_t max_levels = used_count / 3;
+  for (std::size_t v = 0; v < pos.size(); ++v) {
+    if (!used[v]) continue;
+    const double c = coord(pos[v], k);
+    const std::uint64_t b = bits_of(c);
+    if (last_id == kNone || b != last_bits) {
+      auto [it, fresh] = ids.try_emplace(b, static_cast<std::uint32_t>(values.size()));
+      if (fresh) {
+        values.push_back(c + 0.0);
+        if (values.size() > max_levels) return false;
+      }
+      last_bits = b;
+      last_id = it->second;
+    }
+    level[v] = last_id;
+  }
+  std::vector<std::uint32_t> order(values.size()), rank(values.size());
+  for (std::uint32_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return values[a] < values[b]; });
+  for (std::uint32_t r = 0; r < order.size(); ++r) rank[order[r]] = r;
+  for (auto& l : level)
+    if (l != kNone) l = rank[l];
+  out.axis = k;
+  out.levels = static_cast<std::uint32_t>(values.size());
+  out.level = std::move(level);
+  return true;
+}
+
+bool on_segment(Vec2 a, Vec2 b, Vec2 p) {  // p on ab, given collinear
+  return std::min(a.x, b.x) <= p.x && p.x <= std::max(a.x, b.x) && std::min(a.y, b.y) <= p.y &&
+         p.y <= std::max(a.y, b.y);
+}
+// Closed segments ab and cd meet (exact).
+bool segments_meet(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
+  const int o1 = orient2d(a, b, c), o2 = orient2d(a, b, d);
+  if (o1 * o2 > 0) return false;
+  const int o3 = orient2d(c, d, a), o4 = orient2d(c, d, b);
+  if (o3 * o4 > 0) return false;
+  if (o1 != 0 || o2 != 0 || o3 != 0 || o4 != 0) return true;  // proper or touching crossing
+  // All four collinear: overlap of the boxes decides.
+  return on_segment(a, b, c) || on_segment(a, b, d) || on_segment(c, d, a) || on_segment(c, d, b);
+}
+int sgn(double d) { return (d > 0) - (d < 0); }
+// Segments s-b and s-c from a shared endpoint s overlap beyond it.
+bool overlap_from(Vec2 s, Vec2 b, Vec2 c) {
+  if (orient2d(s, b, c) != 0) return false;
+  // Collinear through s: same direction iff both coordinate signs agree
+  // (exact: comparisons of doubles).
+  return sgn(b.x - s.x) == sgn(c.x - s.x) && sgn(b.y - s.y) == sgn(c.y - s.y);
+}
+bool in_closed_triangle(Vec2 a, Vec2 b, Vec2 c, Vec2 p) {
+  const int o = orient2d(a, b, c);
+  if (o == 0) return true;  // degenerate: never proven (its edges overlap anyway)
+  const int x = orient2d(a, b, p) * o, y = orient2d(b, c, p) * o, z = orient2d(c, a, p) * o;
+  return x >= 0 && y >= 0 && z >= 0;
+}
+
+// The in-plane coordinates of the vertices, read on the fly.
+struct Plane {
+  const Vec3* pos = nullptr;
+  int axis = 2;
+  Vec2 operator[](std::size_t v) const { return plane_of(pos[v], axis); }
+};
+
+enum Kind : std::uint8_t { Point, Segment, Flat };
+struct Item {
+  double lu, hu, lv, hv;
+  std::uint64_t key;  // segments: min << 32 | max; else 0
+  Kind kind;
+  std::uint32_t i[3];
+};
+
+Item item_of(Kind kind, const std::uint32_t* ids, int count, const Plane& p2) {
+  Item it{};
+  it.kind = kind;
+  it.lu = it.lv = INFINITY;
+  it.hu = it.hv = -INFINITY;
+  for (int j = 0; j < count; ++j) {
+    it.i[j] = ids[j];
+    const Vec2 p = p2[ids[j]];
+    it.lu = std::min(it.lu, p.x), it.hu = std::max(it.hu, p.x);
+    it.lv = std::min(it.lv, p.y), it.hv = std::max(it.hv, p.y);
+  }
+  if (kind == Segment) it.key = (std::uint64_t{std::min(ids[0], ids[1])} << 32) | std::max(ids[0], ids[1]);
+  return it;
+}
+
+// The pair meets improperly in the level's arrangement (see the header; pairs
+// not needed by the argument, like segment-triangle, return false).
+bool improper(const Item& a0, const Item& b0, const Plane& p2) {
+  const Item& a = a0.kind <= b0.kind ? a0 : b0;
+  const Item& b = a0.kind <= b0.kind ? b0 : a0;
+  if (a.kind == Point) {
+    const std::uint32_t v = a.i[0];
+    const Vec2 p = p2[v];
+    if (b.kind == Point) return b.i[0] != v && p2[b.i[0]] == p;
+    if (b.kind == Segment) {
+      if (b.i[0] == v || b.i[1] == v) return false;
+      const Vec2 s = p2[b.i[0]], t = p2[b.i[1]];
+      return orient2d(s, t, p) == 0 && on_segment(s, t, p);
+    }
+    if (b.i[0] == v || b.i[1] == v || b.i[2] == v) return false;
+    return in_closed_triangle(p2[b.i[0]], p2[b.i[1]], p2[b.i[2]], p);
+  }
+  if (a.kind == Segment && b.kind == Segment) {
+    if (a.key == b.key) return false;  // the same edge, from two triangles
+    const std::uint32_t a0i = a.i[0], a1i = a.i[1], b0i = b.i[0], b1i = b.i[1];
+    const Vec2 A0 = p2[a0i], A1 = p2[a1i], B0 = p2[b0i], B1 = p2[b1i];
+    if (a0i == b0i) return overlap_from(A0, A1, B1);
+    if (a0i == b1i) return overlap_from(A0, A1, B0);
+    if (a1i == b0i) return overlap_from(A1, A0, B1);
+    if (a1i == b1i) return overlap_from(A1, A0, B0);
+    return segments_meet(A0, A1, B0, B1);
+  }
+  return false;
+}
+
+// A slab triangle as (P_i, P_i+1, Q_j) = (a, b, q), lower, or (P_i, Q_j+1, Q_j) = (a, b, q).
+struct Form {
+  std::uint32_t a, b, q;
+  bool lower;
+};
+
+struct Buffers {
+  std::vector<Form> form;
+  std::vector<std::uint32_t> Pid, Qid;
+  std::vector<Item> items;
+  std::vector<std::array<std::uint32_t, 3>> flats;
+  std::vector<Vec3> P, Q;
+  std::vector<Triangle> local;
+  std::vector<std::uint32_t> next, band_of;
+  std::vector<std::uint8_t> visited;
+  std::vector<std::pair<double, std::uint32_t>> by_lu;
+  std::vector<Item> sorted;
+};
+
+// The sweep over items sorted by lu: test(a, b) on every pair whose boxes
+// meet; false when a test says improper or the pairs exceed the budget.
+template <typename Test>
+bool sweep(std::vector<Item>& items, Buffers& buf, std::size_t budget, Test&& test) {
+  auto& by_lu = buf.by_lu;
+  by_lu.resize(items.size());
+  for (std::uint32_t i = 0; i < items.size(); ++i) by_lu[i] = {items[i].lu, i};
+  std::sort(by_lu.begin(), by_lu.end());
+  auto& sorted = buf.sorted;
+  sorted.resize(items.size());
+  for (std::size_t i = 0; i < items.size(); ++i) sorted[i] = items[by_lu[i].second];
+  std::size_t pairs = 0;
+  for (std::size_t i = 0; i < sorted.size(); ++i) {
+    const Item& a = sorted[i];
+    for (std::size_t j = i + 1; j < sorted.size() && sorted[j].lu <= a.hu; ++j) {
+      const Item& b = sorted[j];
+      if (b.lv > a.hv || a.lv > b.hv) continue;
+      if (++pairs > budget) return false;
+      if (test(a, b)) return false;
+    }
+  }
+  return true;
+}
+
+struct Context {
+  const Mesh& mesh;
+  const Layers& layers;
+  Plane p2;                                // in-plane coordinates per vertex
+  std::vector<std::uint32_t> tri_start;    // bucket 2L: flat at L, 2L+1: slab L
+  std::vector<std::uint32_t> tris;
+  std::vector<std::uint32_t> vert_start;   // vertices by level
+  std::vector<std::uint32_t> verts;
+  std::vector<std::uint8_t> in_edge;       // vertex is an end of an in-plane edge
+  // Per vertex; set to kNone and then written only by the task of the
+  // vertex's level (out) or of the slab above (start_a) or below it (start_b).
+  std::uint32_t* out;                      // level: the ring edge a -> out[a] seen
+  std::uint32_t* start_a;                  // slab: the (P_i, P_i+1, Q_j) triangle with P_i here
+  std::uint32_t* start_b;                  // slab: the (P_i, Q_j+1, Q_j) triangle with Q_j here
+};
+
+std::span<const std::uint32_t> level_verts(const Context& c, std::uint32_t L) {
+  return {c.verts.data() + c.vert_start[L], c.verts.data() + c.vert_start[L + 1]};
+}
+
+std::span<const std::uint32_t> bucket(const Context& c, std::size_t b) {
+  return {c.tris.data() + c.tri_start[b], c.tris.data() + c.tri_start[b + 1]};
+}
+
+// f(a, b) for each directed edge a -> b of bucket b's triangles with both
+// ends on level L, in triangle order; false from f stops it and is returned.
+template <class F>
+bool each_level_edge(const Context& c, std::size_t b, std::uint32_t L, F&& f) {
+  const auto& lev = c.layers.level;
+  const auto& tris = c.mesh.triangles;
+  for (std::uint32_t t : bucket(c, b))
+    for (int e = 0; e < 3; ++e) {
+      const std::uint32_t x = tris[t][e], y = tris[t][(e + 1) % 3];
+      if (lev[x] == L && lev[y] == L && !f(x, y)) return false;
+    }
+  return true;
+}
+
+// Step 2 of the header for level L.
+bool check_level(const Context& c, std::uint32_t L, Buffers& buf) {
+  const auto& tris = c.mesh.triangles;
+  // In-plane edges: lower edges of slab L, upper edges of slab L-1, flat
+  // edges. A ring edge is in one triangle of each slab, a -> b in the one
+  // above and b -> a in the one below: out[a] = b marks it.
+  const std::size_t above = std::size_t{2} * L + 1;
+  const bool has_above = above + 1 < c.tri_start.size();
+  for (std::uint32_t v : level_verts(c, L)) c.out[v] = kNone;
+  if (bucket(c, std::size_t{2} * L).empty()) {
+    // The usual level: no flat triangles, no isolated vertex, and every
+    // in-plane edge on a ring of slab L's bands (or, with none, of slab
+    // L-1's): slab L's task proves those rings simple and apart (header, 2').
+    bool isolated = false;
+    for (std::uint32_t i = c.vert_start[L]; i < c.vert_start[L + 1]; ++i) isolated |= !c.in_edge[c.verts[i]];
+    if (!isolated) {
+      std::size_t lower = 0, extra = 0;
+      if (has_above)
+        each_level_edge(c, above, L, [&](std::uint32_t a, std::uint32_t b) {
+          if (c.out[a] == kNone) c.out[a] = b;
+          ++lower;
+          return true;
+        });
+      if (L > 0 && lower > 0)
+        each_level_edge(c, std::size_t{2} * L - 1, L, [&](std::uint32_t a, std::uint32_t b) {
+          extra += c.out[b] != a;
+          return true;
+        });
+      if (extra == 0) return true;
+    }
+  }
+  auto& items = buf.items;
+  items.clear();
+  auto add_edge = [&](std::uint32_t a, std::uint32_t b) {
+    const std::uint32_t ids[2] = {a, b};
+    items.push_back(item_of(Segment, ids, 2, c.p2));
+    return c.p2[a] != c.p2[b];
+  };
+  // Marked ring edges go in once; others may come twice, which costs only
+  // time (improper() skips equal keys).
+  if (has_above && !each_level_edge(c, above, L, [&](std::uint32_t a, std::uint32_t b) {
+        if (c.out[a] == kNone) c.out[a] = b;
+        return add_edge(a, b);
+      }))
+    return false;
+  if (L > 0 && !each_level_edge(c, std::size_t{2} * L - 1, L,
+                                [&](std::uint32_t a, std::uint32_t b) { return c.out[b] == a || add_edge(a, b); }))
+    return false;
+  auto& flats = buf.flats;
+  flats.clear();
+  for (std::uint32_t t : bucket(c, std::size_t{2} * L)) {
+    for (int e = 0; e < 3; ++e)
+      if (!add_edge(tris[t][e], tris[t][(e + 1) % 3])) return false;
+    std::array<std::uint32_t, 3> s = tris[t];
+    std::sort(s.begin(), s.end());
+    flats.push_back(s);
+  }
+  std::sort(flats.begin(), flats.end());
+  if (std::adjacent_find(flats.begin(), flats.end()) != flats.end()) return false;
+  for (std::uint32_t t : bucket(c, std::size_t{2} * L)) items.push_back(item_of(Flat, tris[t].data(), 3, c.p2));
+  const bool all_points = !flats.empty();
+  for (std::uint32_t i = c.vert_start[L]; i < c.vert_start[L + 1]; ++i) {
+    const std::uint32_t v = c.verts[i];
+    if (all_points || !c.in_edge[v]) items.push_back(item_of(Point, &v, 1, c.p2));
+  }
+  const std::size_t budget = 256 * items.size() + 1000000;
+  return sweep(items, buf, budget, [&](const Item& a, const Item& b) { return improper(a, b, c.p2); });
+}
+
+// Exact pairwise test between bands whose boxes are not apart.
+bool bands_apart_exactly(const Context& c, std::span<const std::uint32_t> slab, const std::vector<std::uint32_t>& band_of,
+                         const std::vector<std::array<std::uint32_t, 2>>& pairs, Buffers& buf) {
+  const auto& pos = c.mesh.positions;
+  const auto& tris = c.mesh.triangles;
+  std::vector<std::uint8_t> involved(band_of.empty() ? 0 : *std::max_element(band_of.begin(), band_of.end()) + 1);
+  for (auto [a, b] : pairs) involved[a] = involved[b] = 1;
+  auto& items = buf.items;
+  items.clear();
+  for (std::uint32_t t = 0; t < slab.size(); ++t) {
+    if (!involved[band_of[t]]) continue;
+    const Triangle& tri = tris[slab[t]];
+    const detail::TrianglePoints p{pos[tri[0]], pos[tri[1]], pos[tri[2]]};
+    if (detail::is_collinear(p)) return false;
+    Item it = item_of(Flat, tri.data(), 3, c.p2);
+    it.i[0] = t;  // local triangle index
+    items.push_back(it);
+  }
+  auto paired = [&](std::uint32_t a, std::uint32_t b) {
+    if (a > b) std::swap(a, b);
+    for (auto pr : pairs)
+      if (pr[0] == a && pr[1] == b) return true;
+    return false;
+  };
+  const std::size_t budget = 16 * items.size() + 100000;
+  return sweep(items, buf, budget, [&](const Item& a, const Item& b) {
+    const std::uint32_t ba = band_of[a.i[0]], bb = band_of[b.i[0]];
+    if (ba == bb || !paired(ba, bb)) return false;
+    const Triangle& ta = tris[slab[a.i[0]]];
+    const Triangle& tb = tris[slab[b.i[0]]];
+    return detail::triangles_intersect_improperly({pos[ta[0]], pos[ta[1]], pos[ta[2]]}, ta,
+                                                  {pos[tb[0]], pos[tb[1]], pos[tb[2]]}, tb);
+  });
+}
+
+// Step 3 of the header for slab L.
+bool check_slab(const Context& c, std::uint32_t L, Buffers& buf) {
+  const auto slab = bucket(c, std::size_t{2} * L + 1);
+  const std::size_t nt = slab.size();
+  if (nt == 0) return true;
+  const auto& lev = c.layers.level;
+  const auto& tris = c.mesh.triangles;
+  const auto& pos = c.mesh.positions;
+  for (std::uint32_t v : level_verts(c, L)) c.start_a[v] = kNone;
+  for (std::uint32_t v : level_verts(c, L + 1)) c.start_b[v] = kNone;
+  auto& form = buf.form;
+  form.resize(nt);
+  for (std::uint32_t t = 0; t < nt; ++t) {
+    const Triangle& tri = tris[slab[t]];
+    int lower = 0;
+    for (int e = 0; e < 3; ++e) lower += lev[tri[e]] == L;
+    Form f{};
+    f.lower = lower == 2;
+    // Rotate: the upper vertex last (two lower), or the lower vertex first.
+    int r = 0;
+    for (int e = 0; e < 3; ++e)
+      if (f.lower ? lev[tri[e]] != L : lev[tri[e]] == L) r = f.lower ? (e + 1) % 3 : e;
+    f.a = tri[r], f.b = tri[(r + 1) % 3], f.q = tri[(r + 2) % 3];
+    form[t] = f;
+    // Start span (a, q): indexed by a for the first form, by q for the second.
+    std::uint32_t& start = f.lower ? c.start_a[f.a] : c.start_b[f.q];
+    if (start != kNone) return false;  // branching or non-manifold: not handled
+    start = t;
+  }
+  auto& next = buf.next;
+  next.assign(nt, kNone);
+  for (std::uint32_t t = 0; t < nt; ++t) {
+    const Form& f = form[t];
+    const std::uint32_t x = f.lower ? f.b : f.a, y = f.lower ? f.q : f.b;  // end span
+    std::uint32_t found = kNone;
+    const std::uint32_t sa = c.start_a[x], sb = c.start_b[y];
+    if (sa != kNone && form[sa].q == y) found = sa;
+    if (sb != kNone && form[sb].a == x) {
+      if (found != kNone) return false;
+      found = sb;
+    }
+    if (found == kNone) return false;
+    next[t] = found;
+  }
+  auto& visited = buf.visited;
+  visited.assign(nt, 0);
+  auto& band_of = buf.band_of;
+  band_of.assign(nt, kNone);
+  struct Box {
+    double lu, hu, lv, hv;
+    std::uint32_t band;
+  };
+  std::vector<Box> boxes;
+  for (std::uint32_t t0 = 0; t0 < nt; ++t0) {
+    if (visited[t0]) continue;
+    auto& P = buf.P;
+    auto& Q = buf.Q;
+    auto& local = buf.local;
+    P.clear(), Q.clear(), local.clear();
+    const std::uint32_t band = static_cast<std::uint32_t>(boxes.size());
+    // First pass: rings in walk order.
+    std::uint32_t t = t0;
+    auto& Pid = buf.Pid;
+    auto& Qid = buf.Qid;
+    Pid.clear(), Qid.clear();
+    Pid.push_back(form[t0].a);
+    Qid.push_back(form[t0].q);
+    do {
+      if (visited[t]) return false;  // "next" is not a permutation
+      visited[t] = 1;
+      band_of[t] = band;
+      const Form& f = form[t];
+      if (f.lower) Pid.push_back(f.b);
+      else Qid.push_back(f.b);
+      t = next[t];
+    } while (t != t0);
+    // Closed: the walk ends on the span it started at.
+    if (Pid.back() != Pid.front() || Qid.back() != Qid.front()) return false;
+    Pid.pop_back(), Qid.pop_back();
+    const std::uint32_t m = static_cast<std::uint32_t>(Pid.size()), n = static_cast<std::uint32_t>(Qid.size());
+    if (m < 3 || n < 3) return false;
+    std::uint32_t i = 0, j = 0;
+    t = t0;
+    do {
+      const Form& f = form[t];
+      if (f.lower) {
+        local.push_back({i, (i + 1) % m, m + j});
+        i = (i + 1) % m;
+      } else {
+        local.push_back({i, m + (j + 1) % n, m + j});
+        j = (j + 1) % n;
+      }
+      t = next[t];
+    } while (t != t0);
+    Box box{INFINITY, -INFINITY, INFINITY, -INFINITY, band};
+    for (std::uint32_t v : Pid) P.push_back(pos[v]);
+    for (std::uint32_t v : Qid) Q.push_back(pos[v]);
+    for (auto* ring : {&Pid, &Qid})
+      for (std::uint32_t v : *ring) {
+        const Vec2 p = c.p2[v];
+        box.lu = std::min(box.lu, p.x), box.hu = std::max(box.hu, p.x);
+        box.lv = std::min(box.lv, p.y), box.hv = std::max(box.hv, p.y);
+      }
+    if (!band_certified_uncrossed(P, Q, local)) return false;
+    boxes.push_back(box);
+  }
+  if (boxes.size() == 1) return true;
+  std::sort(boxes.begin(), boxes.end(), [](const Box& a, const Box& b) { return a.lu < b.lu; });
+  std::vector<std::array<std::uint32_t, 2>> pairs;
+  for (std::size_t a = 0; a < boxes.size(); ++a)
+    for (std::size_t b = a + 1; b < boxes.size() && boxes[b].lu <= boxes[a].hu; ++b)
+      if (!(boxes[b].lv > boxes[a].hv || boxes[a].lv > boxes[b].hv)) {
+        if (pairs.size() > 64) return false;
+        pairs.push_back({std::min(boxes[a].band, boxes[b].band), std::max(boxes[a].band, boxes[b].band)});
+      }
+  if (pairs.empty()) return true;
+  return bands_apart_exactly(c, slab, band_of, pairs, buf);
+}
+
+}  // namespace
+
+// Runs f(chunk, begin, end) over kChunks slices of [0, n): a fixed split, so
+// per-chunk results combine the same way for any thread count.
+constexpr std::size_t kChunks = 16;
+template <typename F>
+void chunked(std::size_t n, unsigned threads, F&& f) {
+  parallel_for(kChunks, threads_for(n, 16384, threads),
+               [&](std::size_t ch) { f(ch, n * ch / kChunks, n * (ch + 1) / kChunks); });
+}
+
+bool proven_free_of_self_intersections(const Mesh& mesh, unsigned threads) {
+  const auto& pos = mesh.positions;
+  const auto& tris = mesh.triangles;
+  const std::size_t nv = pos.size(), nt = tris.size();
+  if (nt == 0 || nv >= kNone || nt >= kNone / 2) return false;
+  std::vector<std::uint8_t> used(nv, 0);
+  std::atomic<bool> bad{false};
+  chunked(nt, threads, [&](std::size_t, std::size_t b, std::size_t e) {
+    for (std::size_t t = b; t < e; ++t) {
+      const Triangle& tri = tris[t];
+      if (tri[0] >= nv || tri[1] >= nv || tri[2] >= nv || tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2]) {
+        bad.store(true, std::memory_order_relaxed);
+        return;
+      }
+      for (std::uint32_t v : tri) std::atomic_ref<std::uint8_t>(used[v]).store(1, std::memory_order_relaxed);
+    }
+  });
+  if (bad.load()) return false;
+  std::size_t used_count = 0;
+  for (std::size_t v = 0; v < nv; ++v)
+    if (used[v]) {
+      ++used_count;
+      const Vec3& p = pos[v];
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) return false;
+    }
+  // Levels on the first axis where every triangle is flat or spans two
+  // adjacent levels; with it the triangles' buckets (2L: flat at L, 2L+1:
+  // slab L), counted per chunk, and which vertices have an in-plane edge.
+  Layers layers;
+  std::vector<std::uint32_t> key(nt);
+  std::vector<std::uint8_t> in_edge(nv);
+  std::vector<std::uint32_t> hist;
+  std::size_t nb = 0;
+  bool found = false;
+  for (int k : {2, 0, 1}) {
+    if (!layer(mesh, used, used_count, k, layers) || layers.levels == 0) continue;
+    const auto& lev = layers.level;
+    nb = std::size_t{2} * layers.levels;
+    hist.assign(kChunks * nb, 0);
+    std::fill(in_edge.begin(), in_edge.end(), 0);
+    bad.store(false);
+    chunked(nt, threads, [&](std::size_t ch, std::size_t b, std::size_t e) {
+      std::uint32_t* h = hist.data() + ch * nb;
+      for (std::size_t t = b; t < e; ++t) {
+        const Triangle& tri = tris[t];
+        const std::uint32_t l0 = lev[tri[0]], l1 = lev[tri[1]], l2 = lev[tri[2]];
+        const std::uint32_t lo = std::min({l0, l1, l2}), hi = std::max({l0, l1, l2});
+        if (hi - lo > 1) {
+          bad.store(true, std::memory_order_relaxed);
+          return;
+        }
+        key[t] = 2 * lo + (hi != lo);
+        ++h[key[t]];
+        for (int j = 0; j < 3; ++j) {
+          const std::uint32_t a = tri[j], c = tri[(j + 1) % 3];
+          if (lev[a] == lev[c]) {
+            std::atomic_ref<std::uint8_t>(in_edge[a]).store(1, std::memory_order_relaxed);
+            std::atomic_ref<std::uint8_t>(in_edge[c]).store(1, std::memory_order_relaxed);
+          }
+        }
+      }
+    });
+    if (!bad.load()) {
+      found = true;
+      break;
+    }
+  }
+  if (!found) return false;
+  const std::uint32_t nl = layers.levels;
+  const auto& lev = layers.level;
+  std::unique_ptr<std::uint32_t[]> out(new std::uint32_t[nv]), start_a(new std::uint32_t[nv]),
+      start_b(new std::uint32_t[nv]);
+  Context c{mesh, layers, {}, {}, {}, {}, {}, {}, out.get(), start_a.get(), start_b.get()};
+  c.in_edge = std::move(in_edge);
+  c.p2 = {pos.data(), layers.axis};
+  // Counting sort of the triangles into buckets, chunk by chunk (so mesh
+  // order within a bucket).
+  c.tri_start.assign(nb + 1, 0);
+  {
+    std::uint32_t run = 0;
+    for (std::size_t b = 0; b < nb; ++b) {
+      c.tri_start[b] = run;
+      for (std::size_t ch = 0; ch < kChunks; ++ch) {
+        const std::uint32_t n = hist[ch * nb + b];
+        hist[ch * nb + b] = run;
+        run += n;
+      }
+    }
+    c.tri_start[nb] = run;
+  }
+  c.tris.resize(nt);
+  chunked(nt, threads, [&](std::size_t ch, std::size_t b, std::size_t e) {
+    std::uint32_t* h = hist.data() + ch * nb;
+    for (std::size_t t = b; t < e; ++t) c.tris[h[key[t]]++] = static_cast<std::uint32_t>(t);
+  });
+  c.vert_start.assign(nl + 1, 0);
+  for (std::size_t v = 0; v < nv; ++v)
+    if (used[v]) ++c.vert_start[lev[v] + 1];
+  for (std::uint32_t l = 0; l < nl; ++l) c.vert_start[l + 1] += c.vert_start[l];
+  c.verts.resize(used_count);
+  {
+    std::vector<std::uint32_t> fill(c.vert_start.begin(), c.vert_start.end() - 1);
+    for (std::size_t v = 0; v < nv; ++v)
+      if (used[v]) c.verts[fill[lev[v]]++] = static_cast<std::uint32_t>(v);
+  }
+  // Tasks: levels 0..nl-1, then slabs 0..nl-2, in chunks sharing buffers.
+  const std::size_t tasks = std::size_t{2} * nl - 1;
+  const std::size_t chunk = std::max<std::size_t>(1, tasks / 64);
+  const std::size_t chunks = (tasks + chunk - 1) / chunk;
+  std::atomic<bool> failed{false};
+  parallel_for(chunks, threads_for(nt, 16384, threads), [&](std::size_t ch) {
+    Buffers buf;
+    for (std::size_t task = ch * chunk; task < std::min(tasks, (ch + 1) * chunk); ++task) {
+      if (failed.load(std::memory_order_relaxed)) return;
+      const bool ok = task < nl ? check_level(c, static_cast<std::uint32_t>(task), buf)
+                                : check_slab(c, static_cast<std::uint32_t>(task - nl), buf);
+      if (!ok) failed.store(true, std::memory_order_relaxed);
+    }
+  });
+  return !failed.load();
+}
+
+}  // namespace sdl

@@ -1,0 +1,81 @@
+// A linear-ish proof that a layered mesh has no self-intersections, for the
+// checker to try before its exact pair search. A mesh is layered along an
+// axis k (z, x or y, tried in that order) when, calling the distinct k values
+// of its referenced vertices the levels z_0 < z_1 < ..., every triangle either
+// lies in one level (flat) or has vertices on exactly two adjacent levels
+// (a slab-L triangle, between z_L and z_L+1). Everything is derived from the
+// positions and indices; nothing the compiler's passes know is trusted.
+//
+// The argument. "Meet properly" means as check_mesh counts it: two triangles
+// meet only in the convex hull of the vertex indices they share (nothing,
+// a vertex, an edge); sharing all three is improper.
+// 1. A slab-L triangle lies in z_L <= k <= z_L+1 and a flat one at level L in
+//    k = z_L, so triangles of slabs (or levels) not adjacent are disjoint.
+//    A slab-L triangle meets the plane k = z_L (and z_L+1) only in its
+//    feature there: its vertex or edge on that level (any point with weight
+//    on a vertex off the plane is off it). So a slab-L triangle T meets a
+//    slab-(L-1) triangle U, or a flat level-L triangle F, only in
+//    f_T ∩ f_U (f_T ∩ F): a question about the level's 2D arrangement.
+// 2. Per level: the level's vertices, its in-plane edges (mesh edges with
+//    both ends on it) and its flat triangles. Checked exactly (orient2d and
+//    comparisons, over pairs whose (u, v) boxes overlap, found by a sort and
+//    sweep): no in-plane edge of zero length; two edges without a shared
+//    endpoint do not meet; two with one do not overlap (collinear, same
+//    direction from it); an isolated vertex (in no in-plane edge) is not on
+//    another's position or an edge; on levels with flat triangles no vertex
+//    other than a triangle's own lies in it (closed); no flat triangle twice.
+//    Then distinct vertices have distinct positions and no vertex lies inside
+//    an edge (else two edges meet improperly at it), any two edges or
+//    vertices meet in the hull of their shared indices, an edge meets a
+//    flat triangle's interior only if an endpoint lies in it or it crosses
+//    an edge or a vertex of it, and two flat triangles with overlapping
+//    interiors would each contain the other, i.e. be the same triangle. So
+//    every feature or flat triangle meets another only in the hull of shared
+//    indices, which with 1. settles every pair except slab-L with slab-L.
+// 2'. A level without flat triangles or isolated vertices whose in-plane
+//    edges are all edges of the lower rings of slab L's bands (or, with no
+//    in-plane edge from slab L, of the upper rings of slab L-1's) needs no
+//    sweep: the certificate of 3. makes each ring simple (star-shaped), and
+//    rings of distinct bands are apart (boxes) or their triangles, hence
+//    their edges as faces of those simplices, meet only in shared indices.
+// 3. Per slab: a slab triangle has two span edges (one end on each level);
+//    written as (P_i, P_i+1, Q_j) or (P_i, Q_j+1, Q_j), as the certificate
+//    takes them, it starts at span P_i Q_j and ends at P_i+1 Q_j or P_i Q_j+1.
+//    In a consistently oriented manifold band a triangle's end span is the
+//    start span of its neighbour there. Starts are looked up per vertex (P_i
+//    for the first form, Q_j for the second; a vertex where bands branch
+//    gives up), and "next = the one starting where this ends" must be a
+//    permutation (checked), so the slab falls into cycles, each triangle in
+//    one: bands. Each band's rings are rebuilt in walk order, with local-id
+//    triangles that are the mesh's own point for point, and
+//    band_certified_uncrossed must certify it (the rings lie exactly in the
+//    two level planes; it proves them simple, so distinct local ids are
+//    distinct vertices and its shared ids are the mesh's). Two bands of a
+//    slab lie in the convex hulls of their vertices: when their (u, v) boxes
+//    are strictly apart they are disjoint; otherwise (a hole inside a
+//    contour) their triangles are tested pairwise with the checker's exact
+//    test (detail::triangles_intersect_improperly) over overlapping boxes.
+// Any doubt, or a sweep over its budget (about 256 pairs per item plus 1e6
+// per level; a 2000-triangle fan of slivers exceeds it): false.
+//
+// Precondition for usefulness (not for soundness): clean topology, i.e.
+// watertight, edge- and vertex-manifold, consistently oriented, no
+// degenerate triangles, finite coordinates. On anything else it returns a
+// sound answer, usually false; it never reads out of range (indices are
+// checked) and does not throw except std::bad_alloc.
+#pragma once
+
+#include "runtime/mesh/mesh.hpp"
+
+namespace sdl {
+
+// True only when no two triangles of the mesh meet other than at the vertex
+// or along the edge whose indices they share, i.e. only when check_mesh would
+// count 0 self-intersecting pairs; false means "not proven". Unused vertices
+// are ignored. O(V + F) plus, per level that is not just rings (caps,
+// canyon floors), a sort and box sweep of its items; on `threads` threads
+// (0 = all cores), the answer the same for any thread count. For the
+// 1.6e6-triangle tube of bench/mesh_driver: 0.10 s CPU, 0.06 s wall on 2 cores.
+bool proven_free_of_self_intersections(const Mesh& mesh, unsigned threads = 0);
+
+}  // namespace sdl
