@@ -12,12 +12,14 @@
 #include <cmath>
 #include <map>
 #include <numeric>
+#include <optional>
 #include <set>
 
 #include "passes/input/contour_points.hpp"
 #include "passes/pass.hpp"
 #include "runtime/union_find.hpp"
 #include "runtime/correspondence/correspondence.hpp"
+#include "runtime/geometry/box_pairs.hpp"
 #include "runtime/geometry/polygon.hpp"
 
 namespace sdl {
@@ -128,19 +130,23 @@ void run_infer_correspondence(Unit& unit, const CompileOptions& options, Diagnos
   }
 
   const CorrStack stack = project_stack(file);
-  const auto shapes = describe(stack);
+  const CorrGeometry geometry = analyse(stack, options.threads);
+  const auto& shapes = geometry.shapes;
   InferMethod method = options.infer;
+  std::optional<CorrResult> mst;
   if (method == InferMethod::Auto) {
-    auto choice = choose_method(stack);
+    auto choice = choose_method(stack, geometry);
     method = choice.overlap ? InferMethod::Overlap : InferMethod::Mst;
+    if (!choice.overlap) mst = std::move(choice.mst);
     diags.report(DiagKind::InferMethodChosen, nsec ? SourceRange{src, file.sections[0].name.span} : SourceRange{},
                  "--infer=auto chose {}: {:.0f}% of the {} links of a spanning tree join overlapping contours "
                  "(overlap needs {:.0f}%)",
                  infer_method_name(method), 100 * choice.share, choice.mst_links, 100 * kAutoOverlapShare);
   }
-  CorrResult result = method == InferMethod::Mst         ? infer_mst(stack)
+  CorrResult result = mst                               ? std::move(*mst)
+                      : method == InferMethod::Mst       ? infer_mst(stack, geometry)
                       : method == InferMethod::Cylinders ? infer_cylinders(stack)
-                                                         : infer_overlap(stack);
+                                                         : infer_overlap(stack, geometry);
   const auto mname = infer_method_name(method);
 
   if (!result.rejected.empty()) {
@@ -166,10 +172,15 @@ void run_infer_correspondence(Unit& unit, const CompileOptions& options, Diagnos
     std::vector<std::vector<std::uint8_t>> up(nsec), down(nsec);
     for (std::uint32_t k = 0; k < nsec; ++k) up[k].assign(shapes[k].size(), 0), down[k].assign(shapes[k].size(), 0);
     for (const auto& l : result.links) up[l.section][l.lower] = 1, down[l.section + 1][l.upper] = 1;
+    auto boxes = [&](std::uint32_t k) {
+      std::vector<Box2> out;
+      for (const auto& s : shapes[k]) out.push_back(s.box);
+      return out;
+    };
     for (std::uint32_t k = 0; k + 2 < nsec; ++k)
-      for (std::uint32_t i = 0; i < shapes[k].size(); ++i) {
-        for (std::uint32_t j = 0; j < shapes[k + 2].size(); ++j) {
-          if ((up[k][i] && down[k + 2][j]) || !shapes[k][i].box.overlaps(shapes[k + 2][j].box)) continue;
+      for (auto [i, j] : overlapping_boxes(boxes(k), boxes(k + 2))) {
+        {
+          if (up[k][i] && down[k + 2][j]) continue;
           const double r = overlap_ratio(stack.rings[k][i], shapes[k][i], stack.rings[k + 2][j], shapes[k + 2][j]);
           if (r < kMinOverlap) continue;
           const auto& lo = file.sections[k].contours[i];
@@ -192,12 +203,13 @@ void run_infer_correspondence(Unit& unit, const CompileOptions& options, Diagnos
     std::vector<const CorrLink*> best;                     // per component: the link that carries the name
   };
   std::vector<Pair> pairs(nsec ? nsec - 1 : 0);
+  std::vector<std::vector<const CorrLink*>> links_of(pairs.size());
+  for (const auto& l : result.links) links_of[l.section].push_back(&l);
   for (std::uint32_t k = 0; k + 1 < nsec; ++k) {
     const auto nlo = static_cast<std::uint32_t>(shapes[k].size()), nhi = static_cast<std::uint32_t>(shapes[k + 1].size());
     UnionFind uf(nlo + nhi);
-    std::vector<const CorrLink*> links;
-    for (const auto& l : result.links)
-      if (l.section == k) uf.unite(l.lower, nlo + l.upper), links.push_back(&l);
+    const auto& links = links_of[k];
+    for (const auto* l : links) uf.unite(l->lower, nlo + l->upper);
     std::map<std::uint32_t, std::size_t> comp;
     auto& p = pairs[k];
     for (const auto* l : links) {

@@ -1,15 +1,17 @@
 #include "runtime/correspondence/correspondence.hpp"
 
 #include <algorithm>
-#include <boost/graph/adjacency_list.hpp>
-#include <boost/graph/kruskal_min_spanning_tree.hpp>
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
 #include <numbers>
 #include <numeric>
+#include <tuple>
 
+#include "runtime/geometry/box_pairs.hpp"
 #include "runtime/geometry/polygon.hpp"
+#include "runtime/parallel.hpp"
+#include "runtime/union_find.hpp"
 
 namespace sdl {
 namespace {
@@ -54,65 +56,156 @@ std::vector<Vec2> grown(const std::vector<Vec2>& ring, Vec2 centre, double facto
 // Tree methods join contours one to many, as the paper's branch points do;
 // a many-to-many junction between two sections (a zig-zag of links) is split
 // by dropping its costliest links until each side of every junction has one
-// contour. Returns how many links were dropped.
+// contour. Section pairs are independent, so each is settled on its own.
+// Returns how many links were dropped.
 std::size_t split_many_to_many(std::vector<CorrLink>& links, const std::vector<std::vector<ContourShape>>& shapes) {
+  std::stable_sort(links.begin(), links.end(), [](const CorrLink& a, const CorrLink& b) { return a.section < b.section; });
+  std::vector<char> drop(links.size(), 0);
   std::size_t dropped = 0;
-  for (bool again = true; again;) {
-    again = false;
-    for (std::uint32_t k = 0; k + 1 < shapes.size() && !again; ++k) {
-      const auto nlo = static_cast<std::uint32_t>(shapes[k].size());
-      std::vector<std::uint32_t> parent(nlo + shapes[k + 1].size());
-      std::iota(parent.begin(), parent.end(), 0u);
-      auto find = [&](std::uint32_t x) {
-        while (parent[x] != x) x = parent[x] = parent[parent[x]];
-        return x;
-      };
-      for (const auto& l : links)
-        if (l.section == k) parent[find(l.lower)] = find(nlo + l.upper);
-      std::vector<std::uint32_t> lows(parent.size(), 0), highs(parent.size(), 0);
-      for (std::uint32_t i = 0; i < parent.size(); ++i) (i < nlo ? lows : highs)[find(i)]++;
-      const CorrLink* worst = nullptr;
-      auto key = [&](const CorrLink& l) {
-        return std::tuple(l.cost, shapes[k][l.lower].rank, shapes[k + 1][l.upper].rank);
-      };
-      for (const auto& l : links) {
-        if (l.section != k) continue;
-        const auto root = find(l.lower);
+  for (std::size_t first = 0; first < links.size();) {
+    const auto k = links[first].section;
+    std::size_t last = first;
+    while (last < links.size() && links[last].section == k) ++last;
+    const auto nlo = static_cast<std::uint32_t>(shapes[k].size());
+    auto key = [&](const CorrLink& l) {
+      return std::tuple(l.cost, shapes[k][l.lower].rank, shapes[k + 1][l.upper].rank);
+    };
+    for (bool again = true; again;) {
+      again = false;
+      UnionFind uf(nlo + shapes[k + 1].size());
+      for (auto i = first; i < last; ++i)
+        if (!drop[i]) uf.unite(links[i].lower, nlo + links[i].upper);
+      std::vector<std::uint32_t> lows(uf.parent.size(), 0), highs(uf.parent.size(), 0);
+      for (std::uint32_t v = 0; v < uf.parent.size(); ++v) (v < nlo ? lows : highs)[uf.find(v)]++;
+      std::size_t worst = last;
+      for (auto i = first; i < last; ++i) {
+        if (drop[i]) continue;
+        const auto root = uf.find(links[i].lower);
         if (lows[root] < 2 || highs[root] < 2) continue;
-        if (!worst || key(*worst) < key(l)) worst = &l;
+        if (worst == last || key(links[worst]) < key(links[i])) worst = i;
       }
-      if (!worst) continue;
-      links.erase(links.begin() + (worst - links.data()));
-      ++dropped;
-      again = true;
+      if (worst == last) continue;
+      drop[worst] = 1, ++dropped, again = true;
     }
+    first = last;
   }
+  std::size_t out = 0;
+  for (std::size_t i = 0; i < links.size(); ++i)
+    if (!drop[i]) links[out++] = std::move(links[i]);
+  links.resize(out);
+  return dropped;
+}
+
+std::vector<Box2> boxes_of(const std::vector<ContourShape>& shapes) {
+  std::vector<Box2> out;
+  out.reserve(shapes.size());
+  for (const auto& s : shapes) out.push_back(s.box);
+  return out;
+}
+
+// Shift tolerance: a contour of section k with nothing above it is retried,
+// grown by kOverlapSlack about its centroid, against the contours of k + 1
+// with nothing below them, grown the same way; in section order, the best
+// overlap (ties to the lower rank) wins.
+void link_grown(const CorrStack& stack, const std::vector<std::vector<ContourShape>>& shapes, std::uint32_t k,
+                std::vector<char>& up, std::vector<char>& down, std::vector<CorrLink>& links) {
+  const auto &ra = stack.rings[k], &rb = stack.rings[k + 1];
+  // The grown rings; their areas stay the originals (overlap relative to the true size).
+  auto grow = [](const std::vector<Vec2>& ring, const ContourShape& s, std::vector<Vec2>& g, ContourShape& gs) {
+    g = grown(ring, s.fit.centre, 1 + kOverlapSlack);
+    gs = s;
+    gs.box = bounding_box(g);
+  };
+  std::vector<std::uint32_t> lo, hi;
+  for (std::uint32_t i = 0; i < ra.size(); ++i)
+    if (!up[i]) lo.push_back(i);
+  for (std::uint32_t j = 0; j < rb.size(); ++j)
+    if (!down[j]) hi.push_back(j);
+  if (lo.empty() || hi.empty()) return;
+  std::vector<std::vector<Vec2>> glo(lo.size()), ghi(hi.size());
+  std::vector<ContourShape> slo(lo.size()), shi(hi.size());
+  std::vector<Box2> blo, bhi;
+  for (std::size_t x = 0; x < lo.size(); ++x) grow(ra[lo[x]], shapes[k][lo[x]], glo[x], slo[x]), blo.push_back(slo[x].box);
+  for (std::size_t y = 0; y < hi.size(); ++y) grow(rb[hi[y]], shapes[k + 1][hi[y]], ghi[y], shi[y]), bhi.push_back(shi[y].box);
+  const auto pairs = overlapping_boxes(blo, bhi);
+  for (std::size_t p = 0; p < pairs.size();) {
+    const auto x = pairs[p].first;
+    double best = 0;
+    std::uint32_t best_j = 0;
+    for (; p < pairs.size() && pairs[p].first == x; ++p) {
+      const auto y = pairs[p].second, j = hi[y];
+      if (down[j]) continue;
+      const double ov = overlap_ratio(glo[x], slo[x], ghi[y], shi[y]);
+      if (ov > best || (ov == best && ov > 0 && shapes[k + 1][j].rank < shapes[k + 1][best_j].rank)) best = ov, best_j = j;
+    }
+    if (best < kMinOverlap) continue;
+    up[lo[x]] = down[best_j] = 1;
+    links.push_back({k, lo[x], best_j, 1 - best, best,
+                     fmt::format("overlap {:.2f} after growing both by {:.0f}%", best, 100 * kOverlapSlack)});
+  }
+}
+
+// A branch is made of contours that overlap: where a junction (two or more
+// contours on a side of one section pair) holds links whose contours
+// overlap, its links between contours that do not are dropped. Otherwise the
+// tree would join a blob to its neighbour just because they are the nearest
+// pair, and which neighbour would depend on how ties fall.
+std::size_t drop_loose_branches(std::vector<CorrLink>& links, const std::vector<std::vector<ContourShape>>& shapes) {
+  std::vector<char> drop(links.size(), 0);
+  std::size_t dropped = 0;
+  for (std::size_t first = 0; first < links.size();) {
+    const auto k = links[first].section;
+    std::size_t last = first;
+    while (last < links.size() && links[last].section == k) ++last;
+    const auto nlo = static_cast<std::uint32_t>(shapes[k].size());
+    UnionFind uf(nlo + shapes[k + 1].size());
+    for (auto i = first; i < last; ++i) uf.unite(links[i].lower, nlo + links[i].upper);
+    std::vector<std::uint32_t> lows(uf.parent.size(), 0), highs(uf.parent.size(), 0);
+    std::vector<char> touching(uf.parent.size(), 0);
+    std::vector<char> seen_lo(nlo, 0), seen_hi(shapes[k + 1].size(), 0);
+    for (auto i = first; i < last; ++i) {
+      const auto root = uf.find(links[i].lower);
+      if (!seen_lo[links[i].lower]) seen_lo[links[i].lower] = 1, ++lows[root];
+      if (!seen_hi[links[i].upper]) seen_hi[links[i].upper] = 1, ++highs[root];
+      if (links[i].overlap >= kMinOverlap) touching[root] = 1;
+    }
+    for (auto i = first; i < last; ++i) {
+      const auto root = uf.find(links[i].lower);
+      if ((lows[root] > 1 || highs[root] > 1) && touching[root] && links[i].overlap < kMinOverlap)
+        drop[i] = 1, ++dropped;
+    }
+    first = last;
+  }
+  std::size_t out = 0;
+  for (std::size_t i = 0; i < links.size(); ++i)
+    if (!drop[i]) links[out++] = std::move(links[i]);
+  links.resize(out);
   return dropped;
 }
 
 }  // namespace
 
-std::vector<std::vector<ContourShape>> describe(const CorrStack& stack) {
+std::vector<std::vector<ContourShape>> describe(const CorrStack& stack, bool with_ellipticity, unsigned threads) {
   std::vector<std::vector<ContourShape>> out(stack.rings.size());
-  for (std::size_t k = 0; k < stack.rings.size(); ++k) {
+  parallel_for(out.size(), threads_for(stack.rings.size(), 64, threads), [&](std::size_t k) {
     const auto& sec = stack.rings[k];
     auto& shapes = out[k];
     shapes.resize(sec.size());
+    std::vector<Box2> boxes(sec.size());
     for (std::size_t i = 0; i < sec.size(); ++i) {
-      shapes[i].fit = fit_ellipse(sec[i]);
-      shapes[i].box = bounding_box(sec[i]);
+      shapes[i].fit = fit_ellipse(sec[i], with_ellipticity);
+      boxes[i] = shapes[i].box = bounding_box(sec[i]);
     }
-    for (std::size_t i = 0; i < sec.size(); ++i)
-      for (std::size_t j = 0; j < sec.size(); ++j) {
-        if (i == j || !shapes[i].box.overlaps(shapes[j].box) || shapes[j].fit.area <= shapes[i].fit.area) continue;
-        if (ring_inside(sec[i], sec[j])) ++shapes[i].depth;
-      }
+    for (auto [i, j] : overlapping_boxes(boxes, boxes)) {
+      if (i == j || shapes[j].fit.area <= shapes[i].fit.area) continue;
+      if (ring_inside(sec[i], sec[j])) ++shapes[i].depth;
+    }
     std::vector<std::uint32_t> order(sec.size());
     std::iota(order.begin(), order.end(), 0u);
     std::stable_sort(order.begin(), order.end(),
                      [&](auto a, auto b) { return canonical_less(shapes[a].fit, shapes[b].fit); });
     for (std::uint32_t r = 0; r < order.size(); ++r) shapes[order[r]].rank = r;
-  }
+  });
   return out;
 }
 
@@ -123,121 +216,206 @@ double overlap_ratio(const std::vector<Vec2>& a, const ContourShape& sa, const s
   return smaller > 0 ? intersection_area(a, b) / smaller : 0;
 }
 
+double CorrGeometry::overlap(std::uint32_t k, std::uint32_t lower, std::uint32_t upper) const {
+  const auto& v = overlaps[k];
+  auto it = std::lower_bound(v.begin(), v.end(), std::pair(lower, upper),
+                             [](const Overlap& o, std::pair<std::uint32_t, std::uint32_t> key) {
+                               return std::pair(o.lower, o.upper) < key;
+                             });
+  return it != v.end() && it->lower == lower && it->upper == upper ? it->ratio : 0.0;
+}
+
+CorrGeometry analyse(const CorrStack& stack, unsigned threads) {
+  CorrGeometry g;
+  g.threads = threads;
+  g.shapes = describe(stack, false, threads);
+  const std::size_t nsec = g.shapes.size();
+  g.overlaps.resize(nsec ? nsec - 1 : 0);
+  parallel_for(g.overlaps.size(), threads_for(g.overlaps.size(), 16, threads), [&](std::size_t k) {
+    const auto& lo = g.shapes[k];
+    const auto& hi = g.shapes[k + 1];
+    for (auto [i, j] : overlapping_boxes(boxes_of(lo), boxes_of(hi))) {
+      if (lo[i].depth != hi[j].depth) continue;
+      g.overlaps[k].push_back({i, j, overlap_ratio(stack.rings[k][i], lo[i], stack.rings[k + 1][j], hi[j])});
+    }
+  });
+  return g;
+}
+
 // ---------------------------------------------------------------- mst
 
-CorrResult infer_mst(const CorrStack& stack) {
-  using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::undirectedS, boost::no_property,
-                                      boost::property<boost::edge_weight_t, double>>;
-  using Edge = boost::graph_traits<Graph>::edge_descriptor;
-  const auto shapes = describe(stack);
-  const std::size_t nsec = shapes.size();
-  // Vertices numbered in canonical order; edges added in canonical order, so
-  // Kruskal breaks ties the same way whatever order the file lists contours.
-  std::vector<std::size_t> base(nsec + 1, 0);
-  for (std::size_t k = 0; k < nsec; ++k) base[k + 1] = base[k] + shapes[k].size();
-  // Two graphs: every edge, and only the plausible ones. The spanning forest
-  // of the second gives the links; the edges of the first's tree that the
-  // second lacks are the absurd links the guard refused (for the warning).
-  Graph all(base[nsec]), plausible(base[nsec]);
-  for (std::size_t k = 0; k + 1 < nsec; ++k) {
-    const auto lo = by_rank(shapes[k]), hi = by_rank(shapes[k + 1]);
-    for (auto i : lo)
-      for (auto j : hi) {
-        const auto &a = shapes[k][i], &b = shapes[k + 1][j];
-        if (a.depth != b.depth) continue;
-        const double w = sq(a.fit.centre.x - b.fit.centre.x) + sq(a.fit.centre.y - b.fit.centre.y) +
-                         sq(a.fit.major - b.fit.major) + sq(a.fit.minor - b.fit.minor);
-        boost::add_edge(base[k] + a.rank, base[k + 1] + b.rank, w, all);
-        if (!absurd(a.fit, b.fit)) boost::add_edge(base[k] + a.rank, base[k + 1] + b.rank, w, plausible);
-      }
+namespace {
+
+struct MstEdge {
+  double w;
+  std::uint32_t u, v;  // canonical vertex numbers, u in the lower section
+  bool operator<(const MstEdge& o) const { return std::tie(w, u, v) < std::tie(o.w, o.u, o.v); }
+  bool operator==(const MstEdge& o) const { return u == o.u && v == o.v; }
+};
+
+double mst_weight(const EllipseFit& a, const EllipseFit& b) {
+  return sq(a.centre.x - b.centre.x) + sq(a.centre.y - b.centre.y) + sq(a.major - b.major) + sq(a.minor - b.minor);
+}
+
+// A box of half-width r about a contour's centre; r = 0 for the centre alone.
+Box2 reach(const ContourShape& s, double r) {
+  return {{s.fit.centre.x - r, s.fit.centre.y - r}, {s.fit.centre.x + r, s.fit.centre.y + r}};
+}
+
+// The plausible edges between sections k and k + 1: a pair is plausible when
+// either centre lies within kMaxLinkSpan of its own diameters of the other,
+// so each side's reach box around the other side's centres finds them all.
+void plausible_edges(const std::vector<ContourShape>& lo, const std::vector<ContourShape>& hi, std::uint32_t base_lo,
+                     std::uint32_t base_hi, std::vector<MstEdge>& out) {
+  // A hair wider than the test itself, which absurd() then makes exact.
+  constexpr double widen = 1 + 1e-9;
+  std::vector<Box2> lo_reach, lo_at, hi_reach, hi_at;
+  for (const auto& s : lo) lo_reach.push_back(reach(s, widen * kMaxLinkSpan * s.fit.size())), lo_at.push_back(reach(s, 0));
+  for (const auto& s : hi) hi_reach.push_back(reach(s, widen * kMaxLinkSpan * s.fit.size())), hi_at.push_back(reach(s, 0));
+  auto pairs = overlapping_boxes(lo_reach, hi_at);
+  for (auto [i, j] : overlapping_boxes(lo_at, hi_reach)) pairs.emplace_back(i, j);
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  for (auto [i, j] : pairs) {
+    const auto &a = lo[i], &b = hi[j];
+    if (a.depth != b.depth || absurd(a.fit, b.fit)) continue;
+    out.push_back({mst_weight(a.fit, b.fit), base_lo + a.rank, base_hi + b.rank});
   }
+}
+
+// For each contour of `from`, its cheapest absurd edge to `to` (same
+// nesting depth), searched outward from its centre's x in `to` sorted by
+// centre x, and stopped where the x distance alone costs more.
+void cheapest_absurd_edges(const std::vector<ContourShape>& from, const std::vector<ContourShape>& to,
+                           std::uint32_t base_from, std::uint32_t base_to, bool from_is_lower,
+                           std::vector<MstEdge>& out) {
+  std::vector<std::uint32_t> by_x(to.size());
+  std::iota(by_x.begin(), by_x.end(), 0u);
+  std::sort(by_x.begin(), by_x.end(), [&](auto a, auto b) {
+    return std::pair(to[a].fit.centre.x, to[a].rank) < std::pair(to[b].fit.centre.x, to[b].rank);
+  });
+  for (const auto& a : from) {
+    const double ax = a.fit.centre.x;
+    double best = std::numeric_limits<double>::infinity();
+    std::uint32_t best_rank = 0;
+    auto consider = [&](const ContourShape& b) {
+      if (a.depth != b.depth || !absurd(a.fit, b.fit)) return;
+      const double w = mst_weight(a.fit, b.fit);
+      if (w < best || (w == best && b.rank < best_rank)) best = w, best_rank = b.rank;
+    };
+    const auto mid = std::lower_bound(by_x.begin(), by_x.end(), ax,
+                                      [&](std::uint32_t j, double x) { return to[j].fit.centre.x < x; });
+    for (auto it = mid; it != by_x.end() && sq(to[*it].fit.centre.x - ax) <= best; ++it) consider(to[*it]);
+    for (auto it = mid; it != by_x.begin() && sq(to[*(it - 1)].fit.centre.x - ax) <= best;) consider(to[*--it]);
+    if (best == std::numeric_limits<double>::infinity()) continue;
+    const std::uint32_t u = base_from + a.rank, v = base_to + best_rank;
+    out.push_back(from_is_lower ? MstEdge{best, u, v} : MstEdge{best, v, u});
+  }
+}
+
+// Kruskal over edges in (weight, u, v) order, so ties break the same way
+// whatever order the file lists contours in.
+std::vector<MstEdge> spanning_forest(std::vector<MstEdge> edges, std::size_t vertices) {
+  std::sort(edges.begin(), edges.end());
+  UnionFind uf(vertices);
+  std::vector<MstEdge> tree;
+  for (const auto& e : edges)
+    if (uf.find(e.u) != uf.find(e.v)) uf.unite(e.u, e.v), tree.push_back(e);
+  return tree;
+}
+
+}  // namespace
+
+CorrResult infer_mst(const CorrStack& stack, const CorrGeometry& g) {
+  const auto& shapes = g.shapes;
+  const std::size_t nsec = shapes.size();
+  // Vertices numbered in canonical order (section, rank).
+  std::vector<std::uint32_t> base(nsec + 1, 0);
+  for (std::size_t k = 0; k < nsec; ++k) base[k + 1] = base[k] + static_cast<std::uint32_t>(shapes[k].size());
+  std::vector<std::vector<MstEdge>> plausible(nsec ? nsec - 1 : 0), absurd_edges(plausible.size());
+  parallel_for(plausible.size(), threads_for(plausible.size(), 16, g.threads), [&](std::size_t k) {
+    plausible_edges(shapes[k], shapes[k + 1], base[k], base[k + 1], plausible[k]);
+    cheapest_absurd_edges(shapes[k], shapes[k + 1], base[k], base[k + 1], true, absurd_edges[k]);
+    cheapest_absurd_edges(shapes[k + 1], shapes[k], base[k + 1], base[k], false, absurd_edges[k]);
+  });
+  std::vector<MstEdge> all_plausible, candidates;
+  for (auto& v : plausible) all_plausible.insert(all_plausible.end(), v.begin(), v.end());
+  const auto links = spanning_forest(std::move(all_plausible), base[nsec]);
+  // The absurd edges a tree over the links and the cheapest absurd edges takes.
+  candidates = links;
+  for (auto& v : absurd_edges) candidates.insert(candidates.end(), v.begin(), v.end());
+  std::sort(candidates.begin(), candidates.end());
+  candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+  const auto wider = spanning_forest(std::move(candidates), base[nsec]);
+
   // Back from canonical vertex numbers to (section, contour).
   std::vector<std::pair<std::uint32_t, std::uint32_t>> where(base[nsec]);
   for (std::uint32_t k = 0; k < nsec; ++k)
     for (std::uint32_t i = 0; i < shapes[k].size(); ++i) where[base[k] + shapes[k][i].rank] = {k, i};
   CorrResult r;
-  auto collect = [&](const Graph& g, bool only_absurd, std::vector<CorrLink>& out) {
-    std::vector<Edge> tree;
-    boost::kruskal_minimum_spanning_tree(g, std::back_inserter(tree));
-    auto weight = boost::get(boost::edge_weight, g);
+  auto collect = [&](const std::vector<MstEdge>& tree, bool only_absurd, std::vector<CorrLink>& out) {
     for (const auto& e : tree) {
-      auto u = where[boost::source(e, g)], v = where[boost::target(e, g)];
-      if (u.first > v.first) std::swap(u, v);
+      const auto u = where[e.u], v = where[e.v];
       const auto &a = shapes[u.first][u.second], &b = shapes[v.first][v.second];
       if (only_absurd && !absurd(a.fit, b.fit)) continue;
       CorrLink l;
       l.section = u.first;
       l.lower = u.second;
       l.upper = v.second;
-      l.cost = weight[e];
-      l.overlap = overlap_ratio(stack.rings[u.first][u.second], a, stack.rings[v.first][v.second], b);
+      l.cost = e.w;
+      l.overlap = only_absurd ? overlap_ratio(stack.rings[u.first][u.second], a, stack.rings[v.first][v.second], b)
+                              : g.overlap(u.first, u.second, v.second);
       const double span = centre_distance(a.fit, b.fit) / std::max(a.fit.size(), b.fit.size());
       l.why = fmt::format("mst cost {:.4g}, centres {:.2f} diameters apart", l.cost, span);
       out.push_back(std::move(l));
     }
   };
-  collect(plausible, false, r.links);
-  collect(all, true, r.rejected);
+  collect(links, false, r.links);
+  collect(wider, true, r.rejected);
   if (auto n = split_many_to_many(r.links, shapes))
     r.notes.push_back(fmt::format("{} link{} dropped to split many-to-many junctions", n, n == 1 ? "" : "s"));
   finish(r);
+  if (auto n = drop_loose_branches(r.links, shapes))
+    r.notes.push_back(fmt::format("{} link{} dropped between contours that do not overlap at a branch whose others do",
+                                  n, n == 1 ? "" : "s"));
   return r;
 }
 
+CorrResult infer_mst(const CorrStack& stack) { return infer_mst(stack, analyse(stack)); }
+
 // ---------------------------------------------------------------- overlap
 
-CorrResult infer_overlap(const CorrStack& stack) {
-  const auto shapes = describe(stack);
+CorrResult infer_overlap(const CorrStack& stack, const CorrGeometry& g) {
+  const auto& shapes = g.shapes;
   CorrResult r;
   for (std::uint32_t k = 0; k + 1 < shapes.size(); ++k) {
     const auto &ra = stack.rings[k], &rb = stack.rings[k + 1];
     std::vector<char> up(ra.size(), 0), down(rb.size(), 0);
-    for (std::uint32_t i = 0; i < ra.size(); ++i)
-      for (std::uint32_t j = 0; j < rb.size(); ++j) {
-        const double ov = overlap_ratio(ra[i], shapes[k][i], rb[j], shapes[k + 1][j]);
-        if (ov < kMinOverlap) continue;
-        up[i] = down[j] = 1;
-        r.links.push_back({k, i, j, 1 - ov, ov, fmt::format("overlap {:.2f}", ov)});
-      }
-    // Shift tolerance: a contour with nothing on a side is retried, grown,
-    // against contours that have nothing on the facing side either.
-    for (std::uint32_t i = 0; i < ra.size(); ++i) {
-      if (up[i]) continue;
-      const auto& a = shapes[k][i];
-      const auto ga = grown(ra[i], a.fit.centre, 1 + kOverlapSlack);
-      ContourShape sa = a;
-      sa.box = bounding_box(ga);  // areas stay the originals: overlap relative to the true size
-      double best = 0;
-      std::uint32_t best_j = 0;
-      for (std::uint32_t j = 0; j < rb.size(); ++j) {
-        if (down[j]) continue;
-        const auto& b = shapes[k + 1][j];
-        const auto gb = grown(rb[j], b.fit.centre, 1 + kOverlapSlack);
-        ContourShape sb = b;
-        sb.box = bounding_box(gb);
-        const double ov = overlap_ratio(ga, sa, gb, sb);
-        if (ov > best || (ov == best && ov > 0 && b.rank < shapes[k + 1][best_j].rank)) best = ov, best_j = j;
-      }
-      if (best < kMinOverlap) continue;
-      up[i] = down[best_j] = 1;
-      r.links.push_back({k, i, best_j, 1 - best, best,
-                         fmt::format("overlap {:.2f} after growing both by {:.0f}%", best, 100 * kOverlapSlack)});
+    for (const auto& o : g.overlaps[k]) {
+      if (o.ratio < kMinOverlap) continue;
+      up[o.lower] = down[o.upper] = 1;
+      r.links.push_back({k, o.lower, o.upper, 1 - o.ratio, o.ratio, fmt::format("overlap {:.2f}", o.ratio)});
     }
+    link_grown(stack, shapes, k, up, down, r.links);
   }
   finish(r);
   return r;
 }
 
-AutoChoice choose_method(const CorrStack& stack) {
+CorrResult infer_overlap(const CorrStack& stack) { return infer_overlap(stack, analyse(stack)); }
+
+AutoChoice choose_method(const CorrStack& stack, const CorrGeometry& g) {
   AutoChoice c;
-  const auto m = infer_mst(stack);
+  c.mst = infer_mst(stack, g);
   std::size_t overlapping = 0;
-  for (const auto& l : m.links) overlapping += l.overlap >= kMinOverlap;
-  c.mst_links = m.links.size();
-  c.share = m.links.empty() ? 0.0 : static_cast<double>(overlapping) / static_cast<double>(m.links.size());
+  for (const auto& l : c.mst.links) overlapping += l.overlap >= kMinOverlap;
+  c.mst_links = c.mst.links.size();
+  c.share = c.mst.links.empty() ? 0.0 : static_cast<double>(overlapping) / static_cast<double>(c.mst.links.size());
   c.overlap = c.share >= kAutoOverlapShare;
   return c;
 }
+
+AutoChoice choose_method(const CorrStack& stack) { return choose_method(stack, analyse(stack)); }
 
 // ---------------------------------------------------------------- cylinders
 //

@@ -58,7 +58,27 @@ struct ContourShape {
   int depth = 0;           // contours of its section enclosing it; odd = hole
   std::uint32_t rank = 0;  // canonical position in its section
 };
-std::vector<std::vector<ContourShape>> describe(const CorrStack& stack);
+// `with_ellipticity`: also each fit's ellipticity (an overlay per contour;
+// only the cylinders method reads it). Sections on up to `threads` workers.
+std::vector<std::vector<ContourShape>> describe(const CorrStack& stack, bool with_ellipticity = true,
+                                                unsigned threads = 1);
+
+// What mst, overlap and auto read, computed once per stack: the shapes
+// (without ellipticity) and the overlap of every pair of contours of
+// consecutive sections whose boxes meet (found by a grid, not by testing
+// all pairs; the overlays on up to `threads` workers).
+struct CorrGeometry {
+  struct Overlap {
+    std::uint32_t lower = 0, upper = 0;
+    double ratio = 0;  // overlap_ratio(): 0 across nesting depths
+  };
+  std::vector<std::vector<ContourShape>> shapes;
+  std::vector<std::vector<Overlap>> overlaps;  // [k]: pairs of sections k, k+1, sorted by (lower, upper)
+  unsigned threads = 1;
+  // overlap_ratio() of contour `lower` of section k and `upper` of k + 1.
+  double overlap(std::uint32_t k, std::uint32_t lower, std::uint32_t upper) const;
+};
+CorrGeometry analyse(const CorrStack& stack, unsigned threads = 1);
 
 // A link whose centres lie more than this many mean diameters of the larger
 // contour apart is absurd: no method makes it. Two diameters lets a thin
@@ -70,6 +90,12 @@ inline constexpr double kMinOverlap = 0.1;
 // this fraction about their centroids.
 inline constexpr double kOverlapSlack = 0.3;
 
+// mst's candidate edges are the plausible pairs (centres within
+// kMaxLinkSpan diameters), found through boxes; its rejected links are the
+// absurd edges a spanning tree over its links and each contour's cheapest
+// absurd edge to either neighbouring section would take.
+CorrResult infer_mst(const CorrStack& stack, const CorrGeometry& geometry);
+CorrResult infer_overlap(const CorrStack& stack, const CorrGeometry& geometry);
 CorrResult infer_mst(const CorrStack& stack);
 CorrResult infer_overlap(const CorrStack& stack);
 CorrResult infer_cylinders(const CorrStack& stack);
@@ -81,7 +107,9 @@ struct AutoChoice {
   bool overlap = false;
   double share = 0;  // fraction of mst's links whose contours overlap
   std::size_t mst_links = 0;
+  CorrResult mst;  // what mst gave, for the caller that then uses it
 };
+AutoChoice choose_method(const CorrStack& stack, const CorrGeometry& geometry);
 AutoChoice choose_method(const CorrStack& stack);
 
 // Intersection area over the smaller area, 0 for contours of different

@@ -8,7 +8,7 @@
 
 namespace sdl {
 
-EllipseFit fit_ellipse(std::span<const Vec2> ring) {
+EllipseFit fit_ellipse(std::span<const Vec2> ring, bool with_ellipticity) {
   EllipseFit e;
   const std::size_t n = ring.size();
   if (n < 3) return e;
@@ -45,7 +45,7 @@ EllipseFit fit_ellipse(std::span<const Vec2> ring) {
   e.angle = th;
   e.area = std::abs(area);
   const double ellipse_area = std::numbers::pi * e.major * e.minor / 4;
-  if (ellipse_area > 0) {
+  if (with_ellipticity && ellipse_area > 0) {
     const auto er = ellipse_ring(e, 96);
     const double inter = intersection_area(ring, er);
     const double uni = e.area + ellipse_area - inter;

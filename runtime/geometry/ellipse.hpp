@@ -28,8 +28,9 @@ struct EllipseFit {
   double size() const { return 0.5 * (major + minor); }  // mean diameter
 };
 
-// O(n log n) (the ellipticity overlay); degenerate rings give zero diameters.
-EllipseFit fit_ellipse(std::span<const Vec2> ring);
+// O(n log n) (the ellipticity overlay), O(n) without it (ellipticity left
+// 0); degenerate rings give zero diameters.
+EllipseFit fit_ellipse(std::span<const Vec2> ring, bool with_ellipticity = true);
 
 // The fitted ellipse as a counter-clockwise polygon of n points.
 std::vector<Vec2> ellipse_ring(const EllipseFit& e, std::size_t n = 64);
