@@ -10,6 +10,7 @@
 
 #include "passes/pass.hpp"
 #include "runtime/parallel.hpp"
+#include "runtime/geometry/box_pairs.hpp"
 #include "runtime/geometry/polygon.hpp"
 
 namespace sdl {
@@ -29,20 +30,22 @@ void reverse_contour(ir::Contour& c, std::vector<ir::Bridge>& bridges, std::uint
 }
 
 // Nesting depth by containment (even/odd: odd depth is a hole); the parent
-// is the innermost enclosing contour.
+// is the innermost enclosing contour. Only pairs whose boxes nest are tested
+// (an enclosed ring's box lies in its encloser's), found by a grid.
 void assign_nesting(ir::Section& sec, const std::vector<std::vector<Vec2>>& rings) {
   const auto n = sec.contours.size();
   std::vector<double> area(n);
-  for (std::size_t i = 0; i < n; ++i) area[i] = signed_area(rings[i]);
-  for (std::size_t i = 0; i < n; ++i) {
+  std::vector<Box2> boxes(n);
+  for (std::size_t i = 0; i < n; ++i) area[i] = signed_area(rings[i]), boxes[i] = bounding_box(rings[i]);
+  for (auto& c : sec.contours) c.depth = 0, c.parent = -1;
+  auto within = [](const Box2& in, const Box2& out) {
+    return out.lo.x <= in.lo.x && out.lo.y <= in.lo.y && in.hi.x <= out.hi.x && in.hi.y <= out.hi.y;
+  };
+  for (auto [i, j] : overlapping_boxes(boxes, boxes)) {
+    if (i == j || area[j] <= area[i] || !within(boxes[i], boxes[j]) || !ring_inside(rings[i], rings[j])) continue;
     auto& c = sec.contours[i];
-    c.depth = 0;
-    c.parent = -1;
-    for (std::size_t j = 0; j < n; ++j) {
-      if (i == j || area[j] <= area[i] || !ring_inside(rings[i], rings[j])) continue;
-      ++c.depth;
-      if (c.parent < 0 || area[j] < area[static_cast<std::size_t>(c.parent)]) c.parent = static_cast<int>(j);
-    }
+    ++c.depth;
+    if (c.parent < 0 || area[j] < area[static_cast<std::size_t>(c.parent)]) c.parent = static_cast<int>(j);
   }
 }
 
