@@ -612,23 +612,100 @@ bool closed_fan(Fan& f, std::uint32_t d) {
   return true;
 }
 
-}  // namespace
+constexpr std::uint32_t kMixed = kNone - 1;  // a chunk's summed triangles are in several tubes
+enum : std::uint8_t { kSkip, kSummed, kTestable };  // a triangle's part in the sums; kTestable is summed too
 
-MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
-  MeshReport r;
-  const auto& pos = mesh.positions;
-  const auto& tris = mesh.triangles;
-  const std::size_t nv = pos.size(), nt = tris.size();
-  r.triangles = nt;
-  const unsigned threads = options.threads;
-  const std::size_t chunks = chunk_count(nt), vchunks = chunk_count(nv);
+// check_mesh's phases and what each hands on to the next. They run in the
+// order declared: classify the triangles, build the incidence lists, walk
+// each vertex's fan (topology), measure each triangle (geometry), number the
+// components, then orientability, genus, the sums per component and tube,
+// self-intersections, and last the list of problems.
+struct MeshCheck {
+  MeshCheck(const Mesh& m, const MeshCheckOptions& o, MeshReport& report)
+      : mesh(m), options(o), r(report), pos(m.positions), tris(m.triangles), nv(pos.size()), nt(tris.size()),
+        threads(o.threads), chunks(chunk_count(nt)), vchunks(chunk_count(nv)),
+        serial_counts(threads == 1 || chunks == 1), with_tubes(!m.tube_names.empty()), kind(nt), parent(nt),
+        tc(chunks), start(nv + 1), sets(parent.data()) {}
 
-  // Classify triangles.
-  Array<TriKind> kind(nt);
-  Array<std::uint32_t> parent(nt);  // of the triangles' sets (components)
-  std::vector<TriangleChunk> tc(chunks);
-  Array<std::uint32_t> start(nv + 1);  // of the incidence lists; first each vertex's count in start[v + 1]
-  const bool serial_counts = threads == 1 || chunks == 1;
+  // Each triangle proper, invalid (an index out of range) or repeated (an index twice); the strips' sets.
+  void classify_triangles();
+  // The proper triangles at each vertex, in triangle order.
+  void build_incidence_lists();
+  // Per vertex: counts, bounds, its fan's edges (uniting triangles across them), pinched or not.
+  void walk_fans();
+  void walk_fan(VertexChunk& ch, Fan& f, std::size_t v) const;
+  // The vertex chunks' tallies into the report.
+  void merge_vertex_chunks();
+  // Boundary edges joined into loops.
+  void count_boundary_loops();
+  // Per triangle: area, volume term, degenerate or testable; the total sums alongside.
+  void measure_triangles();
+  // Components in order of their first triangle, and each triangle's.
+  void number_components();
+  // Each component's boundary and non-manifold edges, and its vertices whose link is one piece.
+  void count_component_edges_and_vertices();
+  // Vertices whose link is several pieces: their components, and whether one is pinched there.
+  void split_pinched_vertices();
+  // Whether a consistent orientation exists, per component.
+  void check_orientability();
+  // Euler characteristic and genus, per component and in all.
+  void euler_and_genus();
+  // Area and volume per component and per tube.
+  void sum_by_component_and_tube();
+  // The layered proof, else the exact pair search.
+  void find_self_intersections();
+  void search_pairs();
+  // What fails, most fundamental first.
+  std::vector<std::string> list_problems() const;
+
+  std::uint32_t tube_of(std::size_t t) const {
+    std::size_t tube = t < mesh.triangle_origins.size() ? mesh.triangle_origins[t].tube : 0;
+    return static_cast<std::uint32_t>(std::min(tube, mesh.tube_names.size()));
+  }
+  std::uint32_t comp_of(std::uint32_t t) const { return r.components == 1 ? 0u : comp[t]; }
+
+  const Mesh& mesh;
+  const MeshCheckOptions& options;
+  MeshReport& r;
+  const std::vector<Vec3>& pos;
+  const std::vector<Triangle>& tris;
+  const std::size_t nv, nt;
+  const unsigned threads;
+  const std::size_t chunks, vchunks;
+  const bool serial_counts;
+  const bool with_tubes;
+
+  // Classification.
+  Array<TriKind> kind;
+  Array<std::uint32_t> parent;  // of the triangles' sets (components)
+  std::vector<TriangleChunk> tc;
+  Array<std::uint32_t> start;  // of the incidence lists; first each vertex's count in start[v + 1]
+  const ConcurrentSets sets;
+  Tally invalid;
+  std::size_t proper = 0, repeated = 0;
+  std::vector<std::uint8_t> repeated_used;
+  // Incidence.
+  Array<std::uint32_t> incident;
+  // Topology.
+  std::vector<VertexChunk> vcs;
+  Tally unused, nonfinite, added, boundary, nonmanifold, misoriented;
+  std::size_t fan_vertices = 0;
+  Vec3 lo, hi;
+  // Geometry.
+  Vec3 ref;
+  Array<std::uint8_t> role;
+  Array<double> tri_area, tri_det;
+  std::vector<std::size_t> chunk_degenerate, chunk_testable, chunk_summed, chunk_roots;
+  std::vector<std::uint32_t> chunk_first_degenerate, chunk_first_root, chunk_tube;
+  Sum total_area, total_det;
+  std::uint32_t first_degenerate = kNone;
+  // Components.
+  std::vector<ComponentWork> work;
+  Array<std::uint32_t> comp;  // only with two or more components; else 0 for every proper triangle
+  std::uint32_t first_fan = kNone;
+};
+
+void MeshCheck::classify_triangles() {
   if (serial_counts)
     for (std::size_t v = 0; v <= nv; ++v) start[v] = 0;
   std::atomic<std::size_t> counters{0};  // given to chunks for the parallel incidence; at most 4 nv
@@ -677,8 +754,6 @@ MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
     }
     tc[c] = std::move(ch);
   });
-  Tally invalid;
-  std::size_t proper = 0, repeated = 0;
   for (const auto& ch : tc) {
     invalid.merge(ch.invalid);
     proper += ch.proper;
@@ -686,12 +761,14 @@ MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
   }
   r.invalid_triangles = invalid.count;
   // Vertices used only by repeated-index triangles, which take no part in topology.
-  std::vector<std::uint8_t> repeated_used(repeated > 0 ? nv : 0, 0);
+  repeated_used.assign(repeated > 0 ? nv : 0, 0);
   if (repeated > 0)
     for (std::size_t t = 0; t < nt; ++t)
       if (kind[t] == TriKind::Repeated)
         for (auto v : tris[t]) repeated_used[v] = 1;
+}
 
+void MeshCheck::build_incidence_lists() {
   bool local = !serial_counts;
   for (const auto& ch : tc) local = local && (ch.counted || ch.proper == 0);
   if (!serial_counts && !local) {  // too wide a spread of vertices: count here after all
@@ -700,113 +777,119 @@ MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
       if (kind[t] == TriKind::Proper)
         for (auto v : tris[t]) ++start[v + 1];
   }
-  Array<std::uint32_t> incident(3 * proper);
+  incident = Array<std::uint32_t>(3 * proper);
   build_incidence(tris, kind, nv, tc, local, threads, start, incident);
+}
 
+void MeshCheck::walk_fans() {
   // Per vertex, in parallel: the vertex counts and bounding box, and from its
   // fan the undirected edges {v, w} with w > v (an edge's uses are the
   // triangles at v that also hold w), uniting triangles across them, and
   // whether the link (the fan's far edges) is one piece.
-  const ConcurrentSets sets(parent.data());
-  std::vector<VertexChunk> vcs(vchunks);
+  vcs.resize(vchunks);
   for_chunks(nv, threads, [&](std::size_t vc, std::size_t begin, std::size_t end) {
     VertexChunk ch;  // stored at the end, as the triangles' chunks
     Fan f;
-    for (std::size_t v = begin; v < end; ++v) {
-      const std::uint32_t s = start[v], d = start[v + 1] - s;
-      const auto u = static_cast<std::uint32_t>(v);
-      if (d == 0 && (repeated_used.empty() || !repeated_used[v])) {
-        ch.unused.add(v);
-      } else {
-        ++ch.vertices;
-        const Vec3 p = pos[v];
-        if (!finite(p)) {
-          ch.nonfinite.add(v);
-        } else {
-          ch.lo = {std::min(ch.lo.x, p.x), std::min(ch.lo.y, p.y), std::min(ch.lo.z, p.z)};
-          ch.hi = {std::max(ch.hi.x, p.x), std::max(ch.hi.y, p.y), std::max(ch.hi.z, p.z)};
-        }
-      }
-      if (v < mesh.added.size() && mesh.added[v]) ch.added.add(v);
-      if (d == 0) continue;
-      ++ch.fan_vertices;
-      f.resize(d);
-      for (std::uint32_t i = 0; i < d; ++i) {
-        const std::uint32_t t = incident[s + i];
-        const Triangle& tr = tris[t];
-        const int c = (tr[1] == u) | (tr[2] == u) << 1;  // the corner at v, without branches
-        f.tri[i] = t;
-        f.a[i] = tr[c == 2 ? 0 : c + 1];
-        f.b[i] = tr[c == 0 ? 2 : c - 1];
-      }
-      if (closed_fan(f, d)) {
-        for (std::uint32_t i = 0; i < d; ++i)
-          if (f.a[i] > u) {
-            ++ch.edges;
-            sets.unite(f.tri[i], f.tri[f.next[i]]);
-          }
-        // The link's pieces are the cycles of next.
-        std::uint32_t len = 1;
-        for (std::uint32_t j = f.next[0]; j != 0; j = f.next[j]) ++len;
-        if (len != d) ch.pinched.push_back(u);
-        continue;
-      }
-      // Otherwise group the far corners by vertex: (w << 32) | (2 i + side),
-      // side 0 for a[i] (the triangle runs v -> w), 1 for b[i] (w -> v).
-      f.keys.clear();
-      for (std::uint32_t i = 0; i < d; ++i) {
-        f.keys.push_back(std::uint64_t{f.a[i]} << 32 | (2 * i));
-        f.keys.push_back(std::uint64_t{f.b[i]} << 32 | (2 * i + 1));
-      }
-      const std::size_t n = f.keys.size();
-      if (n > 32) {
-        std::sort(f.keys.begin(), f.keys.end());
-      } else {
-        for (std::size_t i = 1; i < n; ++i)
-          for (std::size_t j = i; j > 0 && f.keys[j - 1] > f.keys[j]; --j) std::swap(f.keys[j - 1], f.keys[j]);
-      }
-      f.lid.resize(n);
-      std::uint32_t groups = 0;
-      for (std::size_t g = 0; g < n;) {
-        const auto w = static_cast<std::uint32_t>(f.keys[g] >> 32);
-        std::size_t h = g;
-        while (h < n && static_cast<std::uint32_t>(f.keys[h] >> 32) == w) f.lid[f.keys[h++] & 0xffffffffu] = groups;
-        ++groups;
-        if (w > u) {
-          ++ch.edges;
-          const std::uint64_t key = std::uint64_t{u} << 32 | w;
-          auto use = [&](std::size_t i) { return f.tri[(f.keys[i] & 0xffffffffu) >> 1]; };
-          if (h - g == 1) {
-            ch.boundary.add(key);
-            ch.boundary_edges.push_back({key, use(g)});
-          } else if (h - g == 2) {
-            if (((f.keys[g] ^ f.keys[g + 1]) & 1) == 0) ch.misoriented.add(key);
-            sets.unite(use(g), use(g + 1));
-          } else {
-            ch.nonmanifold.add(key);
-            ch.nonmanifold_edges.push_back({use(g), static_cast<std::uint32_t>(h - g)});
-            for (std::size_t i = g + 1; i < h; ++i) sets.unite(use(g), use(i));
-          }
-        }
-        g = h;
-      }
-      f.parent.resize(groups);
-      std::iota(f.parent.begin(), f.parent.end(), 0u);
-      std::uint32_t pieces = groups;
-      for (std::uint32_t i = 0; i < d; ++i) {
-        const std::uint32_t ra = f.root(f.lid[2 * i]), rb = f.root(f.lid[2 * i + 1]);
-        if (ra != rb) {
-          f.parent[ra] = rb;
-          --pieces;
-        }
-      }
-      if (pieces != 1) ch.pinched.push_back(u);
-    }
+    for (std::size_t v = begin; v < end; ++v) walk_fan(ch, f, v);
     vcs[vc] = std::move(ch);
   });
-  Tally unused, nonfinite, added, boundary, nonmanifold, misoriented;
-  std::size_t fan_vertices = 0;
-  Vec3 lo = vcs[0].lo, hi = vcs[0].hi;
+  merge_vertex_chunks();
+}
+
+// One vertex: an edge's uses are the triangles at v that also hold w.
+void MeshCheck::walk_fan(VertexChunk& ch, Fan& f, std::size_t v) const {
+  const std::uint32_t s = start[v], d = start[v + 1] - s;
+  const auto u = static_cast<std::uint32_t>(v);
+  if (d == 0 && (repeated_used.empty() || !repeated_used[v])) {
+    ch.unused.add(v);
+  } else {
+    ++ch.vertices;
+    const Vec3 p = pos[v];
+    if (!finite(p)) {
+      ch.nonfinite.add(v);
+    } else {
+      ch.lo = {std::min(ch.lo.x, p.x), std::min(ch.lo.y, p.y), std::min(ch.lo.z, p.z)};
+      ch.hi = {std::max(ch.hi.x, p.x), std::max(ch.hi.y, p.y), std::max(ch.hi.z, p.z)};
+    }
+  }
+  if (v < mesh.added.size() && mesh.added[v]) ch.added.add(v);
+  if (d == 0) return;
+  ++ch.fan_vertices;
+  f.resize(d);
+  for (std::uint32_t i = 0; i < d; ++i) {
+    const std::uint32_t t = incident[s + i];
+    const Triangle& tr = tris[t];
+    const int c = (tr[1] == u) | (tr[2] == u) << 1;  // the corner at v, without branches
+    f.tri[i] = t;
+    f.a[i] = tr[c == 2 ? 0 : c + 1];
+    f.b[i] = tr[c == 0 ? 2 : c - 1];
+  }
+  if (closed_fan(f, d)) {
+    for (std::uint32_t i = 0; i < d; ++i)
+      if (f.a[i] > u) {
+        ++ch.edges;
+        sets.unite(f.tri[i], f.tri[f.next[i]]);
+      }
+    // The link's pieces are the cycles of next.
+    std::uint32_t len = 1;
+    for (std::uint32_t j = f.next[0]; j != 0; j = f.next[j]) ++len;
+    if (len != d) ch.pinched.push_back(u);
+    return;
+  }
+  // Otherwise group the far corners by vertex: (w << 32) | (2 i + side),
+  // side 0 for a[i] (the triangle runs v -> w), 1 for b[i] (w -> v).
+  f.keys.clear();
+  for (std::uint32_t i = 0; i < d; ++i) {
+    f.keys.push_back(std::uint64_t{f.a[i]} << 32 | (2 * i));
+    f.keys.push_back(std::uint64_t{f.b[i]} << 32 | (2 * i + 1));
+  }
+  const std::size_t n = f.keys.size();
+  if (n > 32) {
+    std::sort(f.keys.begin(), f.keys.end());
+  } else {
+    for (std::size_t i = 1; i < n; ++i)
+      for (std::size_t j = i; j > 0 && f.keys[j - 1] > f.keys[j]; --j) std::swap(f.keys[j - 1], f.keys[j]);
+  }
+  f.lid.resize(n);
+  std::uint32_t groups = 0;
+  for (std::size_t g = 0; g < n;) {
+    const auto w = static_cast<std::uint32_t>(f.keys[g] >> 32);
+    std::size_t h = g;
+    while (h < n && static_cast<std::uint32_t>(f.keys[h] >> 32) == w) f.lid[f.keys[h++] & 0xffffffffu] = groups;
+    ++groups;
+    if (w > u) {
+      ++ch.edges;
+      const std::uint64_t key = std::uint64_t{u} << 32 | w;
+      auto use = [&](std::size_t i) { return f.tri[(f.keys[i] & 0xffffffffu) >> 1]; };
+      if (h - g == 1) {
+        ch.boundary.add(key);
+        ch.boundary_edges.push_back({key, use(g)});
+      } else if (h - g == 2) {
+        if (((f.keys[g] ^ f.keys[g + 1]) & 1) == 0) ch.misoriented.add(key);
+        sets.unite(use(g), use(g + 1));
+      } else {
+        ch.nonmanifold.add(key);
+        ch.nonmanifold_edges.push_back({use(g), static_cast<std::uint32_t>(h - g)});
+        for (std::size_t i = g + 1; i < h; ++i) sets.unite(use(g), use(i));
+      }
+    }
+    g = h;
+  }
+  f.parent.resize(groups);
+  std::iota(f.parent.begin(), f.parent.end(), 0u);
+  std::uint32_t pieces = groups;
+  for (std::uint32_t i = 0; i < d; ++i) {
+    const std::uint32_t ra = f.root(f.lid[2 * i]), rb = f.root(f.lid[2 * i + 1]);
+    if (ra != rb) {
+      f.parent[ra] = rb;
+      --pieces;
+    }
+  }
+  if (pieces != 1) ch.pinched.push_back(u);
+}
+
+void MeshCheck::merge_vertex_chunks() {
+  lo = vcs[0].lo, hi = vcs[0].hi;
   for (const auto& ch : vcs) {
     unused.merge(ch.unused);
     nonfinite.merge(ch.nonfinite);
@@ -827,13 +910,9 @@ MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
   r.boundary_edges = boundary.count;
   r.nonmanifold_edges = nonmanifold.count;
   r.misoriented_edges = misoriented.count;
-  const auto first_invalid = static_cast<std::uint32_t>(invalid.first);
-  const auto first_unused = static_cast<std::uint32_t>(unused.first);
-  const auto first_nonfinite = static_cast<std::uint32_t>(nonfinite.first);
-  const auto first_added = static_cast<std::uint32_t>(added.first);
-  const std::uint64_t first_boundary = boundary.first, first_nonmanifold = nonmanifold.first,
-                      first_misoriented = misoriented.first;
+}
 
+void MeshCheck::count_boundary_loops() {
   if (r.boundary_edges > 0) {
     UnionFind boundary_sets(nv);
     std::vector<std::uint8_t> on_boundary(nv, 0);
@@ -846,27 +925,21 @@ MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
     for (std::size_t v = 0; v < nv; ++v)
       if (on_boundary[v] && boundary_sets.find(static_cast<std::uint32_t>(v)) == v) ++r.boundary_loops;
   }
+}
 
+void MeshCheck::measure_triangles() {
   // Geometry per triangle, in parallel, against the centre of the bounding
   // box; with each triangle's component root. The sums come after, in
   // triangle order, as the compensated sums depend on the order.
-  Vec3 ref = lo.x <= hi.x ? 0.5 * lo + 0.5 * hi : Vec3{};
-  const bool with_tubes = !mesh.tube_names.empty();
-  auto tube_of = [&](std::size_t t) {
-    std::size_t tube = t < mesh.triangle_origins.size() ? mesh.triangle_origins[t].tube : 0;
-    return static_cast<std::uint32_t>(std::min(tube, mesh.tube_names.size()));
-  };
-  constexpr std::uint32_t kMixed = kNone - 1;  // a chunk's summed triangles are in several tubes
-  enum : std::uint8_t { kSkip, kSummed, kTestable };  // kTestable is summed too
-  Array<std::uint8_t> role(nt);
-  Array<double> tri_area(nt), tri_det(nt);
-  std::vector<std::size_t> chunk_degenerate(chunks, 0), chunk_testable(chunks, 0), chunk_summed(chunks, 0),
-      chunk_roots(chunks, 0);
-  std::vector<std::uint32_t> chunk_first_degenerate(chunks, kNone), chunk_first_root(chunks, kNone),
-      chunk_tube(chunks, kNone);
+  ref = lo.x <= hi.x ? 0.5 * lo + 0.5 * hi : Vec3{};
+  role = Array<std::uint8_t>(nt);
+  tri_area = Array<double>(nt), tri_det = Array<double>(nt);
+  chunk_degenerate.assign(chunks, 0), chunk_testable.assign(chunks, 0), chunk_summed.assign(chunks, 0);
+  chunk_roots.assign(chunks, 0);
+  chunk_first_degenerate.assign(chunks, kNone), chunk_first_root.assign(chunks, kNone);
+  chunk_tube.assign(chunks, kNone);
   // The total sums run alongside: whoever finishes a chunk adds, in order,
   // the finished chunks next in line (while its data is still in cache).
-  Sum total_area, total_det;
   std::mutex sum_mutex;
   std::size_t next_sum = 0;
   bool summing = false;
@@ -928,20 +1001,19 @@ MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
     }
     summing = false;
   });
-  std::uint32_t first_degenerate = kNone;
   for (std::size_t c = 0; c < chunks; ++c)
     if (chunk_degenerate[c] > 0) {
       if (r.degenerate_triangles == 0) first_degenerate = chunk_first_degenerate[c];
       r.degenerate_triangles += chunk_degenerate[c];
     }
+}
 
-  // Components, numbered in order of their first triangle (the root).
+void MeshCheck::number_components() {
   std::vector<std::size_t> comp_base(chunks + 1, 0);
   for (std::size_t c = 0; c < chunks; ++c) comp_base[c + 1] = comp_base[c] + chunk_roots[c];
   r.components = comp_base[chunks];
   r.component_stats.resize(r.components);
-  std::vector<ComponentWork> work(r.components);
-  Array<std::uint32_t> comp;  // only with two or more components; else 0 for every proper triangle
+  work.resize(r.components);
   if (r.components == 1) {
     for (std::size_t c = 0; c < chunks; ++c)
       if (chunk_roots[c] > 0) r.component_stats[0].first_triangle = chunk_first_root[c];
@@ -972,8 +1044,9 @@ MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
     for (const auto& run : runs)
       for (auto [c, k] : run) r.component_stats[c].triangles += k;
   }
-  auto comp_of = [&](std::uint32_t t) { return r.components == 1 ? 0u : comp[t]; };
+}
 
+void MeshCheck::count_component_edges_and_vertices() {
   for (const auto& ch : vcs) {
     for (auto [key, t] : ch.boundary_edges) ++work[comp_of(t)].boundary_edges;
     for (auto [t, uses] : ch.nonmanifold_edges) {
@@ -1007,64 +1080,65 @@ MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
     for (const auto& run : runs)
       for (auto [c, k] : run) work[c].vertices += k;
   }
+}
 
+void MeshCheck::split_pinched_vertices() {
   // Pinched vertices: the link's pieces around v, as fans.
-  std::uint32_t first_fan = kNone;
-  {
-    struct Link {
-      std::vector<std::uint32_t> link, parent;
-      std::uint32_t local(std::uint32_t w) const {
-        return static_cast<std::uint32_t>(std::lower_bound(link.begin(), link.end(), w) - link.begin());
+  struct Link {
+    std::vector<std::uint32_t> link, parent;
+    std::uint32_t local(std::uint32_t w) const {
+      return static_cast<std::uint32_t>(std::lower_bound(link.begin(), link.end(), w) - link.begin());
+    }
+    std::uint32_t root(std::uint32_t x) {
+      while (parent[x] != x) x = parent[x] = parent[parent[x]];
+      return x;
+    }
+  };
+  auto far_corners = [&](std::uint32_t t, std::size_t v) {
+    const Triangle& tr = tris[t];
+    int c = tr[0] == v ? 0 : tr[1] == v ? 1 : 2;
+    return std::pair{tr[(c + 1) % 3], tr[(c + 2) % 3]};
+  };
+  Link l;
+  std::vector<std::uint32_t> comps;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> fans;  // (component, fan root)
+  for (const auto& ch : vcs)
+    for (std::uint32_t v : ch.pinched) {
+      if (r.nonmanifold_vertices++ == 0) first_fan = v;
+      if (r.components > 1) {
+        comps.clear();
+        for (std::uint32_t i = start[v]; i < start[v + 1]; ++i) comps.push_back(comp[incident[i]]);
+        std::sort(comps.begin(), comps.end());
+        comps.erase(std::unique(comps.begin(), comps.end()), comps.end());
+        for (auto c : comps) ++work[c].vertices;
       }
-      std::uint32_t root(std::uint32_t x) {
-        while (parent[x] != x) x = parent[x] = parent[parent[x]];
-        return x;
+      l.link.clear();
+      for (std::uint32_t i = start[v]; i < start[v + 1]; ++i) {
+        auto [a, b] = far_corners(incident[i], v);
+        l.link.push_back(a);
+        l.link.push_back(b);
       }
-    };
-    auto far_corners = [&](std::uint32_t t, std::size_t v) {
-      const Triangle& tr = tris[t];
-      int c = tr[0] == v ? 0 : tr[1] == v ? 1 : 2;
-      return std::pair{tr[(c + 1) % 3], tr[(c + 2) % 3]};
-    };
-    Link l;
-    std::vector<std::uint32_t> comps;
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> fans;  // (component, fan root)
-    for (const auto& ch : vcs)
-      for (std::uint32_t v : ch.pinched) {
-        if (r.nonmanifold_vertices++ == 0) first_fan = v;
-        if (r.components > 1) {
-          comps.clear();
-          for (std::uint32_t i = start[v]; i < start[v + 1]; ++i) comps.push_back(comp[incident[i]]);
-          std::sort(comps.begin(), comps.end());
-          comps.erase(std::unique(comps.begin(), comps.end()), comps.end());
-          for (auto c : comps) ++work[c].vertices;
-        }
-        l.link.clear();
-        for (std::uint32_t i = start[v]; i < start[v + 1]; ++i) {
-          auto [a, b] = far_corners(incident[i], v);
-          l.link.push_back(a);
-          l.link.push_back(b);
-        }
-        std::sort(l.link.begin(), l.link.end());
-        l.link.erase(std::unique(l.link.begin(), l.link.end()), l.link.end());
-        l.parent.resize(l.link.size());
-        std::iota(l.parent.begin(), l.parent.end(), 0u);
-        for (std::uint32_t i = start[v]; i < start[v + 1]; ++i) {
-          auto [a, b] = far_corners(incident[i], v);
-          std::uint32_t ra = l.root(l.local(a)), rb = l.root(l.local(b));
-          if (ra != rb) l.parent[ra] = rb;
-        }
-        // Fans of one component meeting here pinch it; fans of different ones only touch.
-        fans.clear();
-        for (std::uint32_t i = start[v]; i < start[v + 1]; ++i)
-          fans.push_back({comp_of(incident[i]), l.root(l.local(far_corners(incident[i], v).first))});
-        std::sort(fans.begin(), fans.end());
-        fans.erase(std::unique(fans.begin(), fans.end()), fans.end());
-        for (std::size_t i = 1; i < fans.size(); ++i)
-          if (fans[i].first == fans[i - 1].first) work[fans[i].first].nonmanifold = true;
+      std::sort(l.link.begin(), l.link.end());
+      l.link.erase(std::unique(l.link.begin(), l.link.end()), l.link.end());
+      l.parent.resize(l.link.size());
+      std::iota(l.parent.begin(), l.parent.end(), 0u);
+      for (std::uint32_t i = start[v]; i < start[v + 1]; ++i) {
+        auto [a, b] = far_corners(incident[i], v);
+        std::uint32_t ra = l.root(l.local(a)), rb = l.root(l.local(b));
+        if (ra != rb) l.parent[ra] = rb;
       }
-  }
+      // Fans of one component meeting here pinch it; fans of different ones only touch.
+      fans.clear();
+      for (std::uint32_t i = start[v]; i < start[v + 1]; ++i)
+        fans.push_back({comp_of(incident[i]), l.root(l.local(far_corners(incident[i], v).first))});
+      std::sort(fans.begin(), fans.end());
+      fans.erase(std::unique(fans.begin(), fans.end()), fans.end());
+      for (std::size_t i = 1; i < fans.size(); ++i)
+        if (fans[i].first == fans[i - 1].first) work[fans[i].first].nonmanifold = true;
+    }
+}
 
+void MeshCheck::check_orientability() {
   // Orientability: propagate a flip bit across manifold edges. With no
   // misoriented edge, flipping nothing is consistent: no search.
   if (r.misoriented_edges > 0) {
@@ -1108,7 +1182,9 @@ MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
       }
     }
   }
+}
 
+void MeshCheck::euler_and_genus() {
   // Euler characteristic and genus. A component's edges from its uses: 3 per
   // triangle, one per boundary edge, two per other manifold edge.
   r.euler = static_cast<long>(r.vertices) - static_cast<long>(r.edges) + static_cast<long>(proper);
@@ -1126,7 +1202,9 @@ MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
     else genus_sum += cs.genus;
   }
   r.genus = all_genus ? genus_sum : -1;
+}
 
+void MeshCheck::sum_by_component_and_tube() {
   // The other sums, each family in triangle order. With one component its
   // sums are the totals; with every summed triangle in one tube, so are that tube's.
   std::vector<Sum> tube_area, tube_det;
@@ -1181,6 +1259,9 @@ MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
     }
     if (r.tubes.back().triangles == 0) r.tubes.pop_back();
   }
+}
+
+void MeshCheck::find_self_intersections() {
   // Self-intersections. A clean layered mesh (what contour stacks make) is
   // usually settled by the linear proof; anything it cannot prove goes to
   // the exact pair search.
@@ -1192,64 +1273,76 @@ MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
     r.self_intersections_checked = true;
     r.self_intersections_proven_layered = true;
   } else if (options.check_self_intersections) {
-    r.self_intersections_checked = true;
-    std::vector<std::size_t> chunk_offset(chunks + 1, 0);
-    for (std::size_t c = 0; c < chunks; ++c) chunk_offset[c + 1] = chunk_offset[c] + chunk_testable[c];
-    Array<Box> boxes(chunk_offset[chunks]);
-    Array<std::uint32_t> items(chunk_offset[chunks]);
-    for_chunks(nt, options.threads, [&](std::size_t c, std::size_t begin, std::size_t end) {
-      std::size_t i = chunk_offset[c];
-      for (std::size_t t = begin; t < end; ++t) {
-        if (role[t] != kTestable) continue;
-        boxes[i] = box_of({pos[tris[t][0]], pos[tris[t][1]], pos[tris[t][2]]});
-        items[i++] = static_cast<std::uint32_t>(t);
-      }
-    });
-    Bvh bvh(boxes, items, options.threads);
-    boxes = {};
-    // The triangles in the tree's order, with their planes: a pair's data is
-    // two nearby slots, not indices into the mesh.
-    const auto& ids = bvh.ids();
-    Array<detail::PreparedTriangle> prepared(ids.size());
-    for_chunks(ids.size(), options.threads, [&](std::size_t, std::size_t begin, std::size_t end) {
-      for (std::size_t s = begin; s < end; ++s) {
-        const Triangle& tr = tris[ids[s]];
-        prepared[s] = detail::prepare({pos[tr[0]], pos[tr[1]], pos[tr[2]]}, tr);
-      }
-    });
-    // Each search keeps its smallest pairs; together they hold the smallest overall.
-    struct Search {
-      const Array<detail::PreparedTriangle>* prepared;
-      const Array<std::uint32_t>* ids;
-      std::size_t found = 0;
-      std::vector<std::array<std::uint32_t, 2>> kept;
-      void operator()(std::uint32_t si, std::uint32_t sj) {
-        std::uint32_t i = (*ids)[si], j = (*ids)[sj];
-        if (i > j) {
-          std::swap(i, j);
-          std::swap(si, sj);
-        }
-        if (!detail::triangles_intersect_improperly((*prepared)[si], (*prepared)[sj])) return;
-        ++found;
-        kept.push_back({i, j});
-        if (kept.size() >= 64 * kMaxPairsKept) {
-          std::sort(kept.begin(), kept.end());
-          kept.resize(kMaxPairsKept);
-        }
-      }
-    };
-    std::vector<Search> searches(bvh.plan_searches(), Search{&prepared, &ids, 0, {}});
-    bvh.for_each_overlapping_pair(searches, options.threads);
-    auto& kept = r.intersecting_pairs;
-    for (auto& s : searches) {
-      r.self_intersections += s.found;
-      kept.insert(kept.end(), s.kept.begin(), s.kept.end());
-    }
-    std::sort(kept.begin(), kept.end());
-    if (kept.size() > kMaxPairsKept) kept.resize(kMaxPairsKept);
+    search_pairs();
   }
+}
 
-  // Problems, most fundamental first.
+// A bounding-volume hierarchy over the testable triangles, exact tests of its overlapping pairs.
+void MeshCheck::search_pairs() {
+  r.self_intersections_checked = true;
+  std::vector<std::size_t> chunk_offset(chunks + 1, 0);
+  for (std::size_t c = 0; c < chunks; ++c) chunk_offset[c + 1] = chunk_offset[c] + chunk_testable[c];
+  Array<Box> boxes(chunk_offset[chunks]);
+  Array<std::uint32_t> items(chunk_offset[chunks]);
+  for_chunks(nt, options.threads, [&](std::size_t c, std::size_t begin, std::size_t end) {
+    std::size_t i = chunk_offset[c];
+    for (std::size_t t = begin; t < end; ++t) {
+      if (role[t] != kTestable) continue;
+      boxes[i] = box_of({pos[tris[t][0]], pos[tris[t][1]], pos[tris[t][2]]});
+      items[i++] = static_cast<std::uint32_t>(t);
+    }
+  });
+  Bvh bvh(boxes, items, options.threads);
+  boxes = {};
+  // The triangles in the tree's order, with their planes: a pair's data is
+  // two nearby slots, not indices into the mesh.
+  const auto& ids = bvh.ids();
+  Array<detail::PreparedTriangle> prepared(ids.size());
+  for_chunks(ids.size(), options.threads, [&](std::size_t, std::size_t begin, std::size_t end) {
+    for (std::size_t s = begin; s < end; ++s) {
+      const Triangle& tr = tris[ids[s]];
+      prepared[s] = detail::prepare({pos[tr[0]], pos[tr[1]], pos[tr[2]]}, tr);
+    }
+  });
+  // Each search keeps its smallest pairs; together they hold the smallest overall.
+  struct Search {
+    const Array<detail::PreparedTriangle>* prepared;
+    const Array<std::uint32_t>* ids;
+    std::size_t found = 0;
+    std::vector<std::array<std::uint32_t, 2>> kept;
+    void operator()(std::uint32_t si, std::uint32_t sj) {
+      std::uint32_t i = (*ids)[si], j = (*ids)[sj];
+      if (i > j) {
+        std::swap(i, j);
+        std::swap(si, sj);
+      }
+      if (!detail::triangles_intersect_improperly((*prepared)[si], (*prepared)[sj])) return;
+      ++found;
+      kept.push_back({i, j});
+      if (kept.size() >= 64 * kMaxPairsKept) {
+        std::sort(kept.begin(), kept.end());
+        kept.resize(kMaxPairsKept);
+      }
+    }
+  };
+  std::vector<Search> searches(bvh.plan_searches(), Search{&prepared, &ids, 0, {}});
+  bvh.for_each_overlapping_pair(searches, options.threads);
+  auto& kept = r.intersecting_pairs;
+  for (auto& s : searches) {
+    r.self_intersections += s.found;
+    kept.insert(kept.end(), s.kept.begin(), s.kept.end());
+  }
+  std::sort(kept.begin(), kept.end());
+  if (kept.size() > kMaxPairsKept) kept.resize(kMaxPairsKept);
+}
+
+std::vector<std::string> MeshCheck::list_problems() const {
+  const auto first_invalid = static_cast<std::uint32_t>(invalid.first);
+  const auto first_unused = static_cast<std::uint32_t>(unused.first);
+  const auto first_nonfinite = static_cast<std::uint32_t>(nonfinite.first);
+  const auto first_added = static_cast<std::uint32_t>(added.first);
+  const std::uint64_t first_boundary = boundary.first, first_nonmanifold = nonmanifold.first,
+                      first_misoriented = misoriented.first;
   auto edge_name = [](std::uint64_t key) {
     return fmt::format("vertices {} and {}", key >> 32, key & 0xffffffffu);
   };
@@ -1297,7 +1390,28 @@ MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
   if (r.added_vertices > 0 && !options.allow_added_vertices)
     problems.push_back(fmt::format("{} not from the data (first: vertex {})",
                                    plural(r.added_vertices, "added vertex", "added vertices"), first_added));
-  r.problems = std::move(problems);
+  return problems;
+}
+
+}  // namespace
+
+MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
+  MeshReport r;
+  r.triangles = mesh.triangles.size();
+  MeshCheck c(mesh, options, r);
+  c.classify_triangles();
+  c.build_incidence_lists();
+  c.walk_fans();
+  c.count_boundary_loops();
+  c.measure_triangles();
+  c.number_components();
+  c.count_component_edges_and_vertices();
+  c.split_pinched_vertices();
+  c.check_orientability();
+  c.euler_and_genus();
+  c.sum_by_component_and_tube();
+  c.find_self_intersections();
+  r.problems = c.list_problems();
   return r;
 }
 
