@@ -10,6 +10,7 @@
 // remaining arcs cannot rule out, and bound all other starts at once by the
 // same non-crossing argument.
 #include "runtime/tiling/tiling.hpp"
+#include "runtime/tiling/kernels.hpp"
 
 #include <algorithm>
 #include <array>
@@ -19,23 +20,6 @@
 #include <cstring>
 #include <limits>
 #include <vector>
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
-#if defined(__GNUC__) && defined(__x86_64__)
-// GCC 12's AVX-512 intrinsics warn on their own deliberately undefined
-// pass-through values (GCC bug 105593).
-#if !defined(__clang__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
-#include <immintrin.h>
-#if !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
-#define SDL_TILING_AVX2 1
-#endif
 
 namespace sdl {
 namespace {
@@ -87,470 +71,9 @@ Frame make_frame(std::span<const Vec3> P, std::span<const Vec3> Q, bool normaliz
   f.reference = (1.0 / static_cast<double>(f.p.size() + f.q.size())) * c;
   return f;
 }
-
-// Every kernel below exists per instruction set: the arithmetic is the same
-// operations in the same order on every path and this file is compiled with
-// -ffp-contract=off (AVX-512 implies FMA), so all paths give bitwise the same
-// results.
-#if SDL_TILING_AVX2
-#define SDL_AVX2 __attribute__((target("avx2")))
-#if defined(__clang__)  // clang's target attribute knows no prefer-vector-width
-#define SDL_AVX512 __attribute__((target("avx2,avx512f,avx512dq,avx512vl")))
-#else
-#define SDL_AVX512 __attribute__((target("avx2,avx512f,avx512dq,avx512vl,prefer-vector-width=512")))
-#endif
-#endif
-
-// Square roots in place. SSE2 by hand: std::sqrt does not vectorise while it
-// may set errno.
-void sqrt_in_place(double* v, int n) {
-  int i = 0;
-#if defined(__SSE2__)
-  for (; i + 2 <= n; i += 2) _mm_storeu_pd(v + i, _mm_sqrt_pd(_mm_loadu_pd(v + i)));
-#endif
-  for (; i < n; ++i) v[i] = std::sqrt(v[i]);
-}
-
-// Area costs of one row (see Grid::prepare_area): c[t] for the column arcs at
-// Y = y and, with rc, rc[a] for the row arcs (f, g). Twice-area squared,
-// quartered, then the square root.
-// Columns t0 .. t0 + n - 1 of arrays of `stride` doubles, written to c[0..n).
-[[gnu::always_inline]] inline void area_col_body(const double* b, int M, int t0, int n, Vec3 y, double* c) {
-  const double *ex = b + t0, *ey = b + M + t0, *ez = b + 2 * M + t0;
-  const double *cx = b + 3 * M + t0, *cy = b + 4 * M + t0, *cz = b + 5 * M + t0;
-  for (int t = 0; t < n; ++t) {
-    const double vx = ey[t] * y.z - ez[t] * y.y - cx[t];
-    const double vy = ez[t] * y.x - ex[t] * y.z - cy[t];
-    const double vz = ex[t] * y.y - ey[t] * y.x - cz[t];
-    c[t] = 0.25 * (vx * vx + vy * vy + vz * vz);
-  }
-}
-
-[[gnu::always_inline]] inline void area_row_body(const double* b, int M, int t0, int n, Vec3 f, Vec3 g, double* rc) {
-  const double *px = b + 6 * M + t0, *py = b + 7 * M + t0, *pz = b + 8 * M + t0;
-  for (int a = 0; a < n; ++a) {
-    const double vx = g.x - (py[a] * f.z - pz[a] * f.y);
-    const double vy = g.y - (pz[a] * f.x - px[a] * f.z);
-    const double vz = g.z - (px[a] * f.y - py[a] * f.x);
-    rc[a] = 0.25 * (vx * vx + vy * vy + vz * vz);
-  }
-}
-
-void area_baseline(const double* b, int M, int t0, int n, Vec3 y, Vec3 f, Vec3 g, double* c, double* rc) {
-  area_col_body(b, M, t0, n, y, c);
-  sqrt_in_place(c, n);
-  if (!rc) return;
-  area_row_body(b, M, t0, n, f, g, rc);
-  sqrt_in_place(rc, n);
-}
-
-// Span length: distances from X_a to y.
-[[gnu::always_inline]] inline void span_body(const double* b, int M, Vec3 y, double* d) {
-  const double *px = b, *py = b + M, *pz = b + 2 * M;
-  for (int a = 0; a < M; ++a) {
-    const double dx = px[a] - y.x, dy = py[a] - y.y, dz = pz[a] - y.z;
-    d[a] = dx * dx + dy * dy + dz * dz;
-  }
-}
-
-void span_baseline(const double* b, int M, Vec3 y, double* d) {
-  span_body(b, M, y, d);
-  sqrt_in_place(d, M);
-}
-
-double max_abs_baseline(const double* v, int n) {
-  double m = 0;
-  for (int i = 0; i < n; ++i) m = std::max(m, std::abs(v[i]));
-  return m;
-}
-
-#if SDL_TILING_AVX2
-SDL_AVX2 void sqrt_in_place_avx2(double* v, int n) {
-  int i = 0;
-  for (; i + 4 <= n; i += 4) _mm256_storeu_pd(v + i, _mm256_sqrt_pd(_mm256_loadu_pd(v + i)));
-  for (; i < n; ++i) v[i] = _mm_cvtsd_f64(_mm_sqrt_sd(_mm_setzero_pd(), _mm_set_sd(v[i])));
-}
-SDL_AVX2 void area_avx2(const double* b, int M, int t0, int n, Vec3 y, Vec3 f, Vec3 g, double* c, double* rc) {
-  area_col_body(b, M, t0, n, y, c);
-  sqrt_in_place_avx2(c, n);
-  if (!rc) return;
-  area_row_body(b, M, t0, n, f, g, rc);
-  sqrt_in_place_avx2(rc, n);
-}
-SDL_AVX2 void span_avx2(const double* b, int M, Vec3 y, double* d) {
-  span_body(b, M, y, d);
-  sqrt_in_place_avx2(d, M);
-}
-// max(|v|, m) keeps m when v is NaN, as std::max(m, |v|) does; the maximum
-// of the lanes is then exact in any order.
-SDL_AVX2 double max_abs_avx2(const double* v, int n) {
-  const __m256d sign = _mm256_set1_pd(-0.0);
-  __m256d m = _mm256_setzero_pd();
-  int i = 0;
-  for (; i + 4 <= n; i += 4) m = _mm256_max_pd(_mm256_andnot_pd(sign, _mm256_loadu_pd(v + i)), m);
-  double l[4];
-  _mm256_storeu_pd(l, m);
-  double r = std::max(std::max(l[0], l[1]), std::max(l[2], l[3]));
-  for (; i < n; ++i) r = std::max(r, std::abs(v[i]));
-  return r;
-}
-
-// Lanes 0..n-1 of 8 (n < 8 only in a row's last block).
-SDL_AVX512 inline __mmask8 lanes(int n) { return n >= 8 ? __mmask8(0xFF) : __mmask8((1u << n) - 1); }
-
-SDL_AVX512 inline __m512d quarter_sqrt(__m512d vx, __m512d vy, __m512d vz) {
-  const __m512d s = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(vx, vx), _mm512_mul_pd(vy, vy)), _mm512_mul_pd(vz, vz));
-  return _mm512_sqrt_pd(_mm512_mul_pd(_mm512_set1_pd(0.25), s));
-}
-
-SDL_AVX512 void area_avx512(const double* b, int M, int t0, int n, Vec3 y, Vec3 f, Vec3 g, double* c, double* rc) {
-  const double *ex = b + t0, *ey = b + M + t0, *ez = b + 2 * M + t0;
-  const double *cx = b + 3 * M + t0, *cy = b + 4 * M + t0, *cz = b + 5 * M + t0;
-  const double *px = b + 6 * M + t0, *py = b + 7 * M + t0, *pz = b + 8 * M + t0;
-  const __m512d yx = _mm512_set1_pd(y.x), yy = _mm512_set1_pd(y.y), yz = _mm512_set1_pd(y.z);
-  const __m512d fx = _mm512_set1_pd(f.x), fy = _mm512_set1_pd(f.y), fz = _mm512_set1_pd(f.z);
-  const __m512d gx = _mm512_set1_pd(g.x), gy = _mm512_set1_pd(g.y), gz = _mm512_set1_pd(g.z);
-  for (int t = 0; t < n; t += 8) {
-    const __mmask8 k = lanes(n - t);
-    const __m512d exv = _mm512_maskz_loadu_pd(k, ex + t), eyv = _mm512_maskz_loadu_pd(k, ey + t);
-    const __m512d ezv = _mm512_maskz_loadu_pd(k, ez + t);
-    const __m512d vx = _mm512_sub_pd(_mm512_sub_pd(_mm512_mul_pd(eyv, yz), _mm512_mul_pd(ezv, yy)),
-                                     _mm512_maskz_loadu_pd(k, cx + t));
-    const __m512d vy = _mm512_sub_pd(_mm512_sub_pd(_mm512_mul_pd(ezv, yx), _mm512_mul_pd(exv, yz)),
-                                     _mm512_maskz_loadu_pd(k, cy + t));
-    const __m512d vz = _mm512_sub_pd(_mm512_sub_pd(_mm512_mul_pd(exv, yy), _mm512_mul_pd(eyv, yx)),
-                                     _mm512_maskz_loadu_pd(k, cz + t));
-    _mm512_mask_storeu_pd(c + t, k, quarter_sqrt(vx, vy, vz));
-    if (rc) {
-      const __m512d pxv = _mm512_maskz_loadu_pd(k, px + t), pyv = _mm512_maskz_loadu_pd(k, py + t);
-      const __m512d pzv = _mm512_maskz_loadu_pd(k, pz + t);
-      const __m512d wx = _mm512_sub_pd(gx, _mm512_sub_pd(_mm512_mul_pd(pyv, fz), _mm512_mul_pd(pzv, fy)));
-      const __m512d wy = _mm512_sub_pd(gy, _mm512_sub_pd(_mm512_mul_pd(pzv, fx), _mm512_mul_pd(pxv, fz)));
-      const __m512d wz = _mm512_sub_pd(gz, _mm512_sub_pd(_mm512_mul_pd(pxv, fy), _mm512_mul_pd(pyv, fx)));
-      _mm512_mask_storeu_pd(rc + t, k, quarter_sqrt(wx, wy, wz));
-    }
-  }
-}
-
-SDL_AVX512 void span_avx512(const double* b, int M, Vec3 y, double* d) {
-  const double *px = b, *py = b + M, *pz = b + 2 * M;
-  const __m512d yx = _mm512_set1_pd(y.x), yy = _mm512_set1_pd(y.y), yz = _mm512_set1_pd(y.z);
-  for (int a = 0; a < M; a += 8) {
-    const __mmask8 k = lanes(M - a);
-    const __m512d dx = _mm512_sub_pd(_mm512_maskz_loadu_pd(k, px + a), yx);
-    const __m512d dy = _mm512_sub_pd(_mm512_maskz_loadu_pd(k, py + a), yy);
-    const __m512d dz = _mm512_sub_pd(_mm512_maskz_loadu_pd(k, pz + a), yz);
-    const __m512d s = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
-    _mm512_mask_storeu_pd(d + a, k, _mm512_sqrt_pd(s));
-  }
-}
-
-SDL_AVX512 double max_abs_avx512(const double* v, int n) {
-  __m512d m = _mm512_setzero_pd();
-  for (int i = 0; i < n; i += 8) m = _mm512_max_pd(_mm512_abs_pd(_mm512_maskz_loadu_pd(lanes(n - i), v + i)), m);
-  return _mm512_reduce_max_pd(m);
-}
-#endif
-
-// S[0] = 0, S[i + 1] = c[0] + ... + c[i]: four interleaved running sums, so
-// the adds do not wait on each other.
-void prefix_sum(const double* c, double* S, int n) {
-  S[0] = 0;
-  const int q = n / 4;
-  if (q < 8) {
-    for (int i = 0; i < n; ++i) S[i + 1] = S[i] + c[i];
-    return;
-  }
-  double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
-  for (int i = 0; i < q; ++i) {
-    s0 += c[i];
-    S[i + 1] = s0;
-    s1 += c[q + i];
-    S[q + i + 1] = s1;
-    s2 += c[2 * q + i];
-    S[2 * q + i + 1] = s2;
-    s3 += c[3 * q + i];
-    S[3 * q + i + 1] = s3;
-  }
-  for (int i = 4 * q; i < n; ++i) {
-    s3 += c[i];
-    S[i + 1] = s3;
-  }
-  for (int part = 1; part < 4; ++part) {
-    const double base = S[part * q];
-    const int e = part == 3 ? n : (part + 1) * q;
-    for (int i = part * q + 1; i <= e; ++i) S[i] += base;
-  }
-}
-
-// One row of the DP over n cells: w = D + rc - s (the cell reached from
-// below, minus the running sum), y = prefix minimum of w (from y on entry),
-// D = y + s, bp = 1 where the minimum came from the left (y < w). Returns y.
-// A prefix-minimum scan: the SIMD versions take the minimum inside a register
-// in log steps and carry it between registers, so the critical path is one
-// min per register, not per cell. Minima are exact, so the grouping does not
-// change the results.
-double row_scan_scalar(double* D, const double* rc, const double* s, std::uint8_t* bp, int n, double y) {
-  for (int a = 0; a < n; ++a) {
-    const double w = D[a] + rc[a] - s[a];
-    const bool left = y < w;
-    y = left ? y : w;
-    D[a] = y + s[a];
-    bp[a] = left;
-  }
-  return y;
-}
-
-#if defined(__SSE2__)
-double row_scan_sse2(double* D, const double* rc, const double* s, std::uint8_t* bp, int n, double y) {
-  const __m128d inf = _mm_set1_pd(kInf);
-  __m128d carry = _mm_set1_pd(y);
-  int a = 0;
-  for (; a + 2 <= n; a += 2) {
-    const __m128d sv = _mm_loadu_pd(s + a);
-    const __m128d w = _mm_sub_pd(_mm_add_pd(_mm_loadu_pd(D + a), _mm_loadu_pd(rc + a)), sv);
-    const __m128d p = _mm_min_pd(w, _mm_unpacklo_pd(inf, w));  // [w0, min(w0, w1)]
-    const __m128d P = _mm_min_pd(p, carry);
-    carry = _mm_min_pd(carry, _mm_unpackhi_pd(p, p));
-    const int m = _mm_movemask_pd(_mm_cmplt_pd(P, w));
-    bp[a] = static_cast<std::uint8_t>(m & 1);
-    bp[a + 1] = static_cast<std::uint8_t>(m >> 1);
-    _mm_storeu_pd(D + a, _mm_add_pd(P, sv));
-  }
-  return row_scan_scalar(D + a, rc + a, s + a, bp + a, n - a, _mm_cvtsd_f64(carry));
-}
-#endif
-
-#if SDL_TILING_AVX2
-// Byte i of kSpread[m] is bit i of m.
-constexpr std::uint32_t spread(unsigned m) {
-  return (m & 1u) | (m & 2u) << 7 | (m & 4u) << 14 | (m & 8u) << 21;
-}
-constexpr std::uint32_t kSpread[16] = {spread(0),  spread(1),  spread(2),  spread(3), spread(4),  spread(5),
-                                       spread(6),  spread(7),  spread(8),  spread(9), spread(10), spread(11),
-                                       spread(12), spread(13), spread(14), spread(15)};
-
-SDL_AVX2 double row_scan_avx2(double* D, const double* rc, const double* s, std::uint8_t* bp, int n, double y) {
-  const __m256d inf = _mm256_set1_pd(kInf);
-  __m256d carry = _mm256_set1_pd(y);
-  int a = 0;
-  for (; a + 4 <= n; a += 4) {
-    const __m256d sv = _mm256_loadu_pd(s + a);
-    const __m256d w = _mm256_sub_pd(_mm256_add_pd(_mm256_loadu_pd(D + a), _mm256_loadu_pd(rc + a)), sv);
-    // [w0, w1, w2, w3] -> [w0, min w0..1, min w0..2, min w0..3]
-    __m256d p = _mm256_min_pd(w, _mm256_blend_pd(_mm256_permute4x64_pd(w, 0x90), inf, 0x1));
-    p = _mm256_min_pd(p, _mm256_blend_pd(_mm256_permute4x64_pd(p, 0x40), inf, 0x3));
-    const __m256d P = _mm256_min_pd(p, carry);
-    carry = _mm256_min_pd(carry, _mm256_permute4x64_pd(p, 0xFF));
-    const std::uint32_t bits = kSpread[_mm256_movemask_pd(_mm256_cmp_pd(P, w, _CMP_LT_OQ))];
-    std::memcpy(bp + a, &bits, 4);
-    _mm256_storeu_pd(D + a, _mm256_add_pd(P, sv));
-  }
-  return row_scan_scalar(D + a, rc + a, s + a, bp + a, n - a, _mm_cvtsd_f64(_mm256_castpd256_pd128(carry)));
-}
-
-// Byte i of kSpread8[m] is bit i of m.
-constexpr std::uint64_t spread8(unsigned m) { return spread(m & 15) | std::uint64_t{spread(m >> 4)} << 32; }
-constexpr auto kSpread8 = [] {
-  std::array<std::uint64_t, 256> t{};
-  for (unsigned m = 0; m < 256; ++m) t[m] = spread8(m);
-  return t;
-}();
-
-// Eight cells a register; the last, partial register masked.
-SDL_AVX512 inline __m512d prefix_min8(__m512d w) {
-  const __m512d inf = _mm512_set1_pd(kInf);
-  const __m512i up1 = _mm512_set_epi64(6, 5, 4, 3, 2, 1, 0, 0), up2 = _mm512_set_epi64(5, 4, 3, 2, 1, 0, 0, 0);
-  const __m512i up4 = _mm512_set_epi64(3, 2, 1, 0, 0, 0, 0, 0);
-  __m512d p = _mm512_min_pd(w, _mm512_mask_permutexvar_pd(inf, 0xFE, up1, w));
-  p = _mm512_min_pd(p, _mm512_mask_permutexvar_pd(inf, 0xFC, up2, p));
-  return _mm512_min_pd(p, _mm512_mask_permutexvar_pd(inf, 0xF0, up4, p));
-}
-
-SDL_AVX512 double row_scan_avx512(double* D, const double* rc, const double* s, std::uint8_t* bp, int n, double y) {
-  __m512d carry = _mm512_set1_pd(y);
-  const __m512i last = _mm512_set1_epi64(7);
-  int a = 0;
-  for (; a + 8 <= n; a += 8) {
-    const __m512d sv = _mm512_loadu_pd(s + a);
-    const __m512d w = _mm512_sub_pd(_mm512_add_pd(_mm512_loadu_pd(D + a), _mm512_loadu_pd(rc + a)), sv);
-    const __m512d p = prefix_min8(w);
-    const __m512d P = _mm512_min_pd(p, carry);
-    carry = _mm512_min_pd(carry, _mm512_permutexvar_pd(last, p));
-    const std::uint64_t bits = kSpread8[_mm512_cmp_pd_mask(P, w, _CMP_LT_OQ)];
-    std::memcpy(bp + a, &bits, 8);
-    _mm512_storeu_pd(D + a, _mm512_add_pd(P, sv));
-  }
-  if (a == n) return _mm512_cvtsd_f64(carry);
-  const __mmask8 k = lanes(n - a);
-  const __m512d sv = _mm512_maskz_loadu_pd(k, s + a);
-  const __m512d w = _mm512_sub_pd(_mm512_add_pd(_mm512_maskz_loadu_pd(k, D + a), _mm512_maskz_loadu_pd(k, rc + a)), sv);
-  const __m512d P = _mm512_min_pd(prefix_min8(w), carry);
-  const std::uint64_t bits = kSpread8[_mm512_cmp_pd_mask(P, w, _CMP_LT_OQ)];
-  std::memcpy(bp + a, &bits, static_cast<std::size_t>(n - a));
-  _mm512_mask_storeu_pd(D + a, k, _mm512_add_pd(P, sv));
-  return _mm512_cvtsd_f64(_mm512_permutexvar_pd(_mm512_set1_epi64(n - a - 1), P));
-}
-#endif
-
-// The closest pair of points: index i * n + j of the first pair with the
-// least squared distance, by i then j. SIMD lanes each keep the first
-// minimum of their own pairs (the lowest index), so the least (distance,
-// index) over the lanes is the scalar loop's answer.
-std::size_t closest_baseline(const Vec3* p, std::size_t m, const double* q, std::size_t n) {
-  const double *qx = q, *qy = q + n, *qz = q + 2 * n;
-  std::size_t best = 0;
-  double bd = kInf;
-  for (std::size_t i = 0; i < m; ++i)
-    for (std::size_t j = 0; j < n; ++j) {
-      const double dx = p[i].x - qx[j], dy = p[i].y - qy[j], dz = p[i].z - qz[j];
-      const double d2 = dx * dx + dy * dy + dz * dz;
-      if (d2 < bd) bd = d2, best = i * n + j;
-    }
-  return best;
-}
-
-#if SDL_TILING_AVX2
-SDL_AVX2 std::size_t closest_avx2(const Vec3* p, std::size_t m, const double* q, std::size_t n) {
-  const double *qx = q, *qy = q + n, *qz = q + 2 * n;
-  const std::size_t n4 = n / 4 * 4;
-  __m256d bd = _mm256_set1_pd(kInf);
-  __m256i bi = _mm256_setzero_si256();
-  const __m256i iota = _mm256_set_epi64x(3, 2, 1, 0);
-  std::size_t tail = 0;  // the pairs j >= n4: one more "lane"
-  double tail_d = kInf;
-  for (std::size_t i = 0; i < m; ++i) {
-    const __m256d x = _mm256_set1_pd(p[i].x), y = _mm256_set1_pd(p[i].y), z = _mm256_set1_pd(p[i].z);
-    for (std::size_t j = 0; j < n4; j += 4) {
-      const __m256d dx = _mm256_sub_pd(x, _mm256_loadu_pd(qx + j));
-      const __m256d dy = _mm256_sub_pd(y, _mm256_loadu_pd(qy + j));
-      const __m256d dz = _mm256_sub_pd(z, _mm256_loadu_pd(qz + j));
-      const __m256d d2 =
-          _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)), _mm256_mul_pd(dz, dz));
-      const __m256d lt = _mm256_cmp_pd(d2, bd, _CMP_LT_OQ);
-      bd = _mm256_blendv_pd(bd, d2, lt);
-      const __m256i idx = _mm256_add_epi64(_mm256_set1_epi64x(static_cast<long long>(i * n + j)), iota);
-      bi = _mm256_castpd_si256(_mm256_blendv_pd(_mm256_castsi256_pd(bi), _mm256_castsi256_pd(idx), lt));
-    }
-    for (std::size_t j = n4; j < n; ++j) {
-      const double dx = p[i].x - qx[j], dy = p[i].y - qy[j], dz = p[i].z - qz[j];
-      const double d2 = dx * dx + dy * dy + dz * dz;
-      if (d2 < tail_d) tail_d = d2, tail = i * n + j;
-    }
-  }
-  double d[4];
-  long long id[4];
-  _mm256_storeu_pd(d, bd);
-  _mm256_storeu_si256(reinterpret_cast<__m256i*>(id), bi);
-  std::size_t best = tail;
-  double best_d = tail_d;
-  for (int l = 0; l < 4; ++l) {
-    const std::size_t il = static_cast<std::size_t>(id[l]);
-    if (d[l] < best_d || (d[l] == best_d && il < best)) best_d = d[l], best = il;
-  }
-  return best_d < kInf ? best : 0;
-}
-
-// By chunks of 8 consecutive points of Q, skipping a chunk whose bounding
-// box is farther than the row's best so far: the box distance takes the same
-// roundings, which are monotone, so it never exceeds a point's computed
-// distance, and a skipped chunk holds no pair that would have been taken.
-// Chunks and lanes are visited in index order, so the first least pair wins.
-// q + 3n: room for the boxes, 6 * ceil(n / 8) doubles.
-SDL_AVX512 std::size_t closest_avx512(const Vec3* p, std::size_t m, const double* q, std::size_t n) {
-  const double *qx = q, *qy = q + n, *qz = q + 2 * n;
-  const std::size_t nc = (n + 7) / 8, ng = (nc + 7) / 8;
-  double* box = const_cast<double*>(q) + 3 * n;  // lo x, y, z, hi x, y, z: ng * 8 each
-  for (std::size_t c = 0; c < ng * 8; ++c) {
-    double lo[3] = {kInf, kInf, kInf}, hi[3] = {-kInf, -kInf, -kInf};  // empty: never near
-    for (std::size_t j = c * 8; j < std::min(n, c * 8 + 8); ++j) {
-      const double v[3] = {qx[j], qy[j], qz[j]};
-      for (int d = 0; d < 3; ++d) lo[d] = std::min(lo[d], v[d]), hi[d] = std::max(hi[d], v[d]);
-    }
-    for (int d = 0; d < 3; ++d) box[d * ng * 8 + c] = lo[d], box[(3 + d) * ng * 8 + c] = hi[d];
-  }
-  const double* lo[3] = {box, box + ng * 8, box + 2 * ng * 8};
-  const double* hi[3] = {box + 3 * ng * 8, box + 4 * ng * 8, box + 5 * ng * 8};
-  const __m512d zero = _mm512_setzero_pd(), inf = _mm512_set1_pd(kInf);
-  double bd = kInf;
-  std::size_t best = 0;
-  for (std::size_t i = 0; i < m; ++i) {
-    const __m512d pv[3] = {_mm512_set1_pd(p[i].x), _mm512_set1_pd(p[i].y), _mm512_set1_pd(p[i].z)};
-    double rm = bd;
-    std::size_t rj = n;
-    for (std::size_t g = 0; g < ng; ++g) {
-      __m512d gap[3];
-      for (int d = 0; d < 3; ++d) {
-        const __m512d below = _mm512_sub_pd(_mm512_loadu_pd(lo[d] + g * 8), pv[d]);
-        const __m512d above = _mm512_sub_pd(pv[d], _mm512_loadu_pd(hi[d] + g * 8));
-        gap[d] = _mm512_max_pd(_mm512_max_pd(below, above), zero);
-      }
-      const __m512d lb = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(gap[0], gap[0]), _mm512_mul_pd(gap[1], gap[1])),
-                                       _mm512_mul_pd(gap[2], gap[2]));
-      const __mmask8 real = lanes(static_cast<int>(std::min<std::size_t>(nc - g * 8, 8)));  // not padding
-      unsigned near = _mm512_mask_cmp_pd_mask(real, lb, _mm512_set1_pd(rm), _CMP_LE_OQ);
-      while (near) {
-        const std::size_t j = (g * 8 + static_cast<std::size_t>(__builtin_ctz(near))) * 8;
-        near &= near - 1;
-        const __mmask8 k = lanes(static_cast<int>(std::min<std::size_t>(n - j, 8)));
-        const __m512d dx = _mm512_sub_pd(pv[0], _mm512_maskz_loadu_pd(k, qx + j));
-        const __m512d dy = _mm512_sub_pd(pv[1], _mm512_maskz_loadu_pd(k, qy + j));
-        const __m512d dz = _mm512_sub_pd(pv[2], _mm512_maskz_loadu_pd(k, qz + j));
-        const __m512d d2 = _mm512_mask_blend_pd(
-            k, inf, _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz)));
-        const double cm = _mm512_reduce_min_pd(d2);
-        if (cm < rm) {
-          rm = cm;
-          rj = j + static_cast<std::size_t>(__builtin_ctz(_mm512_cmp_pd_mask(d2, _mm512_set1_pd(cm), _CMP_EQ_OQ)));
-        }
-      }
-    }
-    if (rj < n) bd = rm, best = i * n + rj;
-  }
-  return best;
-}
-#endif
-
-using RowScan = double (*)(double*, const double*, const double*, std::uint8_t*, int, double);
-
-struct Kernels {
-  void (*area)(const double* b, int M, int t0, int n, Vec3 y, Vec3 f, Vec3 g, double* c, double* rc);
-  void (*span)(const double* b, int M, Vec3 y, double* d);
-  double (*max_abs)(const double*, int);
-  RowScan row_scan;
-  std::size_t (*closest)(const Vec3* p, std::size_t m, const double* q, std::size_t n);
-};
-
-#if defined(__SSE2__)
-constexpr Kernels kBaseline{area_baseline, span_baseline, max_abs_baseline, row_scan_sse2, closest_baseline};
-#else
-constexpr Kernels kBaseline{area_baseline, span_baseline, max_abs_baseline, row_scan_scalar, closest_baseline};
-#endif
-#if SDL_TILING_AVX2
-constexpr Kernels kAvx2{area_avx2, span_avx2, max_abs_avx2, row_scan_avx2, closest_avx2};
-constexpr Kernels kAvx512{area_avx512, span_avx512, max_abs_avx512, row_scan_avx512, closest_avx512};
-#endif
-
-TilingIsa best_isa() {
-#if SDL_TILING_AVX2
-  __builtin_cpu_init();
-  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl"))
-    return TilingIsa::Avx512;
-  if (__builtin_cpu_supports("avx2")) return TilingIsa::Avx2;
-#endif
-  return TilingIsa::Baseline;
-}
-
-const TilingIsa cpu_isa = best_isa();
-
-const Kernels& kernels(TilingIsa wanted) {
-  const TilingIsa isa = std::min(wanted, cpu_isa);
-#if SDL_TILING_AVX2
-  if (isa == TilingIsa::Avx512) return kAvx512;
-  if (isa == TilingIsa::Avx2) return kAvx2;
-#endif
-  return kBaseline;
-}
+using detail::Kernels;
+using detail::kernels;
+using detail::prefix_sum;
 
 // Buffers reused by every search on this thread: the tables are large and
 // would otherwise be allocated and faulted in on each call.
@@ -580,57 +103,14 @@ class Grid {
  public:
   // `transposed`: X is Q, so each arc's triangle has the other orientation.
   Grid(Workspace& ws, const Kernels& kernels, const Frame& f, TilingMetric metric, bool transposed,
-       std::size_t shift)
-      : ws_(ws),
-        k_(kernels),
-        x_(transposed ? f.q : f.p),
-        y_(transposed ? f.p : f.q),
-        M_(static_cast<int>(x_.size())),
-        N_(static_cast<int>(y_.size())),
-        metric_(metric),
-        transposed_(transposed),
-        shift_(shift),
-        reference_(f.reference) {
-    const std::size_t M = static_cast<std::size_t>(M_);
-    ws.tmp.resize(M);
-    ws.D.resize(2 * M + 1);
-    switch (metric) {
-      case TilingMetric::Area: prepare_area(); break;
-      case TilingMetric::SpanLength: prepare_span(); break;
-      case TilingMetric::Volume: prepare_volume(f.reference, transposed ? -1.0 : 1.0); break;
-    }
-  }
+       std::size_t shift);
 
   // Exact: tabulates every row's costs and, on the way, runs the sweep of
   // start k (see sweep_from).
-  double tabulate_and_sweep(int k, int* right) {
-    const std::size_t M = static_cast<std::size_t>(M_), N = static_cast<std::size_t>(N_);
-    ws_.S.resize((N + 1) * (M + 1));
-    ws_.R.resize(N * M);
-    ws_.bp.resize((N + 1) * (2 * M + 1));
-    double row_max = 0, arc_max = 0;
-    const double c = sweep_from(k, right, [&](int r) {
-      double* rc = r > 0 ? row_costs(r - 1) : nullptr;
-      row_max = std::max(row_max, cost_row(r, row_sums(r), rc));
-      if (rc) arc_max += k_.max_abs(rc, M_);
-      return Row{row_sums(r), rc};
-    });
-    magnitude_ = row_max + arc_max;
-    return c;
-  }
+  double tabulate_and_sweep(int k, int* right);
 
   // FixedStart: the sweep of start k with each row's costs computed in place.
-  double stream_sweep(int k, int* right) {
-    const std::size_t M = static_cast<std::size_t>(M_), N = static_cast<std::size_t>(N_);
-    ws_.S.resize(M + 1);
-    ws_.R.resize(M);
-    ws_.bp.resize((N + 1) * (M + 1));
-    return sweep_from(k, right, [&](int r) {
-      double* rc = r > 0 ? ws_.R.data() : nullptr;
-      cost_row(r, ws_.S.data(), rc);
-      return Row{ws_.S.data(), rc};
-    });
-  }
+  double stream_sweep(int k, int* right);
 
   // A monotone path: its start column and its last column in each row.
   struct Path {
@@ -652,51 +132,7 @@ class Grid {
   // rounding. All 0 when the contours are not apart along u. Returns a bound
   // on any sum of arc costs along a row or a path (for rounding margins), and
   // in `apart` whether they are.
-  double area_bounds(Vec3 u, bool& apart) {
-    const int M = M_, N = N_;
-    double xlo = kInf, xhi = -kInf, ylo = kInf, yhi = -kInf;
-    Vec3 blo{kInf, kInf, kInf}, bhi{-kInf, -kInf, -kInf}, clo = blo, chi = bhi;
-    for (Vec3 x : x_) {
-      const double z = dot(u, x);
-      xlo = std::min(xlo, z), xhi = std::max(xhi, z);
-      blo = {std::min(blo.x, x.x), std::min(blo.y, x.y), std::min(blo.z, x.z)};
-      bhi = {std::max(bhi.x, x.x), std::max(bhi.y, x.y), std::max(bhi.z, x.z)};
-    }
-    for (Vec3 y : y_) {
-      const double z = dot(u, y);
-      ylo = std::min(ylo, z), yhi = std::max(yhi, z);
-      clo = {std::min(clo.x, y.x), std::min(clo.y, y.y), std::min(clo.z, y.z)};
-      chi = {std::max(chi.x, y.x), std::max(chi.y, y.y), std::max(chi.z, y.z)};
-    }
-    // Apart along u: which side Y is on; else no bound from the gap (0).
-    const double sign = ylo > xhi ? 1 : xlo > yhi ? -1 : 0;
-    apart = sign != 0;
-    const Vec3 span{std::max(chi.x - blo.x, bhi.x - clo.x), std::max(chi.y - blo.y, bhi.y - clo.y),
-                    std::max(chi.z - blo.z, bhi.z - clo.z)};
-    const double dmax = norm(span) * (1 + 1e-9);
-    const double yend = sign > 0 ? ylo : yhi, xend = sign > 0 ? xhi : xlo;
-    constexpr double shrink = 1 - 1e-9;
-    double px = 0, py = 0;
-    ws_.lbx.resize(static_cast<std::size_t>(M));
-    ws_.lby.resize(static_cast<std::size_t>(N));
-    ws_.lenx.resize(static_cast<std::size_t>(M));
-    ws_.leny.resize(static_cast<std::size_t>(N));
-    for (int t = 0; t < M; ++t) {
-      const Vec3 x0 = x_[static_cast<std::size_t>(t)], e = x_[static_cast<std::size_t>((t + 1) % M)] - x0;
-      const double gap = sign * (yend - dot(u, x0)), len = norm(e);
-      px += len;
-      ws_.lenx[static_cast<std::size_t>(t)] = len;
-      ws_.lbx[static_cast<std::size_t>(t)] = std::max(0.0, 0.5 * shrink * (len * gap - std::abs(dot(u, e)) * dmax));
-    }
-    for (int j = 0; j < N; ++j) {
-      const Vec3 y0 = y_[static_cast<std::size_t>(j)], f = y_[static_cast<std::size_t>((j + 1) % N)] - y0;
-      const double gap = sign * (dot(u, y0) - xend), len = norm(f);
-      py += len;
-      ws_.leny[static_cast<std::size_t>(j)] = len;
-      ws_.lby[static_cast<std::size_t>(j)] = std::max(0.0, 0.5 * shrink * (len * gap - std::abs(dot(u, f)) * dmax));
-    }
-    return 0.5 * dmax * (2 * px + py);
-  }
+  double area_bounds(Vec3 u, bool& apart);
 
   // Area cost of the column arc (a, r) -> (a + 1, r) and of the row arc
   // (a, r - 1) -> (a, r), in scalar form (step_bound's path).
@@ -712,63 +148,16 @@ class Grid {
   // The potential of starts klo..khi for a relaxed pruned_search: phi(klo)
   // = 0, each step the seam row's own arc cost inside columns [wlo, wlo +
   // wn), the arc's lower bound outside.
-  std::vector<double> seam_potential(int klo, int khi, int wlo, int wn) {
-    std::vector<double> row(static_cast<std::size_t>(wn)), phi(static_cast<std::size_t>(khi - klo + 1));
-    const double* b = ws_.soa.data();
-    for (int c = 0; c < wn;) {
-      const int t0 = (wlo + c) % M_, n = std::min(wn - c, M_ - t0);
-      k_.area(b, M_, t0, n, Y(0), {}, {}, row.data() + c, nullptr);
-      c += n;
-    }
-    phi[0] = 0;
-    for (int a = klo; a < khi; ++a) {
-      const double step = a >= wlo && a < wlo + wn ? row[static_cast<std::size_t>(a - wlo)]
-                                                   : ws_.lbx[static_cast<std::size_t>(a % M_)];
-      phi[static_cast<std::size_t>(a - klo + 1)] = phi[static_cast<std::size_t>(a - klo)] + step;
-    }
-    return phi;
-  }
+  std::vector<double> seam_potential(int klo, int khi, int wlo, int wn);
 
   // Area of the path from start k with last columns right[0..N].
-  double path_area(int k, const int* right) const {
-    double c = 0;
-    int a = k;
-    for (int r = 0; r <= N_; ++r) {
-      if (r > 0) c += row_arc(a, r);
-      for (; a < right[r]; ++a) c += column_arc(a, r);
-    }
-    return c;
-  }
+  double path_area(int k, const int* right) const;
 
   // An upper bound on the cost of the best path from start k (after
   // area_bounds, whose edge lengths it reads): the cost, rounded up, of the
   // path that keeps the fractions of both contours' lengths walked in step.
   // Near the optimum for similar contours, so the pruning is tight.
-  double step_bound(int k) const {
-    double c = 0;
-    int a = k, r = 0;
-    double px = 0, py = 0, lx = 0, ly = 0;
-    for (double l : ws_.lenx) px += l;
-    for (double l : ws_.leny) py += l;
-    // Fractions of each contour walked; by point count when one has no length.
-    const bool by_length = px > 0 && py > 0 && std::isfinite(px + py);
-    while (a < k + M_ || r < N_) {
-      bool along = r == N_;
-      if (a < k + M_ && r < N_) {
-        const double ex = ws_.lenx[static_cast<std::size_t>(a % M_)];
-        const double ey = ws_.leny[(static_cast<std::size_t>(r) + shift_) % static_cast<std::size_t>(N_)];
-        const double fx = by_length ? lx / px : double(a - k) / M_, fy = by_length ? ly / py : double(r) / N_;
-        const double nx = by_length ? (lx + ex) / px : double(a + 1 - k) / M_;
-        const double ny = by_length ? (ly + ey) / py : double(r + 1) / N_;
-        along = nx - fy <= ny - fx;
-        if (along) lx += ex;
-        else ly += ey;
-      }
-      if (along) c += column_arc(a, r), ++a;
-      else c += row_arc(a, r + 1), ++r;
-    }
-    return c * (1 + 1e-9 + 4.0 * (M_ + N_) * std::numeric_limits<double>::epsilon());
-  }
+  double step_bound(int k) const;
 
   // The region of a pruned search (see pruned_search): starts klo..khi
   // (columns of row 0, khi - klo < M), each with potential phi[b - klo];
@@ -795,113 +184,7 @@ class Grid {
   // the optimal path every value and choice is what the full DP computes.
   // Returns +inf when no end is within the limit; else writes the path's
   // last column of rows 0..N to right[] and its start to *start.
-  double pruned_search(const Region& rg, double limit, int* right, int* start) {
-    const int M = M_, N = N_, klo = rg.klo, khi = rg.khi;
-    const int W = khi - klo + M + 1;  // columns klo .. khi + M, at index c - klo
-    const std::size_t w = static_cast<std::size_t>(W);
-    ws_.hp.resize(w + 1);
-    ws_.hr.resize(static_cast<std::size_t>(N) + 1);
-    ws_.cc.resize(w);
-    ws_.rc.resize(w);
-    ws_.row_first.resize(static_cast<std::size_t>(N) + 1);
-    ws_.row_at.resize(static_cast<std::size_t>(N) + 1);
-    ws_.D.resize(std::max(ws_.D.size(), w));
-    double* hp = ws_.hp.data();  // lower bounds summed from klo: hp[c - klo]
-    double* hr = ws_.hr.data();
-    // Indexed by column less klo; bp rows by column less the row's first.
-    double* D = ws_.D.data();
-    double* cc = ws_.cc.data();
-    double* rc = ws_.rc.data();
-    const double* lbx = ws_.lbx.data();
-    hp[0] = 0;
-    for (int i = 0; i + 1 < W; ++i) hp[i + 1] = hp[i] + lbx[(klo + i) % M];
-    hr[N] = 0;
-    for (int r = N - 1; r >= 0; --r)
-      hr[r] = hr[r + 1] + ws_.lby[(static_cast<std::size_t>(r) + shift_) % static_cast<std::size_t>(N)];
-    double fmin = kInf;
-    for (int b = klo; b <= khi; ++b) fmin = std::min(fmin, hp[b + M - klo] - rg.phi[b - klo]);
-    // h(c, r) = hr[r] + fmin - hp[c - klo]
-    auto live = [&](double g, int c, double h) { return g + (h - hp[c - klo]) <= limit; };
-    auto lo_bound = [&](int r) { return rg.lo.right ? std::max(klo, rg.lo.left(r)) : klo; };
-    auto hi_bound = [&](int r) { return rg.hi.right ? std::min(khi + M, rg.hi.right[r]) : khi + M; };
-    const double* b = ws_.soa.data();
-    // Costs of columns [c0, c1) in row r: cc[c - klo] the arcs along the row,
-    // and with `rows` rc[c - klo] the arcs into row r from below.
-    auto costs = [&](int r, int c0, int c1, bool rows) {
-      const Vec3 y = Y(r);
-      Vec3 f, g;
-      if (rows) {
-        const Vec3 y0 = Y(r - 1);
-        f = y - y0, g = cross(y0, y);
-      }
-      while (c0 < c1) {
-        const int t0 = c0 % M, n = std::min(c1 - c0, M - t0);
-        k_.area(b, M, t0, n, y, f, g, cc + (c0 - klo), rows ? rc + (c0 - klo) : nullptr);
-        c0 += n;
-      }
-    };
-    constexpr int kChunk = 16;
-    std::vector<std::uint8_t>& bp = ws_.pbp;  // 1: reached along the row
-    bp.clear();
-    int lo = 0, hi = -1;  // the live run of the row before
-    for (int r = 0; r <= N; ++r) {
-      const double h = hr[r] + fmin;
-      const int first = r == 0 ? klo : std::max(lo, lo_bound(r)), last = hi_bound(r);
-      const int below_end = r == 0 ? std::min(khi, last) : std::min(hi, last);
-      if (first > below_end) return kInf;
-      const std::size_t at = bp.size();
-      ws_.row_at[static_cast<std::size_t>(r)] = at;
-      bp.resize(at + static_cast<std::size_t>(last - first + 1));
-      std::uint8_t* rb = bp.data() + at;
-      int have = std::min(last, below_end + 1);
-      costs(r, first, have, r > 0);
-      if (r > 0 && below_end >= have) costs(r, have, below_end + 1, true), have = below_end + 1;
-      double cur = kInf;
-      int c = first;
-      for (; c <= below_end; ++c) {
-        const double entry = r == 0 ? rg.phi[c - klo] : D[c - klo] + rc[c - klo];
-        const double left = c > first ? cur + cc[c - 1 - klo] : kInf;
-        const bool from_left = left < entry;
-        cur = from_left ? left : entry;
-        D[c - klo] = cur;
-        rb[c - first] = from_left;
-      }
-      for (; c <= last; ++c) {  // along the row past the last entry from below
-        if (c - 1 >= have) {
-          const int e = std::min(last, have + kChunk);
-          costs(r, have, e, false), have = e;
-        }
-        const double v = cur + cc[c - 1 - klo];
-        if (!live(v, c, h)) break;
-        cur = v;
-        D[c - klo] = v;
-        rb[c - first] = 1;
-      }
-      const int end = c - 1;
-      ws_.row_first[static_cast<std::size_t>(r)] = first;
-      bp.resize(at + static_cast<std::size_t>(end - first + 1));
-      lo = first, hi = end;
-      while (lo <= hi && !live(D[lo - klo], lo, h)) ++lo;
-      while (hi >= lo && !live(D[hi - klo], hi, h)) --hi;
-      if (lo > hi) return kInf;
-    }
-    double best = kInf;
-    int c = 0;
-    for (int e = std::max(lo, klo + M), stop = std::min(hi, khi + M); e <= stop; ++e) {
-      const double v = D[e - klo] - rg.phi[e - M - klo];
-      if (v < best) best = v, c = e;
-    }
-    if (!(best < kInf)) return kInf;
-    right[N] = c;
-    for (int r = N; r >= 0; --r) {
-      const int first = ws_.row_first[static_cast<std::size_t>(r)];
-      const std::uint8_t* rb = bp.data() + ws_.row_at[static_cast<std::size_t>(r)];
-      while (c > first && rb[c - first]) --c;
-      if (r > 0) right[r - 1] = c;
-    }
-    *start = c;
-    return best;
-  }
+  double pruned_search(const Region& rg, double limit, int* right, int* start);
 
   int M() const { return M_; }
   int N() const { return N_; }
@@ -913,58 +196,7 @@ class Grid {
   // the path may end anywhere in row dst.r (a column in [klo + M, khi + M]):
   // returns the minimum of D - S(dst.r, .) + S(dst.r, M) there and writes the
   // chosen end column to right[dst.r]. O(cells in the band).
-  double sweep(int klo, int khi, Vertex src, double d0, Vertex dst, bool open_end, Path lo, Path hi, int* right) {
-    const int M = M_;
-    const std::size_t bstride = 2 * static_cast<std::size_t>(M) + 1;
-    auto first = [&](int r) { return lo.right ? std::max(klo, lo.left(r)) : klo; };
-    auto last = [&](int r) {
-      return r == dst.r && !open_end ? dst.a : hi.right ? std::min(khi + M, hi.right[r]) : khi + M;
-    };
-    double* D = ws_.D.data();
-    std::fill(D + src.a, D + last(dst.r) + 1, kInf);
-    {
-      std::uint8_t* bp = &ws_.bp[static_cast<std::size_t>(src.r) * bstride];
-      const double base = d0 - S(src.r, src.a);
-      D[src.a] = d0;
-      for (int a = src.a + 1, e = last(src.r); a <= e; ++a) {
-        D[a] = base + S(src.r, a);
-        bp[a] = 1;
-      }
-    }
-    for (int r = src.r + 1; r <= dst.r; ++r) {
-      const double* s = row_sums(r);
-      const double* rc = row_costs(r - 1);
-      std::uint8_t* bp = &ws_.bp[static_cast<std::size_t>(r) * bstride];
-      // y is D minus the running sum: one min per cell on the critical path.
-      double y = kInf;
-      int a = first(r);
-      const int e = last(r);
-      const int seam = std::min(e, M - 1);
-      if (a <= seam) y = k_.row_scan(D + a, rc + a, s + a, bp + a, seam - a + 1, y), a = seam + 1;
-      if (a <= e) {  // past the seam: the same tables, one turn back
-        y += s[M];
-        k_.row_scan(D + a, rc + a - M, s + a - M, bp + a, e - a + 1, y);
-      }
-    }
-    int a = dst.a;
-    double result = D[dst.a];
-    if (open_end) {
-      result = kInf;
-      for (int b = std::max(first(dst.r), klo + M), e = last(dst.r); b <= e; ++b) {
-        const double v = D[b] - S(dst.r, b);
-        if (v < result) result = v, a = b;
-      }
-      result += S(dst.r, M);
-      right[dst.r] = a;
-    }
-    for (int r = dst.r; r > src.r; --r) {
-      const std::uint8_t* bp = &ws_.bp[static_cast<std::size_t>(r) * bstride];
-      const int l = first(r);
-      while (a > l && bp[a]) --a;
-      right[r - 1] = a;
-    }
-    return result;
-  }
+  double sweep(int klo, int khi, Vertex src, double d0, Vertex dst, bool open_end, Path lo, Path hi, int* right);
 
   struct Row {
     const double* s;   // running sums S_r(0..M)
@@ -976,48 +208,14 @@ class Grid {
   // costs just before they are needed. Back-pointers in rows of M + 1 from
   // column k. Writes right[0..N-1]; returns the path's cost.
   template <class RowCosts>
-  double sweep_from(int k, int* right, RowCosts&& row) {
-    const int M = M_;
-    const std::size_t bstride = static_cast<std::size_t>(M) + 1;
-    double* D = ws_.D.data();
-    std::uint8_t* bp = ws_.bp.data();
-    {
-      const Row c = row(0);
-      const double base = 0 - c.s[k];
-      D[k] = 0;
-      for (int a = k + 1; a <= M; ++a) D[a] = base + c.s[a];
-      for (int a = M + 1; a <= k + M; ++a) D[a] = base + (c.s[a - M] + c.s[M]);
-    }
-    for (int r = 1; r <= N_; ++r) {
-      const Row c = row(r);
-      std::uint8_t* b = bp + static_cast<std::size_t>(r) * bstride - k;  // b[a]: column a
-      // Columns k .. M - 1, then past the seam M .. M + k (tables one turn back).
-      double y = k_.row_scan(D + k, c.rc + k, c.s + k, b + k, M - k, kInf);
-      y += c.s[M];
-      k_.row_scan(D + M, c.rc, c.s, b + M, k + 1, y);
-    }
-    int a = k + M;
-    for (int r = N_; r > 0; --r) {
-      const std::uint8_t* b = bp + static_cast<std::size_t>(r) * bstride - k;
-      while (a > k && b[a]) --a;
-      right[r - 1] = a;
-    }
-    return D[k + M];
-  }
+  double sweep_from(int k, int* right, RowCosts&& row);
 
   double sweep(int k, Vertex src, double d0, Vertex dst, Path lo, Path hi, int* right) {
     return sweep(k, k, src, d0, dst, false, lo, hi, right);
   }
 
   // C[r] = cost of the path from its start to (right[r], r). O(N).
-  void path_costs(Path p, double* C) {
-    double c = -S(0, p.start);
-    for (int r = 0; r <= N_; ++r) {
-      if (r > 0) c += row_costs(r - 1)[wrap(p.right[r - 1])] - S(r, p.right[r - 1]);
-      c += S(r, p.right[r]);
-      C[r] = c;
-    }
-  }
+  void path_costs(Path p, double* C);
 
   // Running sum of row r at column a in [0, 2M].
   double S(int r, int a) {
@@ -1034,34 +232,7 @@ class Grid {
 
   // The path's triangles in local P/Q indices, in path order from the one on
   // edge P_0 P_1 (so one cycle reads the same from any start).
-  std::vector<Triangle> triangles(int k, const int* right) const {
-    const std::size_t m = transposed_ ? y_.size() : x_.size();
-    const std::size_t n = transposed_ ? x_.size() : y_.size();
-    std::vector<Triangle> out;
-    out.reserve(m + n);
-    auto emit = [&](std::size_t i, std::size_t j, bool along_p) {
-      const auto P = [&](std::size_t t) { return static_cast<std::uint32_t>(t % m); };
-      const auto Q = [&](std::size_t t) { return static_cast<std::uint32_t>(m + t % n); };
-      Triangle t = along_p ? Triangle{P(i), P(i + 1), Q(j)} : Triangle{P(i), Q(j + 1), Q(j)};
-      if (t[0] != t[1] && t[1] != t[2] && t[0] != t[2]) out.push_back(t);
-    };
-    auto arc = [&](int a, int r, bool along_x) {
-      const std::size_t xi = static_cast<std::size_t>(a);
-      const std::size_t yi = static_cast<std::size_t>(r) + shift_;
-      if (!transposed_) emit(xi, yi, along_x);
-      else emit(yi, xi, !along_x);
-    };
-    int a = k;
-    for (int r = 0; r <= N_; ++r) {
-      for (; a < right[r]; ++a) arc(a, r, true);
-      if (r < N_) arc(a, r, false);
-    }
-    const auto first = std::find_if(out.begin(), out.end(), [&](const Triangle& t) {
-      return m >= 2 ? t[0] == 0 && t[1] == 1 : t[2] == m;
-    });
-    if (first != out.end()) std::rotate(out.begin(), first, out.end());
-    return out;
-  }
+  std::vector<Triangle> triangles(int k, const int* right) const;
 
  private:
   Vec3 Y(int r) const { return y_[(static_cast<std::size_t>(r) + shift_) % y_.size()]; }
@@ -1077,87 +248,17 @@ class Grid {
   // Area: the column arc at (t, r) is the triangle (X_t, X_t+1, Y_r), twice
   // its area |e x (Y - X_t)| = |e x Y - e x X_t| with e the edge; the row arc
   // (X_a, Y_r, Y_r+1) has |(Y_r - X_a) x (Y_r+1 - X_a)| = |Y_r x Y_r+1 - X_a x f|.
-  void prepare_area() {
-    const int M = M_;
-    double* b = soa(9);
-    double *ex = b, *ey = b + M, *ez = b + 2 * M, *cx = b + 3 * M, *cy = b + 4 * M, *cz = b + 5 * M;
-    double *px = b + 6 * M, *py = b + 7 * M, *pz = b + 8 * M;
-    for (int t = 0; t < M; ++t) {
-      const Vec3 x0 = x_[static_cast<std::size_t>(t)], e = x_[static_cast<std::size_t>((t + 1) % M)] - x0;
-      const Vec3 c = cross(e, x0);
-      ex[t] = e.x, ey[t] = e.y, ez[t] = e.z, cx[t] = c.x, cy[t] = c.y, cz[t] = c.z;
-      px[t] = x0.x, py[t] = x0.y, pz[t] = x0.z;
-    }
-  }
+  void prepare_area();
 
-  void prepare_span() {
-    const int M = M_;
-    double* b = soa(3);
-    double *px = b, *py = b + M, *pz = b + 2 * M;
-    for (int t = 0; t < M; ++t) px[t] = x_[t].x, py[t] = x_[t].y, pz[t] = x_[t].z;
-  }
+  void prepare_span();
 
   // Volume: minus the signed volume with the reference point o, a linear
   // function of the third vertex once the other two are fixed.
-  void prepare_volume(Vec3 o, double sign) {
-    const int M = M_;
-    const double w = -sign / 6.0;
-    double* b = soa(6);
-    double *hx = b, *hy = b + M, *hz = b + 2 * M, *px = b + 3 * M, *py = b + 4 * M, *pz = b + 5 * M;
-    for (int t = 0; t < M; ++t) {
-      const Vec3 x0 = x_[t] - o, h = cross(x0, x_[(t + 1) % M] - o);
-      hx[t] = w * h.x, hy[t] = w * h.y, hz[t] = w * h.z;
-      px[t] = w * x0.x, py[t] = w * x0.y, pz[t] = w * x0.z;
-    }
-  }
+  void prepare_volume(Vec3 o, double sign);
 
   // Row r's running sums s[0..M] and, with rc (r > 0), the row arcs from row
   // r - 1 into it, rc[0..M-1]. Returns the row's share of magnitude().
-  double cost_row(int r, double* s, double* rc) {
-    const int M = M_;
-    const double* b = ws_.soa.data();
-    double* c = ws_.tmp.data();
-    switch (metric_) {
-      case TilingMetric::Area: {
-        const Vec3 y = Y(r);
-        Vec3 f, g;
-        if (rc) {
-          const Vec3 y0 = Y(r - 1);
-          f = y - y0, g = cross(y0, y);
-        }
-        k_.area(b, M, 0, M, y, f, g, c, rc);
-        prefix_sum(c, s, M);
-        return s[M];
-      }
-      case TilingMetric::SpanLength: {
-        // An arc costs the span it ends on, |X_a - Y_r|: one row of
-        // distances serves the column arcs of row r and the row arcs into it.
-        double* d = rc ? rc : c;
-        k_.span(b, M, Y(r), d);
-        s[0] = 0;
-        for (int t = 0; t + 1 < M; ++t) s[t + 1] = d[t + 1];
-        s[M] = d[0];
-        prefix_sum(s + 1, s, M);  // in place: reads s[i + 1] before writing it
-        return s[M];
-      }
-      case TilingMetric::Volume: {
-        const double *hx = b, *hy = b + M, *hz = b + 2 * M, *px = b + 3 * M, *py = b + 4 * M, *pz = b + 5 * M;
-        const Vec3 y = Y(r) - reference_;
-        double abs_sum = 0;
-        for (int t = 0; t < M; ++t) {
-          c[t] = hx[t] * y.x + hy[t] * y.y + hz[t] * y.z;
-          abs_sum += std::abs(c[t]);
-        }
-        prefix_sum(c, s, M);
-        if (rc) {
-          const Vec3 kk = cross(y, Y(r - 1) - reference_);
-          for (int a = 0; a < M; ++a) rc[a] = px[a] * kk.x + py[a] * kk.y + pz[a] * kk.z;
-        }
-        return abs_sum;
-      }
-    }
-    return 0;
-  }
+  double cost_row(int r, double* s, double* rc);
 
   Workspace& ws_;
   const Kernels& k_;
@@ -1170,6 +271,469 @@ class Grid {
   Vec3 reference_;
   double magnitude_ = 0;
 };
+
+// Costs: each metric's tables per column of X, and the arc costs of one row.
+
+Grid::Grid(Workspace& ws, const Kernels& kernels, const Frame& f, TilingMetric metric, bool transposed,
+           std::size_t shift)
+    : ws_(ws),
+      k_(kernels),
+      x_(transposed ? f.q : f.p),
+      y_(transposed ? f.p : f.q),
+      M_(static_cast<int>(x_.size())),
+      N_(static_cast<int>(y_.size())),
+      metric_(metric),
+      transposed_(transposed),
+      shift_(shift),
+      reference_(f.reference) {
+  const std::size_t M = static_cast<std::size_t>(M_);
+  ws.tmp.resize(M);
+  ws.D.resize(2 * M + 1);
+  switch (metric) {
+    case TilingMetric::Area: prepare_area(); break;
+    case TilingMetric::SpanLength: prepare_span(); break;
+    case TilingMetric::Volume: prepare_volume(f.reference, transposed ? -1.0 : 1.0); break;
+  }
+}
+
+void Grid::prepare_area() {
+  const int M = M_;
+  double* b = soa(9);
+  double *ex = b, *ey = b + M, *ez = b + 2 * M, *cx = b + 3 * M, *cy = b + 4 * M, *cz = b + 5 * M;
+  double *px = b + 6 * M, *py = b + 7 * M, *pz = b + 8 * M;
+  for (int t = 0; t < M; ++t) {
+    const Vec3 x0 = x_[static_cast<std::size_t>(t)], e = x_[static_cast<std::size_t>((t + 1) % M)] - x0;
+    const Vec3 c = cross(e, x0);
+    ex[t] = e.x, ey[t] = e.y, ez[t] = e.z, cx[t] = c.x, cy[t] = c.y, cz[t] = c.z;
+    px[t] = x0.x, py[t] = x0.y, pz[t] = x0.z;
+  }
+}
+
+void Grid::prepare_span() {
+  const int M = M_;
+  double* b = soa(3);
+  double *px = b, *py = b + M, *pz = b + 2 * M;
+  for (int t = 0; t < M; ++t) px[t] = x_[t].x, py[t] = x_[t].y, pz[t] = x_[t].z;
+}
+
+void Grid::prepare_volume(Vec3 o, double sign) {
+  const int M = M_;
+  const double w = -sign / 6.0;
+  double* b = soa(6);
+  double *hx = b, *hy = b + M, *hz = b + 2 * M, *px = b + 3 * M, *py = b + 4 * M, *pz = b + 5 * M;
+  for (int t = 0; t < M; ++t) {
+    const Vec3 x0 = x_[t] - o, h = cross(x0, x_[(t + 1) % M] - o);
+    hx[t] = w * h.x, hy[t] = w * h.y, hz[t] = w * h.z;
+    px[t] = w * x0.x, py[t] = w * x0.y, pz[t] = w * x0.z;
+  }
+}
+
+double Grid::cost_row(int r, double* s, double* rc) {
+  const int M = M_;
+  const double* b = ws_.soa.data();
+  double* c = ws_.tmp.data();
+  switch (metric_) {
+    case TilingMetric::Area: {
+      const Vec3 y = Y(r);
+      Vec3 f, g;
+      if (rc) {
+        const Vec3 y0 = Y(r - 1);
+        f = y - y0, g = cross(y0, y);
+      }
+      k_.area(b, M, 0, M, y, f, g, c, rc);
+      prefix_sum(c, s, M);
+      return s[M];
+    }
+    case TilingMetric::SpanLength: {
+      // An arc costs the span it ends on, |X_a - Y_r|: one row of
+      // distances serves the column arcs of row r and the row arcs into it.
+      double* d = rc ? rc : c;
+      k_.span(b, M, Y(r), d);
+      s[0] = 0;
+      for (int t = 0; t + 1 < M; ++t) s[t + 1] = d[t + 1];
+      s[M] = d[0];
+      prefix_sum(s + 1, s, M);  // in place: reads s[i + 1] before writing it
+      return s[M];
+    }
+    case TilingMetric::Volume: {
+      const double *hx = b, *hy = b + M, *hz = b + 2 * M, *px = b + 3 * M, *py = b + 4 * M, *pz = b + 5 * M;
+      const Vec3 y = Y(r) - reference_;
+      double abs_sum = 0;
+      for (int t = 0; t < M; ++t) {
+        c[t] = hx[t] * y.x + hy[t] * y.y + hz[t] * y.z;
+        abs_sum += std::abs(c[t]);
+      }
+      prefix_sum(c, s, M);
+      if (rc) {
+        const Vec3 kk = cross(y, Y(r - 1) - reference_);
+        for (int a = 0; a < M; ++a) rc[a] = px[a] * kk.x + py[a] * kk.y + pz[a] * kk.z;
+      }
+      return abs_sum;
+    }
+  }
+  return 0;
+}
+
+// The search: sweeps of the DP over the grid or a band of it, and the path they find.
+
+template <class RowCosts>
+double Grid::sweep_from(int k, int* right, RowCosts&& row) {
+  const int M = M_;
+  const std::size_t bstride = static_cast<std::size_t>(M) + 1;
+  double* D = ws_.D.data();
+  std::uint8_t* bp = ws_.bp.data();
+  {
+    const Row c = row(0);
+    const double base = 0 - c.s[k];
+    D[k] = 0;
+    for (int a = k + 1; a <= M; ++a) D[a] = base + c.s[a];
+    for (int a = M + 1; a <= k + M; ++a) D[a] = base + (c.s[a - M] + c.s[M]);
+  }
+  for (int r = 1; r <= N_; ++r) {
+    const Row c = row(r);
+    std::uint8_t* b = bp + static_cast<std::size_t>(r) * bstride - k;  // b[a]: column a
+    // Columns k .. M - 1, then past the seam M .. M + k (tables one turn back).
+    double y = k_.row_scan(D + k, c.rc + k, c.s + k, b + k, M - k, kInf);
+    y += c.s[M];
+    k_.row_scan(D + M, c.rc, c.s, b + M, k + 1, y);
+  }
+  int a = k + M;
+  for (int r = N_; r > 0; --r) {
+    const std::uint8_t* b = bp + static_cast<std::size_t>(r) * bstride - k;
+    while (a > k && b[a]) --a;
+    right[r - 1] = a;
+  }
+  return D[k + M];
+}
+
+double Grid::tabulate_and_sweep(int k, int* right) {
+  const std::size_t M = static_cast<std::size_t>(M_), N = static_cast<std::size_t>(N_);
+  ws_.S.resize((N + 1) * (M + 1));
+  ws_.R.resize(N * M);
+  ws_.bp.resize((N + 1) * (2 * M + 1));
+  double row_max = 0, arc_max = 0;
+  const double c = sweep_from(k, right, [&](int r) {
+    double* rc = r > 0 ? row_costs(r - 1) : nullptr;
+    row_max = std::max(row_max, cost_row(r, row_sums(r), rc));
+    if (rc) arc_max += k_.max_abs(rc, M_);
+    return Row{row_sums(r), rc};
+  });
+  magnitude_ = row_max + arc_max;
+  return c;
+}
+
+double Grid::stream_sweep(int k, int* right) {
+  const std::size_t M = static_cast<std::size_t>(M_), N = static_cast<std::size_t>(N_);
+  ws_.S.resize(M + 1);
+  ws_.R.resize(M);
+  ws_.bp.resize((N + 1) * (M + 1));
+  return sweep_from(k, right, [&](int r) {
+    double* rc = r > 0 ? ws_.R.data() : nullptr;
+    cost_row(r, ws_.S.data(), rc);
+    return Row{ws_.S.data(), rc};
+  });
+}
+
+double Grid::sweep(int klo, int khi, Vertex src, double d0, Vertex dst, bool open_end, Path lo, Path hi, int* right) {
+  const int M = M_;
+  const std::size_t bstride = 2 * static_cast<std::size_t>(M) + 1;
+  auto first = [&](int r) { return lo.right ? std::max(klo, lo.left(r)) : klo; };
+  auto last = [&](int r) {
+    return r == dst.r && !open_end ? dst.a : hi.right ? std::min(khi + M, hi.right[r]) : khi + M;
+  };
+  double* D = ws_.D.data();
+  std::fill(D + src.a, D + last(dst.r) + 1, kInf);
+  {
+    std::uint8_t* bp = &ws_.bp[static_cast<std::size_t>(src.r) * bstride];
+    const double base = d0 - S(src.r, src.a);
+    D[src.a] = d0;
+    for (int a = src.a + 1, e = last(src.r); a <= e; ++a) {
+      D[a] = base + S(src.r, a);
+      bp[a] = 1;
+    }
+  }
+  for (int r = src.r + 1; r <= dst.r; ++r) {
+    const double* s = row_sums(r);
+    const double* rc = row_costs(r - 1);
+    std::uint8_t* bp = &ws_.bp[static_cast<std::size_t>(r) * bstride];
+    // y is D minus the running sum: one min per cell on the critical path.
+    double y = kInf;
+    int a = first(r);
+    const int e = last(r);
+    const int seam = std::min(e, M - 1);
+    if (a <= seam) y = k_.row_scan(D + a, rc + a, s + a, bp + a, seam - a + 1, y), a = seam + 1;
+    if (a <= e) {  // past the seam: the same tables, one turn back
+      y += s[M];
+      k_.row_scan(D + a, rc + a - M, s + a - M, bp + a, e - a + 1, y);
+    }
+  }
+  int a = dst.a;
+  double result = D[dst.a];
+  if (open_end) {
+    result = kInf;
+    for (int b = std::max(first(dst.r), klo + M), e = last(dst.r); b <= e; ++b) {
+      const double v = D[b] - S(dst.r, b);
+      if (v < result) result = v, a = b;
+    }
+    result += S(dst.r, M);
+    right[dst.r] = a;
+  }
+  for (int r = dst.r; r > src.r; --r) {
+    const std::uint8_t* bp = &ws_.bp[static_cast<std::size_t>(r) * bstride];
+    const int l = first(r);
+    while (a > l && bp[a]) --a;
+    right[r - 1] = a;
+  }
+  return result;
+}
+
+void Grid::path_costs(Path p, double* C) {
+  double c = -S(0, p.start);
+  for (int r = 0; r <= N_; ++r) {
+    if (r > 0) c += row_costs(r - 1)[wrap(p.right[r - 1])] - S(r, p.right[r - 1]);
+    c += S(r, p.right[r]);
+    C[r] = c;
+  }
+}
+
+std::vector<Triangle> Grid::triangles(int k, const int* right) const {
+  const std::size_t m = transposed_ ? y_.size() : x_.size();
+  const std::size_t n = transposed_ ? x_.size() : y_.size();
+  std::vector<Triangle> out;
+  out.reserve(m + n);
+  auto emit = [&](std::size_t i, std::size_t j, bool along_p) {
+    const auto P = [&](std::size_t t) { return static_cast<std::uint32_t>(t % m); };
+    const auto Q = [&](std::size_t t) { return static_cast<std::uint32_t>(m + t % n); };
+    Triangle t = along_p ? Triangle{P(i), P(i + 1), Q(j)} : Triangle{P(i), Q(j + 1), Q(j)};
+    if (t[0] != t[1] && t[1] != t[2] && t[0] != t[2]) out.push_back(t);
+  };
+  auto arc = [&](int a, int r, bool along_x) {
+    const std::size_t xi = static_cast<std::size_t>(a);
+    const std::size_t yi = static_cast<std::size_t>(r) + shift_;
+    if (!transposed_) emit(xi, yi, along_x);
+    else emit(yi, xi, !along_x);
+  };
+  int a = k;
+  for (int r = 0; r <= N_; ++r) {
+    for (; a < right[r]; ++a) arc(a, r, true);
+    if (r < N_) arc(a, r, false);
+  }
+  const auto first = std::find_if(out.begin(), out.end(), [&](const Triangle& t) {
+    return m >= 2 ? t[0] == 0 && t[1] == 1 : t[2] == m;
+  });
+  if (first != out.end()) std::rotate(out.begin(), first, out.end());
+  return out;
+}
+
+// Bounds (Area): lower bounds on the arcs, an upper bound on a start's best path, and the
+// pruned search that uses them.
+
+double Grid::area_bounds(Vec3 u, bool& apart) {
+  const int M = M_, N = N_;
+  double xlo = kInf, xhi = -kInf, ylo = kInf, yhi = -kInf;
+  Vec3 blo{kInf, kInf, kInf}, bhi{-kInf, -kInf, -kInf}, clo = blo, chi = bhi;
+  for (Vec3 x : x_) {
+    const double z = dot(u, x);
+    xlo = std::min(xlo, z), xhi = std::max(xhi, z);
+    blo = {std::min(blo.x, x.x), std::min(blo.y, x.y), std::min(blo.z, x.z)};
+    bhi = {std::max(bhi.x, x.x), std::max(bhi.y, x.y), std::max(bhi.z, x.z)};
+  }
+  for (Vec3 y : y_) {
+    const double z = dot(u, y);
+    ylo = std::min(ylo, z), yhi = std::max(yhi, z);
+    clo = {std::min(clo.x, y.x), std::min(clo.y, y.y), std::min(clo.z, y.z)};
+    chi = {std::max(chi.x, y.x), std::max(chi.y, y.y), std::max(chi.z, y.z)};
+  }
+  // Apart along u: which side Y is on; else no bound from the gap (0).
+  const double sign = ylo > xhi ? 1 : xlo > yhi ? -1 : 0;
+  apart = sign != 0;
+  const Vec3 span{std::max(chi.x - blo.x, bhi.x - clo.x), std::max(chi.y - blo.y, bhi.y - clo.y),
+                  std::max(chi.z - blo.z, bhi.z - clo.z)};
+  const double dmax = norm(span) * (1 + 1e-9);
+  const double yend = sign > 0 ? ylo : yhi, xend = sign > 0 ? xhi : xlo;
+  constexpr double shrink = 1 - 1e-9;
+  double px = 0, py = 0;
+  ws_.lbx.resize(static_cast<std::size_t>(M));
+  ws_.lby.resize(static_cast<std::size_t>(N));
+  ws_.lenx.resize(static_cast<std::size_t>(M));
+  ws_.leny.resize(static_cast<std::size_t>(N));
+  for (int t = 0; t < M; ++t) {
+    const Vec3 x0 = x_[static_cast<std::size_t>(t)], e = x_[static_cast<std::size_t>((t + 1) % M)] - x0;
+    const double gap = sign * (yend - dot(u, x0)), len = norm(e);
+    px += len;
+    ws_.lenx[static_cast<std::size_t>(t)] = len;
+    ws_.lbx[static_cast<std::size_t>(t)] = std::max(0.0, 0.5 * shrink * (len * gap - std::abs(dot(u, e)) * dmax));
+  }
+  for (int j = 0; j < N; ++j) {
+    const Vec3 y0 = y_[static_cast<std::size_t>(j)], f = y_[static_cast<std::size_t>((j + 1) % N)] - y0;
+    const double gap = sign * (dot(u, y0) - xend), len = norm(f);
+    py += len;
+    ws_.leny[static_cast<std::size_t>(j)] = len;
+    ws_.lby[static_cast<std::size_t>(j)] = std::max(0.0, 0.5 * shrink * (len * gap - std::abs(dot(u, f)) * dmax));
+  }
+  return 0.5 * dmax * (2 * px + py);
+}
+
+std::vector<double> Grid::seam_potential(int klo, int khi, int wlo, int wn) {
+  std::vector<double> row(static_cast<std::size_t>(wn)), phi(static_cast<std::size_t>(khi - klo + 1));
+  const double* b = ws_.soa.data();
+  for (int c = 0; c < wn;) {
+    const int t0 = (wlo + c) % M_, n = std::min(wn - c, M_ - t0);
+    k_.area(b, M_, t0, n, Y(0), {}, {}, row.data() + c, nullptr);
+    c += n;
+  }
+  phi[0] = 0;
+  for (int a = klo; a < khi; ++a) {
+    const double step = a >= wlo && a < wlo + wn ? row[static_cast<std::size_t>(a - wlo)]
+                                                 : ws_.lbx[static_cast<std::size_t>(a % M_)];
+    phi[static_cast<std::size_t>(a - klo + 1)] = phi[static_cast<std::size_t>(a - klo)] + step;
+  }
+  return phi;
+}
+
+double Grid::path_area(int k, const int* right) const {
+  double c = 0;
+  int a = k;
+  for (int r = 0; r <= N_; ++r) {
+    if (r > 0) c += row_arc(a, r);
+    for (; a < right[r]; ++a) c += column_arc(a, r);
+  }
+  return c;
+}
+
+double Grid::step_bound(int k) const {
+  double c = 0;
+  int a = k, r = 0;
+  double px = 0, py = 0, lx = 0, ly = 0;
+  for (double l : ws_.lenx) px += l;
+  for (double l : ws_.leny) py += l;
+  // Fractions of each contour walked; by point count when one has no length.
+  const bool by_length = px > 0 && py > 0 && std::isfinite(px + py);
+  while (a < k + M_ || r < N_) {
+    bool along = r == N_;
+    if (a < k + M_ && r < N_) {
+      const double ex = ws_.lenx[static_cast<std::size_t>(a % M_)];
+      const double ey = ws_.leny[(static_cast<std::size_t>(r) + shift_) % static_cast<std::size_t>(N_)];
+      const double fx = by_length ? lx / px : double(a - k) / M_, fy = by_length ? ly / py : double(r) / N_;
+      const double nx = by_length ? (lx + ex) / px : double(a + 1 - k) / M_;
+      const double ny = by_length ? (ly + ey) / py : double(r + 1) / N_;
+      along = nx - fy <= ny - fx;
+      if (along) lx += ex;
+      else ly += ey;
+    }
+    if (along) c += column_arc(a, r), ++a;
+    else c += row_arc(a, r + 1), ++r;
+  }
+  return c * (1 + 1e-9 + 4.0 * (M_ + N_) * std::numeric_limits<double>::epsilon());
+}
+
+double Grid::pruned_search(const Region& rg, double limit, int* right, int* start) {
+  const int M = M_, N = N_, klo = rg.klo, khi = rg.khi;
+  const int W = khi - klo + M + 1;  // columns klo .. khi + M, at index c - klo
+  const std::size_t w = static_cast<std::size_t>(W);
+  ws_.hp.resize(w + 1);
+  ws_.hr.resize(static_cast<std::size_t>(N) + 1);
+  ws_.cc.resize(w);
+  ws_.rc.resize(w);
+  ws_.row_first.resize(static_cast<std::size_t>(N) + 1);
+  ws_.row_at.resize(static_cast<std::size_t>(N) + 1);
+  ws_.D.resize(std::max(ws_.D.size(), w));
+  double* hp = ws_.hp.data();  // lower bounds summed from klo: hp[c - klo]
+  double* hr = ws_.hr.data();
+  // Indexed by column less klo; bp rows by column less the row's first.
+  double* D = ws_.D.data();
+  double* cc = ws_.cc.data();
+  double* rc = ws_.rc.data();
+  const double* lbx = ws_.lbx.data();
+  hp[0] = 0;
+  for (int i = 0; i + 1 < W; ++i) hp[i + 1] = hp[i] + lbx[(klo + i) % M];
+  hr[N] = 0;
+  for (int r = N - 1; r >= 0; --r)
+    hr[r] = hr[r + 1] + ws_.lby[(static_cast<std::size_t>(r) + shift_) % static_cast<std::size_t>(N)];
+  double fmin = kInf;
+  for (int b = klo; b <= khi; ++b) fmin = std::min(fmin, hp[b + M - klo] - rg.phi[b - klo]);
+  // h(c, r) = hr[r] + fmin - hp[c - klo]
+  auto live = [&](double g, int c, double h) { return g + (h - hp[c - klo]) <= limit; };
+  auto lo_bound = [&](int r) { return rg.lo.right ? std::max(klo, rg.lo.left(r)) : klo; };
+  auto hi_bound = [&](int r) { return rg.hi.right ? std::min(khi + M, rg.hi.right[r]) : khi + M; };
+  const double* b = ws_.soa.data();
+  // Costs of columns [c0, c1) in row r: cc[c - klo] the arcs along the row,
+  // and with `rows` rc[c - klo] the arcs into row r from below.
+  auto costs = [&](int r, int c0, int c1, bool rows) {
+    const Vec3 y = Y(r);
+    Vec3 f, g;
+    if (rows) {
+      const Vec3 y0 = Y(r - 1);
+      f = y - y0, g = cross(y0, y);
+    }
+    while (c0 < c1) {
+      const int t0 = c0 % M, n = std::min(c1 - c0, M - t0);
+      k_.area(b, M, t0, n, y, f, g, cc + (c0 - klo), rows ? rc + (c0 - klo) : nullptr);
+      c0 += n;
+    }
+  };
+  constexpr int kChunk = 16;
+  std::vector<std::uint8_t>& bp = ws_.pbp;  // 1: reached along the row
+  bp.clear();
+  int lo = 0, hi = -1;  // the live run of the row before
+  for (int r = 0; r <= N; ++r) {
+    const double h = hr[r] + fmin;
+    const int first = r == 0 ? klo : std::max(lo, lo_bound(r)), last = hi_bound(r);
+    const int below_end = r == 0 ? std::min(khi, last) : std::min(hi, last);
+    if (first > below_end) return kInf;
+    const std::size_t at = bp.size();
+    ws_.row_at[static_cast<std::size_t>(r)] = at;
+    bp.resize(at + static_cast<std::size_t>(last - first + 1));
+    std::uint8_t* rb = bp.data() + at;
+    int have = std::min(last, below_end + 1);
+    costs(r, first, have, r > 0);
+    if (r > 0 && below_end >= have) costs(r, have, below_end + 1, true), have = below_end + 1;
+    double cur = kInf;
+    int c = first;
+    for (; c <= below_end; ++c) {
+      const double entry = r == 0 ? rg.phi[c - klo] : D[c - klo] + rc[c - klo];
+      const double left = c > first ? cur + cc[c - 1 - klo] : kInf;
+      const bool from_left = left < entry;
+      cur = from_left ? left : entry;
+      D[c - klo] = cur;
+      rb[c - first] = from_left;
+    }
+    for (; c <= last; ++c) {  // along the row past the last entry from below
+      if (c - 1 >= have) {
+        const int e = std::min(last, have + kChunk);
+        costs(r, have, e, false), have = e;
+      }
+      const double v = cur + cc[c - 1 - klo];
+      if (!live(v, c, h)) break;
+      cur = v;
+      D[c - klo] = v;
+      rb[c - first] = 1;
+    }
+    const int end = c - 1;
+    ws_.row_first[static_cast<std::size_t>(r)] = first;
+    bp.resize(at + static_cast<std::size_t>(end - first + 1));
+    lo = first, hi = end;
+    while (lo <= hi && !live(D[lo - klo], lo, h)) ++lo;
+    while (hi >= lo && !live(D[hi - klo], hi, h)) --hi;
+    if (lo > hi) return kInf;
+  }
+  double best = kInf;
+  int c = 0;
+  for (int e = std::max(lo, klo + M), stop = std::min(hi, khi + M); e <= stop; ++e) {
+    const double v = D[e - klo] - rg.phi[e - M - klo];
+    if (v < best) best = v, c = e;
+  }
+  if (!(best < kInf)) return kInf;
+  right[N] = c;
+  for (int r = N; r >= 0; --r) {
+    const int first = ws_.row_first[static_cast<std::size_t>(r)];
+    const std::uint8_t* rb = bp.data() + ws_.row_at[static_cast<std::size_t>(r)];
+    while (c > first && rb[c - first]) --c;
+    if (r > 0) right[r - 1] = c;
+  }
+  *start = c;
+  return best;
+}
 
 // Fuchs-Kedem-Uselton over starts 0..M-1. Every path between the paths of
 // lo and hi passes through every vertex those two share, and between the
