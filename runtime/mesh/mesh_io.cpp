@@ -444,8 +444,17 @@ class PlyBody {
   PlyFormat format_;
 };
 
-Mesh read_ply_or_throw(std::string_view bytes) {
-  // Header: text lines up to end_header.
+// A PLY header: the encoding, the elements with their properties, the tube
+// names of `comment tube` lines, and where the body starts.
+struct PlyHeader {
+  PlyFormat format{};
+  std::vector<PlyElement> elements;
+  std::vector<std::string> tube_names;
+  std::size_t body_offset = 0, body_line = 0;
+};
+
+// The header: text lines up to end_header.
+PlyHeader read_ply_header(std::string_view bytes) {
   std::size_t pos = 0, line = 0;
   auto next_line = [&]() -> std::optional<std::string_view> {
     if (pos >= bytes.size()) return std::nullopt;
@@ -526,8 +535,18 @@ Mesh read_ply_or_throw(std::string_view bytes) {
   }
   if (!ended) throw ReadError{fmt::format("line {}: the header has no end_header line", line)};
   if (!format) throw ReadError{"the header has no format line"};
+  return {*format, std::move(elements), std::move(tube_names), pos, line + 1};
+}
 
-  // Which properties matter.
+// Where a mesh is in the elements: vertex x, y and z; face vertex indices and tube.
+struct PlyLayout {
+  const PlyElement* vertex_el = nullptr;
+  const PlyElement* face_el = nullptr;
+  int px = -1, py = -1, pz = -1, pidx = -1, ptube = -1;
+};
+
+// Which properties matter, and that they have usable types.
+PlyLayout find_mesh_properties(const std::vector<PlyElement>& elements) {
   const PlyElement* vertex_el = nullptr;
   const PlyElement* face_el = nullptr;
   for (const auto& e : elements) {
@@ -557,13 +576,19 @@ Mesh read_ply_or_throw(std::string_view bytes) {
       throw ReadError{fmt::format("line {}: face vertex indices must have an integer type", face_el->line)};
     if (ptube >= 0 && (face_el->props[ptube].list || !is_integer(face_el->props[ptube].type))) ptube = -1;
   }
+  return {vertex_el, face_el, px, py, pz, pidx, ptube};
+}
 
+// The body, element by element: vertices, faces as fans of triangles, other
+// elements read and dropped; every index checked against the vertices.
+Mesh read_ply_body(std::string_view bytes, PlyHeader& h) {
+  const auto [vertex_el, face_el, px, py, pz, pidx, ptube] = find_mesh_properties(h.elements);
   Mesh mesh;
-  mesh.tube_names = std::move(tube_names);
-  PlyBody body(bytes, pos, line + 1, *format);
+  mesh.tube_names = std::move(h.tube_names);
+  PlyBody body(bytes, h.body_offset, h.body_line, h.format);
   bool vertices_read = false;
   std::vector<std::int64_t> items;
-  for (const auto& e : elements) {
+  for (const auto& e : h.elements) {
     if (e.props.empty() || e.count == 0) continue;
     // Each element takes at least this many bytes, so a bogus count fails here.
     std::size_t min_size = 0;
@@ -642,6 +667,11 @@ Mesh read_ply_or_throw(std::string_view bytes) {
         throw ReadError{fmt::format("triangle {} refers to vertex {} but there are {} vertices", t, v,
                                     mesh.positions.size())};
   return mesh;
+}
+
+Mesh read_ply_or_throw(std::string_view bytes) {
+  PlyHeader header = read_ply_header(bytes);
+  return read_ply_body(bytes, header);
 }
 
 // ---------------------------------------------------------------- OBJ reader
