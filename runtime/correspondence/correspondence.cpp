@@ -343,14 +343,23 @@ struct Cylinder {
   int object = -1;
 };
 
-}  // namespace
+using Shapes = std::vector<std::vector<ContourShape>>;
 
-CorrResult infer_cylinders(const CorrStack& stack) {
-  const auto shapes = describe(stack);
-  const auto& H = stack.heights;
-  std::vector<std::vector<int>> at(shapes.size());  // element ids per section
+// The stack's elements: each contour, or the pieces of a complex one, with
+// its ellipse; in each section by rank.
+struct Elements {
+  std::vector<std::vector<int>> at;  // element ids per section
   std::vector<Element> el;
   std::size_t complex_count = 0, pieces = 0;
+};
+
+Elements split_into_elements(const CorrStack& stack, const Shapes& shapes) {
+  Elements E;
+  auto& at = E.at;
+  auto& el = E.el;
+  auto& complex_count = E.complex_count;
+  auto& pieces = E.pieces;
+  at.resize(shapes.size());
   for (std::uint32_t k = 0; k < shapes.size(); ++k)
     for (auto i : by_rank(shapes[k])) {
       std::vector<std::vector<Vec2>> parts;
@@ -371,9 +380,15 @@ CorrResult infer_cylinders(const CorrStack& stack) {
         el.push_back(std::move(e));
       }
     }
+  return E;
+}
 
-  // Growth, section by section: every open cylinder bids for the elements of
-  // the next section; the closest bids win.
+// Growth, section by section: every open cylinder bids for the elements of
+// the next section; the closest bids win.
+std::vector<Cylinder> grow_cylinders(const CorrStack& stack, Elements& E) {
+  const auto& H = stack.heights;
+  const auto& at = E.at;
+  auto& el = E.el;
   std::vector<Cylinder> cyl;
   std::vector<int> open;
   auto start = [&](int e) {
@@ -447,11 +462,35 @@ CorrResult infer_cylinders(const CorrStack& stack) {
       }
     open = std::move(next);
   }
+  return cyl;
+}
 
-  // Assembly: a cylinder that starts at k+1 joins what it best meets at k (an
-  // ending cylinder or one passing through); an ending cylinder still alone
-  // joins what it best meets at k+1.
-  CorrResult r;
+// The link between two elements' contours, with its overlap and cost.
+CorrLink link_between(const CorrStack& stack, const Shapes& shapes, const Element& a, const Element& b,
+                      std::string why) {
+  CorrLink l;
+  l.section = a.section;
+  l.lower = a.contour;
+  l.upper = b.contour;
+  l.overlap = overlap_ratio(stack.rings[a.section][a.contour], shapes[a.section][a.contour],
+                            stack.rings[b.section][b.contour], shapes[b.section][b.contour]);
+  l.cost = centre_distance(a.shape.fit, b.shape.fit) / std::max(a.shape.fit.size(), b.shape.fit.size());
+  l.why = std::move(why);
+  return l;
+}
+
+// What the assembly found: junctions by kind, and the objects.
+struct Junctions {
+  std::size_t three = 0, two = 0, straight = 0, objects = 0;
+};
+
+// Assembly: a cylinder that starts at k+1 joins what it best meets at k (an
+// ending cylinder or one passing through); an ending cylinder still alone
+// joins what it best meets at k+1. Adds a link per join to r.
+Junctions join_cylinders(const CorrStack& stack, const Shapes& shapes, const Elements& E,
+                         const std::vector<Cylinder>& cyl, CorrResult& r) {
+  const auto& at = E.at;
+  const auto& el = E.el;
   std::vector<std::uint32_t> object(cyl.size());
   std::iota(object.begin(), object.end(), 0u);
   auto find = [&](std::uint32_t c) {
@@ -459,21 +498,8 @@ CorrResult infer_cylinders(const CorrStack& stack) {
     return c;
   };
   auto add_link = [&](int lo, int hi, std::string why) {
-    const auto &a = el[lo], &b = el[hi];
-    CorrLink l;
-    l.section = a.section;
-    l.lower = a.contour;
-    l.upper = b.contour;
-    l.overlap = overlap_ratio(stack.rings[a.section][a.contour], shapes[a.section][a.contour],
-                              stack.rings[b.section][b.contour], shapes[b.section][b.contour]);
-    l.cost = centre_distance(a.shape.fit, b.shape.fit) / std::max(a.shape.fit.size(), b.shape.fit.size());
-    l.why = std::move(why);
-    r.links.push_back(std::move(l));
+    r.links.push_back(link_between(stack, shapes, el[lo], el[hi], std::move(why)));
   };
-  for (std::size_t c = 0; c < cyl.size(); ++c)
-    for (std::size_t i = 0; i + 1 < cyl[c].elements.size(); ++i)
-      add_link(cyl[c].elements[i], cyl[c].elements[i + 1], fmt::format("cylinder {}", c));
-
   auto join_score = [&](int a, int b) {
     const auto &ea = el[a], &eb = el[b];
     if (ea.shape.depth != eb.shape.depth) return std::numeric_limits<double>::infinity();
@@ -523,10 +549,25 @@ CorrResult infer_cylinders(const CorrStack& stack) {
   }
   std::size_t objects = 0;
   for (std::uint32_t c = 0; c < cyl.size(); ++c) objects += find(c) == c;
+  return {three, two, straight, objects};
+}
+
+}  // namespace
+
+CorrResult infer_cylinders(const CorrStack& stack) {
+  const auto shapes = describe(stack);
+  Elements E = split_into_elements(stack, shapes);
+  const std::vector<Cylinder> cyl = grow_cylinders(stack, E);
+  CorrResult r;
+  for (std::size_t c = 0; c < cyl.size(); ++c)
+    for (std::size_t i = 0; i + 1 < cyl[c].elements.size(); ++i)
+      r.links.push_back(link_between(stack, shapes, E.el[cyl[c].elements[i]], E.el[cyl[c].elements[i + 1]],
+                                     fmt::format("cylinder {}", c)));
+  const Junctions j = join_cylinders(stack, shapes, E, cyl, r);
   r.notes.push_back(fmt::format("{} cylinders in {} objects from {} elements ({} complex contours, {} split)",
-                                cyl.size(), objects, el.size(), complex_count, pieces));
-  r.notes.push_back(fmt::format("branch points: {} 3-cylinder, {} 2-cylinder, {} straight connections", three, two,
-                                straight));
+                                cyl.size(), j.objects, E.el.size(), E.complex_count, E.pieces));
+  r.notes.push_back(fmt::format("branch points: {} 3-cylinder, {} 2-cylinder, {} straight connections", j.three,
+                                j.two, j.straight));
   // Links of one contour pair found through several elements are one link.
   std::sort(r.links.begin(), r.links.end(), [](const CorrLink& a, const CorrLink& b) {
     if (a < b || b < a) return a < b;
