@@ -92,14 +92,51 @@ double ring_gap(const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
 
 std::string label(const ast::Section& s, const std::string& name) { return s.name.text + "/" + name; }
 
-}  // namespace
+// Components of each section pair: contours that tile together.
+struct Pair {
+  std::vector<std::vector<std::uint32_t>> lower, upper;  // per component
+  std::vector<const CorrLink*> best;                     // per component: the link that carries the name
+};
 
-void run_infer_correspondence(Unit& unit, const CompileOptions& options, DiagnosticEngine& diags) {
-  if (options.infer == InferMethod::Name) return;
-  ast::File& file = unit.ast;
-  const auto nsec = file.sections.size();
-  const SourceFile* src = unit.source;
+// The pass's phases and what they hand on, in the order they run: choose
+// and run the method, report what it left out and the gaps it sees, group
+// each section pair's links into components, name the contours, say why,
+// choose the bridges, and write it all back into the tree.
+struct Inference {
+  Inference(ast::File& f, const SourceFile* s, DiagnosticEngine& d)
+      : file(f), src(s), diags(d), nsec(f.sections.size()), stack(project_stack(f)), shapes(describe(stack)) {}
 
+  // The method (auto decides here) and its links.
+  void run_method(InferMethod wanted);
+  // The links the method left out for being too long: one warning, at the nearest.
+  void report_rejected();
+  // Contours two sections apart that overlap with nothing linking them.
+  void report_gaps();
+  void group_pairs();
+  void name_contours();
+  void explain_links();
+  void choose_bridges();
+  void bridge_side(std::uint32_t k, const std::vector<std::uint32_t>& group, ast::AdjacencyKind kind,
+                   std::size_t other_count);
+  void write_back();
+
+  ast::File& file;
+  const SourceFile* src;
+  DiagnosticEngine& diags;
+  const std::size_t nsec;
+  const CorrStack stack;
+  const std::vector<std::vector<ContourShape>> shapes;
+  CorrResult result;
+  std::string_view mname;
+  std::vector<Pair> pairs;
+  std::vector<std::vector<std::string>> names;                 // per section and contour
+  std::vector<std::vector<std::vector<std::string>>> why;      // per section and contour
+  std::vector<std::vector<std::vector<std::pair<ast::AdjacencyKind, std::string>>>> bridges;  // likewise
+};
+
+// --infer replaces whatever bridges the input wrote: say so once.
+void report_written_bridges(const ast::File& file, const SourceFile* src, InferMethod infer,
+                            DiagnosticEngine& diags) {
   std::size_t written_bridges = 0;
   const ast::Adjacency* first_adj = nullptr;
   for (const auto& s : file.sections)
@@ -110,26 +147,30 @@ void run_infer_correspondence(Unit& unit, const CompileOptions& options, Diagnos
       }
   if (first_adj)
     diags.report(DiagKind::InferReplacesBridges, {src, first_adj->keyword},
-                 "--infer={} replaces the {} bridge{} written in the input with its own", infer_method_name(options.infer),
+                 "--infer={} replaces the {} bridge{} written in the input with its own", infer_method_name(infer),
                  written_bridges, written_bridges == 1 ? "" : "s");
+}
 
-  // One contour a section, all of one name: the names already say all there
-  // is to say, however far the contours move (small markers do).
-  if (options.infer == InferMethod::Auto && nsec > 0) {
-    bool single = true;
-    for (const auto& s : file.sections)
-      single = single && s.contours.size() == 1 && s.contours[0].name.text == file.sections[0].contours[0].name.text;
-    if (single) {
-      diags.report(DiagKind::InferMethodChosen, SourceRange{src, file.sections[0].name.span},
-                   "--infer=auto chose name: every section holds one contour and all are named {}",
-                   file.sections[0].contours[0].name.text);
-      return;
-    }
+// One contour a section, all of one name: the names already say all there
+// is to say, however far the contours move (small markers do). True when
+// --infer=auto stops there.
+bool auto_keeps_names(const ast::File& file, const SourceFile* src, DiagnosticEngine& diags) {
+  const auto nsec = file.sections.size();
+  if (nsec == 0) return false;
+  bool single = true;
+  for (const auto& s : file.sections)
+    single = single && s.contours.size() == 1 && s.contours[0].name.text == file.sections[0].contours[0].name.text;
+  if (single) {
+    diags.report(DiagKind::InferMethodChosen, SourceRange{src, file.sections[0].name.span},
+                 "--infer=auto chose name: every section holds one contour and all are named {}",
+                 file.sections[0].contours[0].name.text);
+    return true;
   }
+  return false;
+}
 
-  const CorrStack stack = project_stack(file);
-  const auto shapes = describe(stack);
-  InferMethod method = options.infer;
+void Inference::run_method(InferMethod wanted) {
+  InferMethod method = wanted;
   if (method == InferMethod::Auto) {
     auto choice = choose_method(stack);
     method = choice.overlap ? InferMethod::Overlap : InferMethod::Mst;
@@ -138,11 +179,13 @@ void run_infer_correspondence(Unit& unit, const CompileOptions& options, Diagnos
                  "(overlap needs {:.0f}%)",
                  infer_method_name(method), 100 * choice.share, choice.mst_links, 100 * kAutoOverlapShare);
   }
-  CorrResult result = method == InferMethod::Mst         ? infer_mst(stack)
-                      : method == InferMethod::Cylinders ? infer_cylinders(stack)
-                                                         : infer_overlap(stack);
-  const auto mname = infer_method_name(method);
+  result = method == InferMethod::Mst         ? infer_mst(stack)
+           : method == InferMethod::Cylinders ? infer_cylinders(stack)
+                                              : infer_overlap(stack);
+  mname = infer_method_name(method);
+}
 
+void Inference::report_rejected() {
   if (!result.rejected.empty()) {
     auto rej = result.rejected;
     std::stable_sort(rej.begin(), rej.end(), [](const CorrLink& a, const CorrLink& b) { return a.cost < b.cost; });
@@ -157,41 +200,39 @@ void run_infer_correspondence(Unit& unit, const CompileOptions& options, Diagnos
                           f.why);
     d.note({src, file.sections[f.section + 1].contours[f.upper].name.span}, "the contour it would have joined");
   }
+}
 
-  // Gaps: a contour with nothing linked above it and one two sections up
-  // lying over it (or the same downward). In serial sections that is most
-  // often a trace missing from the section between; the surface closes the
-  // end flat there, so say so.
-  {
-    std::vector<std::vector<std::uint8_t>> up(nsec), down(nsec);
-    for (std::uint32_t k = 0; k < nsec; ++k) up[k].assign(shapes[k].size(), 0), down[k].assign(shapes[k].size(), 0);
-    for (const auto& l : result.links) up[l.section][l.lower] = 1, down[l.section + 1][l.upper] = 1;
-    for (std::uint32_t k = 0; k + 2 < nsec; ++k)
-      for (std::uint32_t i = 0; i < shapes[k].size(); ++i) {
-        for (std::uint32_t j = 0; j < shapes[k + 2].size(); ++j) {
-          if ((up[k][i] && down[k + 2][j]) || !shapes[k][i].box.overlaps(shapes[k + 2][j].box)) continue;
-          const double r = overlap_ratio(stack.rings[k][i], shapes[k][i], stack.rings[k + 2][j], shapes[k + 2][j]);
-          if (r < kMinOverlap) continue;
-          const auto& lo = file.sections[k].contours[i];
-          const auto& hi = file.sections[k + 2].contours[j];
-          diags
-              .report(DiagKind::InferGap, {src, lo.name.span},
-                      "{} and {} overlap ({:.0f}%) two sections apart, but {} has nothing linking them: a missing "
-                      "trace? {} closed flat there",
-                      label(file.sections[k], lo.name.text), label(file.sections[k + 2], hi.name.text), 100 * r,
-                      file.sections[k + 1].name.text,
-                      up[k][i] ? "The upper one is" : down[k + 2][j] ? "The lower one is" : "Both are")
-              .note({src, hi.name.span}, "the contour two sections up");
-        }
+// Gaps: a contour with nothing linked above it and one two sections up
+// lying over it (or the same downward). In serial sections that is most
+// often a trace missing from the section between; the surface closes the
+// end flat there, so say so.
+void Inference::report_gaps() {
+  std::vector<std::vector<std::uint8_t>> up(nsec), down(nsec);
+  for (std::uint32_t k = 0; k < nsec; ++k) up[k].assign(shapes[k].size(), 0), down[k].assign(shapes[k].size(), 0);
+  for (const auto& l : result.links) up[l.section][l.lower] = 1, down[l.section + 1][l.upper] = 1;
+  for (std::uint32_t k = 0; k + 2 < nsec; ++k)
+    for (std::uint32_t i = 0; i < shapes[k].size(); ++i) {
+      for (std::uint32_t j = 0; j < shapes[k + 2].size(); ++j) {
+        if ((up[k][i] && down[k + 2][j]) || !shapes[k][i].box.overlaps(shapes[k + 2][j].box)) continue;
+        const double r = overlap_ratio(stack.rings[k][i], shapes[k][i], stack.rings[k + 2][j], shapes[k + 2][j]);
+        if (r < kMinOverlap) continue;
+        const auto& lo = file.sections[k].contours[i];
+        const auto& hi = file.sections[k + 2].contours[j];
+        diags
+            .report(DiagKind::InferGap, {src, lo.name.span},
+                    "{} and {} overlap ({:.0f}%) two sections apart, but {} has nothing linking them: a missing "
+                    "trace? {} closed flat there",
+                    label(file.sections[k], lo.name.text), label(file.sections[k + 2], hi.name.text), 100 * r,
+                    file.sections[k + 1].name.text,
+                    up[k][i] ? "The upper one is" : down[k + 2][j] ? "The lower one is" : "Both are")
+            .note({src, hi.name.span}, "the contour two sections up");
       }
-  }
+    }
+}
 
-  // Components of each section pair: contours that tile together.
-  struct Pair {
-    std::vector<std::vector<std::uint32_t>> lower, upper;  // per component
-    std::vector<const CorrLink*> best;                     // per component: the link that carries the name
-  };
-  std::vector<Pair> pairs(nsec ? nsec - 1 : 0);
+// Components of each section pair, and the link that carries each one's name.
+void Inference::group_pairs() {
+  pairs.resize(nsec ? nsec - 1 : 0);
   for (std::uint32_t k = 0; k + 1 < nsec; ++k) {
     const auto nlo = static_cast<std::uint32_t>(shapes[k].size()), nhi = static_cast<std::uint32_t>(shapes[k + 1].size());
     UnionFind uf(nlo + nhi);
@@ -215,17 +256,19 @@ void run_infer_correspondence(Unit& unit, const CompileOptions& options, Diagnos
       (i < nlo ? p.lower : p.upper)[it->second].push_back(i < nlo ? i : i - nlo);
     }
   }
+}
 
-  // Names: a contour continues the name of the contour it is best linked to
-  // below; others start a new name. Original names are kept where they are
-  // unique in the whole file; otherwise names are numbered in canonical order.
+// Names: a contour continues the name of the contour it is best linked to
+// below; others start a new name. Original names are kept where they are
+// unique in the whole file; otherwise names are numbered in canonical order.
+void Inference::name_contours() {
   std::set<std::string> originals;
   std::size_t total = 0;
   for (const auto& s : file.sections)
     for (const auto& c : s.contours) originals.insert(c.name.text), ++total;
   const bool keep = originals.size() == total;
   const std::string prefix = originals.size() == 1 ? *originals.begin() + "." : "c";
-  std::vector<std::vector<std::string>> names(nsec);
+  names.resize(nsec);
   std::size_t counter = 0;
   for (std::uint32_t k = 0; k < nsec; ++k) {
     names[k].assign(shapes[k].size(), {});
@@ -237,51 +280,59 @@ void run_infer_correspondence(Unit& unit, const CompileOptions& options, Diagnos
       if (names[k][i].empty())
         names[k][i] = keep ? file.sections[k].contours[i].name.text : fmt::format("{}{}", prefix, ++counter);
   }
+}
 
-  // Why, per contour.
-  std::vector<std::vector<std::vector<std::string>>> why(nsec);
+// Why, per contour: the links into it from below.
+void Inference::explain_links() {
+  why.resize(nsec);
   for (std::uint32_t k = 0; k < nsec; ++k) why[k].resize(shapes[k].size());
   for (const auto& l : result.links)
     why[l.section + 1][l.upper].push_back(
         fmt::format("from {} ({})", label(file.sections[l.section], names[l.section][l.lower]), l.why));
+}
 
-  // Bridges: within each component side of two or more contours, a
-  // spanning tree by closest approach, so bridges stay short.
-  std::vector<std::vector<std::vector<std::pair<ast::AdjacencyKind, std::string>>>> bridges(nsec);
+// Bridges: within each component side of two or more contours, a
+// spanning tree by closest approach, so bridges stay short.
+void Inference::choose_bridges() {
+  bridges.resize(nsec);
   for (std::uint32_t k = 0; k < nsec; ++k) bridges[k].resize(shapes[k].size());
-  auto bridge_side = [&](std::uint32_t k, const std::vector<std::uint32_t>& group, ast::AdjacencyKind kind,
-                         std::size_t other_count) {
-    if (group.size() < 2) return;
-    struct E {
-      double d;
-      std::uint32_t ra, rb, a, b;
-    };
-    std::vector<E> edges;
-    for (std::size_t x = 0; x < group.size(); ++x)
-      for (std::size_t y = x + 1; y < group.size(); ++y) {
-        auto a = group[x], b = group[y];
-        if (shapes[k][a].rank > shapes[k][b].rank) std::swap(a, b);
-        edges.push_back({ring_gap(stack.rings[k][a], stack.rings[k][b]), shapes[k][a].rank, shapes[k][b].rank, a, b});
-      }
-    std::sort(edges.begin(), edges.end(),
-              [](const E& p, const E& q) { return std::tie(p.d, p.ra, p.rb) < std::tie(q.d, q.ra, q.rb); });
-    UnionFind uf(shapes[k].size());
-    for (const auto& e : edges) {
-      if (uf.find(e.a) == uf.find(e.b)) continue;
-      uf.unite(e.a, e.b);
-      bridges[k][e.a].push_back({kind, names[k][e.b]});
-      const bool next = kind == ast::AdjacencyKind::Next;
-      why[k][e.a].push_back(fmt::format("{} bridge to {}: {} contours here meet {} {}", next ? "ADJNEXT" : "ADJPREV",
-                                        names[k][e.b], group.size(), other_count, next ? "above" : "below"));
-    }
-  };
   for (std::uint32_t k = 0; k + 1 < nsec; ++k)
     for (std::size_t c = 0; c < pairs[k].best.size(); ++c) {
       bridge_side(k, pairs[k].lower[c], ast::AdjacencyKind::Next, pairs[k].upper[c].size());
       bridge_side(k + 1, pairs[k].upper[c], ast::AdjacencyKind::Prev, pairs[k].lower[c].size());
     }
+}
 
-  // Write back.
+// A spanning tree by closest approach over one component side's contours.
+void Inference::bridge_side(std::uint32_t k, const std::vector<std::uint32_t>& group, ast::AdjacencyKind kind,
+                            std::size_t other_count) {
+  if (group.size() < 2) return;
+  struct E {
+    double d;
+    std::uint32_t ra, rb, a, b;
+  };
+  std::vector<E> edges;
+  for (std::size_t x = 0; x < group.size(); ++x)
+    for (std::size_t y = x + 1; y < group.size(); ++y) {
+      auto a = group[x], b = group[y];
+      if (shapes[k][a].rank > shapes[k][b].rank) std::swap(a, b);
+      edges.push_back({ring_gap(stack.rings[k][a], stack.rings[k][b]), shapes[k][a].rank, shapes[k][b].rank, a, b});
+    }
+  std::sort(edges.begin(), edges.end(),
+            [](const E& p, const E& q) { return std::tie(p.d, p.ra, p.rb) < std::tie(q.d, q.ra, q.rb); });
+  UnionFind uf(shapes[k].size());
+  for (const auto& e : edges) {
+    if (uf.find(e.a) == uf.find(e.b)) continue;
+    uf.unite(e.a, e.b);
+    bridges[k][e.a].push_back({kind, names[k][e.b]});
+    const bool next = kind == ast::AdjacencyKind::Next;
+    why[k][e.a].push_back(fmt::format("{} bridge to {}: {} contours here meet {} {}", next ? "ADJNEXT" : "ADJPREV",
+                                      names[k][e.b], group.size(), other_count, next ? "above" : "below"));
+  }
+}
+
+// Names, bridges and why into the tree; the notes as one comment before the first section.
+void Inference::write_back() {
   std::vector<ast::Comment> comments;
   for (std::uint32_t k = 0; k < nsec; ++k) {
     auto& sec = file.sections[k];
@@ -320,6 +371,23 @@ void run_infer_correspondence(Unit& unit, const CompileOptions& options, Diagnos
   auto& all = file.comments;
   all.insert(all.end(), comments.begin(), comments.end());
   std::stable_sort(all.begin(), all.end(), [](const ast::Comment& a, const ast::Comment& b) { return a.span.begin < b.span.begin; });
+}
+
+}  // namespace
+
+void run_infer_correspondence(Unit& unit, const CompileOptions& options, DiagnosticEngine& diags) {
+  if (options.infer == InferMethod::Name) return;
+  report_written_bridges(unit.ast, unit.source, options.infer, diags);
+  if (options.infer == InferMethod::Auto && auto_keeps_names(unit.ast, unit.source, diags)) return;
+  Inference inf(unit.ast, unit.source, diags);
+  inf.run_method(options.infer);
+  inf.report_rejected();
+  inf.report_gaps();
+  inf.group_pairs();
+  inf.name_contours();
+  inf.explain_links();
+  inf.choose_bridges();
+  inf.write_back();
 }
 
 }  // namespace sdl
