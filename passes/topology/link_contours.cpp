@@ -133,19 +133,10 @@ void check_hole_links(const ir::Stack& stack, DiagnosticEngine& diags) {
   }
 }
 
-}  // namespace
-
-void run_link_contours(Unit& unit, const CompileOptions& options, DiagnosticEngine& diags) {
-  ir::Stack& stack = unit.stack;
-  stack.links.clear();
+// A bridge between a hole and a contour that is not one: not compiled yet.
+// True when there is one (each reported).
+bool report_mixed_bridges(const ir::Stack& stack, DiagnosticEngine& diags) {
   const auto nsec = stack.sections.size();
-  // Global contour numbering for tube assignment.
-  std::vector<std::uint32_t> base(nsec + 1, 0);
-  for (std::size_t k = 0; k < nsec; ++k)
-    base[k + 1] = base[k] + static_cast<std::uint32_t>(stack.sections[k].contours.size());
-  UnionFind tubes(base[nsec]);
-  std::vector<std::uint8_t> linked(base[nsec], 0);
-
   bool mixed = false;
   for (std::size_t k = 0; k < nsec; ++k) {
     const auto& sec = stack.sections[k];
@@ -161,106 +152,100 @@ void run_link_contours(Unit& unit, const CompileOptions& options, DiagnosticEngi
         mixed = true;
       }
   }
-  if (mixed) return;
+  return mixed;
+}
 
-  for (std::uint32_t k = 0; k + 1 < nsec; ++k) {
-    auto& lo = stack.sections[k];
-    auto& hi = stack.sections[k + 1];
-    std::vector<std::vector<std::uint32_t>> gl, gh;
-    std::vector<std::vector<std::size_t>> up, down;
-    // With --auto-bridges, join the groups of one ambiguity and look again;
-    // each round removes a group, so this ends.
-    for (bool again = true; again;) {
-      again = false;
-      gl = groups_of(lo, ir::Direction::Next);
-      gh = groups_of(hi, ir::Direction::Prev);
-      std::map<std::string_view, std::size_t> hi_group_of_name;
-      for (std::size_t h = 0; h < gh.size(); ++h)
-        for (auto c : gh[h]) hi_group_of_name.emplace(hi.contours[c].name, h);
-      // Bipartite edges between groups.
-      up.assign(gl.size(), {});
-      down.assign(gh.size(), {});
-      for (std::size_t g = 0; g < gl.size(); ++g) {
-        for (auto c : gl[g]) {
-          auto it = hi_group_of_name.find(lo.contours[c].name);
-          if (it == hi_group_of_name.end()) continue;
-          if (!parity_matches(lo, c, hi, gh[it->second], diags)) continue;
-          if (std::find(up[g].begin(), up[g].end(), it->second) == up[g].end()) {
-            up[g].push_back(it->second);
-            down[it->second].push_back(g);
-          }
+// The groups of sections k (by ADJNEXT) and k+1 (by ADJPREV) and the
+// bipartite edges between them: up[g] the groups of k+1 that group g of k
+// shares a name with, down[h] likewise.
+struct GroupLinks {
+  std::vector<std::vector<std::uint32_t>> gl, gh;
+  std::vector<std::vector<std::size_t>> up, down;
+};
+
+GroupLinks link_groups(ir::Section& lo, ir::Section& hi, const CompileOptions& options, DiagnosticEngine& diags) {
+  GroupLinks out;
+  auto& [gl, gh, up, down] = out;
+  // With --auto-bridges, join the groups of one ambiguity and look again;
+  // each round removes a group, so this ends.
+  for (bool again = true; again;) {
+    again = false;
+    gl = groups_of(lo, ir::Direction::Next);
+    gh = groups_of(hi, ir::Direction::Prev);
+    std::map<std::string_view, std::size_t> hi_group_of_name;
+    for (std::size_t h = 0; h < gh.size(); ++h)
+      for (auto c : gh[h]) hi_group_of_name.emplace(hi.contours[c].name, h);
+    // Bipartite edges between groups.
+    up.assign(gl.size(), {});
+    down.assign(gh.size(), {});
+    for (std::size_t g = 0; g < gl.size(); ++g) {
+      for (auto c : gl[g]) {
+        auto it = hi_group_of_name.find(lo.contours[c].name);
+        if (it == hi_group_of_name.end()) continue;
+        if (!parity_matches(lo, c, hi, gh[it->second], diags)) continue;
+        if (std::find(up[g].begin(), up[g].end(), it->second) == up[g].end()) {
+          up[g].push_back(it->second);
+          down[it->second].push_back(g);
         }
       }
-      if (!options.auto_bridges) break;
-      for (std::size_t g = 0; g < gl.size() && !again; ++g)
-        if (up[g].size() >= 2) {
-          add_auto_bridge(hi, ir::Direction::Prev, gh[up[g][0]], gh[up[g][1]], names(lo, gl[g]), lo, diags);
-          again = true;
-        }
-      for (std::size_t h = 0; h < gh.size() && !again; ++h)
-        if (down[h].size() >= 2) {
-          add_auto_bridge(lo, ir::Direction::Next, gl[down[h][0]], gl[down[h][1]], names(hi, gh[h]), hi, diags);
-          again = true;
-        }
     }
-    bool bad = false;
-    for (std::size_t g = 0; g < gl.size(); ++g) {
-      if (up[g].size() < 2) continue;
-      bad = true;
-      std::vector<std::uint32_t> others;
-      for (auto h : up[g]) others.insert(others.end(), gh[h].begin(), gh[h].end());
-      std::sort(others.begin(), others.end());
-      const auto& first = hi.contours[gh[up[g][0]].front()];
-      const auto& second = hi.contours[gh[up[g][1]].front()];
-      diags.report(DiagKind::AmbiguousLink, lo.contours[gl[g].front()].name_range,
-                   "{} (joined by ADJNEXT) link to {} in {}, which no ADJPREV bridge joins", names(lo, gl[g]),
-                   names(hi, others), hi.name)
-          .note(first.name_range, "add {{ ADJPREV {{ {} }} }} to {}/{} to join them (or compile with --auto-bridges)",
-                second.name, hi.name, first.name);
-    }
-    for (std::size_t h = 0; h < gh.size(); ++h) {
-      if (down[h].size() < 2) continue;
-      bad = true;
-      std::vector<std::uint32_t> others;
-      for (auto g : down[h]) others.insert(others.end(), gl[g].begin(), gl[g].end());
-      std::sort(others.begin(), others.end());
-      const auto& first = lo.contours[gl[down[h][0]].front()];
-      const auto& second = lo.contours[gl[down[h][1]].front()];
-      diags.report(DiagKind::AmbiguousLink, hi.contours[gh[h].front()].name_range,
-                   "{} (joined by ADJPREV) link to {} in {}, which no ADJNEXT bridge joins", names(hi, gh[h]),
-                   names(lo, others), lo.name)
-          .note(first.name_range, "add {{ ADJNEXT {{ {} }} }} to {}/{} to join them (or compile with --auto-bridges)",
-                second.name, lo.name, first.name);
-    }
-    if (bad) {
-      // Reported above; these contours are not isolated, only badly joined.
-      for (std::size_t g = 0; g < gl.size(); ++g)
-        if (!up[g].empty())
-          for (auto c : gl[g]) linked[base[k] + c] = 1;
-      for (std::size_t h = 0; h < gh.size(); ++h)
-        if (!down[h].empty())
-          for (auto c : gh[h]) linked[base[k + 1] + c] = 1;
-      continue;
-    }
-    for (std::size_t g = 0; g < gl.size(); ++g) {
-      if (up[g].empty()) continue;
-      ir::Link link;
-      link.lower_section = k;
-      link.lower = gl[g];
-      link.upper = gh[up[g][0]];
-      for (auto c : link.lower) linked[base[k] + c] = 1;
-      for (auto c : link.upper) linked[base[k + 1] + c] = 1;
-      for (auto c : link.lower) tubes.unite(base[k] + c, base[k + 1] + link.upper[0]);
-      for (auto c : link.upper) tubes.unite(base[k + 1] + c, base[k + 1] + link.upper[0]);
-      stack.links.push_back(std::move(link));
-    }
+    if (!options.auto_bridges) break;
+    for (std::size_t g = 0; g < gl.size() && !again; ++g)
+      if (up[g].size() >= 2) {
+        add_auto_bridge(hi, ir::Direction::Prev, gh[up[g][0]], gh[up[g][1]], names(lo, gl[g]), lo, diags);
+        again = true;
+      }
+    for (std::size_t h = 0; h < gh.size() && !again; ++h)
+      if (down[h].size() >= 2) {
+        add_auto_bridge(lo, ir::Direction::Next, gl[down[h][0]], gl[down[h][1]], names(hi, gh[h]), hi, diags);
+        again = true;
+      }
   }
+  return out;
+}
 
-  check_hole_links(stack, diags);
-  if (diags.has_errors()) return;  // an ambiguous link leaves no tubes to number
+// A group linked to two or more groups that no bridge joins: an error each,
+// with the bridge to add. True when there is one.
+bool report_ambiguous(const GroupLinks& links, const ir::Section& lo, const ir::Section& hi, DiagnosticEngine& diags) {
+  const auto& [gl, gh, up, down] = links;
+  bool bad = false;
+  for (std::size_t g = 0; g < gl.size(); ++g) {
+    if (up[g].size() < 2) continue;
+    bad = true;
+    std::vector<std::uint32_t> others;
+    for (auto h : up[g]) others.insert(others.end(), gh[h].begin(), gh[h].end());
+    std::sort(others.begin(), others.end());
+    const auto& first = hi.contours[gh[up[g][0]].front()];
+    const auto& second = hi.contours[gh[up[g][1]].front()];
+    diags.report(DiagKind::AmbiguousLink, lo.contours[gl[g].front()].name_range,
+                 "{} (joined by ADJNEXT) link to {} in {}, which no ADJPREV bridge joins", names(lo, gl[g]),
+                 names(hi, others), hi.name)
+        .note(first.name_range, "add {{ ADJPREV {{ {} }} }} to {}/{} to join them (or compile with --auto-bridges)",
+              second.name, hi.name, first.name);
+  }
+  for (std::size_t h = 0; h < gh.size(); ++h) {
+    if (down[h].size() < 2) continue;
+    bad = true;
+    std::vector<std::uint32_t> others;
+    for (auto g : down[h]) others.insert(others.end(), gl[g].begin(), gl[g].end());
+    std::sort(others.begin(), others.end());
+    const auto& first = lo.contours[gl[down[h][0]].front()];
+    const auto& second = lo.contours[gl[down[h][1]].front()];
+    diags.report(DiagKind::AmbiguousLink, hi.contours[gh[h].front()].name_range,
+                 "{} (joined by ADJPREV) link to {} in {}, which no ADJNEXT bridge joins", names(hi, gh[h]),
+                 names(lo, others), lo.name)
+        .note(first.name_range, "add {{ ADJNEXT {{ {} }} }} to {}/{} to join them (or compile with --auto-bridges)",
+              second.name, lo.name, first.name);
+  }
+  return bad;
+}
 
-  // Number tubes in order of first appearance; a name used by two tubes
-  // (a tube that ends and a later one that starts) gets a suffix.
+// Number tubes in order of first appearance; a name used by two tubes
+// (a tube that ends and a later one that starts) gets a suffix. A contour
+// linked to nothing is in no tube.
+void number_tubes(ir::Stack& stack, const std::vector<std::uint32_t>& base, const std::vector<std::uint8_t>& linked,
+                  UnionFind& tubes, const CompileOptions& options, DiagnosticEngine& diags) {
+  const auto nsec = stack.sections.size();
   std::map<std::uint32_t, std::uint32_t> tube_of_root;
   std::map<std::string, int> uses;
   auto& tube_names = stack.mesh.tube_names;
@@ -289,6 +274,54 @@ void run_link_contours(Unit& unit, const CompileOptions& options, DiagnosticEngi
     }
   }
   for (auto& l : stack.links) l.tube = stack.sections[l.lower_section].contours[l.lower.front()].tube;
+}
+
+}  // namespace
+
+void run_link_contours(Unit& unit, const CompileOptions& options, DiagnosticEngine& diags) {
+  ir::Stack& stack = unit.stack;
+  stack.links.clear();
+  const auto nsec = stack.sections.size();
+  // Global contour numbering for tube assignment.
+  std::vector<std::uint32_t> base(nsec + 1, 0);
+  for (std::size_t k = 0; k < nsec; ++k)
+    base[k + 1] = base[k] + static_cast<std::uint32_t>(stack.sections[k].contours.size());
+  UnionFind tubes(base[nsec]);
+  std::vector<std::uint8_t> linked(base[nsec], 0);
+  if (report_mixed_bridges(stack, diags)) return;
+
+  for (std::uint32_t k = 0; k + 1 < nsec; ++k) {
+    auto& lo = stack.sections[k];
+    auto& hi = stack.sections[k + 1];
+    const GroupLinks links = link_groups(lo, hi, options, diags);
+    const auto& [gl, gh, up, down] = links;
+    if (report_ambiguous(links, lo, hi, diags)) {
+      // Reported above; these contours are not isolated, only badly joined.
+      for (std::size_t g = 0; g < gl.size(); ++g)
+        if (!up[g].empty())
+          for (auto c : gl[g]) linked[base[k] + c] = 1;
+      for (std::size_t h = 0; h < gh.size(); ++h)
+        if (!down[h].empty())
+          for (auto c : gh[h]) linked[base[k + 1] + c] = 1;
+      continue;
+    }
+    for (std::size_t g = 0; g < gl.size(); ++g) {
+      if (up[g].empty()) continue;
+      ir::Link link;
+      link.lower_section = k;
+      link.lower = gl[g];
+      link.upper = gh[up[g][0]];
+      for (auto c : link.lower) linked[base[k] + c] = 1;
+      for (auto c : link.upper) linked[base[k + 1] + c] = 1;
+      for (auto c : link.lower) tubes.unite(base[k] + c, base[k + 1] + link.upper[0]);
+      for (auto c : link.upper) tubes.unite(base[k + 1] + c, base[k + 1] + link.upper[0]);
+      stack.links.push_back(std::move(link));
+    }
+  }
+
+  check_hole_links(stack, diags);
+  if (diags.has_errors()) return;  // an ambiguous link leaves no tubes to number
+  number_tubes(stack, base, linked, tubes, options, diags);
 }
 
 }  // namespace sdl
