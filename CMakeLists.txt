@@ -51,8 +51,8 @@ sdlc_library(sdl_runtime runtime)
 target_link_libraries(sdl_runtime PUBLIC Boost::headers fmt::fmt Threads::Threads)
 # The tiling kernels exist per instruction set and must agree bitwise: no
 # FMA contraction (AVX-512 implies FMA).
-set_source_files_properties(runtime/tiling/tiling.cpp runtime/tiling/kernels.cpp PROPERTIES COMPILE_OPTIONS
-                            -ffp-contract=off)
+set_source_files_properties(runtime/tiling/tiling.cpp runtime/tiling/kernels.cpp runtime/tiling/grid.cpp
+                            runtime/tiling/grid_bounds.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 
 sdlc_library(sdl_grammar grammar)
 target_link_libraries(sdl_grammar PUBLIC sdl_runtime)
