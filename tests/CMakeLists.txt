@@ -16,10 +16,29 @@ function(sdlc_test_suite folder)
   target_link_libraries(${_exe} PRIVATE sdl_compiler sdlc_warnings)
   target_compile_definitions(${_exe} PRIVATE
     SDLC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    SDLC_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
-  add_test(NAME ${folder} COMMAND ${_exe} --order rand --warn NoAssertions)
+    SDLC_SHARED_DIR="${SDLC_SHARED_DIR}")
+  # Cases tagged [realdata] read ../shared/realdata (tests/support_realdata.hpp):
+  # they run as their own entry, which ctest reports as skipped when the data
+  # is absent (and which fails then under CI=true).
+  set(_realdata FALSE)
+  foreach(_src ${_srcs})
+    file(STRINGS ${_src} _hits REGEX "TEST_CASE.*\\[realdata\\]")
+    if(_hits)
+      set(_realdata TRUE)
+    endif()
+  endforeach()
+  if(_realdata)
+    add_test(NAME ${folder} COMMAND ${_exe} --order rand --warn NoAssertions "~[realdata]")
+    add_test(NAME ${folder}-realdata COMMAND ${_exe} --order rand --warn NoAssertions "[realdata]")
+    set_tests_properties(${folder}-realdata PROPERTIES TIMEOUT 900 SKIP_REGULAR_EXPRESSION "skipped: needs ")
+  else()
+    add_test(NAME ${folder} COMMAND ${_exe} --order rand --warn NoAssertions)
+  endif()
   set_tests_properties(${folder} PROPERTIES TIMEOUT 900)
 endfunction()
+
+set(SDLC_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH
+    "the folder beside the repository that holds realdata/ (absent: the [realdata] tests are skipped)")
 
 foreach(folder runtime grammar passes compiler)
   sdlc_test_suite(${folder})

@@ -1,5 +1,5 @@
 // Shared helpers for the test suites: run the driver in-process, temporary
-// folders, and paths to the shipped examples and shared real data.
+// folders, and paths to the shipped examples (real data: support_realdata.hpp).
 #pragma once
 #include <filesystem>
 #include <fstream>
@@ -49,7 +49,6 @@ struct TempDir {
 
 namespace test {
 inline std::string example(const std::string& name) { return std::string(SDLC_SOURCE_DIR) + "/examples/" + name; }
-inline std::string shared(const std::string& rel) { return std::string(SDLC_SHARED_DIR) + "/" + rel; }
 inline std::string read_file(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
   std::ostringstream ss;

@@ -3,6 +3,7 @@
 
 #include "compiler/import/import.hpp"
 #include "import_test_helpers.hpp"
+#include "tests/support_realdata.hpp"
 
 using namespace sdl;
 using namespace sdl::import_test;
@@ -10,8 +11,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kBunny = SDLC_SHARED_DIR "/realdata/bezier_bunny/bezier_bunny.ser";
-const std::string kJser = SDLC_SHARED_DIR "/realdata/class_series.jser";
+// Under ../shared/realdata.
+const std::string kBunnyRel = "bezier_bunny/bezier_bunny.ser";
+const std::string kJserRel = "class_series.jser";
 
 // Stands in for print_sdl, which lives on another branch.
 std::string fake_print(const ast::File& f) {
@@ -50,24 +52,28 @@ const char* kCsv = "x,y,z,contour_id\n0,0,0,a\n1,0,0,a\n1,1,0,a\n0,0,1,a\n1,0,1,
 
 }  // namespace
 
-TEST_CASE("sdlc import --list says what a file holds", "[import][command]") {
-  auto r = run({kBunny, "--list"});
+TEST_CASE("sdlc import --list says what a file holds", "[import][command][realdata]") {
+  const auto bunny = test::realdata(kBunnyRel), jser = test::realdata(kJserRel);
+  if (!bunny || !jser) return;
+  auto r = run({*bunny, "--list"});
   INFO(r.err);
   CHECK(r.status == 0);
   CHECK(r.out.find("1 structure\n") != std::string::npos);
   CHECK(r.out.find("BezierBunny") != std::string::npos);
   CHECK(r.out.find("41        46") != std::string::npos);
-  auto j = run({kJser, "--list"});
+  auto j = run({*jser, "--list"});
   CHECK(j.status == 0);
   CHECK(j.out.find("d03 ") != std::string::npos);
   CHECK(j.out.find("182") != std::string::npos);
   CHECK(j.err.find("warning:") != std::string::npos);  // the accidental short traces
 }
 
-TEST_CASE("sdlc import writes one file per structure", "[import][command]") {
+TEST_CASE("sdlc import writes one file per structure", "[import][command][realdata]") {
+  const auto jser = test::realdata(kJserRel);
+  if (!jser) return;
   TempDir dir;
   SECTION("into a folder") {
-    auto r = run({kJser, "-o", (dir.path / "out/").string()});
+    auto r = run({*jser, "-o", (dir.path / "out/").string()});
     INFO(r.err);
     REQUIRE(r.status == 0);
     CHECK(r.out.empty());
@@ -78,22 +84,24 @@ TEST_CASE("sdlc import writes one file per structure", "[import][command]") {
     CHECK(d03.find("SECTION s0003 1\n") != std::string::npos);
   }
   SECTION("by a pattern") {
-    auto r = run({kJser, "-o", (dir.path / "cell-{}.sdl").string(), "--format=pyreconstruct"});
+    auto r = run({*jser, "-o", (dir.path / "cell-{}.sdl").string(), "--format=pyreconstruct"});
     REQUIRE(r.status == 0);
     CHECK(fs::exists(dir / "cell-d03sp12.sdl"));
   }
   SECTION("one structure to standard output") {
-    auto r = run({kJser, "--object", "d03p13"});
+    auto r = run({*jser, "--object", "d03p13"});
     REQUIRE(r.status == 0);
     CHECK(r.out.find("% object 'd03p13'") != std::string::npos);
     CHECK(r.out.find("SECTION s0048 1") != std::string::npos);
   }
-  SECTION("one structure to a file") {
-    auto csv = dir.file("c.csv", kCsv);
-    auto r = run({csv, "-o", dir / "c.sdl"});
-    REQUIRE(r.status == 0);
-    CHECK(slurp(dir / "c.sdl").find("SECTION z1 1\n") != std::string::npos);
-  }
+}
+
+TEST_CASE("sdlc import writes one structure to a file", "[import][command]") {
+  TempDir dir;
+  auto csv = dir.file("c.csv", kCsv);
+  auto r = run({csv, "-o", dir / "c.sdl"});
+  REQUIRE(r.status == 0);
+  CHECK(slurp(dir / "c.sdl").find("SECTION z1 1\n") != std::string::npos);
 }
 
 TEST_CASE("sdlc import writes nothing on error", "[import][command]") {
@@ -105,28 +113,34 @@ TEST_CASE("sdlc import writes nothing on error", "[import][command]") {
     CHECK(r.err.find("c.csv: line 2: expected 4 fields, found 3 [import-error]") != std::string::npos);
     CHECK_FALSE(fs::exists(dir / "out"));
   }
+  SECTION("bad command lines") {
+    CHECK(run({}).status == 2);
+    CHECK(run({"series.ser", "--format=pdf"}).status == 2);
+    CHECK(run({"series.ser", "--roi", "a", "--object", "b"}).status == 2);
+    CHECK(run({"--help"}).status == 0);
+  }
+}
+
+TEST_CASE("sdlc import writes nothing on error: real series", "[import][command][realdata]") {
+  const auto bunny = test::realdata(kBunnyRel), jser = test::realdata(kJserRel);
+  if (!bunny || !jser) return;
+  TempDir dir;
   SECTION("one file for many structures") {
-    auto r = run({kJser, "-o", dir / "all.sdl"});
+    auto r = run({*jser, "-o", dir / "all.sdl"});
     CHECK(r.status == 1);
     CHECK(r.err.find("holds 8 structures") != std::string::npos);
     CHECK(files_in(dir.path) == 0);
   }
   SECTION("a write that fails halfway leaves no file") {
     fs::create_directories(dir.path / "d03");  // the other objects' folders do not exist
-    auto r = run({kJser, "-o", (dir.path / "{}/x.sdl").string()});
+    auto r = run({*jser, "-o", (dir.path / "{}/x.sdl").string()});
     CHECK(r.status == 1);
     CHECK(r.err.find("cannot write") != std::string::npos);
     CHECK(files_in(dir.path) == 0);
   }
   SECTION("an unknown selection") {
-    auto r = run({kBunny, "--object", "Carrot"});
+    auto r = run({*bunny, "--object", "Carrot"});
     CHECK(r.status == 1);
     CHECK(r.err.find("no object named 'Carrot'; the file holds") != std::string::npos);
-  }
-  SECTION("bad command lines") {
-    CHECK(run({}).status == 2);
-    CHECK(run({kBunny, "--format=pdf"}).status == 2);
-    CHECK(run({kBunny, "--roi", "a", "--object", "b"}).status == 2);
-    CHECK(run({"--help"}).status == 0);
   }
 }

@@ -2,13 +2,14 @@
 
 #include "compiler/import/import.hpp"
 #include "import_test_helpers.hpp"
+#include "tests/support_realdata.hpp"
 
 using namespace sdl;
 using namespace sdl::import_test;
 
 namespace {
 
-const std::string kJser = SDLC_SHARED_DIR "/realdata/class_series.jser";
+const std::string kJser = "class_series.jser";  // under ../shared/realdata
 
 std::string series(const std::string& sections, const std::string& extra = "") {
   return R"({"t.ser": {"sections": {"1": "t.1", "2": "t.2"}, "alignment": "default")" + extra + "},\n" + sections + "}";
@@ -27,8 +28,10 @@ std::string trace(const std::string& x, const std::string& y, const std::string&
 }  // namespace
 
 TEST_CASE("the real PyReconstruct series: d03 on 182 sections", "[import][pyreconstruct][realdata]") {
+  const auto jser = test::realdata(kJser);
+  if (!jser) return;
   DiagnosticEngine diags;
-  auto out = import_contours(kJser, ImportFormat::Auto, {}, diags);
+  auto out = import_contours(*jser, ImportFormat::Auto, {}, diags);
   INFO(messages(diags));
   REQUIRE(out);
   CHECK_FALSE(diags.has_errors());

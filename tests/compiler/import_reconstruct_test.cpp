@@ -2,13 +2,14 @@
 
 #include "compiler/import/import.hpp"
 #include "import_test_helpers.hpp"
+#include "tests/support_realdata.hpp"
 
 using namespace sdl;
 using namespace sdl::import_test;
 
 namespace {
 
-const std::string kBunny = SDLC_SHARED_DIR "/realdata/bezier_bunny/bezier_bunny.ser";
+const std::string kBunny = "bezier_bunny/bezier_bunny.ser";  // under ../shared/realdata
 
 const char* kSeries = R"(<?xml version="1.0"?>
 <!DOCTYPE Series SYSTEM "series.dtd">
@@ -44,8 +45,12 @@ std::string trace(const std::string& name, const std::string& points, const std:
 }  // namespace
 
 TEST_CASE("the real Reconstruct bunny imports with its 41 sections", "[import][reconstruct][realdata]") {
+  const auto bunny = test::realdata(kBunny);
+  const auto folder = test::realdata("bezier_bunny");
+  const auto section7 = test::realdata("bezier_bunny/bezier_bunny.7");
+  if (!bunny || !folder || !section7) return;
   DiagnosticEngine diags;
-  auto out = import_contours(kBunny, ImportFormat::Auto, {}, diags);
+  auto out = import_contours(*bunny, ImportFormat::Auto, {}, diags);
   INFO(messages(diags));
   REQUIRE(out);
   CHECK_FALSE(diags.has_errors());
@@ -79,9 +84,8 @@ TEST_CASE("the real Reconstruct bunny imports with its 41 sections", "[import][r
 
   SECTION("the folder and a section file name the same series") {
     DiagnosticEngine d2, d3;
-    auto byDir = import_contours(SDLC_SHARED_DIR "/realdata/bezier_bunny", ImportFormat::Auto, {}, d2);
-    auto bySec = import_contours(SDLC_SHARED_DIR "/realdata/bezier_bunny/bezier_bunny.7", ImportFormat::Reconstruct,
-                                 {}, d3);
+    auto byDir = import_contours(*folder, ImportFormat::Auto, {}, d2);
+    auto bySec = import_contours(*section7, ImportFormat::Reconstruct, {}, d3);
     REQUIRE(byDir);
     REQUIRE(bySec);
     CHECK(ast::equivalent((*byDir)[0].file, f));

@@ -7,14 +7,14 @@
 
 #include "compiler/import/import.hpp"
 #include "import_test_helpers.hpp"
+#include "tests/support_realdata.hpp"
 
 using namespace sdl;
 using namespace sdl::import_test;
 
 namespace {
 
-const std::string kRealFile =
-    SDLC_SHARED_DIR "/realdata/RS.1.2.246.352.71.4.2088656855.2404649.20110920153449.dcm";
+const std::string kRealFile = "RS.1.2.246.352.71.4.2088656855.2404649.20110920153449.dcm";  // under ../shared/realdata
 
 struct SynthContour {
   std::string type = "CLOSED_PLANAR";
@@ -70,8 +70,10 @@ std::string write_rtstruct(const TempDir& dir, const std::vector<SynthRoi>& rois
 }  // namespace
 
 TEST_CASE("the real RTSTRUCT sample imports every non-empty ROI", "[import][rtstruct][realdata]") {
+  const auto real = test::realdata(kRealFile);
+  if (!real) return;
   DiagnosticEngine diags;
-  auto out = import_contours(kRealFile, ImportFormat::Auto, {}, diags);
+  auto out = import_contours(*real, ImportFormat::Auto, {}, diags);
   INFO(messages(diags));
   REQUIRE(out);
   CHECK_FALSE(diags.has_errors());
@@ -112,7 +114,7 @@ TEST_CASE("the real RTSTRUCT sample imports every non-empty ROI", "[import][rtst
 
   SECTION("--roi selects one, by its name or its SDL name") {
     DiagnosticEngine d2;
-    auto one = import_contours(kRealFile, ImportFormat::RtStruct, {"Femoral_Head_Lt"}, d2);
+    auto one = import_contours(*real, ImportFormat::RtStruct, {"Femoral_Head_Lt"}, d2);
     REQUIRE(one);
     REQUIRE(one->size() == 1);
     CHECK((*one)[0].name == "Femoral Head Lt");
@@ -120,7 +122,7 @@ TEST_CASE("the real RTSTRUCT sample imports every non-empty ROI", "[import][rtst
   }
   SECTION("--roi of an empty ROI is an error") {
     DiagnosticEngine d3;
-    CHECK_FALSE(import_contours(kRealFile, ImportFormat::RtStruct, {"CTV"}, d3));
+    CHECK_FALSE(import_contours(*real, ImportFormat::RtStruct, {"CTV"}, d3));
     CHECK(has_message(d3, DiagKind::ImportError, "no ROI with a usable contour"));
   }
 }

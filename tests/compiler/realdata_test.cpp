@@ -10,12 +10,13 @@
 #include "compiler/import/import.hpp"
 #include "runtime/geometry/polygon.hpp"
 #include "tests/support.hpp"
+#include "tests/support_realdata.hpp"
 
 using namespace sdl;
 
 namespace {
 
-const std::string kRtStruct = "realdata/RS.1.2.246.352.71.4.2088656855.2404649.20110920153449.dcm";
+const std::string kRtStruct = "RS.1.2.246.352.71.4.2088656855.2404649.20110920153449.dcm";
 
 // Sum over consecutive sections of the mean of their contour areas times
 // their spacing (holes subtracted by nesting depth).
@@ -58,7 +59,9 @@ double reported(const std::string& report, const std::string& what) {
 }  // namespace
 
 TEST_CASE("every RTSTRUCT structure compiles from the DICOM file into a checked mesh", "[realdata][rtstruct]") {
-  const std::string path = test::shared(kRtStruct);
+  const auto real = test::realdata(kRtStruct);
+  if (!real) return;
+  const std::string path = *real;
   DiagnosticEngine diags;
   auto structures = import_contours(path, ImportFormat::Auto, {}, diags);
   REQUIRE(structures);
@@ -88,8 +91,10 @@ TEST_CASE("every RTSTRUCT structure compiles from the DICOM file into a checked 
 // of the series' section thickness.
 TEST_CASE("every Reconstruct and PyReconstruct object compiles with --infer=auto", "[realdata][infer]") {
   TempDir dir;
-  for (const std::string rel : {"realdata/bezier_bunny/bezier_bunny.ser", "realdata/class_series.jser"}) {
-    const std::string path = test::shared(rel);
+  for (const std::string rel : {"bezier_bunny/bezier_bunny.ser", "class_series.jser"}) {
+    const auto real = test::realdata(rel);
+    if (!real) continue;
+    const std::string path = *real;
     DiagnosticEngine diags;
     auto structures = import_contours(path, ImportFormat::Auto, {}, diags);
     REQUIRE(structures);

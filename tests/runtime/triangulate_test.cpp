@@ -16,6 +16,7 @@
 #include "runtime/geometry/polygon.hpp"
 #include "runtime/geometry/predicates.hpp"
 #include "tests/runtime/test_shapes.hpp"
+#include "tests/support_realdata.hpp"
 
 using namespace sdl;
 using sdl::test::comb;
@@ -245,8 +246,9 @@ TEST_CASE("triangulation and flips handle contour-sized input", "[triangulate]")
 }
 
 TEST_CASE("every contour of the RT phantom triangulates and flips cleanly", "[triangulate][realdata]") {
-  const auto contours = sdl::test::rtstruct_contours(
-      SDLC_SHARED_DIR "/realdata/RS.1.2.246.352.71.4.2088656855.2404649.20110920153449.dcm");
+  const auto path = sdl::test::realdata("RS.1.2.246.352.71.4.2088656855.2404649.20110920153449.dcm");
+  if (!path) return;
+  const auto contours = sdl::test::rtstruct_contours(*path);
   REQUIRE(contours.size() == 210);  // BODY 92, bladder 21, rectum 40, PTV 20, femoral heads 18 + 19
   for (std::size_t i = 0; i < contours.size(); ++i) {
     INFO("contour " << i << " (" << contours[i].size() << " points)");
