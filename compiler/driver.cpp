@@ -21,6 +21,8 @@
 #include "passes/registry.hpp"
 #include "runtime/mesh/mesh_check.hpp"
 #include "runtime/mesh/mesh_io.hpp"
+#include "runtime/mesh/mesh_stl.hpp"
+#include "runtime/mesh/mesh_vtp.hpp"
 
 namespace sdl {
 namespace {
@@ -238,18 +240,18 @@ int run_check_mesh(std::vector<std::string> args, std::istream& in, std::ostream
                "sdlc check-mesh"};
   std::string file, format;
   bool open = false, no_intersections = false;
-  app.add_option("file", file, "mesh file (.ply or .obj; '-' for standard input with --format)")->required();
-  app.add_option("--format", format, "ply or obj (default: from the extension)")
-      ->check(CLI::IsMember({"ply", "obj"}));
+  app.add_option("file", file, "mesh file (.ply, .obj or .stl; '-' for standard input with --format)")->required();
+  app.add_option("--format", format, "ply, obj or stl (default: from the extension)")
+      ->check(CLI::IsMember({"ply", "obj", "stl"}));
   app.add_flag("--open", open, "accept boundary loops (meshes compiled with --caps=none)");
   app.add_flag("--no-self-intersections", no_intersections, "skip the self-intersection test");
   if (auto code = parse_args(app, args, out, err)) return *code;
   if (format.empty()) {
     auto ext = std::filesystem::path(file).extension().string();
-    if (ext == ".ply" || ext == ".obj") format = ext.substr(1);
+    if (ext == ".ply" || ext == ".obj" || ext == ".stl") format = ext.substr(1);
   }
   if (format.empty()) {
-    err << "sdlc: error: cannot tell the format of '" << file << "'; use --format=ply|obj [unknown-format]\n";
+    err << "sdlc: error: cannot tell the format of '" << file << "'; use --format=ply|obj|stl [unknown-format]\n";
     return 1;
   }
   std::string error;
@@ -258,7 +260,7 @@ int run_check_mesh(std::vector<std::string> args, std::istream& in, std::ostream
     err << "sdlc: error: " << error << " [io-error]\n";
     return 1;
   }
-  auto mesh = format == "ply" ? read_ply(*bytes, error) : read_obj(*bytes, error);
+  auto mesh = format == "ply" ? read_ply(*bytes, error) : format == "stl" ? read_stl(*bytes, error) : read_obj(*bytes, error);
   if (!mesh) {
     err << (file == "-" ? "<stdin>" : file) << ": error: " << error << " [io-error]\n";
     return 1;
@@ -278,7 +280,7 @@ int run_check_mesh(std::vector<std::string> args, std::istream& in, std::ostream
 // ---------------------------------------------------------------- compile
 
 struct EmitChoice {
-  std::string kind;  // obj, ply, sdl, ir, none
+  std::string kind;  // obj, ply, stl, vtp, sdl, ir, none
 };
 
 std::string kind_from_extension(const std::string& path) {
@@ -286,6 +288,8 @@ std::string kind_from_extension(const std::string& path) {
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
   if (ext == ".obj") return "obj";
   if (ext == ".ply") return "ply";
+  if (ext == ".stl") return "stl";
+  if (ext == ".vtp") return "vtp";
   if (ext == ".sdl") return "sdl";
   return {};
 }
@@ -300,10 +304,10 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
   CommonOptions common;
   if (!take_warning_flags(args, common, err)) return 2;
   CLI::App app{"sdlc: compile stacks of planar contours (SDL) into closed triangle meshes\n\n"
-               "usage: sdlc [options] FILE.sdl -o OUT.{ply,obj,sdl}\n"
+               "usage: sdlc [options] FILE.sdl -o OUT.{ply,obj,stl,vtp,sdl}\n"
                "       sdlc lint FILE...        check SDL files\n"
                "       sdlc fmt [-i|--check] FILE...  canonical formatting\n"
-               "       sdlc check-mesh FILE.{ply,obj}  verify a mesh\n"
+               "       sdlc check-mesh FILE.{ply,obj,stl}  verify a mesh\n"
                "       sdlc infer FILE [--method=M] -o OUT.sdl  infer correspondence, write annotated SDL\n",
                "sdlc"};
   app.footer("Passes, in order (for --stop-after / --dump-after):\n" + pass_list() +
@@ -315,7 +319,7 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
              "worst (the other metrics always take that tabulated search, ~0.9 ms at 400 x 400).\n"
              "Warnings: -W<code> enables, -Wno-<code> disables, -Werror makes them errors (sdlc --list-diagnostics).");
   std::string input, output, emit, metric = "area", search = "exact", caps = "flat", stop_after;
-  std::string ply_encoding = "binary", canyon_score = "delaunay", roi, infer = "name", lone = "skip";
+  std::string ply_encoding = "binary", stl_encoding = "binary", canyon_score = "delaunay", roi, infer = "name", lone = "skip";
   double slab_thickness = 0;
   std::size_t max_bytes = kMaxInput;
   std::vector<std::string> dump_after;
@@ -328,8 +332,8 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
   app.add_option("--roi,--object", roi,
                  "with an input from another tool (.dcm, .ser, .jser, .json, .csv): the structure to compile");
   app.add_option("--max-input-bytes", max_bytes, "refuse inputs larger than this (default and most: 4 GiB - 2)");
-  app.add_option("--emit", emit, "output kind: ply, obj, sdl (annotated SDL), ir (IR dump), none")
-      ->check(CLI::IsMember({"ply", "obj", "sdl", "ir", "none"}));
+  app.add_option("--emit", emit, "output kind: ply, obj, stl, vtp (VTK XML PolyData), sdl (annotated SDL), ir (IR dump), none")
+      ->check(CLI::IsMember({"ply", "obj", "stl", "vtp", "sdl", "ir", "none"}));
   app.add_option("--metric", metric, "tiling cost: area (default, minimum surface area), span (minimum span "
                                      "length), volume (maximum enclosed volume)")
       ->check(CLI::IsMember({"area", "span", "volume"}));
@@ -358,6 +362,8 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
   app.add_option("--ply-encoding", ply_encoding, "PLY encoding: binary (little-endian, default) or ascii")
       ->check(CLI::IsMember({"binary", "ascii"}));
   app.add_flag("--ply-float", ply_float, "PLY positions as float32 (default float64)");
+  app.add_option("--stl-encoding", stl_encoding, "STL encoding: binary (float32, default) or ascii (full precision)")
+      ->check(CLI::IsMember({"binary", "ascii"}));
   app.add_flag("--obj-normals", obj_normals, "write per-vertex normals in OBJ");
   app.add_option("--stop-after", stop_after, "stop after this pass (see the list below)");
   app.add_option("--dump-after", dump_after, "dump the IR to standard error after this pass ('all' for every pass)")
@@ -410,7 +416,8 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
   if (emit.empty()) emit = kind_from_extension(output);
   if (emit.empty()) {
     diags.report(DiagKind::UnknownFormat, SourceRange{},
-                 "cannot tell the output format of '{}'; use a .ply, .obj or .sdl name or --emit=ply|obj|sdl",
+                 "cannot tell the output format of '{}'; use a .ply, .obj, .stl, .vtp or .sdl name or "
+                 "--emit=ply|obj|stl|vtp|sdl",
                  output);
     flush_diagnostics(diags, common, err);
     return 1;
@@ -463,6 +470,11 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
       o.normals = obj_normals;
       Mesh storage;
       bytes = write_obj(compacted(lf.unit.stack.mesh, storage), o);
+    } else if (emit == "stl" || emit == "vtp") {
+      Mesh storage;
+      const Mesh& mesh = compacted(lf.unit.stack.mesh, storage);
+      bytes = emit == "vtp" ? write_vtp(mesh)
+                            : write_stl(mesh, {stl_encoding == "ascii" ? StlEncoding::Ascii : StlEncoding::Binary});
     } else if (emit == "ply") {
       PlyOptions o;
       o.encoding = ply_encoding == "ascii" ? PlyEncoding::Ascii : PlyEncoding::BinaryLittleEndian;

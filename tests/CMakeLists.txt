@@ -50,3 +50,9 @@ add_test(NAME golden
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/golden/run.py
           --sdlc $<TARGET_FILE:sdlc> --root ${CMAKE_CURRENT_SOURCE_DIR}/golden)
 set_tests_properties(golden PROPERTIES TIMEOUT 900)
+
+# VTK's own readers on the STL and VTP back ends, where VTK is installed (else skipped).
+add_test(NAME vtk-read
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/vtk_read.py $<TARGET_FILE:sdlc>
+          ${PROJECT_SOURCE_DIR}/examples)
+set_tests_properties(vtk-read PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
