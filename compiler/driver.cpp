@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "compiler/annotate.hpp"
+#include "compiler/batch.hpp"
 #include "compiler/files.hpp"
 #include "compiler/import/import.hpp"
 #include "compiler/pipeline.hpp"
@@ -296,6 +297,29 @@ std::string pass_list() {
   return s;
 }
 
+// What --all, --shard and --stats-format cannot be combined with; nothing when
+// the command line is fine.
+std::optional<std::string> batch_usage_error(bool all, const std::string& input, const std::string& roi,
+                                             const std::string& output,
+                                             const std::string& emit, const std::string& stop_after,
+                                             const std::vector<std::string>& dump_after, const std::string& shard,
+                                             const std::string& stats_format) {
+  if (!all) {
+    if (!shard.empty()) return "--shard takes a share of --all; add --all";
+    if (!stats_format.empty()) return "--stats-format applies to --all's measurements; add --all";
+    return std::nullopt;
+  }
+  if (!is_import_path(input))
+    return fmt::format("--all compiles every structure of a series from another tool (.dcm, .ser, .jser, .json, "
+                       ".csv); '{}' is SDL, one object: compile it without --all", input);
+  if (!roi.empty()) return "--all compiles every structure; --roi/--object picks one: give one of them";
+  if (output.empty() || output == "-") return "--all writes one mesh per structure: give a folder, -o DIR/";
+  if (emit == "sdl" || emit == "ir") return "--all writes meshes (--emit=ply, obj, or none for the table alone)";
+  if (!stop_after.empty() || !dump_after.empty()) return "--stop-after and --dump-after take one structure, not --all";
+  if (!shard.empty() && !parse_shard(shard)) return fmt::format("--shard {}: expected K/N with 1 <= K <= N", shard);
+  return std::nullopt;
+}
+
 int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& out, std::ostream& err) {
   CommonOptions common;
   if (!take_warning_flags(args, common, err)) return 2;
@@ -320,13 +344,22 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
   std::size_t max_bytes = kMaxInput;
   std::vector<std::string> dump_after;
   bool verify_each = false, stats = false, ply_float = false, obj_normals = false, version = false;
-  bool list_passes = false, list_diags = false, auto_bridges = false, time_passes = false;
+  bool list_passes = false, list_diags = false, auto_bridges = false, time_passes = false, all = false;
   unsigned threads = 0;
+  std::string shard, stats_format;
   add_common(app, common);
   app.add_option("input", input, "SDL file to compile ('-' for standard input)");
   app.add_option("-o,--output", output, "output file ('-' for standard output; format from the extension)");
   app.add_option("--roi,--object", roi,
                  "with an input from another tool (.dcm, .ser, .jser, .json, .csv): the structure to compile");
+  app.add_flag("--all", all,
+               "with an input from another tool: compile every structure to DIR/NAME.ply (-o DIR/) on all cores, "
+               "with DIR/measurements.csv; go on past a failed one, exit 1 at the end if any failed");
+  app.add_option("--shard", shard, "with --all: compile only share K of N (objects K, K+N, ... counting from 1); "
+                                   "its table is DIR/measurements-K-of-N.csv");
+  app.add_option("--stats-format", stats_format, "with --all: print the measurements on standard output as text "
+                                                 "(CSV) or json")
+      ->check(CLI::IsMember({"text", "json"}));
   app.add_option("--max-input-bytes", max_bytes, "refuse inputs larger than this (default and most: 4 GiB - 2)");
   app.add_option("--emit", emit, "output kind: ply, obj, sdl (annotated SDL), ir (IR dump), none")
       ->check(CLI::IsMember({"ply", "obj", "sdl", "ir", "none"}));
@@ -399,15 +432,19 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
     }
   common.diag.error_limit = common.error_limit;
   DiagnosticEngine diags(common.diag);
+  if (auto bad = batch_usage_error(all, input, roi, output, emit, stop_after, dump_after, shard, stats_format)) {
+    err << "sdlc: error: " << *bad << '\n';
+    return 2;
+  }
 
-  if (output.empty() && emit != "none" && emit != "ir") {
+  if (output.empty() && emit != "none" && emit != "ir" && !all) {
     if (input == "-") {
       err << "sdlc: error: reading standard input: name the output with -o FILE or -o -\n";
       return 2;
     }
     output = std::filesystem::path(input).stem().string() + "." + (emit.empty() ? "ply" : emit);
   }
-  if (emit.empty()) emit = kind_from_extension(output);
+  if (emit.empty()) emit = all ? "ply" : kind_from_extension(output);
   if (emit.empty()) {
     diags.report(DiagKind::UnknownFormat, SourceRange{},
                  "cannot tell the output format of '{}'; use a .ply, .obj or .sdl name or --emit=ply|obj|sdl",
@@ -429,6 +466,19 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
   copt.slab_thickness = slab_thickness;
   copt.threads = threads;
   copt.infer = *infer_method_from_name(infer);
+  if (all) {
+    BatchOptions b;
+    b.input = input, b.output_dir = output, b.emit = emit, b.compile = copt, b.diag = common.diag;
+    b.ply.encoding = ply_encoding == "ascii" ? PlyEncoding::Ascii : PlyEncoding::BinaryLittleEndian;
+    b.ply.double_precision = !ply_float;
+    b.obj.normals = obj_normals;
+    b.diagnostics_json = common.diagnostics_format == "json";
+    b.color = common.color == "always" || (common.color == "auto" && &err == &std::cerr && ::isatty(2));
+    b.progress = &err == &std::cerr && ::isatty(2);
+    b.stats = stats || !stats_format.empty() ? (stats_format.empty() ? "text" : stats_format) : "";
+    if (!shard.empty()) std::tie(b.shard, b.shards) = *parse_shard(shard);
+    return run_batch(b, out, err);
+  }
   PipelineOptions pipe;
   pipe.stop_after = stop_after;
   pipe.dump_after = dump_after;
@@ -545,6 +595,9 @@ int run_driver(const std::vector<std::string>& args_in, std::istream& in, std::o
     if (mode == "fmt") return run_fmt({args.begin() + 1, args.end()}, in, out, err);
     if (mode == "infer") return run_infer({args.begin() + 1, args.end()}, in, out, err);
     if (mode == "check-mesh") return run_check_mesh({args.begin() + 1, args.end()}, in, out, err);
+    // `sdlc import FILE --all ...` is the whole-series compile.
+    if (mode == "import" && std::find(args.begin(), args.end(), "--all") != args.end())
+      return run_compile({args.begin() + 1, args.end()}, in, out, err);
     if (mode == "import")
       return run_import_command({args.begin() + 1, args.end()}, in, out, err,
                                 [](const ast::File& f) { return print_sdl(f); });
