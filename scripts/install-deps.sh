@@ -2,7 +2,8 @@
 # Installs, with apt-get, whichever of sdlc's Debian packages are missing.
 # Idempotent: a no-op when all are present. `--fuzz` adds clang for libFuzzer.
 set -euo pipefail
-pkgs=(cmake make g++ python3 libboost-dev libfmt-dev catch2 libcli11-dev libbenchmark-dev libdcmtk-dev nlohmann-json3-dev)
+pkgs=(cmake make g++ python3 libboost-dev libfmt-dev catch2 libcli11-dev libbenchmark-dev libdcmtk-dev nlohmann-json3-dev
+      parallel python3-dev python3-pybind11 python3-numpy python3-pytest)
 for arg in "$@"; do
   case "$arg" in
     --fuzz) pkgs+=(clang libclang-rt-14-dev) ;;

@@ -31,3 +31,9 @@ add_test(NAME golden
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/golden/run.py
           --sdlc $<TARGET_FILE:sdlc> --root ${CMAKE_CURRENT_SOURCE_DIR}/golden)
 set_tests_properties(golden PROPERTIES TIMEOUT 900)
+
+# The README's GNU parallel recipe for --all --shard, run as written (skipped without parallel, except under CI).
+add_test(NAME shard_recipe
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/shard_recipe_test.py
+          --sdlc $<TARGET_FILE:sdlc> --readme ${PROJECT_SOURCE_DIR}/README.md)
+set_tests_properties(shard_recipe PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
