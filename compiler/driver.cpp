@@ -328,6 +328,7 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
                "       sdlc lint FILE...        check SDL files\n"
                "       sdlc fmt [-i|--check] FILE...  canonical formatting\n"
                "       sdlc check-mesh FILE.{ply,obj}  verify a mesh\n"
+               "       sdlc SERIES --all -o DIR/  every structure of a series: DIR/NAME.ply, DIR/measurements.csv\n"
                "       sdlc infer FILE [--method=M] -o OUT.sdl  infer correspondence, write annotated SDL\n",
                "sdlc"};
   app.footer("Passes, in order (for --stop-after / --dump-after):\n" + pass_list() +

@@ -104,6 +104,8 @@ int run_import_command(std::vector<std::string> args, std::istream& /*in*/, std:
   app.add_option("--object", object, "import only this object (Reconstruct, PyReconstruct)");
   app.add_flag("--list", list_only, "list the structures with their sections, contours and points; write nothing");
   app.add_option("--format", format_name, "auto (default), rtstruct, reconstruct, pyreconstruct, json, csv");
+  app.footer("sdlc import FILE --all -o DIR/ [options] compiles every structure to a mesh instead, as\n"
+             "sdlc FILE --all does (see sdlc --help): DIR/NAME.ply and DIR/measurements.csv.");
   try {
     std::reverse(args.begin(), args.end());
     app.parse(args);
