@@ -10,6 +10,7 @@
 #include "compiler/batch.hpp"
 #include "compiler/import/import.hpp"
 #include "tests/support.hpp"
+#include "tests/support_realdata.hpp"
 
 using namespace sdl;
 namespace fs = std::filesystem;
@@ -242,7 +243,9 @@ TEST_CASE("a series that cannot be read fails before anything is written", "[bat
 // is the one its single compile writes, and the table's volumes and areas
 // are its --stats figures.
 TEST_CASE("the real PyReconstruct series compiles whole with --all", "[batch][realdata]") {
-  const std::string input = test::shared("realdata/class_series.jser");
+  const auto series = test::realdata("class_series.jser");
+  if (!series) return;
+  const std::string input = *series;
   TempDir dir;
   const auto out = (dir.path / "out").string() + "/";
   auto r = run_sdlc({input, "--all", "-o", out});
