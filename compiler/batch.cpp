@@ -161,13 +161,15 @@ std::string measurements_path(const BatchOptions& o) {
 }
 
 // Imports the series and picks this shard's objects; false when the series
-// cannot be read (its diagnostics are printed).
+// cannot be read. Its diagnostics are printed, or in JSON kept for the one
+// array printed at the end.
 bool select_objects(const BatchOptions& o, std::vector<ImportedStructure>& structures,
-                    std::vector<std::size_t>& share, std::ostream& err) {
+                    std::vector<std::size_t>& share, std::vector<Diagnostic>& json_diags, std::ostream& err) {
   DiagnosticEngine diags(o.diag);
   auto imported = import_contours(o.input, ImportFormat::Auto, ImportOptions{}, diags);
   if (o.diagnostics_json) {
-    if (!imported || diags.has_errors()) print_json(err, diags.diagnostics());
+    json_diags = diags.diagnostics();
+    if (!imported || diags.has_errors()) print_json(err, json_diags);
   } else {
     TextPrinterOptions p;
     p.color = o.color;
@@ -250,7 +252,8 @@ std::string measurements_json(const std::vector<Measurement>& rows) {
 int run_batch(const BatchOptions& o, std::ostream& out, std::ostream& err) {
   std::vector<ImportedStructure> structures;
   std::vector<std::size_t> share;
-  if (!select_objects(o, structures, share, err)) return 1;
+  std::vector<Diagnostic> all_diags;  // JSON mode: printed as one array at the end
+  if (!select_objects(o, structures, share, all_diags, err)) return 1;
   std::error_code ec;
   fs::create_directories(o.output_dir, ec);
   if (ec) {
@@ -299,7 +302,6 @@ int run_batch(const BatchOptions& o, std::ostream& out, std::ostream& err) {
   progress.clear();
 
   std::vector<Measurement> rows;
-  std::vector<Diagnostic> all_diags;
   for (auto& r : results) {
     rows.push_back(r.row);
     all_diags.insert(all_diags.end(), r.diagnostics.begin(), r.diagnostics.end());

@@ -7,6 +7,8 @@
 #include <regex>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "compiler/batch.hpp"
 #include "compiler/import/import.hpp"
 #include "tests/support.hpp"
@@ -266,4 +268,30 @@ TEST_CASE("the real PyReconstruct series compiles whole with --all", "[batch][re
     CHECK(std::stod(row.at("area")) == Approx(reported(single.out, 1)).epsilon(1e-5));
     CHECK(std::stod(row.at("volume")) == Approx(reported(single.out, 2)).epsilon(1e-5));
   }
+}
+
+TEST_CASE("--all with --diagnostics-format=json prints every object's diagnostics as one array", "[batch]") {
+  TempDir dir;
+  const auto input = dir.write("t.jser", series_jser());
+  auto r = run_sdlc({input, "--all", "--diagnostics-format=json", "-o", (dir.path / "o").string()});
+  CHECK(r.code == 1);
+  auto diags = nlohmann::json::parse(r.err);
+  REQUIRE(diags.is_array());
+  std::size_t errors = 0;
+  for (const auto& d : diags)
+    if (d["severity"] == "error") {
+      ++errors;
+      CHECK(d["code"] == "mesh-invalid");
+      CHECK_THAT(d["message"].get<std::string>(), Catch::Contains("t.jser#lone"));
+    }
+  CHECK(errors == 1);
+  // The importer's warnings come first, in the same array.
+  TempDir bad;
+  auto text = series_jser();
+  text.replace(text.find("\"closed\": true"), 14, "\"closed\": false");  // B_C's first trace is open
+  const auto open_input = bad.write("t.jser", text);
+  auto w = run_sdlc({open_input, "--all", "--diagnostics-format=json", "-o", (bad.path / "o").string()});
+  auto wd = nlohmann::json::parse(w.err);
+  REQUIRE(!wd.empty());
+  CHECK(wd[0]["code"] == "import-skipped");
 }
