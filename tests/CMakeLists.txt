@@ -37,3 +37,6 @@ add_test(NAME shard_recipe
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/shard_recipe_test.py
           --sdlc $<TARGET_FILE:sdlc> --readme ${PROJECT_SOURCE_DIR}/README.md)
 set_tests_properties(shard_recipe PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+add_test(NAME batch_progress
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/batch_progress_test.py --sdlc $<TARGET_FILE:sdlc>)
+set_tests_properties(batch_progress PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)

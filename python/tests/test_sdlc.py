@@ -4,6 +4,7 @@ with PYTHONPATH=build/python and SDLC_BIN the command line under test."""
 
 import os
 import subprocess
+import sys
 import threading
 import time
 
@@ -181,3 +182,18 @@ def test_real_series_object_is_the_command_lines(tmp_path):
     assert cli.returncode == 0, cli.stderr
     assert (tmp_path / "mod.ply").read_bytes() == (tmp_path / "cli.ply").read_bytes()
     assert mesh.report["ok"] and mesh.report["genus"] == 0
+
+
+@pytest.mark.skipif("SDLC_BUILD_DIR" not in os.environ, reason="run by ctest, which says where the build is")
+def test_cmake_install_puts_an_importable_module_under_the_prefix(tmp_path):
+    inst = subprocess.run([os.environ["SDLC_CMAKE"], "--install", os.environ["SDLC_BUILD_DIR"], "--prefix", str(tmp_path)],
+                          capture_output=True, text=True)
+    assert inst.returncode == 0, inst.stderr
+    site = tmp_path / os.environ["SDLC_PYTHON_SITE"]
+    code = "import sdlc, numpy as np; print(sdlc.__file__); " \
+           "t = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0]], float); " \
+           "print(sdlc.compile([[t], [t + [0, 0, 1]]]).report['ok'])"
+    env = dict(os.environ, PYTHONPATH=str(site))
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, cwd=tmp_path)
+    assert run.returncode == 0, run.stderr
+    assert run.stdout.startswith(str(site)) and run.stdout.endswith("True\n")
