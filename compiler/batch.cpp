@@ -287,7 +287,13 @@ int run_batch(const BatchOptions& o, std::ostream& out, std::ostream& err) {
   progress.draw(0, 0);
   parallel_for(share.size(), pool, [&](std::size_t j) {
     auto& r = results[j];
-    compile_object(structures[share[j]], (fs::path(o.output_dir) / r.row.file).string(), o, per_object, r);
+    try {
+      compile_object(structures[share[j]], (fs::path(o.output_dir) / r.row.file).string(), o, per_object, r);
+    } catch (const std::exception& e) {  // a bug in a pass fails this object only
+      r.row.ok = false;
+      r.row.file.clear();
+      r.text += fmt::format("sdlc: internal error compiling {}#{}: {}\n", o.input, r.row.object, e.what());
+    }
     std::lock_guard<std::mutex> g(lock);
     r.done = true;
     ++done;
