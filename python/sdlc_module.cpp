@@ -398,7 +398,18 @@ PYBIND11_MODULE(sdlc, m) {
       .def_readonly("warnings", &Stack::warnings, "the importer's warnings, as diagnostics")
       .def_property_readonly("sections", &stack_sections,
                              "per section (name, [(contour name, (n, 3) float64 array), ...])")
-      .def("__repr__", [](const Stack& s) { return "<sdlc.Stack " + s.name + ">"; });
+      .def("__repr__", [](const Stack& s) { return "<sdlc.Stack " + s.name + ">"; })
+      // Picklable, so that process pools and cluster schedulers can ship stacks to workers.
+      .def(py::pickle(
+          [](const Stack& s) { return py::make_tuple(s.name, s.text, s.units, s.section_thickness, s.warnings); },
+          [](const py::tuple& t) {
+            if (t.size() != 5) throw std::runtime_error("sdlc.Stack: bad pickle");
+            Stack s(t[0].cast<std::string>(), t[1].cast<std::string>());
+            s.units = t[2].cast<std::string>();
+            s.section_thickness = t[3].cast<double>();
+            s.warnings = t[4].cast<py::list>();
+            return s;
+          }));
 
   py::class_<CompiledMesh>(m, "Mesh", "A compiled, checked mesh")
       .def_property_readonly("vertices", &vertices, "(V, 3) float64 positions")

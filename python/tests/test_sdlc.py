@@ -120,6 +120,22 @@ def test_lone_contour_fails_and_slab_warns_through_diagnostics():
     assert any(d["code"] == "lone-slab" for d in mesh.diagnostics)
 
 
+def test_stacks_pickle_so_process_pools_can_compile_them(tmp_path):
+    import pickle
+    from concurrent.futures import ProcessPoolExecutor
+
+    stacks = [sdlc.parse(sdlc.format([[square(k + 1, 0)], [square(k + 2, 1)]]), name=f"s{k}") for k in range(3)]
+    back = pickle.loads(pickle.dumps(stacks))
+    assert [(s.name, s.text) for s in back] == [(s.name, s.text) for s in stacks]
+    with ProcessPoolExecutor(max_workers=2) as pool:
+        volumes = list(pool.map(compile_volume, stacks))
+    assert volumes == pytest.approx([frustum(k + 1, k + 2, 1) for k in range(3)])
+
+
+def compile_volume(stack):
+    return sdlc.compile(stack).report["volume"]
+
+
 def test_bad_arguments_are_python_errors():
     with pytest.raises(ValueError, match=r"section 1, contour 0: expected an \(n, 3\) array"):
         sdlc.compile([[square(1, 0)], [np.zeros((4, 2))]])
