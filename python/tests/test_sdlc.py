@@ -4,6 +4,7 @@ with PYTHONPATH=build/python and SDLC_BIN the command line under test."""
 
 import os
 import subprocess
+import sys
 import threading
 import time
 
@@ -119,6 +120,22 @@ def test_lone_contour_fails_and_slab_warns_through_diagnostics():
     assert any(d["code"] == "lone-slab" for d in mesh.diagnostics)
 
 
+def test_stacks_pickle_so_process_pools_can_compile_them(tmp_path):
+    import pickle
+    from concurrent.futures import ProcessPoolExecutor
+
+    stacks = [sdlc.parse(sdlc.format([[square(k + 1, 0)], [square(k + 2, 1)]]), name=f"s{k}") for k in range(3)]
+    back = pickle.loads(pickle.dumps(stacks))
+    assert [(s.name, s.text) for s in back] == [(s.name, s.text) for s in stacks]
+    with ProcessPoolExecutor(max_workers=2) as pool:
+        volumes = list(pool.map(compile_volume, stacks))
+    assert volumes == pytest.approx([frustum(k + 1, k + 2, 1) for k in range(3)])
+
+
+def compile_volume(stack):
+    return sdlc.compile(stack).report["volume"]
+
+
 def test_bad_arguments_are_python_errors():
     with pytest.raises(ValueError, match=r"section 1, contour 0: expected an \(n, 3\) array"):
         sdlc.compile([[square(1, 0)], [np.zeros((4, 2))]])
@@ -181,3 +198,18 @@ def test_real_series_object_is_the_command_lines(tmp_path):
     assert cli.returncode == 0, cli.stderr
     assert (tmp_path / "mod.ply").read_bytes() == (tmp_path / "cli.ply").read_bytes()
     assert mesh.report["ok"] and mesh.report["genus"] == 0
+
+
+@pytest.mark.skipif("SDLC_BUILD_DIR" not in os.environ, reason="run by ctest, which says where the build is")
+def test_cmake_install_puts_an_importable_module_under_the_prefix(tmp_path):
+    inst = subprocess.run([os.environ["SDLC_CMAKE"], "--install", os.environ["SDLC_BUILD_DIR"], "--prefix", str(tmp_path)],
+                          capture_output=True, text=True)
+    assert inst.returncode == 0, inst.stderr
+    site = tmp_path / os.environ["SDLC_PYTHON_SITE"]
+    code = "import sdlc, numpy as np; print(sdlc.__file__); " \
+           "t = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0]], float); " \
+           "print(sdlc.compile([[t], [t + [0, 0, 1]]]).report['ok'])"
+    env = dict(os.environ, PYTHONPATH=str(site))
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, cwd=tmp_path)
+    assert run.returncode == 0, run.stderr
+    assert run.stdout.startswith(str(site)) and run.stdout.endswith("True\n")
