@@ -65,6 +65,18 @@ add_library(sdl_compiler STATIC ${_compiler_srcs})
 target_include_directories(sdl_compiler PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sdl_compiler PUBLIC sdl_passes PRIVATE sdlc_warnings)
 
+# The HTML report's page, viewer and vendored three.js, compiled in as byte
+# arrays so the binary writes self-contained reports without the source tree.
+set(_report_dir ${CMAKE_CURRENT_SOURCE_DIR}/compiler/report)
+set(_report_cpp ${CMAKE_CURRENT_BINARY_DIR}/generated/report_assets.cpp)
+add_custom_command(
+  OUTPUT ${_report_cpp}
+  COMMAND ${CMAKE_COMMAND} -DDIR=${_report_dir} -DOUT=${_report_cpp} -P ${_report_dir}/embed.cmake
+  DEPENDS ${_report_dir}/embed.cmake ${_report_dir}/page.html ${_report_dir}/viewer.css ${_report_dir}/viewer.js
+          ${_report_dir}/vendor/three-bundle.min.js
+  COMMENT "Embedding the HTML report's page, viewer and three.js")
+target_sources(sdl_compiler PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated/report_assets.cpp)
+
 # Importers (compiler/import*): DCMTK for DICOM RTSTRUCT, nlohmann-json for
 # PyReconstruct and plain JSON; Reconstruct's XML goes through Boost.PropertyTree.
 find_package(DCMTK CONFIG REQUIRED)

@@ -16,6 +16,7 @@
 #include "compiler/files.hpp"
 #include "compiler/import/import.hpp"
 #include "compiler/pipeline.hpp"
+#include "compiler/report.hpp"
 #include "grammar/parser.hpp"
 #include "grammar/printer.hpp"
 #include "passes/registry.hpp"
@@ -287,6 +288,7 @@ std::string kind_from_extension(const std::string& path) {
   if (ext == ".obj") return "obj";
   if (ext == ".ply") return "ply";
   if (ext == ".sdl") return "sdl";
+  if (ext == ".html" || ext == ".htm") return "html";
   return {};
 }
 
@@ -297,6 +299,7 @@ std::string pass_list() {
 }
 
 int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& out, std::ostream& err) {
+  const std::string command_line = shell_command_line("sdlc", args);  // for the HTML report
   CommonOptions common;
   if (!take_warning_flags(args, common, err)) return 2;
   CLI::App app{"sdlc: compile stacks of planar contours (SDL) into closed triangle meshes\n\n"
@@ -328,8 +331,8 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
   app.add_option("--roi,--object", roi,
                  "with an input from another tool (.dcm, .ser, .jser, .json, .csv): the structure to compile");
   app.add_option("--max-input-bytes", max_bytes, "refuse inputs larger than this (default and most: 4 GiB - 2)");
-  app.add_option("--emit", emit, "output kind: ply, obj, sdl (annotated SDL), ir (IR dump), none")
-      ->check(CLI::IsMember({"ply", "obj", "sdl", "ir", "none"}));
+  app.add_option("--emit", emit, "output kind: ply, obj, sdl (annotated SDL), html (report to view in a browser), ir (IR dump), none")
+      ->check(CLI::IsMember({"ply", "obj", "sdl", "html", "ir", "none"}));
   app.add_option("--metric", metric, "tiling cost: area (default, minimum surface area), span (minimum span "
                                      "length), volume (maximum enclosed volume)")
       ->check(CLI::IsMember({"area", "span", "volume"}));
@@ -456,7 +459,8 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
     copt.import_thickness = lf.section_thickness;
     run_pipeline(lf.unit, copt, pipe, diags, err);
   }
-  if (!diags.has_errors()) timed("write", [&] {
+  // The HTML report is also written for an input with errors: it shows them.
+  if (!diags.has_errors() || (emit == "html" && lf.source)) timed("write", [&] {
     std::string bytes;
     if (emit == "obj") {
       ObjOptions o;
@@ -472,6 +476,12 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
       Mesh storage;
       const Mesh& mesh = compacted(lf.unit.stack.mesh, storage);
       if (!write_output(output, [&](ByteSink& sink) { write_ply(mesh, o, sink); }, out, error))
+        diags.report(DiagKind::IoError, SourceRange{}, "{}", error);
+      return;
+    } else if (emit == "html") {
+      ReportInput report{{ReportUnit{&lf.unit, input, diags.diagnostics()}}, command_line, input};
+      std::string error;
+      if (!write_output(output, [&](ByteSink& sink) { write_report(report, sink); }, out, error))
         diags.report(DiagKind::IoError, SourceRange{}, "{}", error);
       return;
     } else if (emit == "sdl") {
