@@ -223,14 +223,18 @@ json unit_objects(const ReportUnit& ru, std::size_t u, const std::vector<Located
       row["volume"] = report.tubes[t].volume;
     }
     if (genus[t] >= 0 && report.ok()) row["genus"] = genus[t];
-    std::string status = report.problems.empty() ? (report.triangles ? "ok" : "not checked") : "mesh check failed";
+    std::string status = !report.problems.empty() ? "mesh check failed" : report.triangles ? "ok" : "not checked";
     if (warnings) status += fmt::format(", {} warning{}", warnings, warnings == 1 ? "" : "s");
     row["status"] = status;
     objects.push_back(std::move(row));
   }
+  // The checker ran when verify-mesh did: it leaves triangles counted, or a problem.
+  const bool checked = report.triangles > 0 || !report.problems.empty();
+  const std::size_t errors = static_cast<std::size_t>(std::count_if(
+      ru.diagnostics.begin(), ru.diagnostics.end(), [](const Diagnostic& d) { return d.severity == Severity::Error; }));
   return {{"label", ru.label}, {"vertices", report.vertices}, {"triangles", report.triangles},
-          {"area", report.area}, {"volume", report.volume}, {"genus", report.genus},
-          {"check", report.problems.empty() ? "ok" : "FAILED"}, {"problems", report.problems}};
+          {"area", report.area}, {"volume", report.volume}, {"genus", report.genus}, {"errors", errors},
+          {"check", !checked ? "not run" : report.problems.empty() ? "ok" : "FAILED"}, {"problems", report.problems}};
 }
 
 // Diagnostics (located or not) and the choices worth a marker of their own.

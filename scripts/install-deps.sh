@@ -1,11 +1,16 @@
 #!/usr/bin/env bash
 # Installs, with apt-get, whichever of sdlc's Debian packages are missing.
-# Idempotent: a no-op when all are present. `--fuzz` adds clang for libFuzzer.
+# Idempotent: a no-op when all are present. `--fuzz` adds clang for libFuzzer;
+# `--browser` adds Chromium and Node.js for the HTML report's browser test
+# (tests/browser/, whose npm packages `npm ci --prefix tests/browser` installs).
 set -euo pipefail
 pkgs=(cmake make g++ python3 libboost-dev libfmt-dev catch2 libcli11-dev libbenchmark-dev libdcmtk-dev nlohmann-json3-dev)
 for arg in "$@"; do
   case "$arg" in
     --fuzz) pkgs+=(clang libclang-rt-14-dev) ;;
+    --browser)  # npm comes with nodejs where that is NodeSource's build
+      pkgs+=(chromium nodejs)
+      command -v npm >/dev/null || pkgs+=(npm) ;;
     *) echo "install-deps.sh: unknown option $arg" >&2; exit 2 ;;
   esac
 done

@@ -31,3 +31,21 @@ add_test(NAME golden
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/golden/run.py
           --sdlc $<TARGET_FILE:sdlc> --root ${CMAKE_CURRENT_SOURCE_DIR}/golden)
 set_tests_properties(golden PROPERTIES TIMEOUT 900)
+
+# HTML reports in headless Chromium (tests/browser/): needs node, Debian's
+# chromium and `npm ci` in tests/browser; exit 77 (skipped) without them, a
+# failure under CI=true. With the benchmarks built it also opens the
+# 2000 x 400 tube's report.
+find_program(SDLC_NODE node)
+set(_browser_args --sdlc $<TARGET_FILE:sdlc> --source ${PROJECT_SOURCE_DIR} --shared ${PROJECT_SOURCE_DIR}/../shared
+    --out ${CMAKE_CURRENT_BINARY_DIR}/browser)
+if(SDLC_BENCH)  # tube_driver is defined later, in bench/
+  list(APPEND _browser_args --tube-driver $<TARGET_FILE:tube_driver>)
+endif()
+if(SDLC_NODE)
+  add_test(NAME browser COMMAND ${SDLC_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/report_test.mjs ${_browser_args})
+else()
+  add_test(NAME browser COMMAND ${Python3_EXECUTABLE} -c
+           "import os, sys; print('SKIP: node is not installed (scripts/install-deps.sh --browser)'); sys.exit(1 if os.environ.get('CI') == 'true' else 77)")
+endif()
+set_tests_properties(browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)

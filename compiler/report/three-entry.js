@@ -2,7 +2,7 @@
 // bundles them (tree-shaken, minified) into vendor/three-bundle.min.js,
 // which exposes them as the global THREE.
 export {
-  AmbientLight, BufferAttribute, BufferGeometry, Color, DirectionalLight, Group, LineBasicMaterial,
+  AmbientLight, Box3, BufferAttribute, BufferGeometry, Color, DirectionalLight, Group, LineBasicMaterial,
   LineSegments, Mesh, MeshLambertMaterial, PerspectiveCamera, Points, PointsMaterial, Raycaster, Scene, Sphere,
   SphereGeometry, MeshBasicMaterial, Vector2, Vector3, WebGLRenderer, DoubleSide,
 } from 'three';

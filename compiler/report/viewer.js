@@ -50,9 +50,9 @@
   const scene = new THREE.Scene();
   scene.background = new THREE.Color(BACKGROUND);
   const R = data.radius;
-  const camera = new THREE.PerspectiveCamera(35, 1, R / 500, R * 200);
+  const camera = new THREE.PerspectiveCamera(35, 1, R / 50, R * 50);
   camera.up.set(0, 0, 1);
-  camera.position.set(R * 1.9, -R * 2.6, R * 1.5);
+  camera.position.set(R * 1.65, -R * 2.25, R * 1.3);
   scene.add(camera);
   scene.add(new THREE.AmbientLight(0xffffff, 1.1));
   const headlight = new THREE.DirectionalLight(0xffffff, 2.2);
@@ -88,7 +88,7 @@
       geometry.addGroup(g.start * 3, g.count * 3, i);
       materials.push(new THREE.MeshLambertMaterial({
         color: objectColor(g.object), flatShading: true, side: THREE.DoubleSide,
-        polygonOffset: true, polygonOffsetFactor: 1, polygonOffsetUnits: 1,
+        polygonOffset: true, polygonOffsetFactor: 1, polygonOffsetUnits: 2,
       }));
     });
     geometry.boundingSphere = new THREE.Sphere(new THREE.Vector3(0, 0, 0), R * 1.01);
@@ -110,7 +110,7 @@
           index[k++] = first + i;
           index[k++] = first + (i + 1) % count;
         }
-      layers.contours.add(segments(position, index, darker(objectColor(object), 0.5)));
+      layers.contours.add(segments(position, index, darker(objectColor(object), 0.1)));
     }
 
     const bridgeIndex = [];
@@ -135,7 +135,7 @@
 
   const markerMeshes = [];  // index in data.markers -> sphere, or null when not located
   function buildMarkers() {
-    const sphere = new THREE.SphereGeometry(R * 0.018, 16, 12);
+    const sphere = new THREE.SphereGeometry(R * 0.022, 16, 12);
     data.markers.forEach((m, i) => {
       if (!m.position) {
         markerMeshes.push(null);
@@ -184,9 +184,13 @@
     const checks = document.getElementById('checks');
     for (const c of data.checks) {
       const div = document.createElement('div');
-      div.textContent = `${c.label}: ${c.vertices} vertices, ${c.triangles} triangles, area ${fmt(c.area)}, ` +
-        `volume ${fmt(c.volume)}, genus ${c.genus >= 0 ? c.genus : '—'}; mesh check ${c.check}` +
-        (c.problems.length ? ': ' + c.problems.join('; ') : '');
+      if (c.check === 'not run')
+        div.textContent = `${c.label}: no mesh; the compile stopped with ${c.errors} error${c.errors === 1 ? '' : 's'}` +
+          ' (the markers show where)';
+      else
+        div.textContent = `${c.label}: ${c.vertices} vertices, ${c.triangles} triangles, area ${fmt(c.area)}, ` +
+          `volume ${fmt(c.volume)}, genus ${c.genus >= 0 ? c.genus : '—'}; mesh check ${c.check}` +
+          (c.problems.length ? ': ' + c.problems.join('; ') : '');
       checks.appendChild(div);
     }
     const list = document.getElementById('diagnostics');
