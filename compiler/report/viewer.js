@@ -52,7 +52,6 @@
   const R = data.radius;
   const camera = new THREE.PerspectiveCamera(35, 1, R / 50, R * 50);
   camera.up.set(0, 0, 1);
-  camera.position.set(R * 1.65, -R * 2.25, R * 1.3);
   scene.add(camera);
   scene.add(new THREE.AmbientLight(0xffffff, 1.1));
   const headlight = new THREE.DirectionalLight(0xffffff, 2.2);
@@ -216,6 +215,8 @@
     const message = document.getElementById('message');
     message.classList.remove('empty');
     message.textContent = data.markers[i].text;
+    // A diagnostic keeps its columns (the caret under the source line); a choice wraps.
+    message.style.whiteSpace = data.markers[i].kind === 'choice' ? 'pre-wrap' : 'pre';
     list[i].classList.add('selected');
     if (markerMeshes[i]) markerMeshes[i].scale.setScalar(1.7);
     render();
@@ -313,6 +314,12 @@
       if (down && Math.hypot(e.clientX - down[0], e.clientY - down[1]) < 5) pick(e);
       down = null;
     });
+    // From the front-right, above, far enough for the bounding sphere to fit.
+    const aspect = canvas.clientWidth / Math.max(1, canvas.clientHeight);
+    const tan = Math.tan(THREE.MathUtils.degToRad(camera.fov / 2));
+    const half = Math.atan(Math.min(tan, tan * aspect));
+    camera.position.set(0.55, -0.75, 0.42).normalize().multiplyScalar(R / Math.sin(half));
+    controls.update();
     new ResizeObserver(resize).observe(canvas);
     phase('first frame', resize);
     // Wait for the GPU to finish the first frame before calling it drawn.

@@ -234,9 +234,14 @@ async function runCase(browser, c) {
   }
 }
 
-// The README's picture: the report as it opens, at a small size.
+// The README's picture: the report at a small size, its first marker clicked.
 async function readmeShot(browser, html) {
-  const { context, page } = await openReport(browser, html, { width: 1000, height: 560 });
+  const { context, page } = await openReport(browser, html, { width: 1000, height: 520 });
+  const first = await page.evaluate(() => window.sdlcReport.markers.findIndex((m) => m.located));
+  if (first >= 0) {
+    const at = await page.evaluate((i) => window.sdlcReport.markerScreen(i), first);
+    await page.mouse.click(at.x, at.y);
+  }
   await page.screenshot({ path: args.readmeShot });
   await context.close();
   console.log(`  wrote ${args.readmeShot}`);
