@@ -234,7 +234,9 @@ json unit_objects(const ReportUnit& ru, std::size_t u, const std::vector<Located
       ru.diagnostics.begin(), ru.diagnostics.end(), [](const Diagnostic& d) { return d.severity == Severity::Error; }));
   return {{"label", ru.label}, {"vertices", report.vertices}, {"triangles", report.triangles},
           {"area", report.area}, {"volume", report.volume}, {"genus", report.genus}, {"errors", errors},
-          {"check", !checked ? "not run" : report.problems.empty() ? "ok" : "FAILED"}, {"problems", report.problems}};
+          {"check", !checked ? "not run" : report.problems.empty() ? "ok" : "FAILED"}, {"problems", report.problems},
+          // Closed and outward: the viewer may cull back faces (half the raster work).
+          {"closed", checked && report.problems.empty() && report.boundary_edges == 0}};
 }
 
 // Diagnostics (located or not) and the choices worth a marker of their own.

@@ -4,6 +4,6 @@
 export {
   AmbientLight, Box3, BufferAttribute, BufferGeometry, Color, DirectionalLight, Group, LineBasicMaterial,
   LineSegments, Mesh, MeshLambertMaterial, PerspectiveCamera, Points, PointsMaterial, Raycaster, Scene, Sphere,
-  SphereGeometry, MeshBasicMaterial, MathUtils, Vector2, Vector3, WebGLRenderer, DoubleSide,
+  SphereGeometry, MeshBasicMaterial, MathUtils, FrontSide, Vector2, Vector3, WebGLRenderer, DoubleSide,
 } from 'three';
 export { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';

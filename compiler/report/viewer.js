@@ -75,7 +75,7 @@
     return object >= 0 ? data.objects[object].color : '#9aa0a6';
   }
 
-  function buildUnit(unit) {
+  function buildUnit(unit, u) {
     const positions = new Float32Array(decode(unit.positions));
     const indices = decodeIndices(new Uint8Array(decode(unit.indices)), unit.indexCount);
     const position = new THREE.BufferAttribute(positions, 3);
@@ -86,31 +86,14 @@
     unit.groups.forEach((g, i) => {
       geometry.addGroup(g.start * 3, g.count * 3, i);
       materials.push(new THREE.MeshLambertMaterial({
-        color: objectColor(g.object), flatShading: true, side: THREE.DoubleSide,
+        color: objectColor(g.object), flatShading: true, side: data.checks[u].closed ? THREE.FrontSide : THREE.DoubleSide,
         polygonOffset: true, polygonOffsetFactor: 1, polygonOffsetUnits: 2,
       }));
     });
     geometry.boundingSphere = new THREE.Sphere(new THREE.Vector3(0, 0, 0), R * 1.01);
     if (indices.length) layers.mesh.add(new THREE.Mesh(geometry, materials));
 
-    // Contours: closed polylines over the mesh's own vertices, one line set an object.
-    const byObject = new Map();
-    for (const [first, count, object] of unit.contours) {
-      if (!byObject.has(object)) byObject.set(object, []);
-      byObject.get(object).push([first, count]);
-    }
-    for (const [object, list] of byObject) {
-      let n = 0;
-      for (const [, count] of list) n += count;
-      const index = new Uint32Array(2 * n);
-      let k = 0;
-      for (const [first, count] of list)
-        for (let i = 0; i < count; i++) {
-          index[k++] = first + i;
-          index[k++] = first + (i + 1) % count;
-        }
-      layers.contours.add(segments(position, index, darker(objectColor(object), 0.1)));
-    }
+    contourBuilders.push(() => buildContours(unit, position));
 
     const bridgeIndex = [];
     for (const b of unit.bridges) bridgeIndex.push(b.a, b.b);
@@ -130,6 +113,32 @@
       g.setAttribute('position', new THREE.BufferAttribute(new Float32Array(unit.links.flat()), 3));
       layers.links.add(new THREE.LineSegments(g, new THREE.LineBasicMaterial({ color: '#495057' })));
     }
+  }
+
+  // Contours: closed polylines over the mesh's own vertices, one line set an
+  // object; built when first shown (a large input starts with them hidden).
+  const contourBuilders = [];
+  function buildContours(unit, position) {
+    const byObject = new Map();
+    for (const [first, count, object] of unit.contours) {
+      if (!byObject.has(object)) byObject.set(object, []);
+      byObject.get(object).push([first, count]);
+    }
+    for (const [object, list] of byObject) {
+      let n = 0;
+      for (const [, count] of list) n += count;
+      const index = new Uint32Array(2 * n);
+      let k = 0;
+      for (const [first, count] of list)
+        for (let i = 0; i < count; i++) {
+          index[k++] = first + i;
+          index[k++] = first + (i + 1) % count;
+        }
+      layers.contours.add(segments(position, index, darker(objectColor(object), 0.1)));
+    }
+  }
+  function showContours() {
+    while (contourBuilders.length) contourBuilders.pop()();
   }
 
   const markerMeshes = [];  // index in data.markers -> sphere, or null when not located
@@ -259,7 +268,9 @@
     for (const name of Object.keys(layers)) {
       const box = document.getElementById('show-' + name);
       layers[name].visible = box.checked;
+      if (name === 'contours' && box.checked) showContours();
       box.addEventListener('change', () => {
+        if (name === 'contours' && box.checked) showContours();
         layers[name].visible = box.checked;
         render();
       });

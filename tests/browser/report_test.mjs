@@ -247,12 +247,41 @@ async function readmeShot(browser, html) {
   console.log(`  wrote ${args.readmeShot}`);
 }
 
-// --bench: best of five cold opens of the tube's report, for the README.
-async function bench(browser) {
+// CPU seconds (user + system) used so far by the browser and every process
+// under it (renderer, GPU process with SwiftShader): on a shared machine
+// this says more than the wall clock.
+function browserCpu(rootPid) {
+  const tick = 100;  // USER_HZ on Linux
+  const procs = new Map();
+  for (const d of fs.readdirSync('/proc').filter((d) => /^\d+$/.test(d))) {
+    try {
+      const stat = fs.readFileSync(`/proc/${d}/stat`, 'utf8');
+      const f = stat.slice(stat.lastIndexOf(')') + 2).split(' ');
+      procs.set(+d, { ppid: +f[1], cpu: (+f[11] + +f[12]) / tick });
+    } catch { /* gone */ }
+  }
+  let sum = 0;
+  for (const [pid, p] of procs) {
+    for (let q = p.ppid, hops = 0; q > 1 && hops < 10; q = procs.get(q)?.ppid ?? 0, hops++)
+      if (q === rootPid) { sum += p.cpu; break; }
+  }
+  return sum;
+}
+
+// --bench: five cold opens of the tube's report (each in a fresh context,
+// the page's file read from disk), for the README: wall ms to the first
+// frame drawn and the browser's CPU seconds for it.
+async function bench(browser, rootPid) {
   const html = path.join(args.out, 'tube2000.html');
-  const times = [];
-  for (let k = 0; k < 5; k++) times.push((await openReport(browser, html, { width: 1280, height: 800 })).readyMs);
-  console.log(`tube2000.html (${(fs.statSync(html).size / 1e6).toFixed(1)} MB): open to first frame drawn, ms: ${times.join(' ')}; best ${Math.min(...times)}`);
+  const runs = [];
+  for (let k = 0; k < 5; k++) {
+    const cpu0 = browserCpu(rootPid);
+    const { context, readyMs } = await openReport(browser, html, { width: 1280, height: 800 });
+    runs.push(`${readyMs} ms (${(browserCpu(rootPid) - cpu0).toFixed(2)} s CPU)`);
+    await context.close();
+  }
+  console.log(`tube2000.html (${(fs.statSync(html).size / 1e6).toFixed(1)} MB), open to first frame drawn: ${runs.join(', ')}`);
+  console.log(`load average: ${os.loadavg().map((x) => x.toFixed(1)).join(' ')}`);
 }
 
 // ---------------------------------------------------------------- main
@@ -281,7 +310,7 @@ try {
       check(false, `${c.name}: ${String(e.message || e).split('\n')[0]}`);
     }
   }
-  if (args.bench) await bench(browser);
+  if (args.bench) await bench(browser, process.pid);  // the browser is a child of this process
 } finally {
   await browser.close();
 }
