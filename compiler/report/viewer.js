@@ -237,9 +237,12 @@
     renderer.render(scene, camera);
   }
 
+  // Each frame of a large mesh is costly in software: draw only when the size changed.
+  let drawnSize = '';
   function resize() {
     const w = canvas.clientWidth, h = canvas.clientHeight;
-    if (!w || !h) return;
+    if (!w || !h || drawnSize === `${w}x${h}`) return;
+    drawnSize = `${w}x${h}`;
     renderer.setSize(w, h, false);
     camera.aspect = w / h;
     camera.updateProjectionMatrix();
@@ -318,7 +321,6 @@
     controls = new THREE.OrbitControls(camera, canvas);
     controls.target.set(0, 0, 0);
     controls.enableDamping = false;
-    controls.addEventListener('change', render);
     let down = null;
     canvas.addEventListener('pointerdown', (e) => { down = [e.clientX, e.clientY]; });
     canvas.addEventListener('pointerup', (e) => {
@@ -331,6 +333,7 @@
     const half = Math.atan(Math.min(tan, tan * aspect));
     camera.position.set(0.55, -0.75, 0.42).normalize().multiplyScalar(R / Math.sin(half));
     controls.update();
+    controls.addEventListener('change', render);
     new ResizeObserver(resize).observe(canvas);
     phase('first frame', resize);
     // Wait for the GPU to finish the first frame before calling it drawn.
