@@ -17,6 +17,11 @@ npm install --no-audit --no-fund --silent "three@$THREE_VERSION" "esbuild@$ESBUI
 cp "$root/compiler/report/three-entry.js" .
 npx esbuild three-entry.js --bundle --minify --format=iife --global-name=THREE --target=es2020 \
   --legal-comments=none --outfile=three-bundle.min.js
+# The bundle is pasted inside <script>: it must not close the element.
+if grep -qi '</script' three-bundle.min.js; then
+  echo "refresh-three.sh: the bundle contains '</script'; it cannot be inlined" >&2
+  exit 1
+fi
 mkdir -p "$vendor"
 {
   echo "/* three.js $THREE_VERSION (MIT licence, see LICENSE beside this file), bundled by scripts/refresh-three.sh */"
