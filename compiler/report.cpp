@@ -164,10 +164,9 @@ json unit_geometry(const Unit& unit, std::size_t u, const ObjectIds& ids, Vec3 c
   json bridges = json::array();
   for (const auto& sec : unit.stack.sections)
     for (const auto& b : sec.bridges) {
-      if (!b.has_points) continue;
-      bridges.push_back({{"a", sec.contours[b.a].first_vertex + b.a_point},
-                         {"b", sec.contours[b.b].first_vertex + b.b_point},
-                         {"automatic", b.automatic}});
+      const std::size_t va = sec.contours[b.a].first_vertex + b.a_point, vb = sec.contours[b.b].first_vertex + b.b_point;
+      if (!b.has_points || std::max(va, vb) >= mesh.positions.size()) continue;  // no vertices yet
+      bridges.push_back({{"a", va}, {"b", vb}, {"automatic", b.automatic}});
     }
   json links = json::array();
   for (const auto& l : unit.stack.links) {
