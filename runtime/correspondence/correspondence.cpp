@@ -53,47 +53,63 @@ std::vector<Vec2> grown(const std::vector<Vec2>& ring, Vec2 centre, double facto
   return out;
 }
 
+// Runs decide(first, last, drop) over each section pair's run of links
+// [first, last) (stably sorted by section first), then removes the links it
+// marked in `drop`; returns how many.
+template <typename Decide>
+std::size_t drop_per_section(std::vector<CorrLink>& links, Decide&& decide) {
+  std::stable_sort(links.begin(), links.end(), [](const CorrLink& a, const CorrLink& b) { return a.section < b.section; });
+  std::vector<char> drop(links.size(), 0);
+  for (std::size_t first = 0, last; first < links.size(); first = last) {
+    for (last = first; last < links.size() && links[last].section == links[first].section;) ++last;
+    decide(first, last, drop);
+  }
+  std::size_t out = 0;
+  for (std::size_t i = 0; i < links.size(); ++i)
+    if (!drop[i]) links[out++] = std::move(links[i]);
+  const std::size_t dropped = links.size() - out;
+  links.resize(out);
+  return dropped;
+}
+
+// Each side's contour count per component of a section pair's links.
+struct LinkComponents {
+  UnionFind uf;
+  std::vector<std::uint32_t> lows, highs;
+  LinkComponents(const std::vector<CorrLink>& links, std::size_t first, std::size_t last, const std::vector<char>& drop,
+            std::uint32_t nlo, std::size_t nhi)
+      : uf(nlo + nhi), lows(nlo + nhi, 0), highs(nlo + nhi, 0) {
+    for (auto i = first; i < last; ++i)
+      if (!drop[i]) uf.unite(links[i].lower, nlo + links[i].upper);
+    for (std::uint32_t v = 0; v < nlo + nhi; ++v) (v < nlo ? lows : highs)[uf.find(v)]++;
+  }
+};
+
 // Tree methods join contours one to many, as the paper's branch points do;
 // a many-to-many junction between two sections (a zig-zag of links) is split
 // by dropping its costliest links until each side of every junction has one
 // contour. Section pairs are independent, so each is settled on its own.
 // Returns how many links were dropped.
 std::size_t split_many_to_many(std::vector<CorrLink>& links, const std::vector<std::vector<ContourShape>>& shapes) {
-  std::stable_sort(links.begin(), links.end(), [](const CorrLink& a, const CorrLink& b) { return a.section < b.section; });
-  std::vector<char> drop(links.size(), 0);
-  std::size_t dropped = 0;
-  for (std::size_t first = 0; first < links.size();) {
+  return drop_per_section(links, [&](std::size_t first, std::size_t last, std::vector<char>& drop) {
     const auto k = links[first].section;
-    std::size_t last = first;
-    while (last < links.size() && links[last].section == k) ++last;
     const auto nlo = static_cast<std::uint32_t>(shapes[k].size());
     auto key = [&](const CorrLink& l) {
       return std::tuple(l.cost, shapes[k][l.lower].rank, shapes[k + 1][l.upper].rank);
     };
     for (bool again = true; again;) {
       again = false;
-      UnionFind uf(nlo + shapes[k + 1].size());
-      for (auto i = first; i < last; ++i)
-        if (!drop[i]) uf.unite(links[i].lower, nlo + links[i].upper);
-      std::vector<std::uint32_t> lows(uf.parent.size(), 0), highs(uf.parent.size(), 0);
-      for (std::uint32_t v = 0; v < uf.parent.size(); ++v) (v < nlo ? lows : highs)[uf.find(v)]++;
+      LinkComponents j(links, first, last, drop, nlo, shapes[k + 1].size());
       std::size_t worst = last;
       for (auto i = first; i < last; ++i) {
         if (drop[i]) continue;
-        const auto root = uf.find(links[i].lower);
-        if (lows[root] < 2 || highs[root] < 2) continue;
+        const auto root = j.uf.find(links[i].lower);
+        if (j.lows[root] < 2 || j.highs[root] < 2) continue;
         if (worst == last || key(links[worst]) < key(links[i])) worst = i;
       }
-      if (worst == last) continue;
-      drop[worst] = 1, ++dropped, again = true;
+      if (worst != last) drop[worst] = 1, again = true;
     }
-    first = last;
-  }
-  std::size_t out = 0;
-  for (std::size_t i = 0; i < links.size(); ++i)
-    if (!drop[i]) links[out++] = std::move(links[i]);
-  links.resize(out);
-  return dropped;
+  });
 }
 
 std::vector<Box2> boxes_of(const std::vector<ContourShape>& shapes) {
@@ -151,36 +167,17 @@ void link_grown(const CorrStack& stack, const std::vector<std::vector<ContourSha
 // tree would join a blob to its neighbour just because they are the nearest
 // pair, and which neighbour would depend on how ties fall.
 std::size_t drop_loose_branches(std::vector<CorrLink>& links, const std::vector<std::vector<ContourShape>>& shapes) {
-  std::vector<char> drop(links.size(), 0);
-  std::size_t dropped = 0;
-  for (std::size_t first = 0; first < links.size();) {
+  return drop_per_section(links, [&](std::size_t first, std::size_t last, std::vector<char>& drop) {
     const auto k = links[first].section;
-    std::size_t last = first;
-    while (last < links.size() && links[last].section == k) ++last;
-    const auto nlo = static_cast<std::uint32_t>(shapes[k].size());
-    UnionFind uf(nlo + shapes[k + 1].size());
-    for (auto i = first; i < last; ++i) uf.unite(links[i].lower, nlo + links[i].upper);
-    std::vector<std::uint32_t> lows(uf.parent.size(), 0), highs(uf.parent.size(), 0);
-    std::vector<char> touching(uf.parent.size(), 0);
-    std::vector<char> seen_lo(nlo, 0), seen_hi(shapes[k + 1].size(), 0);
+    LinkComponents j(links, first, last, drop, static_cast<std::uint32_t>(shapes[k].size()), shapes[k + 1].size());
+    std::vector<char> touching(j.lows.size(), 0);
+    for (auto i = first; i < last; ++i)
+      if (links[i].overlap >= kMinOverlap) touching[j.uf.find(links[i].lower)] = 1;
     for (auto i = first; i < last; ++i) {
-      const auto root = uf.find(links[i].lower);
-      if (!seen_lo[links[i].lower]) seen_lo[links[i].lower] = 1, ++lows[root];
-      if (!seen_hi[links[i].upper]) seen_hi[links[i].upper] = 1, ++highs[root];
-      if (links[i].overlap >= kMinOverlap) touching[root] = 1;
+      const auto root = j.uf.find(links[i].lower);
+      if ((j.lows[root] > 1 || j.highs[root] > 1) && touching[root] && links[i].overlap < kMinOverlap) drop[i] = 1;
     }
-    for (auto i = first; i < last; ++i) {
-      const auto root = uf.find(links[i].lower);
-      if ((lows[root] > 1 || highs[root] > 1) && touching[root] && links[i].overlap < kMinOverlap)
-        drop[i] = 1, ++dropped;
-    }
-    first = last;
-  }
-  std::size_t out = 0;
-  for (std::size_t i = 0; i < links.size(); ++i)
-    if (!drop[i]) links[out++] = std::move(links[i]);
-  links.resize(out);
-  return dropped;
+  });
 }
 
 }  // namespace
