@@ -318,7 +318,7 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
              "every other start says otherwise, about 2x fixed-start for similar sections, O(mn log m) at\n"
              "worst (the other metrics always take that tabulated search, ~0.9 ms at 400 x 400).\n"
              "Warnings: -W<code> enables, -Wno-<code> disables, -Werror makes them errors (sdlc --list-diagnostics).");
-  std::string input, output, emit, metric = "area", search = "exact", caps = "flat", stop_after;
+  std::string input, output, emit, metric = "area", search = "exact", caps = "flat", ends = "contour", stop_after;
   std::string ply_encoding = "binary", stl_encoding = "binary", canyon_score = "delaunay", roi, infer = "name", lone = "skip";
   double slab_thickness = 0;
   std::size_t max_bytes = kMaxInput;
@@ -341,6 +341,10 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
       ->check(CLI::IsMember({"exact", "fixed-start"}));
   app.add_option("--caps", caps, "tube ends: flat (default, triangulated end contours) or none (open surface)")
       ->check(CLI::IsMember({"flat", "none"}));
+  app.add_option("--ends", ends,
+                 "where flat caps lie: contour (default, in the end contours' planes) or half-slab (moved out by half "
+                 "the section spacing, as radiotherapy systems count volumes; adds the moved caps' points)")
+      ->check(CLI::IsMember({"contour", "half-slab"}));
   app.add_option("--canyon-score", canyon_score,
                  "edge-flip evaluation for canyons: delaunay (default, larger circumradius) or cross-canyon "
                  "(also penalises triangles with all corners on one wall)")
@@ -429,6 +433,7 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
                                             : TilingMetric::Area;
   copt.tiling.search = search == "fixed-start" ? TilingSearch::FixedStart : TilingSearch::Exact;
   copt.caps = caps == "none" ? CapMode::None : CapMode::Flat;
+  copt.ends = ends == "half-slab" ? EndsMode::HalfSlab : EndsMode::Contour;
   copt.canyon_score = canyon_score == "cross-canyon" ? CanyonScore::CrossCanyon : CanyonScore::Delaunay;
   copt.verify_each = verify_each;
   copt.auto_bridges = auto_bridges;
@@ -499,7 +504,8 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
     if (emit != "none" && !write_output(output, bytes, out, error))
       diags.report(DiagKind::IoError, SourceRange{}, "{}", error);
   });
-  if (!diags.has_errors() && stats && lf.source) (output == "-" ? err : out) << format_report(lf.unit.mesh_report);
+  if (!diags.has_errors() && stats && lf.source)
+    (output == "-" ? err : out) << format_report(lf.unit.mesh_report) << "ends: " << ends << '\n';
   flush_diagnostics(diags, common, err);
   if (time_passes) {
     double wall = 0, cpu = 0;

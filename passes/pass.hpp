@@ -17,6 +17,12 @@ namespace sdl {
 
 enum class CapMode : std::uint8_t { Flat, None };
 
+// Where a tube's flat end lies (passes/surface/cap_ends.cpp): in its end
+// contour's plane, or moved out by half the spacing to the neighbouring
+// section, as radiotherapy planning systems give each end contour half a
+// slice of thickness (adds the moved cap's points).
+enum class EndsMode : std::uint8_t { Contour, HalfSlab };
+
 // Contours linked to nothing in either neighbouring section: left out
 // (warned), or each extruded into a slab (passes/topology/extrude_lone.cpp).
 enum class LoneMode : std::uint8_t { Skip, Slab };
@@ -36,6 +42,7 @@ std::string_view infer_method_name(InferMethod method);
 struct CompileOptions {
   TilingOptions tiling;
   CapMode caps = CapMode::Flat;
+  EndsMode ends = EndsMode::Contour;
   CanyonScore canyon_score = CanyonScore::Delaunay;
   InferMethod infer = InferMethod::Name;
   // --auto-bridges: where the linking rule is ambiguous, link-contours adds

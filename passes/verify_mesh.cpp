@@ -16,7 +16,7 @@ void run_verify_mesh(Unit& unit, const CompileOptions& options, DiagnosticEngine
   MeshCheckOptions check;
   check.require_closed = options.caps != CapMode::None;
   check.threads = options.threads;
-  check.allow_added_vertices = options.lone == LoneMode::Slab;
+  check.allow_added_vertices = options.lone == LoneMode::Slab || options.ends == EndsMode::HalfSlab;
   Mesh storage;
   unit.mesh_report = check_mesh(compacted(unit.stack.mesh, storage), check);
   if (unit.mesh_report.ok()) return;

@@ -14,10 +14,19 @@
 // gets a cap that closes the cavity; a hole ending with its outer contour
 // opens and needs none.
 //
+// With --ends=half-slab each capped face moves out, away from the material
+// it closes, by half the spacing to the section its tube comes from: a copy
+// of its rings (added vertices, flagged in the mesh IR) joined to the rings
+// by walls, capped. The enclosed volume grows by the face's area times that
+// half spacing, as where planning systems give an end contour half a slice.
+//
 // Reads: section planes (unit normal toward stack.up), contour points with
-// first_vertex, tube, depth and parent, stack.links. Writes: triangles only;
-// never a vertex.
+// first_vertex, tube, depth and parent, stack.links. Writes: triangles, and
+// under --ends=half-slab the moved caps' vertices.
 #include <algorithm>
+#include <array>
+#include <cmath>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -48,11 +57,44 @@ void report_uncappable(const ir::Section& s, const ir::Contour& c, std::span<con
          file_point(c, a), file_point(c, (a + 1) % n), file_point(c, b), file_point(c, (b + 1) % n));
 }
 
+// Half the distance along section k's normal to section k - 1 (a top end,
+// whose tube comes from below) or k + 1 (a bottom end), else the other one;
+// 0 when there is neither.
+double half_spacing(const ir::Stack& stack, std::size_t k, bool top) {
+  const ir::Plane& p = stack.sections[k].plane;
+  for (std::size_t j : top ? std::array{k - 1, k + 1} : std::array{k + 1, k - 1})
+    if (j < stack.sections.size())  // k - 1 wraps when k == 0
+      if (const double d = std::fabs(dot(stack.sections[j].plane.origin - p.origin, p.normal)); d > 0) return 0.5 * d;
+  return 0;
+}
+
+// --ends=half-slab: copies of the face's rings (ids, in spans) moved by
+// `shift`, each joined to its ring by a wall of two triangles per edge.
+// Every ring runs with the material of section k on its left seen from
+// +normal, so walls facing right of each edge face out of the material on
+// both sides of the face. Returns the copies' ids, parallel to ids.
+std::vector<std::uint32_t> move_out(Mesh& mesh, const std::vector<std::uint32_t>& ids,
+                                    const std::vector<std::pair<std::size_t, std::size_t>>& spans, Vec3 shift,
+                                    bool up, TriangleOrigin origin) {
+  std::vector<std::uint32_t> moved(ids.size());
+  for (std::size_t i = 0; i < ids.size(); ++i)
+    moved[i] = mesh.add_vertex(mesh.positions[ids[i]] + shift, mesh.origins[ids[i]], true);
+  for (const auto& [b, e] : spans)
+    for (std::size_t i = b; i < e; ++i) {
+      const std::size_t j = i + 1 < e ? i + 1 : b;
+      const auto& lo = up ? ids : moved;  // the lower ring along +normal
+      const auto& hi = up ? moved : ids;
+      mesh.add_triangle({lo[i], lo[j], hi[j]}, origin);
+      mesh.add_triangle({lo[i], hi[j], hi[i]}, origin);
+    }
+  return moved;
+}
+
 // Caps the face of contour ci of section k minus the rings of `holes` on
 // the top side (facing +normal when top_up) and the bottom side (facing
-// +normal when bottom_up), as asked.
-void cap_face(ir::Stack& stack, std::size_t k, std::size_t ci, const std::vector<std::size_t>& holes, bool top,
-              bool top_up, bool bottom, bool bottom_up, DiagnosticEngine& diags) {
+// +normal when bottom_up), as asked; returns the vertices it added.
+std::size_t cap_face(ir::Stack& stack, std::size_t k, std::size_t ci, const std::vector<std::size_t>& holes, bool top,
+                     bool top_up, bool bottom, bool bottom_up, EndsMode ends, DiagnosticEngine& diags) {
   const ir::Section& section = stack.sections[k];
   const ir::Contour& contour = section.contours[ci];
   Mesh& mesh = stack.mesh;
@@ -61,11 +103,12 @@ void cap_face(ir::Stack& stack, std::size_t k, std::size_t ci, const std::vector
   std::vector<std::uint32_t> ids(pts.size());
   for (std::uint32_t i = 0; i < ids.size(); ++i) ids[i] = contour.first_vertex + i;
   std::vector<Tri> tris;
+  std::vector<std::pair<std::size_t, std::size_t>> spans{{0, pts.size()}};  // each ring's points
   if (holes.empty()) {
     tris = triangulate_polygon(pts);
     if (tris.empty()) {
       report_uncappable(section, contour, pts, diags);
-      return;
+      return 0;
     }
   } else {
     std::vector<std::uint32_t> outer(pts.size());
@@ -79,6 +122,7 @@ void cap_face(ir::Stack& stack, std::size_t k, std::size_t ci, const std::vector
         pts.push_back(section.plane.project(hc.points[i]));
         ids.push_back(hc.first_vertex + i);
       }
+      spans.emplace_back(pts.size() - hc.points.size(), pts.size());
     }
     tris = triangulate_polygon_with_holes(pts, outer, rings);
     if (tris.empty()) {
@@ -87,18 +131,26 @@ void cap_face(ir::Stack& stack, std::size_t k, std::size_t ci, const std::vector
       diags.report(DiagKind::MeshInvalid, contour.range,
                    "cannot cap {}/{} around its holes {}: no triangulation of the polygon with holes was found",
                    section.name, contour.name, names);
-      return;
+      return 0;
     }
   }
   improve_by_flips(pts, tris);
   // Triangles are CCW in (u, v), and cross(u, v) is the normal.
   const TriangleOrigin origin{TrianglePass::Cap, contour.tube, static_cast<std::uint32_t>(k)};
-  for (const auto& [want, up] : {std::pair{top, top_up}, std::pair{bottom, bottom_up}})
-    if (want)
-      for (const Tri& t : tris) {
-        if (up) mesh.add_triangle({ids[t[0]], ids[t[1]], ids[t[2]]}, origin);
-        else mesh.add_triangle({ids[t[0]], ids[t[2]], ids[t[1]]}, origin);
-      }
+  std::size_t added = 0;
+  for (const auto& [want, up, side_up] : {std::tuple{top, top_up, true}, std::tuple{bottom, bottom_up, false}}) {
+    if (!want) continue;
+    std::vector<std::uint32_t> at = ids;
+    if (const double h = half_spacing(stack, k, side_up); ends == EndsMode::HalfSlab && h > 0) {
+      at = move_out(mesh, ids, spans, (side_up ? h : -h) * section.plane.normal, side_up, origin);
+      added += at.size();
+    }
+    for (const Tri& t : tris) {
+      if (up) mesh.add_triangle({at[t[0]], at[t[1]], at[t[2]]}, origin);
+      else mesh.add_triangle({at[t[0]], at[t[2]], at[t[1]]}, origin);
+    }
+  }
+  return added;
 }
 
 }  // namespace
@@ -125,6 +177,7 @@ void run_cap_ends(Unit& unit, const CompileOptions& options, DiagnosticEngine& d
   }
 
   Mesh& mesh = stack.mesh;
+  std::size_t added = 0, moved = 0;
   for (std::size_t k = 0; k < ns; ++k) {
     const ir::Section& section = stack.sections[k];
     const std::size_t nc = section.contours.size();
@@ -162,9 +215,14 @@ void run_cap_ends(Unit& unit, const CompileOptions& options, DiagnosticEngine& d
       std::vector<std::size_t> holes;
       for (std::size_t h = 0; h < nc; ++h)
         if (alive(h) && parent(h) == static_cast<int>(ci)) holes.push_back(h);
-      cap_face(stack, k, ci, holes, top, solid(ci), bottom, !solid(ci), diags);
+      const std::size_t n = cap_face(stack, k, ci, holes, top, solid(ci), bottom, !solid(ci), options.ends, diags);
+      added += n, moved += n > 0;
     }
   }
+  if (added > 0)
+    diags.report(DiagKind::HalfSlabEnds, SourceRange{},
+                 "--ends=half-slab: {} end {} moved out by half the section spacing, adding {} points", moved,
+                 moved == 1 ? "face" : "faces", added);
 }
 
 }  // namespace sdl

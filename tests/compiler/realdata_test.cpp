@@ -133,3 +133,30 @@ TEST_CASE("every Reconstruct and PyReconstruct object compiles with --infer=auto
     }
   }
 }
+
+// The phantom was planned in Varian Eclipse; SlicerRT's public test data
+// holds the volumes Eclipse, SlicerRT and CERR report for its structures.
+// CERR gives each end contour half a slice of thickness: with
+// --ends=half-slab sdlc lands within 0.5% of CERR on every structure.
+TEST_CASE("--ends=half-slab volumes of the RT phantom agree with CERR's", "[realdata][rtstruct][half_slab]") {
+  const auto real = test::realdata(kRtStruct);
+  if (!real) return;
+  const std::map<std::string, double> cerr_cc = {{"BODY", 10698.04},          {"Bladder", 117.671},
+                                                 {"Femoral Head Lt", 49.376}, {"Femoral Head RT", 50.361},
+                                                 {"PTV", 49.214},             {"Rectum", 30.663}};
+  TempDir dir;
+  const std::string out = (dir.path / "mesh.ply").string();
+  for (const auto& [roi, cc] : cerr_cc) {
+    INFO(roi << ": CERR " << cc << " cc");
+    auto contour = run_sdlc({*real, "--roi", roi, "-o", out, "--stats"});
+    auto half = run_sdlc({*real, "--roi", roi, "-o", out, "--stats", "--ends=half-slab"});
+    REQUIRE(contour.code == 0);
+    REQUIRE(half.code == 0);
+    CHECK_THAT(half.out, Catch::Contains("mesh check: ok") && Catch::Contains("ends: half-slab"));
+    CHECK_THAT(half.err, Catch::Contains("[half-slab-ends]"));
+    const double v0 = reported(contour.out, "volume") / 1000, v1 = reported(half.out, "volume") / 1000;  // mm3 to cc
+    INFO("sdlc: contour " << v0 << " cc, half-slab " << v1 << " cc");
+    CHECK(std::fabs(v1 - cc) <= 0.005 * cc);
+    CHECK(v0 < v1);
+  }
+}
