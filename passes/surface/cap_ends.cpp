@@ -90,11 +90,16 @@ std::vector<std::uint32_t> move_out(Mesh& mesh, const std::vector<std::uint32_t>
   return moved;
 }
 
+// What --ends=half-slab moved, for its warning.
+struct Moved {
+  std::size_t faces = 0, vertices = 0;
+};
+
 // Caps the face of contour ci of section k minus the rings of `holes` on
 // the top side (facing +normal when top_up) and the bottom side (facing
-// +normal when bottom_up), as asked; returns the vertices it added.
-std::size_t cap_face(ir::Stack& stack, std::size_t k, std::size_t ci, const std::vector<std::size_t>& holes, bool top,
-                     bool top_up, bool bottom, bool bottom_up, EndsMode ends, DiagnosticEngine& diags) {
+// +normal when bottom_up), as asked, moved out under --ends=half-slab.
+void cap_face(ir::Stack& stack, std::size_t k, std::size_t ci, const std::vector<std::size_t>& holes, bool top,
+              bool top_up, bool bottom, bool bottom_up, EndsMode ends, Moved& moved, DiagnosticEngine& diags) {
   const ir::Section& section = stack.sections[k];
   const ir::Contour& contour = section.contours[ci];
   Mesh& mesh = stack.mesh;
@@ -108,7 +113,7 @@ std::size_t cap_face(ir::Stack& stack, std::size_t k, std::size_t ci, const std:
     tris = triangulate_polygon(pts);
     if (tris.empty()) {
       report_uncappable(section, contour, pts, diags);
-      return 0;
+      return;
     }
   } else {
     std::vector<std::uint32_t> outer(pts.size());
@@ -131,26 +136,24 @@ std::size_t cap_face(ir::Stack& stack, std::size_t k, std::size_t ci, const std:
       diags.report(DiagKind::MeshInvalid, contour.range,
                    "cannot cap {}/{} around its holes {}: no triangulation of the polygon with holes was found",
                    section.name, contour.name, names);
-      return 0;
+      return;
     }
   }
   improve_by_flips(pts, tris);
   // Triangles are CCW in (u, v), and cross(u, v) is the normal.
   const TriangleOrigin origin{TrianglePass::Cap, contour.tube, static_cast<std::uint32_t>(k)};
-  std::size_t added = 0;
   for (const auto& [want, up, side_up] : {std::tuple{top, top_up, true}, std::tuple{bottom, bottom_up, false}}) {
     if (!want) continue;
     std::vector<std::uint32_t> at = ids;
     if (const double h = half_spacing(stack, k, side_up); ends == EndsMode::HalfSlab && h > 0) {
       at = move_out(mesh, ids, spans, (side_up ? h : -h) * section.plane.normal, side_up, origin);
-      added += at.size();
+      moved.faces += 1, moved.vertices += at.size();
     }
     for (const Tri& t : tris) {
       if (up) mesh.add_triangle({at[t[0]], at[t[1]], at[t[2]]}, origin);
       else mesh.add_triangle({at[t[0]], at[t[2]], at[t[1]]}, origin);
     }
   }
-  return added;
 }
 
 }  // namespace
@@ -177,7 +180,7 @@ void run_cap_ends(Unit& unit, const CompileOptions& options, DiagnosticEngine& d
   }
 
   Mesh& mesh = stack.mesh;
-  std::size_t added = 0, moved = 0;
+  Moved moved;
   for (std::size_t k = 0; k < ns; ++k) {
     const ir::Section& section = stack.sections[k];
     const std::size_t nc = section.contours.size();
@@ -215,14 +218,13 @@ void run_cap_ends(Unit& unit, const CompileOptions& options, DiagnosticEngine& d
       std::vector<std::size_t> holes;
       for (std::size_t h = 0; h < nc; ++h)
         if (alive(h) && parent(h) == static_cast<int>(ci)) holes.push_back(h);
-      const std::size_t n = cap_face(stack, k, ci, holes, top, solid(ci), bottom, !solid(ci), options.ends, diags);
-      added += n, moved += n > 0;
+      cap_face(stack, k, ci, holes, top, solid(ci), bottom, !solid(ci), options.ends, moved, diags);
     }
   }
-  if (added > 0)
+  if (moved.vertices > 0)
     diags.report(DiagKind::HalfSlabEnds, SourceRange{},
-                 "--ends=half-slab: {} end {} moved out by half the section spacing, adding {} points", moved,
-                 moved == 1 ? "face" : "faces", added);
+                 "--ends=half-slab: {} end {} moved out by half the section spacing, adding {} points",
+                 moved.faces, moved.faces == 1 ? "face" : "faces", moved.vertices);
 }
 
 }  // namespace sdl

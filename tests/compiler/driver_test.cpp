@@ -88,7 +88,7 @@ TEST_CASE("standard input and output are '-'", "[driver]") {
 }
 
 TEST_CASE("an unknown output extension is reported", "[driver]") {
-  auto r = run_sdlc({test::example("tube.sdl"), "-o", "tube.stl"});
+  auto r = run_sdlc({test::example("tube.sdl"), "-o", "tube.stp"});
   CHECK(r.code == 1);
   CHECK_THAT(r.err, Catch::Contains("[unknown-format]"));
 }

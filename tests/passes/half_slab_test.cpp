@@ -96,7 +96,7 @@ TEST_CASE("half-slab ends: annular ends and a closed cavity move out too", "[cap
 
 TEST_CASE("half-slab ends on the shipped examples and the cell: checked meshes, a warning, the convention in --stats",
           "[cap_ends][half_slab][driver]") {
-  for (const std::string path : {test::example("tube.sdl"), test::example("bifurcation.sdl"),
+  for (const std::string& path : {test::example("tube.sdl"), test::example("bifurcation.sdl"),
                                  test::example("figure1.sdl"),
                                  std::string(SDLC_SOURCE_DIR) + "/tests/golden/holes/cell.sdl"}) {
     INFO(path);
