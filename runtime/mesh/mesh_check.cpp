@@ -633,7 +633,7 @@ struct MeshCheck {
   void build_incidence_lists();
   // Per vertex: counts, bounds, its fan's edges (uniting triangles across them), pinched or not.
   void walk_fans();
-  void walk_fan(VertexChunk& ch, Fan& f, std::size_t v) const;
+  void walk_vertices(VertexChunk& ch, std::size_t begin, std::size_t end) const;
   // The vertex chunks' tallies into the report.
   void merge_vertex_chunks();
   // Boundary edges joined into loops.
@@ -789,103 +789,107 @@ void MeshCheck::walk_fans() {
   vcs.resize(vchunks);
   for_chunks(nv, threads, [&](std::size_t vc, std::size_t begin, std::size_t end) {
     VertexChunk ch;  // stored at the end, as the triangles' chunks
-    Fan f;
-    for (std::size_t v = begin; v < end; ++v) walk_fan(ch, f, v);
+    walk_vertices(ch, begin, end);
     vcs[vc] = std::move(ch);
   });
   merge_vertex_chunks();
 }
 
-// One vertex: an edge's uses are the triangles at v that also hold w.
-void MeshCheck::walk_fan(VertexChunk& ch, Fan& f, std::size_t v) const {
-  const std::uint32_t s = start[v], d = start[v + 1] - s;
-  const auto u = static_cast<std::uint32_t>(v);
-  if (d == 0 && (repeated_used.empty() || !repeated_used[v])) {
-    ch.unused.add(v);
-  } else {
-    ++ch.vertices;
-    const Vec3 p = pos[v];
-    if (!finite(p)) {
-      ch.nonfinite.add(v);
+// Vertices [begin, end), each from its fan: counts and bounds, its edges {v, w}
+// with w > v (an edge's uses are the triangles at v that also hold w), and
+// whether its link is one piece.
+void MeshCheck::walk_vertices(VertexChunk& ch, std::size_t begin, std::size_t end) const {
+  Fan f;
+  for (std::size_t v = begin; v < end; ++v) {
+    const std::uint32_t s = start[v], d = start[v + 1] - s;
+    const auto u = static_cast<std::uint32_t>(v);
+    if (d == 0 && (repeated_used.empty() || !repeated_used[v])) {
+      ch.unused.add(v);
     } else {
-      ch.lo = {std::min(ch.lo.x, p.x), std::min(ch.lo.y, p.y), std::min(ch.lo.z, p.z)};
-      ch.hi = {std::max(ch.hi.x, p.x), std::max(ch.hi.y, p.y), std::max(ch.hi.z, p.z)};
-    }
-  }
-  if (v < mesh.added.size() && mesh.added[v]) ch.added.add(v);
-  if (d == 0) return;
-  ++ch.fan_vertices;
-  f.resize(d);
-  for (std::uint32_t i = 0; i < d; ++i) {
-    const std::uint32_t t = incident[s + i];
-    const Triangle& tr = tris[t];
-    const int c = (tr[1] == u) | (tr[2] == u) << 1;  // the corner at v, without branches
-    f.tri[i] = t;
-    f.a[i] = tr[c == 2 ? 0 : c + 1];
-    f.b[i] = tr[c == 0 ? 2 : c - 1];
-  }
-  if (closed_fan(f, d)) {
-    for (std::uint32_t i = 0; i < d; ++i)
-      if (f.a[i] > u) {
-        ++ch.edges;
-        sets.unite(f.tri[i], f.tri[f.next[i]]);
-      }
-    // The link's pieces are the cycles of next.
-    std::uint32_t len = 1;
-    for (std::uint32_t j = f.next[0]; j != 0; j = f.next[j]) ++len;
-    if (len != d) ch.pinched.push_back(u);
-    return;
-  }
-  // Otherwise group the far corners by vertex: (w << 32) | (2 i + side),
-  // side 0 for a[i] (the triangle runs v -> w), 1 for b[i] (w -> v).
-  f.keys.clear();
-  for (std::uint32_t i = 0; i < d; ++i) {
-    f.keys.push_back(std::uint64_t{f.a[i]} << 32 | (2 * i));
-    f.keys.push_back(std::uint64_t{f.b[i]} << 32 | (2 * i + 1));
-  }
-  const std::size_t n = f.keys.size();
-  if (n > 32) {
-    std::sort(f.keys.begin(), f.keys.end());
-  } else {
-    for (std::size_t i = 1; i < n; ++i)
-      for (std::size_t j = i; j > 0 && f.keys[j - 1] > f.keys[j]; --j) std::swap(f.keys[j - 1], f.keys[j]);
-  }
-  f.lid.resize(n);
-  std::uint32_t groups = 0;
-  for (std::size_t g = 0; g < n;) {
-    const auto w = static_cast<std::uint32_t>(f.keys[g] >> 32);
-    std::size_t h = g;
-    while (h < n && static_cast<std::uint32_t>(f.keys[h] >> 32) == w) f.lid[f.keys[h++] & 0xffffffffu] = groups;
-    ++groups;
-    if (w > u) {
-      ++ch.edges;
-      const std::uint64_t key = std::uint64_t{u} << 32 | w;
-      auto use = [&](std::size_t i) { return f.tri[(f.keys[i] & 0xffffffffu) >> 1]; };
-      if (h - g == 1) {
-        ch.boundary.add(key);
-        ch.boundary_edges.push_back({key, use(g)});
-      } else if (h - g == 2) {
-        if (((f.keys[g] ^ f.keys[g + 1]) & 1) == 0) ch.misoriented.add(key);
-        sets.unite(use(g), use(g + 1));
+      ++ch.vertices;
+      const Vec3 p = pos[v];
+      if (!finite(p)) {
+        ch.nonfinite.add(v);
       } else {
-        ch.nonmanifold.add(key);
-        ch.nonmanifold_edges.push_back({use(g), static_cast<std::uint32_t>(h - g)});
-        for (std::size_t i = g + 1; i < h; ++i) sets.unite(use(g), use(i));
+        ch.lo = {std::min(ch.lo.x, p.x), std::min(ch.lo.y, p.y), std::min(ch.lo.z, p.z)};
+        ch.hi = {std::max(ch.hi.x, p.x), std::max(ch.hi.y, p.y), std::max(ch.hi.z, p.z)};
       }
     }
-    g = h;
-  }
-  f.parent.resize(groups);
-  std::iota(f.parent.begin(), f.parent.end(), 0u);
-  std::uint32_t pieces = groups;
-  for (std::uint32_t i = 0; i < d; ++i) {
-    const std::uint32_t ra = f.root(f.lid[2 * i]), rb = f.root(f.lid[2 * i + 1]);
-    if (ra != rb) {
-      f.parent[ra] = rb;
-      --pieces;
+    if (v < mesh.added.size() && mesh.added[v]) ch.added.add(v);
+    if (d == 0) continue;
+    ++ch.fan_vertices;
+    f.resize(d);
+    for (std::uint32_t i = 0; i < d; ++i) {
+      const std::uint32_t t = incident[s + i];
+      const Triangle& tr = tris[t];
+      const int c = (tr[1] == u) | (tr[2] == u) << 1;  // the corner at v, without branches
+      f.tri[i] = t;
+      f.a[i] = tr[c == 2 ? 0 : c + 1];
+      f.b[i] = tr[c == 0 ? 2 : c - 1];
     }
+    if (closed_fan(f, d)) {
+      for (std::uint32_t i = 0; i < d; ++i)
+        if (f.a[i] > u) {
+          ++ch.edges;
+          sets.unite(f.tri[i], f.tri[f.next[i]]);
+        }
+      // The link's pieces are the cycles of next.
+      std::uint32_t len = 1;
+      for (std::uint32_t j = f.next[0]; j != 0; j = f.next[j]) ++len;
+      if (len != d) ch.pinched.push_back(u);
+      continue;
+    }
+    // Otherwise group the far corners by vertex: (w << 32) | (2 i + side),
+    // side 0 for a[i] (the triangle runs v -> w), 1 for b[i] (w -> v).
+    f.keys.clear();
+    for (std::uint32_t i = 0; i < d; ++i) {
+      f.keys.push_back(std::uint64_t{f.a[i]} << 32 | (2 * i));
+      f.keys.push_back(std::uint64_t{f.b[i]} << 32 | (2 * i + 1));
+    }
+    const std::size_t n = f.keys.size();
+    if (n > 32) {
+      std::sort(f.keys.begin(), f.keys.end());
+    } else {
+      for (std::size_t i = 1; i < n; ++i)
+        for (std::size_t j = i; j > 0 && f.keys[j - 1] > f.keys[j]; --j) std::swap(f.keys[j - 1], f.keys[j]);
+    }
+    f.lid.resize(n);
+    std::uint32_t groups = 0;
+    for (std::size_t g = 0; g < n;) {
+      const auto w = static_cast<std::uint32_t>(f.keys[g] >> 32);
+      std::size_t h = g;
+      while (h < n && static_cast<std::uint32_t>(f.keys[h] >> 32) == w) f.lid[f.keys[h++] & 0xffffffffu] = groups;
+      ++groups;
+      if (w > u) {
+        ++ch.edges;
+        const std::uint64_t key = std::uint64_t{u} << 32 | w;
+        auto use = [&](std::size_t i) { return f.tri[(f.keys[i] & 0xffffffffu) >> 1]; };
+        if (h - g == 1) {
+          ch.boundary.add(key);
+          ch.boundary_edges.push_back({key, use(g)});
+        } else if (h - g == 2) {
+          if (((f.keys[g] ^ f.keys[g + 1]) & 1) == 0) ch.misoriented.add(key);
+          sets.unite(use(g), use(g + 1));
+        } else {
+          ch.nonmanifold.add(key);
+          ch.nonmanifold_edges.push_back({use(g), static_cast<std::uint32_t>(h - g)});
+          for (std::size_t i = g + 1; i < h; ++i) sets.unite(use(g), use(i));
+        }
+      }
+      g = h;
+    }
+    f.parent.resize(groups);
+    std::iota(f.parent.begin(), f.parent.end(), 0u);
+    std::uint32_t pieces = groups;
+    for (std::uint32_t i = 0; i < d; ++i) {
+      const std::uint32_t ra = f.root(f.lid[2 * i]), rb = f.root(f.lid[2 * i + 1]);
+      if (ra != rb) {
+        f.parent[ra] = rb;
+        --pieces;
+      }
+    }
+    if (pieces != 1) ch.pinched.push_back(u);
   }
-  if (pieces != 1) ch.pinched.push_back(u);
 }
 
 void MeshCheck::merge_vertex_chunks() {
