@@ -1,7 +1,7 @@
 // The tiling search's grid (runtime/tiling/tiling.cpp cuts the torus open
 // into it): the pair in its costing frame, the buffers each thread reuses,
 // and Grid, which holds one search's arc costs and runs its sweeps. Its
-// members are in three files: the costs and sweeps in grid.cpp, the Area
+// small members are here, the costs and sweeps in grid.cpp, the Area
 // metric's bounds and pruned search in grid_bounds.cpp.
 #pragma once
 #include <cstddef>
