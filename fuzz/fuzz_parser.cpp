@@ -2,13 +2,16 @@
 // input: parse must not crash, hang or throw. An input without errors must
 // obey both printing laws, print(parse(print(f))) == print(f) and
 // equivalent(parse(print(f)), f); then the checker and (for small inputs)
-// every pass up to the mesh checker must run without crashing.
+// every pass up to the mesh checker must run without crashing. An exception
+// out of any of it is what the driver reports as an internal error (exit
+// 70): a failure, reported here as one.
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
 
+#include <exception>
 #include <sstream>
 
 #include "compiler/pipeline.hpp"
@@ -19,13 +22,12 @@
 #include "runtime/source.hpp"
 
 namespace {
-[[noreturn]] void violation(const char* law, const std::string& printed) {
-  std::fprintf(stderr, "fuzz_parser: %s violated; printed text:\n%s\n", law, printed.c_str());
+[[noreturn]] void violation(const std::string& law, const std::string& printed) {
+  std::fprintf(stderr, "fuzz_parser: %s violated; printed text:\n%s\n", law.c_str(), printed.c_str());
   std::abort();
 }
-}  // namespace
 
-extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+int test_one_input(const std::uint8_t* data, std::size_t size) {
   sdl::SourceFile source("fuzz.sdl", std::string(reinterpret_cast<const char*>(data), size));
   sdl::DiagnosticEngine diags(sdl::DiagnosticOptions{.error_limit = 0});
   sdl::ast::File file = sdl::parse_sdl(source, diags);
@@ -56,4 +58,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   for (const auto& d : diags3.diagnostics())
     if (d.message.rfind("internal error", 0) == 0) violation("the IR stays valid after every pass", printed);
   return 0;
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  try {
+    return test_one_input(data, size);
+  } catch (const std::exception& e) {
+    violation(std::string("no internal error (exception: ") + e.what() + ")",
+              std::string(reinterpret_cast<const char*>(data), size));
+  }
 }

@@ -25,6 +25,15 @@ namespace {
 // contour's (or section's) extent is reported.
 constexpr double kPlanarityTolerance = 1e-3;
 
+// The supported coordinate range. The geometry forms products of up to four
+// coordinate differences (incircle lifts, volumes, squared lengths in plane
+// fits and tiling costs) and sums them over whole stacks: with |x| <= 1e60
+// every such product stays below 1e250, far from overflow (1.8e308), and a
+// contour at least 1e-60 across keeps its squared areas far from underflow.
+// Nothing physical comes near either end, in any unit.
+constexpr double kMaxCoordinate = 1e60;
+constexpr double kMinExtent = 1e-60;
+
 struct Checker {
   const SourceFile* file;
   DiagnosticEngine& diags;
@@ -114,6 +123,7 @@ struct Checker {
   // the contour's plane when the contour is a valid polygon, for nesting.
   bool check_polygon(const ast::Section& s, const ast::Contour& c, std::vector<Vec2>& ring2d,
                      std::vector<Vec3>& pts, PlaneFit& fit) {
+    if (!check_range(s, c)) return false;
     for (std::size_t i = 1; i < c.points.size(); ++i) {
       const auto& p = c.points[i - 1];
       const auto& q = c.points[i];
@@ -172,6 +182,40 @@ struct Checker {
                      b1, fmt_point(where))
             .note(at(c.points[b0].span), "edge {}-{} starts here", b0, b1);
       }
+      return false;
+    }
+    return true;
+  }
+
+  // Coordinates the geometry cannot square, or a contour so small that its
+  // areas underflow: one error for the contour, at its largest coordinate.
+  bool check_range(const ast::Section& s, const ast::Contour& c) {
+    std::size_t worst = 0;
+    double big = 0;
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (std::size_t i = 0; i < c.points.size(); ++i) {
+      const auto& p = c.points[i];
+      const double v[3] = {p.x, p.y, p.z};
+      for (int a = 0; a < 3; ++a) {
+        if (std::fabs(v[a]) > big) big = std::fabs(v[a]), worst = i;
+        lo[a] = std::min(lo[a], v[a]);
+        hi[a] = std::max(hi[a], v[a]);
+      }
+    }
+    if (big > kMaxCoordinate) {
+      const auto& p = c.points[worst];
+      diags.report(DiagKind::CoordinateRange, at(p.span),
+                   "point {} of {} is {}: coordinates must lie within +-{:g}, the range sdlc's geometry can "
+                   "square and multiply without overflow; scale the input",
+                   worst, label(s, c), fmt_point({p.x, p.y, p.z}), kMaxCoordinate);
+      return false;
+    }
+    double extent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+    if (c.points.size() >= 3 && extent > 0 && extent < kMinExtent) {
+      diags.report(DiagKind::CoordinateRange, at(c.name.span),
+                   "contour {} is only {:.3g} across: a contour must be at least {:g} across, or its areas "
+                   "underflow; scale the input",
+                   label(s, c), extent, kMinExtent);
       return false;
     }
     return true;
