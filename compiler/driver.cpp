@@ -277,6 +277,14 @@ int run_check_mesh(std::vector<std::string> args, std::istream& in, std::ostream
 
 // ---------------------------------------------------------------- compile
 
+// --repair when not given: auto for contours another tool drew (imported)
+// or whose correspondence is inferred, none for SDL by name, whose author
+// wrote each contour and is told exactly what to fix.
+RepairMode default_repair(const std::string& given, bool imported, InferMethod infer) {
+  if (!given.empty()) return given == "auto" ? RepairMode::Auto : RepairMode::None;
+  return imported || infer != InferMethod::Name ? RepairMode::Auto : RepairMode::None;
+}
+
 struct EmitChoice {
   std::string kind;  // obj, ply, sdl, ir, none
 };
@@ -315,7 +323,7 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
              "worst (the other metrics always take that tabulated search, ~0.9 ms at 400 x 400).\n"
              "Warnings: -W<code> enables, -Wno-<code> disables, -Werror makes them errors (sdlc --list-diagnostics).");
   std::string input, output, emit, metric = "area", search = "exact", caps = "flat", stop_after;
-  std::string ply_encoding = "binary", canyon_score = "delaunay", roi, infer = "name", lone = "skip";
+  std::string ply_encoding = "binary", canyon_score = "delaunay", roi, infer = "name", lone = "skip", repair;
   double slab_thickness = 0;
   std::size_t max_bytes = kMaxInput;
   std::vector<std::string> dump_after;
@@ -344,6 +352,11 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
   app.add_option("--infer", infer,
                  "correspondence: name (default, as written), mst, cylinders, overlap or auto (see 'sdlc infer')")
       ->check(CLI::IsMember({"name", "mst", "cylinders", "overlap", "auto"}));
+  app.add_option("--repair", repair,
+                 "contours that cross or touch themselves, spikes, keyholes, overlapping contours of one object: auto "
+                 "(repair, with a warning each; the default for imported input and with --infer) or none (errors; "
+                 "the default for SDL by name)")
+      ->check(CLI::IsMember({"auto", "none"}));
   app.add_flag("--auto-bridges", auto_bridges,
                "where contours link ambiguously, add the missing ADJNEXT/ADJPREV bridge (with a remark) instead of "
                "an error");
@@ -454,6 +467,7 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
     // (inferred names and bridges, bridge points).
     if (emit == "sdl" && stop_after.empty()) pipe.stop_after = "lower-branches";
     copt.import_thickness = lf.section_thickness;
+    copt.repair = default_repair(repair, is_import_path(input), copt.infer);
     run_pipeline(lf.unit, copt, pipe, diags, err);
   }
   if (!diags.has_errors()) timed("write", [&] {
@@ -510,17 +524,20 @@ int run_infer(std::vector<std::string> args, std::istream& in, std::ostream& out
   if (!take_warning_flags(args, common, err)) return 2;
   CLI::App app{"sdlc infer: decide which contours correspond and write annotated SDL (names, bridges, comments)",
                "sdlc infer"};
-  std::string input, output = "-", method = "auto";
+  std::string input, output = "-", method = "auto", repair = "auto";
   add_common(app, common);
   app.add_option("input", input, "SDL file ('-' for standard input)")->required();
   app.add_option("-o,--output", output, "annotated SDL file (default: standard output)");
   app.add_option("--method", method, "mst, cylinders, overlap or auto (default)")
       ->check(CLI::IsMember({"mst", "cylinders", "overlap", "auto"}));
+  app.add_option("--repair", repair, "auto (default: repair self-crossing and overlapping contours, warning each) or none")
+      ->check(CLI::IsMember({"auto", "none"}));
   if (auto code = parse_args(app, args, out, err)) return *code;
   common.diag.error_limit = common.error_limit;
   DiagnosticEngine diags(common.diag);
   CompileOptions copt;
   copt.infer = *infer_method_from_name(method);
+  copt.repair = repair == "none" ? RepairMode::None : RepairMode::Auto;
   PipelineOptions pipe;
   pipe.stop_after = "infer-correspondence";
   LoadedFile lf;

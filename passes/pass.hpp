@@ -33,6 +33,11 @@ enum class InferMethod : std::uint8_t { Name, Mst, Cylinders, Overlap, Auto };
 std::optional<InferMethod> infer_method_from_name(std::string_view name);
 std::string_view infer_method_name(InferMethod method);
 
+// --repair: whether repair-contours (passes/input/repair_contours.cpp) fixes
+// self-crossing and overlapping contours, with a warning each, or whether
+// they stay the checker's errors.
+enum class RepairMode : std::uint8_t { None, Auto };
+
 struct CompileOptions {
   TilingOptions tiling;
   CapMode caps = CapMode::Flat;
@@ -48,6 +53,7 @@ struct CompileOptions {
   double import_thickness = 0;  // from the importer, 0 when unknown
   bool verify_each = false;
   unsigned threads = 0;  // 0 = hardware concurrency
+  RepairMode repair = RepairMode::None;
 };
 
 struct Unit {
@@ -55,6 +61,9 @@ struct Unit {
   ast::File ast;
   ir::Stack stack;
   MeshReport mesh_report;  // written by verify-mesh
+  // With --repair=auto: self-intersections and overlaps check left for
+  // repair-contours instead of reporting them.
+  std::size_t left_to_repair = 0;
 };
 
 // Structural invariants of the IR that every pass must keep (indices in
@@ -66,6 +75,7 @@ using PassFn = void (*)(Unit&, const CompileOptions&, DiagnosticEngine&);
 
 // Entry points (one per pass file).
 void run_check(Unit&, const CompileOptions&, DiagnosticEngine&);
+void run_repair_contours(Unit&, const CompileOptions&, DiagnosticEngine&);
 void run_infer_correspondence(Unit&, const CompileOptions&, DiagnosticEngine&);
 void run_lower_to_ir(Unit&, const CompileOptions&, DiagnosticEngine&);
 void run_normalize(Unit&, const CompileOptions&, DiagnosticEngine&);

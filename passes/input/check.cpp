@@ -40,6 +40,10 @@ struct Checker {
   // With --infer the names are about to be replaced: name clashes and gaps
   // mean nothing yet.
   bool names_decided = true;
+  // With --repair=auto, self-intersections and overlaps are counted here and
+  // left to repair-contours, which re-checks what it repaired.
+  bool defer_repairable = false;
+  std::size_t deferred = 0;
 
   SourceRange at(Span s) const { return {file, s}; }
 
@@ -169,6 +173,10 @@ struct Checker {
                    fit.extent);
     }
     auto crossings = find_self_intersections(ring2d, 8);
+    if (!crossings.empty() && defer_repairable) {
+      ++deferred;
+      return false;
+    }
     if (!crossings.empty()) {
       // Map effective indices back to written points for the spans.
       std::vector<std::size_t> written = written_indices(c, pts.size());
@@ -322,6 +330,10 @@ struct Checker {
         const auto& ci = *geoms[i].contour;
         const auto& cj = *geoms[j].contour;
         auto crossings = find_crossings(rings[i], rings[j], 1);
+        if (!crossings.empty() && defer_repairable) {
+          ++deferred;
+          continue;
+        }
         if (!crossings.empty()) {
           Vec2 w = crossings.front().where;
           Vec3 where = plane.origin + w.x * plane.u + w.y * plane.v;
@@ -480,10 +492,13 @@ struct Checker {
     std::vector<DiagnosticEngine> local(n, DiagnosticEngine(local_options));
     std::vector<SectionGeom> geom(n);
     std::vector<std::uint8_t> ok(n, 0);
+    std::vector<std::size_t> deferred_in(n, 0);
     parallel_for(n, threads_for(n, 64, threads), [&](std::size_t k) {
-      Checker c{file, local[k], names_decided};
+      Checker c{file, local[k], names_decided, defer_repairable};
       ok[k] = c.check_section(f, k, geom[k]);
+      deferred_in[k] = c.deferred;
     });
+    for (auto d : deferred_in) deferred += d;
     std::unordered_map<std::string_view, const ast::Section*> section_names;
     std::vector<SectionGeom> stack;
     for (std::size_t k = 0; k < n; ++k) {
@@ -503,7 +518,9 @@ struct Checker {
 }  // namespace
 
 void run_check(Unit& unit, const CompileOptions& options, DiagnosticEngine& diags) {
-  Checker{unit.source, diags, options.infer == InferMethod::Name}.run(unit.ast, options.threads);
+  Checker checker{unit.source, diags, options.infer == InferMethod::Name, options.repair == RepairMode::Auto};
+  checker.run(unit.ast, options.threads);
+  unit.left_to_repair = checker.deferred;
 }
 
 }  // namespace sdl
