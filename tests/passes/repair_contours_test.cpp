@@ -1,0 +1,91 @@
+// repair-contours on what real tools write (tests/golden/repair has the
+// messages): the repaired contours are simple, the areas are the ones the
+// trace encloses, --repair=none keeps the checker's errors, and generated
+// stacks compile or are refused with an input error.
+#include <catch2/catch.hpp>
+
+#include "runtime/geometry/polygon.hpp"
+#include "tests/support_random_stacks.hpp"
+
+using namespace sdl;
+
+namespace {
+
+const char* kKeyhole = R"({ SECTION S0 1
+  { CONTOUR a 12
+    { 0 0 0 } { 10 0 0 } { 10 10 0 } { 0 10 0 } { 0 5 0 } { 3 5 0 }
+    { 3 7 0 } { 7 7 0 } { 7 3 0 } { 3 3 0 } { 3 5 0 } { 0 5 0 } } }
+{ SECTION S1 1
+  { CONTOUR a 12
+    { 0 0 1 } { 10 0 1 } { 10 10 1 } { 0 10 1 } { 0 5 1 } { 3 5 1 }
+    { 3 7 1 } { 7 7 1 } { 7 3 1 } { 3 3 1 } { 3 5 1 } { 0 5 1 } } }
+)";
+
+double abs_area(const ast::Contour& c) {
+  std::vector<Vec2> r;
+  for (const auto& p : c.points) r.push_back({p.x, p.y});
+  return std::fabs(signed_area(r));
+}
+
+CompileOptions with_repair(RepairMode m, InferMethod infer = InferMethod::Name) {
+  CompileOptions o;
+  o.repair = m;
+  o.infer = infer;
+  o.threads = 1;
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("a keyhole becomes an outer contour and a hole, and the tube through them a checked mesh of genus 1",
+          "[repair]") {
+  auto r = test::compile_in_process(kKeyhole, with_repair(RepairMode::Auto));
+  INFO(r.diagnostics);
+  REQUIRE(r.ok);
+  CHECK_THAT(r.diagnostics, Catch::Contains("[repaired-contour]"));
+  const auto& s = r.unit.ast.sections[0];
+  REQUIRE(s.contours.size() == 2);
+  CHECK(abs_area(s.contours[0]) == 100);
+  CHECK(abs_area(s.contours[1]) == 16);
+  CHECK(r.unit.mesh_report.ok());
+  CHECK(r.unit.mesh_report.genus == 1);
+  CHECK(r.unit.stack.mesh.added_vertex_count() == 0);
+}
+
+TEST_CASE("--repair=none keeps the self-intersection error", "[repair]") {
+  auto r = test::compile_in_process(kKeyhole, with_repair(RepairMode::None));
+  CHECK_FALSE(r.ok);
+  CHECK_THAT(r.diagnostics, Catch::Contains("[self-intersection]"));
+  CHECK_THAT(r.diagnostics, !Catch::Contains("[repaired-contour]"));
+}
+
+TEST_CASE("a figure-eight with many points becomes its two lobes, with no point added", "[repair]") {
+  // Two diamonds joined where the trace crosses itself between them.
+  std::string sdl;
+  for (int k = 0; k < 2; ++k)
+    sdl += fmt::format("{{ SECTION S{0} 1 {{ CONTOUR a 10 {{ 0 0 {0} }} {{ 2 -1 {0} }} {{ 4 0 {0} }} {{ 5 1 {0} }} "
+                       "{{ 6 2 {0} }} {{ 8 1 {0} }} {{ 6 0 {0} }} {{ 5 1.2 {0} }} {{ 4 2 {0} }} {{ 2 1 {0} }} }} }}\n",
+                       k);
+  auto r = test::compile_in_process(sdl, with_repair(RepairMode::Auto, InferMethod::Auto));
+  INFO(r.diagnostics);
+  REQUIRE(r.ok);
+  CHECK(r.unit.ast.sections[0].contours.size() == 2);
+  CHECK(r.unit.stack.mesh.added_vertex_count() == 0);
+  CHECK(r.unit.mesh_report.ok());
+}
+
+TEST_CASE("generated stacks compile to checked meshes or are refused with an input error", "[repair][random]") {
+  // A ratchet, not a goal: mesh-invalid is item 2 of issue 12 (bands valid by
+  // construction), not yet done; this bound may only go down.
+  constexpr std::size_t kMeshInvalidCeiling = 20;
+  std::size_t mesh_invalid = 0;
+  for (std::uint32_t seed = 1; seed <= 200; ++seed) {
+    auto stack = test::random_stack(seed);
+    auto c = test::classify(stack.sdl, with_repair(RepairMode::Auto, InferMethod::Auto));
+    INFO(stack.description << "\n" << c.diagnostics);
+    CHECK(c.outcome != test::Outcome::InternalError);
+    if (c.outcome == test::Outcome::InputError) CHECK_FALSE(c.code.empty());
+    mesh_invalid += c.outcome == test::Outcome::MeshInvalid;
+  }
+  CHECK(mesh_invalid <= kMeshInvalidCeiling);
+}
