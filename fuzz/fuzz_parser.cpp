@@ -50,6 +50,8 @@ int test_one_input(const std::uint8_t* data, std::size_t size) {
   sdl::CompileOptions options;
   options.threads = 1;
   options.verify_each = true;
+  // Half the inputs go through repair-contours as well (its own geometry).
+  if (size % 2) options.repair = sdl::RepairMode::Auto;
   sdl::DiagnosticEngine diags3(sdl::DiagnosticOptions{.error_limit = 0});
   sdl::PipelineOptions pipeline;
   if (size > 4096) pipeline.stop_after = "check";  // keep each run fast
