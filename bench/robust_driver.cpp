@@ -2,6 +2,7 @@
 // N random plausible stacks and counts what a user would see: a checked mesh,
 // an input error (by code), a mesh the checker rejected, an internal error.
 //   robust_driver [--cases N] [--first SEED] [--infer name|auto] [--repair auto|none] [--show]
+//   robust_driver --sdl SEED      print one case's SDL, to compile it with sdlc
 #include <cstdlib>
 #include <iostream>
 #include <map>
@@ -21,6 +22,10 @@ int main(int argc, char** argv) {
     else if (a == "--infer") infer = value();
     else if (a == "--repair") repair = value();
     else if (a == "--show") show = true;
+    else if (a == "--sdl") {
+      std::cout << sdl::test::random_stack(static_cast<std::uint32_t>(std::stoul(value()))).sdl;
+      return 0;
+    }
     else {
       std::cerr << "usage: robust_driver [--cases N] [--first SEED] [--infer name|auto] [--repair auto|none] [--show]\n";
       return 2;

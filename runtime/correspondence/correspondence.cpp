@@ -90,6 +90,41 @@ std::size_t split_many_to_many(std::vector<CorrLink>& links, const std::vector<s
   return dropped;
 }
 
+// A branch joins one contour to several that grow out of it: a link of a
+// one-to-many junction whose contours do not overlap at all is no branch
+// but the nearest of separate blobs, and a composite over it would tile
+// blobs that never touch into one band. Such links are dropped (the
+// cheapest link of a junction stays even so). Returns how many.
+std::size_t drop_untouching_branches(std::vector<CorrLink>& links) {
+  std::size_t dropped = 0;
+  auto junction = [&](const CorrLink& l, bool lower) {
+    std::size_t n = 0;
+    const CorrLink* cheapest = nullptr;
+    for (const auto& o : links)
+      if (o.section == l.section && (lower ? o.lower == l.lower : o.upper == l.upper)) {
+        ++n;
+        if (!cheapest || o.cost < cheapest->cost) cheapest = &o;
+      }
+    return std::pair(n, cheapest);
+  };
+  for (bool again = true; again;) {
+    again = false;
+    for (std::size_t i = 0; i < links.size() && !again; ++i) {
+      const CorrLink& l = links[i];
+      if (l.overlap > 0) continue;
+      for (bool lower : {true, false}) {
+        auto [n, cheapest] = junction(l, lower);
+        if (n < 2 || cheapest == &l) continue;
+        links.erase(links.begin() + static_cast<std::ptrdiff_t>(i));
+        ++dropped;
+        again = true;
+        break;
+      }
+    }
+  }
+  return dropped;
+}
+
 }  // namespace
 
 std::vector<std::vector<ContourShape>> describe(const CorrStack& stack) {
@@ -180,6 +215,9 @@ CorrResult infer_mst(const CorrStack& stack) {
   collect(all, true, r.rejected);
   if (auto n = split_many_to_many(r.links, shapes))
     r.notes.push_back(fmt::format("{} link{} dropped to split many-to-many junctions", n, n == 1 ? "" : "s"));
+  if (auto n = drop_untouching_branches(r.links))
+    r.notes.push_back(fmt::format("{} link{} dropped that would branch into a contour not overlapping its partner",
+                                  n, n == 1 ? "" : "s"));
   finish(r);
   return r;
 }
