@@ -25,12 +25,25 @@ namespace {
 // contour's (or section's) extent is reported.
 constexpr double kPlanarityTolerance = 1e-3;
 
+// The supported coordinate range. The geometry forms products of up to four
+// coordinate differences (incircle lifts, volumes, squared lengths in plane
+// fits and tiling costs) and sums them over whole stacks: with |x| <= 1e60
+// every such product stays below 1e250, far from overflow (1.8e308), and a
+// contour at least 1e-60 across keeps its squared areas far from underflow.
+// Nothing physical comes near either end, in any unit.
+constexpr double kMaxCoordinate = 1e60;
+constexpr double kMinExtent = 1e-60;
+
 struct Checker {
   const SourceFile* file;
   DiagnosticEngine& diags;
   // With --infer the names are about to be replaced: name clashes and gaps
   // mean nothing yet.
   bool names_decided = true;
+  // With --repair=auto, self-intersections and overlaps are counted here and
+  // left to repair-contours, which re-checks what it repaired.
+  bool defer_repairable = false;
+  std::size_t deferred = 0;
 
   SourceRange at(Span s) const { return {file, s}; }
 
@@ -114,6 +127,7 @@ struct Checker {
   // the contour's plane when the contour is a valid polygon, for nesting.
   bool check_polygon(const ast::Section& s, const ast::Contour& c, std::vector<Vec2>& ring2d,
                      std::vector<Vec3>& pts, PlaneFit& fit) {
+    if (!check_range(s, c)) return false;
     for (std::size_t i = 1; i < c.points.size(); ++i) {
       const auto& p = c.points[i - 1];
       const auto& q = c.points[i];
@@ -159,6 +173,10 @@ struct Checker {
                    fit.extent);
     }
     auto crossings = find_self_intersections(ring2d, 8);
+    if (!crossings.empty() && defer_repairable) {
+      ++deferred;
+      return false;
+    }
     if (!crossings.empty()) {
       // Map effective indices back to written points for the spans.
       std::vector<std::size_t> written = written_indices(c, pts.size());
@@ -172,6 +190,40 @@ struct Checker {
                      b1, fmt_point(where))
             .note(at(c.points[b0].span), "edge {}-{} starts here", b0, b1);
       }
+      return false;
+    }
+    return true;
+  }
+
+  // Coordinates the geometry cannot square, or a contour so small that its
+  // areas underflow: one error for the contour, at its largest coordinate.
+  bool check_range(const ast::Section& s, const ast::Contour& c) {
+    std::size_t worst = 0;
+    double big = 0;
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (std::size_t i = 0; i < c.points.size(); ++i) {
+      const auto& p = c.points[i];
+      const double v[3] = {p.x, p.y, p.z};
+      for (int a = 0; a < 3; ++a) {
+        if (std::fabs(v[a]) > big) big = std::fabs(v[a]), worst = i;
+        lo[a] = std::min(lo[a], v[a]);
+        hi[a] = std::max(hi[a], v[a]);
+      }
+    }
+    if (big > kMaxCoordinate) {
+      const auto& p = c.points[worst];
+      diags.report(DiagKind::CoordinateRange, at(p.span),
+                   "point {} of {} is {}: coordinates must lie within +-{:g}, the range sdlc's geometry can "
+                   "square and multiply without overflow; scale the input",
+                   worst, label(s, c), fmt_point({p.x, p.y, p.z}), kMaxCoordinate);
+      return false;
+    }
+    double extent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+    if (c.points.size() >= 3 && extent > 0 && extent < kMinExtent) {
+      diags.report(DiagKind::CoordinateRange, at(c.name.span),
+                   "contour {} is only {:.3g} across: a contour must be at least {:g} across, or its areas "
+                   "underflow; scale the input",
+                   label(s, c), extent, kMinExtent);
       return false;
     }
     return true;
@@ -278,6 +330,10 @@ struct Checker {
         const auto& ci = *geoms[i].contour;
         const auto& cj = *geoms[j].contour;
         auto crossings = find_crossings(rings[i], rings[j], 1);
+        if (!crossings.empty() && defer_repairable) {
+          ++deferred;
+          continue;
+        }
         if (!crossings.empty()) {
           Vec2 w = crossings.front().where;
           Vec3 where = plane.origin + w.x * plane.u + w.y * plane.v;
@@ -436,10 +492,13 @@ struct Checker {
     std::vector<DiagnosticEngine> local(n, DiagnosticEngine(local_options));
     std::vector<SectionGeom> geom(n);
     std::vector<std::uint8_t> ok(n, 0);
+    std::vector<std::size_t> deferred_in(n, 0);
     parallel_for(n, threads_for(n, 64, threads), [&](std::size_t k) {
-      Checker c{file, local[k], names_decided};
+      Checker c{file, local[k], names_decided, defer_repairable};
       ok[k] = c.check_section(f, k, geom[k]);
+      deferred_in[k] = c.deferred;
     });
+    for (auto d : deferred_in) deferred += d;
     std::unordered_map<std::string_view, const ast::Section*> section_names;
     std::vector<SectionGeom> stack;
     for (std::size_t k = 0; k < n; ++k) {
@@ -459,7 +518,9 @@ struct Checker {
 }  // namespace
 
 void run_check(Unit& unit, const CompileOptions& options, DiagnosticEngine& diags) {
-  Checker{unit.source, diags, options.infer == InferMethod::Name}.run(unit.ast, options.threads);
+  Checker checker{unit.source, diags, options.infer == InferMethod::Name, options.repair == RepairMode::Auto};
+  checker.run(unit.ast, options.threads);
+  unit.left_to_repair = checker.deferred;
 }
 
 }  // namespace sdl

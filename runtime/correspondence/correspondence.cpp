@@ -180,6 +180,39 @@ std::size_t drop_loose_branches(std::vector<CorrLink>& links, const std::vector<
   });
 }
 
+// A branch joins one contour to several that grow out of it: a link of a
+// one-to-many junction whose contours do not overlap at all is no branch
+// but the nearest of separate blobs, and a composite over it would tile
+// blobs that never touch into one band. Such links are dropped (the
+// cheapest link of a junction stays even so). Returns how many.
+//
+// One pass per section pair in link order: a dropped link is never the
+// cheapest of its junction, so the cheapest stay fixed and only the counts
+// fall, and a link kept once stays kept.
+std::size_t drop_untouching_branches(std::vector<CorrLink>& links,
+                                     const std::vector<std::vector<ContourShape>>& shapes) {
+  return drop_per_section(links, [&](std::size_t first, std::size_t last, std::vector<char>& drop) {
+    const auto k = links[first].section;
+    constexpr std::size_t none = std::numeric_limits<std::size_t>::max();
+    std::vector<std::uint32_t> n_lo(shapes[k].size(), 0), n_hi(shapes[k + 1].size(), 0);
+    std::vector<std::size_t> cheap_lo(n_lo.size(), none), cheap_hi(n_hi.size(), none);
+    auto note = [&](std::uint32_t c, std::size_t i, std::vector<std::uint32_t>& n, std::vector<std::size_t>& cheap) {
+      ++n[c];
+      if (cheap[c] == none || links[i].cost < links[cheap[c]].cost) cheap[c] = i;
+    };
+    for (auto i = first; i < last; ++i) note(links[i].lower, i, n_lo, cheap_lo), note(links[i].upper, i, n_hi, cheap_hi);
+    for (auto i = first; i < last; ++i) {
+      const auto& l = links[i];
+      if (l.overlap > 0) continue;
+      const bool branch_lo = n_lo[l.lower] >= 2 && cheap_lo[l.lower] != i;
+      const bool branch_hi = n_hi[l.upper] >= 2 && cheap_hi[l.upper] != i;
+      if (!branch_lo && !branch_hi) continue;
+      drop[i] = 1;
+      --n_lo[l.lower], --n_hi[l.upper];
+    }
+  });
+}
+
 }  // namespace
 
 std::vector<std::vector<ContourShape>> describe(const CorrStack& stack, bool with_ellipticity, unsigned threads) {
@@ -371,6 +404,9 @@ CorrResult infer_mst(const CorrStack& stack, const CorrGeometry& g) {
   collect(wider, true, r.rejected);
   if (auto n = split_many_to_many(r.links, shapes))
     r.notes.push_back(fmt::format("{} link{} dropped to split many-to-many junctions", n, n == 1 ? "" : "s"));
+  if (auto n = drop_untouching_branches(r.links, shapes))
+    r.notes.push_back(fmt::format("{} link{} dropped that would branch into a contour not overlapping its partner",
+                                  n, n == 1 ? "" : "s"));
   finish(r);
   if (auto n = drop_loose_branches(r.links, shapes))
     r.notes.push_back(fmt::format("{} link{} dropped between contours that do not overlap at a branch whose others do",
