@@ -6,16 +6,20 @@
 #include "compiler/import/import.hpp"
 #include "grammar/printer.hpp"
 #include "tests/support.hpp"
+#include "tests/support_realdata.hpp"
 
 using namespace sdl;
 
 namespace {
 
+// The object of the real PyReconstruct series, or nullopt (skipped) when it is absent.
 std::optional<ImportedStructure> object(const std::string& name) {
+  const auto series = test::realdata("class_series.jser");
+  if (!series) return std::nullopt;
   DiagnosticEngine diags;
   ImportOptions o;
   o.select = name;
-  auto structures = import_contours(test::shared("realdata/class_series.jser"), ImportFormat::Auto, o, diags);
+  auto structures = import_contours(*series, ImportFormat::Auto, o, diags);
   REQUIRE(structures);
   REQUIRE(structures->size() == 1);
   return structures->front();
@@ -26,6 +30,7 @@ std::optional<ImportedStructure> object(const std::string& name) {
 TEST_CASE("d03sp12 with the doubled-back point of its z = 2.05 trace restored compiles with --repair=auto",
           "[realdata][repair]") {
   auto s = object("d03sp12");
+  if (!s) return;
   // sdlc's importer drops the trace's first point and its revisit of the
   // second; other tools write all 46: p0, p1, ..., p44, p1.
   auto& sec = *std::find_if(s->file.sections.begin(), s->file.sections.end(),
@@ -54,6 +59,7 @@ TEST_CASE("d03sp12 with the doubled-back point of its z = 2.05 trace restored co
 TEST_CASE("d03 and its spines in one file compile into one checked surface with --infer=auto", "[realdata][repair]") {
   // Sections of the same number merged: the spines are traced over the shaft.
   auto d03 = object("d03");
+  if (!d03) return;
   for (const char* spine : {"d03sp12", "d03sp13", "d03sp14"}) {
     auto sp = object(spine);
     for (auto& s : sp->file.sections) {
