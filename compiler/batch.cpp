@@ -36,6 +36,8 @@ bool is_repair(DiagKind k) {
     case DiagKind::AutoBridge:
     case DiagKind::ImportKeyhole:
     case DiagKind::LoneSlab:
+    case DiagKind::RepairedContour:
+    case DiagKind::MergedContours:
       return true;
     default:
       return false;
@@ -217,7 +219,7 @@ std::vector<std::string> safe_file_stems(const std::vector<std::string>& names) 
 std::string measurements_csv(const std::vector<Measurement>& rows) {
   std::string s =
       "index,object,file,units,sections,contours,points,triangles,area,volume,components,genus,repairs,"
-      "added_points,status\n";
+      "added_points,ends,status\n";
   for (const auto& m : rows) {
     s += fmt::format("{},{},{},{},{},{},{},", m.index, csv_field(m.object), csv_field(m.file), csv_field(m.units),
                      m.sections, m.contours, m.points);
@@ -225,7 +227,8 @@ std::string measurements_csv(const std::vector<Measurement>& rows) {
       s += fmt::format("{},{},{},{},{},", m.triangles, number(m.area), number(m.volume), m.components, m.genus);
     else
       s += ",,,,,";
-    s += fmt::format("{},{},{}\n", m.repairs, m.ok ? std::to_string(m.added_points) : "", m.ok ? "ok" : "failed");
+    s += fmt::format("{},{},{},{}\n", m.repairs, m.ok ? std::to_string(m.added_points) : "", m.ends,
+                     m.ok ? "ok" : "failed");
   }
   return s;
 }
@@ -243,8 +246,8 @@ std::string measurements_json(const std::vector<Measurement>& rows) {
                        number(m.area), number(m.volume), m.components, m.genus);
     else
       s += "\"triangles\":null,\"area\":null,\"volume\":null,\"components\":null,\"genus\":null,";
-    s += fmt::format("\"repairs\":{},\"added_points\":{},\"status\":\"{}\"}}", m.repairs,
-                     m.ok ? std::to_string(m.added_points) : "null", m.ok ? "ok" : "failed");
+    s += fmt::format("\"repairs\":{},\"added_points\":{},\"ends\":\"{}\",\"status\":\"{}\"}}", m.repairs,
+                     m.ok ? std::to_string(m.added_points) : "null", m.ends, m.ok ? "ok" : "failed");
   }
   return s + (rows.empty() ? "]\n" : "\n]\n");
 }
@@ -273,6 +276,7 @@ int run_batch(const BatchOptions& o, std::ostream& out, std::ostream& err) {
     m.object = s.name;
     m.file = o.emit == "none" ? "" : stems[share[j]] + ext;  // cleared if it fails
     m.units = s.units;
+    m.ends = o.compile.ends == EndsMode::HalfSlab ? "half-slab" : "contour";
     m.sections = s.sections, m.contours = s.contours, m.points = s.points;
   }
   // Threads over objects; an object gets the rest when there are fewer

@@ -38,6 +38,7 @@ struct BatchOptions {
 struct Measurement {
   std::size_t index = 0;  // position in the series, 0-based: the merge key of shards
   std::string object, file, units;
+  std::string ends = "contour";  // the end convention (--ends): contour or half-slab
   std::size_t sections = 0, contours = 0, points = 0;  // as imported
   std::size_t triangles = 0, components = 0, repairs = 0, added_points = 0;
   double area = 0, volume = 0;

@@ -186,7 +186,7 @@ TEST_CASE("--stats-format=json prints the table on standard output", "[batch]") 
   CHECK_THAT(r.out, Catch::Contains("{\"index\":5,\"object\":\"lone\",\"file\":\"\",\"units\":\"um\",\"sections\":1,"
                                     "\"contours\":1,\"points\":4,\"triangles\":null,\"area\":null,\"volume\":null,"
                                     "\"components\":null,\"genus\":null,\"repairs\":0,\"added_points\":null,"
-                                    "\"status\":\"failed\"}"));
+                                    "\"ends\":\"contour\",\"status\":\"failed\"}"));
   // --emit=none: the table only.
   std::size_t files = 0;
   for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir.path / "o")) ++files;
