@@ -334,18 +334,28 @@ std::optional<std::string> batch_usage_error(bool all, const std::string& input,
   return std::nullopt;
 }
 
-int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& out, std::ostream& err) {
-  const std::string command_line = shell_command_line("sdlc", args);  // for the HTML report
-  CommonOptions common;
-  if (!take_warning_flags(args, common, err)) return 2;
-  CLI::App app{"sdlc: compile stacks of planar contours (SDL) into closed triangle meshes\n\n"
-               "usage: sdlc [options] FILE.sdl -o OUT.{ply,obj,stl,vtp,sdl}\n"
-               "       sdlc lint FILE...        check SDL files\n"
-               "       sdlc fmt [-i|--check] FILE...  canonical formatting\n"
-               "       sdlc check-mesh FILE.{ply,obj,stl}  verify a mesh\n"
-               "       sdlc SERIES --all -o DIR/  every structure of a series: DIR/NAME.ply, DIR/measurements.csv\n"
-               "       sdlc infer FILE [--method=M] -o OUT.sdl  infer correspondence, write annotated SDL\n",
-               "sdlc"};
+// Everything `sdlc FILE ...` can be told, as the command line gives it.
+struct CompileArgs {
+  std::string input, output, emit, metric = "area", search = "exact", caps = "flat", ends = "contour", stop_after;
+  std::string ply_encoding = "binary", stl_encoding = "binary", canyon_score = "delaunay", roi, infer = "name";
+  std::string lone = "skip", repair, shard, stats_format;
+  double slab_thickness = 0;
+  std::size_t max_bytes = kMaxInput;
+  std::vector<std::string> dump_after;
+  bool verify_each = false, stats = false, ply_float = false, obj_normals = false, version = false;
+  bool list_passes = false, list_diags = false, auto_bridges = false, time_passes = false, all = false;
+  unsigned threads = 0;
+};
+
+// The command line's help: usage, the pass list and the cost of the searches.
+void describe_compile(CLI::App& app) {
+  app.description("sdlc: compile stacks of planar contours (SDL) into closed triangle meshes\n\n"
+                  "usage: sdlc [options] FILE.sdl -o OUT.{ply,obj,stl,vtp,sdl,html}\n"
+                  "       sdlc lint FILE...        check SDL files\n"
+                  "       sdlc fmt [-i|--check] FILE...  canonical formatting\n"
+                  "       sdlc check-mesh FILE.{ply,obj,stl}  verify a mesh\n"
+                  "       sdlc SERIES --all -o DIR/  every structure of a series: DIR/NAME.ply, DIR/measurements.csv\n"
+                  "       sdlc infer FILE [--method=M] -o OUT.sdl  infer correspondence, write annotated SDL\n");
   app.footer("Passes, in order (for --stop-after / --dump-after):\n" + pass_list() +
              "\nTiling costs per contour pair of m and n points: --search=fixed-start runs one DP from the\n"
              "closest pair of points, O(mn) at worst; with the area metric it visits only the grid cells\n"
@@ -354,127 +364,236 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
              "every other start says otherwise, about 2x fixed-start for similar sections, O(mn log m) at\n"
              "worst (the other metrics always take that tabulated search, ~0.9 ms at 400 x 400).\n"
              "Warnings: -W<code> enables, -Wno-<code> disables, -Werror makes them errors (sdlc --list-diagnostics).");
-  std::string input, output, emit, metric = "area", search = "exact", caps = "flat", ends = "contour", stop_after;
-  std::string ply_encoding = "binary", stl_encoding = "binary", canyon_score = "delaunay", roi, infer = "name", lone = "skip",
-              repair;
-  double slab_thickness = 0;
-  std::size_t max_bytes = kMaxInput;
-  std::vector<std::string> dump_after;
-  bool verify_each = false, stats = false, ply_float = false, obj_normals = false, version = false;
-  bool list_passes = false, list_diags = false, auto_bridges = false, time_passes = false, all = false;
-  unsigned threads = 0;
-  std::string shard, stats_format;
-  add_common(app, common);
-  app.add_option("input", input, "SDL file to compile ('-' for standard input)");
-  app.add_option("-o,--output", output, "output file ('-' for standard output; format from the extension)");
-  app.add_option("--roi,--object", roi,
+}
+
+// Input, output and which structures.
+void add_io_options(CLI::App& app, CompileArgs& a) {
+  app.add_option("input", a.input, "SDL file to compile ('-' for standard input)");
+  app.add_option("-o,--output", a.output, "output file ('-' for standard output; format from the extension)");
+  app.add_option("--roi,--object", a.roi,
                  "with an input from another tool (.dcm, .ser, .jser, .json, .csv): the structure to compile");
-  app.add_flag("--all", all,
+  app.add_flag("--all", a.all,
                "with an input from another tool: compile every structure to DIR/NAME.ply (-o DIR/) on all cores, "
                "with DIR/measurements.csv; go on past a failed one, exit 1 at the end if any failed");
-  app.add_option("--shard", shard, "with --all: compile only share K of N (objects K, K+N, ... counting from 1); "
-                                   "its table is DIR/measurements-K-of-N.csv");
-  app.add_option("--stats-format", stats_format, "with --all: print the measurements on standard output as text "
-                                                 "(CSV) or json")
+  app.add_option("--shard", a.shard, "with --all: compile only share K of N (objects K, K+N, ... counting from 1); "
+                                     "its table is DIR/measurements-K-of-N.csv");
+  app.add_option("--stats-format", a.stats_format, "with --all: print the measurements on standard output as text "
+                                                   "(CSV) or json")
       ->check(CLI::IsMember({"text", "json"}));
-  app.add_option("--max-input-bytes", max_bytes, "refuse inputs larger than this (default and most: 4 GiB - 2)");
-  app.add_option("--emit", emit, "output kind: ply, obj, stl, vtp (VTK XML PolyData), sdl (annotated SDL), html "
-                                 "(report to view in a browser), ir (IR dump), none")
+  app.add_option("--max-input-bytes", a.max_bytes, "refuse inputs larger than this (default and most: 4 GiB - 2)");
+  app.add_option("--emit", a.emit, "output kind: ply, obj, stl, vtp (VTK XML PolyData), sdl (annotated SDL), html "
+                                   "(report to view in a browser), ir (IR dump), none")
       ->check(CLI::IsMember({"ply", "obj", "stl", "vtp", "sdl", "html", "ir", "none"}));
-  app.add_option("--metric", metric, "tiling cost: area (default, minimum surface area), span (minimum span "
-                                     "length), volume (maximum enclosed volume)")
+}
+
+// How the surface is made: tiling, ends, canyons, correspondence, repair.
+void add_surface_options(CLI::App& app, CompileArgs& a) {
+  app.add_option("--metric", a.metric, "tiling cost: area (default, minimum surface area), span (minimum span "
+                                       "length), volume (maximum enclosed volume)")
       ->check(CLI::IsMember({"area", "span", "volume"}));
-  app.add_option("--search", search, "tiling search: exact (default) or fixed-start")
+  app.add_option("--search", a.search, "tiling search: exact (default) or fixed-start")
       ->check(CLI::IsMember({"exact", "fixed-start"}));
-  app.add_option("--caps", caps, "tube ends: flat (default, triangulated end contours) or none (open surface)")
+  app.add_option("--caps", a.caps, "tube ends: flat (default, triangulated end contours) or none (open surface)")
       ->check(CLI::IsMember({"flat", "none"}));
-  app.add_option("--ends", ends,
+  app.add_option("--ends", a.ends,
                  "where flat caps lie: contour (default, in the end contours' planes) or half-slab (moved out by half "
                  "the section spacing, as radiotherapy systems count volumes; adds the moved caps' points)")
       ->check(CLI::IsMember({"contour", "half-slab"}));
-  app.add_option("--canyon-score", canyon_score,
+  app.add_option("--canyon-score", a.canyon_score,
                  "edge-flip evaluation for canyons: delaunay (default, larger circumradius) or cross-canyon "
                  "(also penalises triangles with all corners on one wall)")
       ->check(CLI::IsMember({"delaunay", "cross-canyon"}));
-  app.add_option("--infer", infer,
+  app.add_option("--infer", a.infer,
                  "correspondence: name (default, as written), mst, cylinders, overlap or auto (see 'sdlc infer')")
       ->check(CLI::IsMember({"name", "mst", "cylinders", "overlap", "auto"}));
-  app.add_option("--repair", repair,
+  app.add_option("--repair", a.repair,
                  "contours that cross or touch themselves, spikes, keyholes, overlapping contours of one object: auto "
                  "(repair, with a warning each; the default for imported input and with --infer) or none (errors; "
                  "the default for SDL by name)")
       ->check(CLI::IsMember({"auto", "none"}));
-  app.add_flag("--auto-bridges", auto_bridges,
+  app.add_flag("--auto-bridges", a.auto_bridges,
                "where contours link ambiguously, add the missing ADJNEXT/ADJPREV bridge (with a remark) instead of "
                "an error");
-  app.add_option("--lone", lone,
+  app.add_option("--lone", a.lone,
                  "contours linked to nothing in either neighbouring section: skip (default, with a warning) or slab "
                  "(extrude each into a slab of the section thickness; adds one point per point)")
       ->check(CLI::IsMember({"skip", "slab"}));
-  app.add_option("--slab-thickness", slab_thickness,
+  app.add_option("--slab-thickness", a.slab_thickness,
                  "with --lone=slab: the slab thickness (default: the imported series' section thickness, else half "
                  "the spacing to the nearest section)")
       ->check(CLI::PositiveNumber);
-  app.add_option("--ply-encoding", ply_encoding, "PLY encoding: binary (little-endian, default) or ascii")
+}
+
+// Output encodings, the pipeline's debugging switches and the queries.
+void add_output_and_debug_options(CLI::App& app, CompileArgs& a) {
+  app.add_option("--ply-encoding", a.ply_encoding, "PLY encoding: binary (little-endian, default) or ascii")
       ->check(CLI::IsMember({"binary", "ascii"}));
-  app.add_flag("--ply-float", ply_float, "PLY positions as float32 (default float64)");
-  app.add_option("--stl-encoding", stl_encoding, "STL encoding: binary (float32, default) or ascii (full precision)")
+  app.add_flag("--ply-float", a.ply_float, "PLY positions as float32 (default float64)");
+  app.add_option("--stl-encoding", a.stl_encoding, "STL encoding: binary (float32, default) or ascii (full precision)")
       ->check(CLI::IsMember({"binary", "ascii"}));
-  app.add_flag("--obj-normals", obj_normals, "write per-vertex normals in OBJ");
-  app.add_option("--stop-after", stop_after, "stop after this pass (see the list below)");
-  app.add_option("--dump-after", dump_after, "dump the IR to standard error after this pass ('all' for every pass)")
+  app.add_flag("--obj-normals", a.obj_normals, "write per-vertex normals in OBJ");
+  app.add_option("--stop-after", a.stop_after, "stop after this pass (see the list below)");
+  app.add_option("--dump-after", a.dump_after, "dump the IR to standard error after this pass ('all' for every pass)")
       ->delimiter(',');
-  app.add_flag("--verify-each", verify_each, "check the IR's invariants after every pass");
-  app.add_flag("--stats", stats, "print the mesh checker's report (counts, area, volume, genus, per tube)");
-  app.add_flag("--time-passes", time_passes,
+  app.add_flag("--verify-each", a.verify_each, "check the IR's invariants after every pass");
+  app.add_flag("--stats", a.stats, "print the mesh checker's report (counts, area, volume, genus, per tube)");
+  app.add_flag("--time-passes", a.time_passes,
                "print the wall-clock and process CPU time of reading, each pass and writing, to standard error");
-  app.add_option("-j,--threads", threads, "worker threads for the passes that split by section or section pair (default: all cores)");
-  app.add_flag("--version", version, "print the version");
-  app.add_flag("--list-passes", list_passes, "list the passes and exit");
-  app.add_flag("--list-diagnostics", list_diags, "list every diagnostic code and exit");
-  if (auto code = parse_args(app, args, out, err)) return *code;
-  if (version) {
-    out << kVersion << '\n';
-    return 0;
-  }
-  if (list_passes) {
-    out << pass_list();
-    return 0;
-  }
-  if (list_diags) {
+  app.add_option("-j,--threads", a.threads,
+                 "worker threads for the passes that split by section or section pair (default: all cores)");
+  app.add_flag("--version", a.version, "print the version");
+  app.add_flag("--list-passes", a.list_passes, "list the passes and exit");
+  app.add_flag("--list-diagnostics", a.list_diags, "list every diagnostic code and exit");
+}
+
+// --version, --list-passes, --list-diagnostics: the exit status once answered.
+std::optional<int> answer_query(const CompileArgs& a, std::ostream& out) {
+  if (a.version) out << kVersion << '\n';
+  if (a.list_passes) out << pass_list();
+  if (a.list_diags)
     for (const auto& k : all_diag_kinds())
       out << fmt::format("{:<26} {:<8} {}\n", k.code, severity_name(k.default_severity), k.summary);
-    return 0;
-  }
-  if (input.empty()) {
+  return a.version || a.list_passes || a.list_diags ? std::optional<int>(0) : std::nullopt;
+}
+
+// A command line that cannot run (exit 2), said on err; nothing when it can.
+std::optional<int> usage_error(const CompileArgs& a, std::ostream& err) {
+  if (a.input.empty()) {
     err << "sdlc: error: no input file; try 'sdlc --help'\n";
     return 2;
   }
-  if (!stop_after.empty() && !find_pass(stop_after)) {
-    err << "sdlc: error: --stop-after: no pass named '" << stop_after << "'; try 'sdlc --list-passes'\n";
+  if (!a.stop_after.empty() && !find_pass(a.stop_after)) {
+    err << "sdlc: error: --stop-after: no pass named '" << a.stop_after << "'; try 'sdlc --list-passes'\n";
     return 2;
   }
-  for (const auto& d : dump_after)
+  for (const auto& d : a.dump_after)
     if (d != "all" && !find_pass(d)) {
       err << "sdlc: error: --dump-after: no pass named '" << d << "'; try 'sdlc --list-passes'\n";
       return 2;
     }
-  common.diag.error_limit = common.error_limit;
-  DiagnosticEngine diags(common.diag);
-  if (auto bad = batch_usage_error(all, input, roi, output, emit, stop_after, dump_after, shard, stats_format)) {
+  if (auto bad = batch_usage_error(a.all, a.input, a.roi, a.output, a.emit, a.stop_after, a.dump_after, a.shard,
+                                   a.stats_format)) {
     err << "sdlc: error: " << *bad << '\n';
     return 2;
   }
-
-  if (output.empty() && emit != "none" && emit != "ir" && !all) {
-    if (input == "-") {
-      err << "sdlc: error: reading standard input: name the output with -o FILE or -o -\n";
-      return 2;
-    }
-    output = std::filesystem::path(input).stem().string() + "." + (emit.empty() ? "ply" : emit);
+  if (a.output.empty() && a.emit != "none" && a.emit != "ir" && !a.all && a.input == "-") {
+    err << "sdlc: error: reading standard input: name the output with -o FILE or -o -\n";
+    return 2;
   }
-  if (emit.empty()) emit = all ? "ply" : kind_from_extension(output);
-  if (emit.empty()) {
+  return std::nullopt;
+}
+
+CompileOptions compile_options(const CompileArgs& a) {
+  CompileOptions copt;
+  copt.tiling.metric = a.metric == "span" ? TilingMetric::SpanLength
+                       : a.metric == "volume" ? TilingMetric::Volume
+                                              : TilingMetric::Area;
+  copt.tiling.search = a.search == "fixed-start" ? TilingSearch::FixedStart : TilingSearch::Exact;
+  copt.caps = a.caps == "none" ? CapMode::None : CapMode::Flat;
+  copt.ends = a.ends == "half-slab" ? EndsMode::HalfSlab : EndsMode::Contour;
+  copt.canyon_score = a.canyon_score == "cross-canyon" ? CanyonScore::CrossCanyon : CanyonScore::Delaunay;
+  copt.verify_each = a.verify_each;
+  copt.auto_bridges = a.auto_bridges;
+  copt.lone = a.lone == "slab" ? LoneMode::Slab : LoneMode::Skip;
+  copt.slab_thickness = a.slab_thickness;
+  copt.threads = a.threads;
+  copt.infer = *infer_method_from_name(a.infer);
+  copt.repair = default_repair(a.repair, is_import_path(a.input), copt.infer);
+  return copt;
+}
+
+// --all: every structure of the series, by compiler/batch.
+int compile_series(const CompileArgs& a, const CompileOptions& copt, const CommonOptions& common, std::ostream& out,
+                   std::ostream& err) {
+  BatchOptions b;
+  b.input = a.input, b.output_dir = a.output, b.emit = a.emit, b.compile = copt, b.diag = common.diag;
+  b.ply.encoding = a.ply_encoding == "ascii" ? PlyEncoding::Ascii : PlyEncoding::BinaryLittleEndian;
+  b.ply.double_precision = !a.ply_float;
+  b.obj.normals = a.obj_normals;
+  b.diagnostics_json = common.diagnostics_format == "json";
+  b.color = common.color == "always" || (common.color == "auto" && &err == &std::cerr && ::isatty(2));
+  b.progress = &err == &std::cerr && ::isatty(2);
+  b.stats = a.stats || !a.stats_format.empty() ? (a.stats_format.empty() ? "text" : a.stats_format) : "";
+  if (!a.shard.empty()) std::tie(b.shard, b.shards) = *parse_shard(a.shard);
+  return run_batch(b, out, err);
+}
+
+// The back end: the compiled unit in the chosen kind to `output`, atomically;
+// a failure to write is an io-error in diags.
+void write_result(const CompileArgs& a, std::string output, LoadedFile& lf, const std::string& command_line,
+                  DiagnosticEngine& diags, std::ostream& out) {
+  const std::string& emit = a.emit;
+  auto report_io = [&](bool ok, const std::string& error) {
+    if (!ok) diags.report(DiagKind::IoError, SourceRange{}, "{}", error);
+  };
+  std::string bytes, error;
+  Mesh storage;
+  if (emit == "ply") {
+    PlyOptions o;
+    o.encoding = a.ply_encoding == "ascii" ? PlyEncoding::Ascii : PlyEncoding::BinaryLittleEndian;
+    o.double_precision = !a.ply_float;
+    // Streamed to the file: a large mesh's PLY is never one block in memory.
+    const Mesh& mesh = compacted(lf.unit.stack.mesh, storage);
+    return report_io(write_output(output, [&](ByteSink& sink) { write_ply(mesh, o, sink); }, out, error), error);
+  }
+  if (emit == "html") {
+    ReportInput report{{ReportUnit{&lf.unit, a.input, diags.diagnostics()}}, command_line, a.input};
+    return report_io(write_output(output, [&](ByteSink& sink) { write_report(report, sink); }, out, error), error);
+  }
+  if (emit == "obj") {
+    ObjOptions o;
+    o.normals = a.obj_normals;
+    bytes = write_obj(compacted(lf.unit.stack.mesh, storage), o);
+  } else if (emit == "stl" || emit == "vtp") {
+    const Mesh& mesh = compacted(lf.unit.stack.mesh, storage);
+    bytes = emit == "vtp" ? write_vtp(mesh)
+                          : write_stl(mesh, {a.stl_encoding == "ascii" ? StlEncoding::Ascii : StlEncoding::Binary});
+  } else if (emit == "sdl") {
+    annotate_bridges(lf.unit);
+    bytes = print_sdl(lf.unit.ast);
+  } else if (emit == "ir") {
+    std::ostringstream ss;
+    dump_ir(ss, lf.unit, a.stop_after.empty() ? "verify-mesh" : a.stop_after);
+    bytes = ss.str();
+    if (output.empty()) output = "-";
+  }
+  if (emit != "none") report_io(write_output(output, bytes, out, error), error);
+}
+
+void print_times(const std::vector<PhaseTime>& times, std::ostream& err) {
+  double wall = 0, cpu = 0;
+  err << "sdlc: time per phase: wall s (process CPU s, all threads)\n";
+  for (const auto& t : times) {
+    err << fmt::format("  {:<22} {:8.4f} ({:.4f})\n", t.name, t.wall, t.cpu);
+    wall += t.wall, cpu += t.cpu;
+  }
+  err << fmt::format("  {:<22} {:8.4f} ({:.4f})\n", "total", wall, cpu);
+}
+
+// The phases: parse the command line, answer queries or refuse it, pick the
+// output kind, then read, run the pipeline, write, report.
+int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& out, std::ostream& err) {
+  const std::string command_line = shell_command_line("sdlc", args);  // for the HTML report
+  CommonOptions common;
+  if (!take_warning_flags(args, common, err)) return 2;
+  CLI::App app{"", "sdlc"};
+  describe_compile(app);
+  CompileArgs a;
+  add_common(app, common);
+  add_io_options(app, a);
+  add_surface_options(app, a);
+  add_output_and_debug_options(app, a);
+  if (auto code = parse_args(app, args, out, err)) return *code;
+  if (auto code = answer_query(a, out)) return *code;
+  if (auto code = usage_error(a, err)) return *code;
+  common.diag.error_limit = common.error_limit;
+  DiagnosticEngine diags(common.diag);
+
+  std::string output = a.output;
+  if (output.empty() && a.emit != "none" && a.emit != "ir" && !a.all)
+    output = std::filesystem::path(a.input).stem().string() + "." + (a.emit.empty() ? "ply" : a.emit);
+  if (a.emit.empty()) a.emit = a.all ? "ply" : kind_from_extension(output);
+  if (a.emit.empty()) {
     diags.report(DiagKind::UnknownFormat, SourceRange{},
                  "cannot tell the output format of '{}'; use a .ply, .obj, .stl, .vtp, .sdl or .html name or "
                  "--emit=ply|obj|stl|vtp|sdl|html",
@@ -482,117 +601,42 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
     flush_diagnostics(diags, common, err);
     return 1;
   }
+  CompileOptions copt = compile_options(a);
+  if (a.all) return compile_series(a, copt, common, out, err);
 
-  CompileOptions copt;
-  copt.tiling.metric = metric == "span" ? TilingMetric::SpanLength
-                       : metric == "volume" ? TilingMetric::Volume
-                                            : TilingMetric::Area;
-  copt.tiling.search = search == "fixed-start" ? TilingSearch::FixedStart : TilingSearch::Exact;
-  copt.caps = caps == "none" ? CapMode::None : CapMode::Flat;
-  copt.ends = ends == "half-slab" ? EndsMode::HalfSlab : EndsMode::Contour;
-  copt.canyon_score = canyon_score == "cross-canyon" ? CanyonScore::CrossCanyon : CanyonScore::Delaunay;
-  copt.verify_each = verify_each;
-  copt.auto_bridges = auto_bridges;
-  copt.lone = lone == "slab" ? LoneMode::Slab : LoneMode::Skip;
-  copt.slab_thickness = slab_thickness;
-  copt.threads = threads;
-  copt.infer = *infer_method_from_name(infer);
-  if (all) {
-    BatchOptions b;
-    b.input = input, b.output_dir = output, b.emit = emit, b.compile = copt, b.diag = common.diag;
-    b.ply.encoding = ply_encoding == "ascii" ? PlyEncoding::Ascii : PlyEncoding::BinaryLittleEndian;
-    b.ply.double_precision = !ply_float;
-    b.obj.normals = obj_normals;
-    b.diagnostics_json = common.diagnostics_format == "json";
-    b.color = common.color == "always" || (common.color == "auto" && &err == &std::cerr && ::isatty(2));
-    b.progress = &err == &std::cerr && ::isatty(2);
-    b.stats = stats || !stats_format.empty() ? (stats_format.empty() ? "text" : stats_format) : "";
-    if (!shard.empty()) std::tie(b.shard, b.shards) = *parse_shard(shard);
-    return run_batch(b, out, err);
-  }
   PipelineOptions pipe;
-  pipe.stop_after = stop_after;
-  pipe.dump_after = dump_after;
-  pipe.verify_each = verify_each;
-
+  pipe.stop_after = a.stop_after;
+  pipe.dump_after = a.dump_after;
+  pipe.verify_each = a.verify_each;
   std::vector<PhaseTime> times;
-  if (time_passes) pipe.times = &times;
+  if (a.time_passes) pipe.times = &times;
   auto timed = [&](const char* name, auto&& f) {
     const double w0 = wall_clock(), c0 = process_cpu_clock();
     f();
-    if (time_passes) times.push_back({name, wall_clock() - w0, process_cpu_clock() - c0});
+    if (a.time_passes) times.push_back({name, wall_clock() - w0, process_cpu_clock() - c0});
   };
 
   LoadedFile lf;
-  std::size_t before = diags.error_count();
+  const std::size_t before = diags.error_count();
+  const bool imported = is_import_path(a.input);
   bool loaded = false;
-  timed(is_import_path(input) ? "import + parse" : "read + parse", [&] {
-    loaded = is_import_path(input) ? load_imported(input, roi, diags, lf)
-                                   : load(input, in, diags, lf, max_bytes, threads);
+  timed(imported ? "import + parse" : "read + parse", [&] {
+    loaded = imported ? load_imported(a.input, a.roi, diags, lf) : load(a.input, in, diags, lf, a.max_bytes, a.threads);
   });
   if (loaded && diags.error_count() == before) {
     // Annotated SDL writes back what the passes up to lower-branches chose
     // (inferred names and bridges, bridge points).
-    if (emit == "sdl" && stop_after.empty()) pipe.stop_after = "lower-branches";
+    if (a.emit == "sdl" && a.stop_after.empty()) pipe.stop_after = "lower-branches";
     copt.import_thickness = lf.section_thickness;
-    copt.repair = default_repair(repair, is_import_path(input), copt.infer);
     run_pipeline(lf.unit, copt, pipe, diags, err);
   }
   // The HTML report is also written for an input with errors: it shows them.
-  if (!diags.has_errors() || (emit == "html" && lf.source)) timed("write", [&] {
-    std::string bytes;
-    if (emit == "obj") {
-      ObjOptions o;
-      o.normals = obj_normals;
-      Mesh storage;
-      bytes = write_obj(compacted(lf.unit.stack.mesh, storage), o);
-    } else if (emit == "stl" || emit == "vtp") {
-      Mesh storage;
-      const Mesh& mesh = compacted(lf.unit.stack.mesh, storage);
-      bytes = emit == "vtp" ? write_vtp(mesh)
-                            : write_stl(mesh, {stl_encoding == "ascii" ? StlEncoding::Ascii : StlEncoding::Binary});
-    } else if (emit == "ply") {
-      PlyOptions o;
-      o.encoding = ply_encoding == "ascii" ? PlyEncoding::Ascii : PlyEncoding::BinaryLittleEndian;
-      o.double_precision = !ply_float;
-      // Streamed to the file: a large mesh's PLY is never one block in memory.
-      std::string error;
-      Mesh storage;
-      const Mesh& mesh = compacted(lf.unit.stack.mesh, storage);
-      if (!write_output(output, [&](ByteSink& sink) { write_ply(mesh, o, sink); }, out, error))
-        diags.report(DiagKind::IoError, SourceRange{}, "{}", error);
-      return;
-    } else if (emit == "html") {
-      ReportInput report{{ReportUnit{&lf.unit, input, diags.diagnostics()}}, command_line, input};
-      std::string error;
-      if (!write_output(output, [&](ByteSink& sink) { write_report(report, sink); }, out, error))
-        diags.report(DiagKind::IoError, SourceRange{}, "{}", error);
-      return;
-    } else if (emit == "sdl") {
-      annotate_bridges(lf.unit);
-      bytes = print_sdl(lf.unit.ast);
-    } else if (emit == "ir") {
-      std::ostringstream ss;
-      dump_ir(ss, lf.unit, stop_after.empty() ? "verify-mesh" : stop_after);
-      bytes = ss.str();
-      if (output.empty()) output = "-";
-    }
-    std::string error;
-    if (emit != "none" && !write_output(output, bytes, out, error))
-      diags.report(DiagKind::IoError, SourceRange{}, "{}", error);
-  });
-  if (!diags.has_errors() && stats && lf.source)
-    (output == "-" ? err : out) << format_report(lf.unit.mesh_report) << "ends: " << ends << '\n';
+  if (!diags.has_errors() || (a.emit == "html" && lf.source))
+    timed("write", [&] { write_result(a, output, lf, command_line, diags, out); });
+  if (!diags.has_errors() && a.stats && lf.source)
+    (output == "-" ? err : out) << format_report(lf.unit.mesh_report) << "ends: " << a.ends << '\n';
   flush_diagnostics(diags, common, err);
-  if (time_passes) {
-    double wall = 0, cpu = 0;
-    err << "sdlc: time per phase: wall s (process CPU s, all threads)\n";
-    for (const auto& t : times) {
-      err << fmt::format("  {:<22} {:8.4f} ({:.4f})\n", t.name, t.wall, t.cpu);
-      wall += t.wall, cpu += t.cpu;
-    }
-    err << fmt::format("  {:<22} {:8.4f} ({:.4f})\n", "total", wall, cpu);
-  }
+  if (a.time_passes) print_times(times, err);
   return diags.has_errors() ? 1 : 0;
 }
 
