@@ -290,6 +290,16 @@ std::string kind_from_extension(const std::string& path) {
   return {};
 }
 
+// With --fit: the flat and the fitted mesh's area and volume, for --stats.
+std::string fit_summary(const Unit& unit) {
+  if (!unit.flat_report) return {};
+  const MeshReport &a = *unit.flat_report, &b = unit.mesh_report;
+  auto change = [](double from, double to) { return from != 0 ? fmt::format("{:+.3g}%", 100 * (to / from - 1)) : "";};
+  return fmt::format("fit: area {:.6g} -> {:.6g} ({}), volume {:.6g} -> {:.6g} ({}), triangles {} -> {}\n", a.area,
+                     b.area, change(a.area, b.area), a.volume, b.volume, change(a.volume, b.volume), a.triangles,
+                     b.triangles);
+}
+
 std::string pass_list() {
   std::string s;
   for (const auto& p : all_passes()) s += fmt::format("  {:<21} {}\n", p.name, p.summary);
@@ -316,6 +326,9 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
              "Warnings: -W<code> enables, -Wno-<code> disables, -Werror makes them errors (sdlc --list-diagnostics).");
   std::string input, output, emit, metric = "area", search = "exact", caps = "flat", stop_after;
   std::string ply_encoding = "binary", canyon_score = "delaunay", roi, infer = "name", lone = "skip";
+  std::string fit = "none", fit_caps = "crease";
+  unsigned fit_levels = 2;
+  bool normals = false;
   double slab_thickness = 0;
   std::size_t max_bytes = kMaxInput;
   std::vector<std::string> dump_after;
@@ -358,7 +371,19 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
   app.add_option("--ply-encoding", ply_encoding, "PLY encoding: binary (little-endian, default) or ascii")
       ->check(CLI::IsMember({"binary", "ascii"}));
   app.add_flag("--ply-float", ply_float, "PLY positions as float32 (default float64)");
-  app.add_flag("--obj-normals", obj_normals, "write per-vertex normals in OBJ");
+  app.add_flag("--obj-normals", obj_normals, "write per-vertex normals in OBJ (area-weighted; see --normals)");
+  app.add_flag("--normals", normals,
+               "write per-vertex normals in PLY and OBJ: with --fit=approximating the limit surface's (Loop's tangent "
+               "masks), else area-weighted over the final mesh");
+  app.add_option("--fit", fit,
+                 "surface fitting after the flat mesh is checked: none (default), interpolating (modified butterfly "
+                 "subdivision through every data point) or approximating (Loop subdivision, for noisy traces)")
+      ->check(CLI::IsMember({"none", "interpolating", "approximating"}));
+  app.add_option("--fit-levels", fit_levels, "with --fit: subdivision levels, each 4x the triangles (default 2)")
+      ->check(CLI::Range(1, 6));
+  app.add_option("--fit-caps", fit_caps,
+                 "with --fit: the rim of a flat end cap is a crease (default; the cap stays planar) or smooth")
+      ->check(CLI::IsMember({"crease", "smooth"}));
   app.add_option("--stop-after", stop_after, "stop after this pass (see the list below)");
   app.add_option("--dump-after", dump_after, "dump the IR to standard error after this pass ('all' for every pass)")
       ->delimiter(',');
@@ -429,6 +454,12 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
   copt.slab_thickness = slab_thickness;
   copt.threads = threads;
   copt.infer = *infer_method_from_name(infer);
+  copt.fit.mode = fit == "interpolating"   ? FitMode::Interpolating
+                  : fit == "approximating" ? FitMode::Approximating
+                                           : FitMode::None;
+  copt.fit.levels = fit_levels;
+  copt.fit.caps = fit_caps == "smooth" ? FitCaps::Smooth : FitCaps::Crease;
+  copt.fit.normals = normals;
   PipelineOptions pipe;
   pipe.stop_after = stop_after;
   pipe.dump_after = dump_after;
@@ -460,13 +491,14 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
     std::string bytes;
     if (emit == "obj") {
       ObjOptions o;
-      o.normals = obj_normals;
+      o.normals = obj_normals || normals;
       Mesh storage;
       bytes = write_obj(compacted(lf.unit.stack.mesh, storage), o);
     } else if (emit == "ply") {
       PlyOptions o;
       o.encoding = ply_encoding == "ascii" ? PlyEncoding::Ascii : PlyEncoding::BinaryLittleEndian;
       o.double_precision = !ply_float;
+      o.normals = normals;
       // Streamed to the file: a large mesh's PLY is never one block in memory.
       std::string error;
       Mesh storage;
@@ -487,7 +519,8 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
     if (emit != "none" && !write_output(output, bytes, out, error))
       diags.report(DiagKind::IoError, SourceRange{}, "{}", error);
   });
-  if (!diags.has_errors() && stats && lf.source) (output == "-" ? err : out) << format_report(lf.unit.mesh_report);
+  if (!diags.has_errors() && stats && lf.source)
+    (output == "-" ? err : out) << fit_summary(lf.unit) << format_report(lf.unit.mesh_report);
   flush_diagnostics(diags, common, err);
   if (time_passes) {
     double wall = 0, cpu = 0;

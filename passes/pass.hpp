@@ -33,6 +33,21 @@ enum class InferMethod : std::uint8_t { Name, Mst, Cylinders, Overlap, Auto };
 std::optional<InferMethod> infer_method_from_name(std::string_view name);
 std::string_view infer_method_name(InferMethod method);
 
+// Surface fitting (passes/surface/fit_surface.cpp): none (the flat mesh),
+// interpolating (modified butterfly) or approximating (Loop).
+enum class FitMode : std::uint8_t { None, Interpolating, Approximating };
+enum class FitCaps : std::uint8_t { Crease, Smooth };  // a flat cap's rim: crease (cap stays planar) or smooth
+
+struct FitOptions {
+  FitMode mode = FitMode::None;
+  unsigned levels = 2;
+  FitCaps caps = FitCaps::Crease;
+  bool normals = false;  // compute limit normals (--normals)
+  // Slide new points to the height of their linear position, so that a stack
+  // of parallel sections stays layered (see runtime/mesh/subdivision.hpp).
+  bool keep_layers = true;
+};
+
 struct CompileOptions {
   TilingOptions tiling;
   CapMode caps = CapMode::Flat;
@@ -48,14 +63,24 @@ struct CompileOptions {
   double import_thickness = 0;  // from the importer, 0 when unknown
   bool verify_each = false;
   unsigned threads = 0;  // 0 = hardware concurrency
+  FitOptions fit;
 };
 
 struct Unit {
   const SourceFile* source = nullptr;
   ast::File ast;
   ir::Stack stack;
-  MeshReport mesh_report;  // written by verify-mesh
+  MeshReport mesh_report;  // written by verify-mesh, then by fit-surface for the fitted mesh
+  std::optional<MeshReport> flat_report;  // the flat mesh's, kept by fit-surface when it fits
 };
+
+// The mesh checker on unit.stack.mesh, as verify-mesh runs it: the report
+// goes to unit.mesh_report, a mesh-invalid error when it fails; `what`
+// names the mesh in that error ("the mesh", "the fitted mesh").
+void verify_unit_mesh(Unit& unit, const CompileOptions& options, DiagnosticEngine& diags, std::string_view what);
+MeshCheckOptions unit_check_options(const Unit& unit, const CompileOptions& options);
+// The mesh-invalid error for a failed unit.mesh_report (nothing when it passed).
+void report_mesh_check(const Unit& unit, DiagnosticEngine& diags, std::string_view what);
 
 // Structural invariants of the IR that every pass must keep (indices in
 // range, one vertex per data point, links between consecutive sections).
@@ -77,5 +102,6 @@ void run_triangulate_canyons(Unit&, const CompileOptions&, DiagnosticEngine&);
 void run_cap_ends(Unit&, const CompileOptions&, DiagnosticEngine&);
 void run_extrude_lone(Unit&, const CompileOptions&, DiagnosticEngine&);
 void run_verify_mesh(Unit&, const CompileOptions&, DiagnosticEngine&);
+void run_fit_surface(Unit&, const CompileOptions&, DiagnosticEngine&);
 
 }  // namespace sdl

@@ -35,8 +35,9 @@ std::string verify_ir(const Unit& unit) {
                            c.first_vertex + c.points.size(), nv);
       for (std::size_t j = 0; j < c.points.size(); ++j) {
         const auto& o = mesh.origins[c.first_vertex + j];
+        // A data point's vertex is at the point unless a pass moved it and flagged it added (--fit=approximating).
         if (o.section != k || o.contour != i || o.point != c.file_index[j] ||
-            !(mesh.positions[c.first_vertex + j] == c.points[j]))
+            (!(mesh.positions[c.first_vertex + j] == c.points[j]) && !mesh.added[c.first_vertex + j]))
           return fmt::format("{}/{}: vertex {} is not point {}", sec.name, c.name, c.first_vertex + j, j);
       }
     }

@@ -1,9 +1,32 @@
-// verify-mesh: the last pass of every compilation. Runs the project's mesh
-// checker on what the passes built, so that no mesh leaves sdlc unverified:
-// watertight (unless caps were turned off), manifold, outward, data points only.
+// verify-mesh: runs the project's mesh checker on what the passes built, so
+// that no mesh leaves sdlc unverified: watertight (unless caps were turned
+// off), manifold, outward, data points only. fit-surface, which may follow,
+// checks its fitted mesh the same way (verify_unit_mesh).
 #include "passes/pass.hpp"
 
 namespace sdl {
+
+MeshCheckOptions unit_check_options(const Unit& unit, const CompileOptions& options) {
+  MeshCheckOptions check;
+  check.require_closed = options.caps != CapMode::None;
+  check.threads = options.threads;
+  // Fitting adds points (and Loop moves the data points); it says how many.
+  check.allow_added_vertices = options.lone == LoneMode::Slab || unit.flat_report.has_value();
+  return check;
+}
+
+void verify_unit_mesh(Unit& unit, const CompileOptions& options, DiagnosticEngine& diags, std::string_view what) {
+  Mesh storage;
+  unit.mesh_report = check_mesh(compacted(unit.stack.mesh, storage), unit_check_options(unit, options));
+  report_mesh_check(unit, diags, what);
+}
+
+void report_mesh_check(const Unit& unit, DiagnosticEngine& diags, std::string_view what) {
+  if (unit.mesh_report.ok()) return;
+  auto d = diags.report(DiagKind::MeshInvalid, SourceRange{}, "{} built from {} fails the mesh check", what,
+                        unit.source ? unit.source->name() : std::string("the input"));
+  for (const auto& p : unit.mesh_report.problems) d.note(SourceRange{}, p);
+}
 
 void run_verify_mesh(Unit& unit, const CompileOptions& options, DiagnosticEngine& diags) {
   if (unit.stack.mesh.triangles.empty()) {
@@ -13,17 +36,7 @@ void run_verify_mesh(Unit& unit, const CompileOptions& options, DiagnosticEngine
                  unit.source ? unit.source->name() : std::string("the input"));
     return;
   }
-  MeshCheckOptions check;
-  check.require_closed = options.caps != CapMode::None;
-  check.threads = options.threads;
-  check.allow_added_vertices = options.lone == LoneMode::Slab;
-  Mesh storage;
-  unit.mesh_report = check_mesh(compacted(unit.stack.mesh, storage), check);
-  if (unit.mesh_report.ok()) return;
-  auto d = diags.report(DiagKind::MeshInvalid, SourceRange{},
-                        "the mesh built from {} fails the mesh check",
-                        unit.source ? unit.source->name() : std::string("the input"));
-  for (const auto& p : unit.mesh_report.problems) d.note(SourceRange{}, p);
+  verify_unit_mesh(unit, options, diags, "the mesh");
 }
 
 }  // namespace sdl

@@ -28,7 +28,10 @@ Mesh compact_mesh(const Mesh& mesh) {
   out.origins.reserve(used);
   out.added.reserve(used);
   for (std::uint32_t v = 0; v < remap.size(); ++v)
-    if (remap[v] != unused) remap[v] = out.add_vertex(mesh.positions[v], mesh.origins[v], mesh.added[v] != 0);
+    if (remap[v] != unused) {
+      remap[v] = out.add_vertex(mesh.positions[v], mesh.origins[v], mesh.added[v] != 0);
+      if (mesh.normals.size() == mesh.positions.size()) out.normals.push_back(mesh.normals[v]);
+    }
   out.triangles.reserve(mesh.triangles.size());
   out.triangle_origins = mesh.triangle_origins;
   for (const auto& t : mesh.triangles) {

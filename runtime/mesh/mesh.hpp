@@ -36,6 +36,9 @@ struct Mesh {
   std::vector<Triangle> triangles;    // counter-clockwise seen from outside
   std::vector<TriangleOrigin> triangle_origins;  // parallel to triangles
   std::vector<std::string> tube_names;
+  // Optional per-vertex unit normals (fit-surface's limit normals, for
+  // --normals); empty when none were computed, else parallel to positions.
+  std::vector<Vec3> normals;
 
   std::uint32_t add_vertex(Vec3 p, VertexOrigin o, bool is_added = false) {
     positions.push_back(p);

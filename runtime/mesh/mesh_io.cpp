@@ -49,6 +49,11 @@ std::vector<Vec3> vertex_normals(const Mesh& mesh) {
   return n;
 }
 
+// The normals to write: the mesh's own when it has them.
+std::vector<Vec3> normals_to_write(const Mesh& mesh) {
+  return mesh.normals.size() == mesh.positions.size() ? mesh.normals : vertex_normals(mesh);
+}
+
 // Text written line by line through a raw pointer, with compiled format
 // strings: each line's worst case is made room for first, so there is no
 // format parsing and no capacity check per character.
@@ -92,7 +97,7 @@ std::string write_obj(const Mesh& mesh, const ObjOptions& options) {
             mesh.positions.size() * 40 + mesh.triangles.size() * (options.normals ? 40 : 24));
   for (const Vec3& p : mesh.positions) out.add(3 + 3 * kReal, FMT_COMPILE("v {} {} {}\n"), p.x, p.y, p.z);
   if (options.normals)
-    for (const Vec3& n : vertex_normals(mesh)) out.add(4 + 3 * kReal, FMT_COMPILE("vn {} {} {}\n"), n.x, n.y, n.z);
+    for (const Vec3& n : normals_to_write(mesh)) out.add(4 + 3 * kReal, FMT_COMPILE("vn {} {} {}\n"), n.x, n.y, n.z);
   auto face = [&](const Triangle& t) {
     if (options.normals)
       out.add(6 + 6 * kInt + 6, FMT_COMPILE("f {0}//{0} {1}//{1} {2}//{2}\n"), t[0] + 1ull, t[1] + 1ull,
@@ -131,6 +136,8 @@ std::string ply_header(const Mesh& mesh, const PlyOptions& options) {
     s += fmt::format("comment tube {}\n", clean_name(mesh.tube_names[i], false, i));
   s += fmt::format("element vertex {}\n", mesh.positions.size());
   for (const char* axis : {"x", "y", "z"}) s += fmt::format("property {} {}\n", dbl ? "double" : "float", axis);
+  if (options.normals)
+    for (const char* axis : {"nx", "ny", "nz"}) s += fmt::format("property {} {}\n", dbl ? "double" : "float", axis);
   s += fmt::format("element face {}\n", mesh.triangles.size());
   s += "property list uchar uint vertex_indices\n";
   if (options.tube_ids) s += "property int tube\n";
@@ -140,13 +147,21 @@ std::string ply_header(const Mesh& mesh, const PlyOptions& options) {
 
 std::string ascii_ply(std::string header, const Mesh& mesh, const PlyOptions& options) {
   const bool dbl = options.double_precision;
-  Lines out(std::move(header), mesh.positions.size() * 36 + mesh.triangles.size() * 24);
-  for (const Vec3& p : mesh.positions) {
+  Lines out(std::move(header), mesh.positions.size() * (options.normals ? 72 : 36) + mesh.triangles.size() * 24);
+  const std::vector<Vec3> normals = options.normals ? normals_to_write(mesh) : std::vector<Vec3>{};
+  for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+    const Vec3& p = mesh.positions[v];
     if (dbl)
-      out.add(3 + 3 * kReal, FMT_COMPILE("{} {} {}\n"), p.x, p.y, p.z);
+      out.add(3 + 3 * kReal, FMT_COMPILE("{} {} {}"), p.x, p.y, p.z);
     else
-      out.add(3 + 3 * kReal, FMT_COMPILE("{} {} {}\n"), static_cast<float>(p.x), static_cast<float>(p.y),
+      out.add(3 + 3 * kReal, FMT_COMPILE("{} {} {}"), static_cast<float>(p.x), static_cast<float>(p.y),
               static_cast<float>(p.z));
+    if (options.normals && dbl)
+      out.add(3 + 3 * kReal, FMT_COMPILE(" {} {} {}"), normals[v].x, normals[v].y, normals[v].z);
+    else if (options.normals)
+      out.add(3 + 3 * kReal, FMT_COMPILE(" {} {} {}"), static_cast<float>(normals[v].x),
+              static_cast<float>(normals[v].y), static_cast<float>(normals[v].z));
+    out.add(1, FMT_COMPILE("\n"));
   }
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
     const Triangle& tr = mesh.triangles[t];
@@ -164,25 +179,28 @@ std::string ascii_ply(std::string header, const Mesh& mesh, const PlyOptions& op
 struct BinaryBody {
   const Mesh& mesh;
   bool dbl, tube_ids;
+  const std::vector<Vec3>* normals = nullptr;  // written after each position when set
 
-  std::size_t vertex_bytes() const { return 3 * (dbl ? 8 : 4); }
+  std::size_t vertex_bytes() const { return (normals ? 6 : 3) * (dbl ? 8 : 4); }
   std::size_t face_bytes() const { return 1 + 12 + (tube_ids ? 4 : 0); }
   std::size_t size() const { return mesh.positions.size() * vertex_bytes() + mesh.triangles.size() * face_bytes(); }
 
   char* vertices(char* out, std::size_t from, std::size_t to) const {
     for (std::size_t v = from; v < to; ++v) {
-      const Vec3& p = mesh.positions[v];
-      if (dbl) {
-        out = put<double>(out, p.x);
-        out = put<double>(out, p.y);
-        out = put<double>(out, p.z);
-      } else {
-        out = put<float>(out, static_cast<float>(p.x));
-        out = put<float>(out, static_cast<float>(p.y));
-        out = put<float>(out, static_cast<float>(p.z));
-      }
+      out = vec(out, mesh.positions[v]);
+      if (normals) out = vec(out, (*normals)[v]);
     }
     return out;
+  }
+  char* vec(char* out, const Vec3& p) const {
+    if (dbl) {
+      out = put<double>(out, p.x);
+      out = put<double>(out, p.y);
+      return put<double>(out, p.z);
+    }
+    out = put<float>(out, static_cast<float>(p.x));
+    out = put<float>(out, static_cast<float>(p.y));
+    return put<float>(out, static_cast<float>(p.z));
   }
   char* faces(char* out, std::size_t from, std::size_t to) const {
     for (std::size_t t = from; t < to; ++t) {
@@ -199,7 +217,8 @@ struct BinaryBody {
 std::string write_ply(const Mesh& mesh, const PlyOptions& options) {
   std::string s = ply_header(mesh, options);
   if (options.encoding == PlyEncoding::Ascii) return ascii_ply(std::move(s), mesh, options);
-  const BinaryBody body{mesh, options.double_precision, options.tube_ids};
+  const std::vector<Vec3> normals = options.normals ? normals_to_write(mesh) : std::vector<Vec3>{};
+  const BinaryBody body{mesh, options.double_precision, options.tube_ids, options.normals ? &normals : nullptr};
   const std::size_t header = s.size();
   s.resize(header + body.size());
   char* out = body.vertices(s.data() + header, 0, mesh.positions.size());
@@ -215,7 +234,8 @@ void write_ply(const Mesh& mesh, const PlyOptions& options, ByteSink& sink) {
     return;
   }
   const std::string header = ply_header(mesh, options);
-  const BinaryBody body{mesh, options.double_precision, options.tube_ids};
+  const std::vector<Vec3> normals = options.normals ? normals_to_write(mesh) : std::vector<Vec3>{};
+  const BinaryBody body{mesh, options.double_precision, options.tube_ids, options.normals ? &normals : nullptr};
   sink.expect(header.size() + body.size());
   sink.append(header);
   // One buffer that stays in cache, refilled per piece.

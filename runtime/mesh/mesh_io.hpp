@@ -14,7 +14,7 @@
 namespace sdl {
 
 struct ObjOptions {
-  bool normals = false;  // per-vertex normals (area-weighted)
+  bool normals = false;  // per-vertex normals: Mesh::normals when set, else area-weighted
 };
 // A header comment, `v x y z` per vertex, then one `g <tube name>` group per
 // tube (spaces in names become '_'; out-of-range tubes go last, in `g no_tube`)
@@ -27,8 +27,9 @@ struct PlyOptions {
   PlyEncoding encoding = PlyEncoding::BinaryLittleEndian;
   bool double_precision = true;  // float64 positions, else float32
   bool tube_ids = true;          // per-face `tube` property
+  bool normals = false;          // nx, ny, nz per vertex: Mesh::normals when set, else area-weighted
 };
-// `comment tube <name>` per tube in order, `element vertex` (x, y, z),
+// `comment tube <name>` per tube in order, `element vertex` (x, y, z[, nx, ny, nz]),
 // `element face` (`list uchar uint vertex_indices`, then `int tube`).
 std::string write_ply(const Mesh& mesh, const PlyOptions& options = {});
 // The same bytes to a sink, its total size announced first; binary bodies

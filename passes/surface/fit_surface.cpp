@@ -1,0 +1,146 @@
+// fit-surface: the paper's fourth step, fitting a smooth surface to the
+// checked flat mesh. --fit=interpolating subdivides it --fit-levels times by
+// the modified butterfly scheme (every data point stays bit for bit where it
+// is; the saddles at composites and canyons rise between the sections),
+// --fit=approximating by Loop's scheme (for noisy traces: the data points
+// move too). The rim of each flat cap is a crease unless --fit-caps=smooth,
+// so caps stay planar. Canyon floors are smooth: that is where the fitting
+// decides the saddle. Elsewhere new points keep to their layer height
+// (runtime/mesh/subdivision.hpp), which keeps a stack layered for the
+// checker's linear proof.
+// Then the checker runs on the fitted mesh. Where it finds triangles that
+// intersect, the points around them are blended back toward their linear
+// (flat) positions, halfway and then all the way, and the mesh rechecked, a
+// few rounds; if that does not settle it, every point goes back (the flat
+// mesh, subdivided) and a warning says so. Reads: the mesh, its triangle
+// origins, verify-mesh's report. Writes: the mesh (vertices added, flagged),
+// its normals with --normals, mesh_report (fitted) and flat_report.
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "passes/pass.hpp"
+#include "runtime/mesh/subdivision.hpp"
+
+namespace sdl {
+namespace {
+
+constexpr int kLocalRounds = 8;   // rounds of local blending before giving up
+constexpr int kHalvingRounds = 2; // the first rounds halve the displacement, later ones remove it
+
+SubdivisionSurface start(const Mesh& mesh, const FitOptions& fit) {
+  std::vector<std::uint32_t> patch(mesh.triangles.size(), 0);
+  std::vector<std::uint8_t> free(mesh.triangles.size(), 0);
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const TriangleOrigin& o = mesh.triangle_origins[t];
+    if (o.pass == TrianglePass::Canyon) free[t] = 1;
+    if (o.pass != TrianglePass::Cap) continue;
+    if (fit.caps == FitCaps::Crease) patch[t] = 1 + o.section_pair;
+    else free[t] = 1;  // a smooth cap bulges off its plane
+  }
+  return start_surface(mesh, std::move(patch), std::move(free));
+}
+
+// The blending rounds: `s` holds the fitted positions on entry and the
+// accepted ones on return; `report` is the last check.
+struct Blend {
+  std::size_t moved = 0;  // points not at their fitted position
+  int rounds = 0;
+  bool undone = false;    // every point went back to the flat mesh
+};
+
+Blend settle(SubdivisionSurface& s, const MeshCheckOptions& check, MeshReport& report) {
+  Mesh& mesh = s.mesh;
+  const std::vector<Vec3> fitted = mesh.positions;
+  std::vector<float> weight(fitted.size(), 1.0f);
+  std::vector<std::vector<std::uint32_t>> fans;  // vertex -> triangles, built on first need
+  Blend b;
+  Mesh storage;
+  auto place = [&](std::uint32_t v) {
+    mesh.positions[v] = weight[v] == 1.0f ? fitted[v]
+                        : weight[v] == 0  ? s.linear[v]
+                                          : s.linear[v] + static_cast<double>(weight[v]) * (fitted[v] - s.linear[v]);
+  };
+  for (;;) {
+    report = check_mesh(compacted(mesh, storage), check);
+    if (report.self_intersections == 0 || report.intersecting_pairs.empty()) return b;
+    if (b.rounds == kLocalRounds) break;
+    if (fans.empty()) {
+      fans.resize(mesh.positions.size());
+      for (std::uint32_t t = 0; t < mesh.triangles.size(); ++t)
+        for (auto v : mesh.triangles[t]) fans[v].push_back(t);
+    }
+    // The offending triangles' points and their neighbours.
+    std::vector<std::uint32_t> near;
+    for (const auto& pair : report.intersecting_pairs)
+      for (auto t : pair)
+        for (auto v : mesh.triangles[t])
+          for (auto u : fans[v])
+            for (auto w : mesh.triangles[u]) near.push_back(w);
+    std::sort(near.begin(), near.end());
+    near.erase(std::unique(near.begin(), near.end()), near.end());
+    const float factor = b.rounds < kHalvingRounds ? 0.5f : 0.0f;
+    for (auto v : near) {
+      if (weight[v] == 1.0f && !(fitted[v] == s.linear[v])) ++b.moved;
+      weight[v] *= factor;
+      place(v);
+    }
+    ++b.rounds;
+  }
+  mesh.positions = s.linear;
+  b.undone = true;
+  report = check_mesh(compacted(mesh, storage), check);
+  return b;
+}
+
+void warn_added(const Mesh& flat, const Mesh& fitted, const FitOptions& fit, DiagnosticEngine& diags) {
+  const std::size_t data = flat.positions.size() - flat.added_vertex_count();
+  const std::size_t added = fitted.positions.size() - flat.positions.size();
+  if (fit.mode == FitMode::Interpolating) {
+    diags.report(DiagKind::FitAddedPoints, SourceRange{},
+                 "--fit=interpolating added {} points in {} levels; the {} data points stay where they are", added,
+                 fit.levels, data);
+    return;
+  }
+  std::size_t moved = 0;
+  for (std::size_t v = 0; v < flat.positions.size(); ++v) moved += !(flat.positions[v] == fitted.positions[v]);
+  diags.report(DiagKind::FitAddedPoints, SourceRange{},
+               "--fit=approximating added {} points in {} levels and moved {} of the {} data points off the data "
+               "(Loop subdivision approximates them)",
+               added, fit.levels, moved, data);
+}
+
+}  // namespace
+
+void run_fit_surface(Unit& unit, const CompileOptions& options, DiagnosticEngine& diags) {
+  const FitOptions& fit = options.fit;
+  Mesh& mesh = unit.stack.mesh;
+  if (fit.mode == FitMode::None || fit.levels == 0 || mesh.triangles.empty() || !unit.mesh_report.ok()) return;
+  unit.flat_report = unit.mesh_report;
+
+  SubdivisionOptions so;
+  so.scheme = fit.mode == FitMode::Interpolating ? SubdivisionScheme::Butterfly : SubdivisionScheme::Loop;
+  so.keep_layers = fit.keep_layers;
+  so.up = unit.stack.up;
+  so.threads = options.threads;
+  SubdivisionSurface s = start(mesh, fit);
+  for (unsigned level = 0; level < fit.levels; ++level) s = subdivide(s, so);
+
+  const Blend blend = settle(s, unit_check_options(unit, options), unit.mesh_report);
+  if (blend.undone)
+    diags.report(DiagKind::FitReduced, SourceRange{},
+                 "the fitted surface intersects itself and {} rounds of moving points back did not settle it: the "
+                 "fit is undone (the flat mesh, subdivided)",
+                 blend.rounds);
+  else if (blend.rounds > 0)
+    diags.report(DiagKind::FitReduced, SourceRange{},
+                 "the fitted surface intersected itself; {} new points near the crossings were moved back toward the "
+                 "flat mesh ({} rounds of the checker)",
+                 blend.moved, blend.rounds);
+  warn_added(mesh, s.mesh, fit, diags);
+  if (fit.normals) s.mesh.normals = limit_normals(s, so.scheme);
+  mesh = std::move(s.mesh);
+  report_mesh_check(unit, diags, "the fitted mesh");
+}
+
+}  // namespace sdl
