@@ -131,10 +131,12 @@ Vec3 ring_mask(const Topology& t, const std::vector<Vec3>& p, std::uint32_t v, s
   return sum;
 }
 
-Vec3 butterfly_point(const Topology& t, const std::vector<Vec3>& p, std::uint32_t h) {
+Vec3 butterfly_point(const Topology& t, const std::vector<Vec3>& p, const std::vector<std::uint32_t>& patch,
+                     std::uint32_t h) {
   const std::uint32_t a = t.from(h), b = t.to(h);
   if (t.crease[h])
     return 0.5625 * (p[a] + p[b]) - 0.0625 * (crease_beyond(t, p, a, b) + crease_beyond(t, p, b, a));
+  if (patch[h / 3] != 0) return 0.5 * (p[a] + p[b]);  // inside a flat patch (crease edges are handled above)
   const int ka = t.degree(a) >= 3 ? t.kind(a) : 2, kb = t.degree(b) >= 3 ? t.kind(b) : 2;
   if (ka == 1 && kb == 1) return 0.5 * (ring_mask(t, p, a, h) + ring_mask(t, p, b, t.twin[h]));
   if (ka == 1) return ring_mask(t, p, a, h);
@@ -159,16 +161,19 @@ Vec3 loop_vertex_point(const Topology& t, const std::vector<Vec3>& p, std::uint3
   return (1 - k * beta) * p[v] + beta * sum;
 }
 
-// keep_layers: moves f (meant to be near the surface whose normal at the
-// linear point l is n) back to l's height along up, along the surface where
-// it is steep enough, else straight along up; `reach` bounds the slide.
-Vec3 to_layer(Vec3 f, Vec3 l, Vec3 n, Vec3 up, double reach) {
-  const double du = dot(f - l, up);
-  const Vec3 g = up - dot(up, n) * n;  // steepest ascent in the tangent plane
-  const double gg = dot(g, up);
-  Vec3 step = du * up;
-  if (gg > 0.1 && du / gg * norm(g) <= reach) step = (du / gg) * g;
-  Vec3 r = f - step;
+// keep_layers: the point of the layer through l (normal `up`) on the line
+// from l along the surface's horizontal normal, where the tangent plane at f
+// (normal n) meets it: the fitted displacement without its vertical part
+// and without the sideways wiggle butterfly stencils have on slivers (in a
+// layer that would fold the contour). |shift| <= 1.5 |f - l|.
+Vec3 to_layer(Vec3 f, Vec3 l, Vec3 n, Vec3 up) {
+  const Vec3 nh = n - dot(n, up) * up;
+  const double s = norm(nh), reach = 1.5 * norm(f - l);
+  Vec3 r = l;
+  if (s > 1e-6) {
+    const double lambda = std::clamp(dot(f - l, n) / s, -reach, reach);
+    r = l + (lambda / s) * nh;
+  }
   if (std::fabs(up.z) == 1) r.z = l.z;
   else if (std::fabs(up.y) == 1) r.y = l.y;
   else if (std::fabs(up.x) == 1) r.x = l.x;
@@ -203,17 +208,26 @@ std::vector<Vec3> place_points(const Topology& t, const SubdivisionSurface& in, 
     }
     out[v] = loop_vertex_point(t, p, u);
     if (o.keep_layers && !free_vertex(u) && !(out[v] == p[v]))
-      out[v] = to_layer(out[v], p[v], fan_normal(t, p, u), o.up, 0.5 * norm(out[v] - p[v]) + 1e-300);
+      out[v] = to_layer(out[v], p[v], fan_normal(t, p, u), o.up);
   });
   for_range(ne, o.threads, [&](std::size_t e) {
     const std::uint32_t h = t.edge_he[e], w = t.twin[h];
     const Vec3 a = p[t.from(h)], b = p[t.to(h)];
-    Vec3 f = loop ? loop_edge_point(t, p, h) : butterfly_point(t, p, h);
+    Vec3 f = loop ? loop_edge_point(t, p, h) : butterfly_point(t, p, in.patch, h);
     const bool is_free = in.free[h / 3] || (w != kNone && in.free[w / 3]);
     if (o.keep_layers && !is_free) {
-      Vec3 n = cross(b - a, p[t.opposite(h)] - a);
-      if (w != kNone) n += cross(a - b, p[t.opposite(w)] - b);
-      f = to_layer(f, 0.5 * (a + b), normalized(n), o.up, norm(b - a));
+      // The tangent plane from the diagonals of the quad the edge splits
+      // (slivers' own normals are poor), facing the way its triangles do.
+      const Vec3 c = p[t.opposite(h)];
+      Vec3 n = cross(b - a, c - a), m = n;
+      if (w != kNone) {
+        const Vec3 d = p[t.opposite(w)];
+        n += cross(a - b, d - b);
+        m = cross(b - a, d - c);
+        if (dot(m, n) < 0) m = -m;
+      }
+      const Vec3 l = 0.5 * (a + b);
+      f = to_layer(f, l, normalized(norm(m) > 0 ? m : n), o.up);
     }
     out[nv + e] = f;
   });

@@ -12,7 +12,9 @@
 // vertex with other than two crease edges staying fixed. Across a crease a
 // stencil sees no vertex of the other side: a missing wing is the
 // reflection of the stencil's own vertex (a + c - b), so a patch in a plane
-// (a flat cap) stays in it.
+// (a flat cap) stays in it. Patch 0 is the smooth surface; any other patch
+// is flat (a cap): butterfly subdivides inside it linearly, since a stencil
+// across its long thin triangles would overshoot its rim.
 // keep_layers: a new point slides along the surface (in the plane of `up`
 // and the flat mesh's normal there) to the height along `up` of its linear
 // position, snapped exactly when `up` is a coordinate axis. Contour stacks
@@ -38,7 +40,7 @@ struct SubdivisionOptions {
 // A mesh being subdivided, with what the schemes read per element.
 struct SubdivisionSurface {
   Mesh mesh;
-  std::vector<std::uint32_t> patch;  // per triangle: creases between different patches
+  std::vector<std::uint32_t> patch;  // per triangle: creases between different patches; > 0 flat
   std::vector<std::uint8_t> free;    // per triangle: 1 = exempt from keep_layers (canyon floors, smooth caps)
   std::vector<Vec3> linear;          // per vertex: its position under linear subdivision (on the flat mesh)
 };

@@ -1,0 +1,102 @@
+// Surface fitting on solids with known surfaces (bench/fit_shapes.hpp):
+// compiles each through sdl::run_driver as `sdlc shape.sdl -o out.ply
+// --fit=MODE --fit-levels=N` (in-process, SDL on standard input, PLY on
+// standard output), reads the PLY back and prints, flat versus fitted, the
+// area-weighted mean distance to the true surface and the volume error
+// against the solid between the end sections (and the whole solid).
+//
+//   fit_driver [--levels N] [--caps crease|smooth]
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "bench/fit_shapes.hpp"
+#include "compiler/driver.hpp"
+#include "compiler/pipeline.hpp"
+#include "runtime/mesh/mesh_check.hpp"
+#include "runtime/mesh/mesh_io.hpp"
+
+namespace {
+
+struct Result {
+  double mean = 0, sides = 0, volume = 0, seconds = 0;
+  std::size_t triangles = 0;
+  bool checked = false;
+};
+
+Result compile(const sdl::bench::AnalyticShape& shape, const std::string& fit, int levels, const std::string& caps) {
+  std::istringstream in(shape.sdl);
+  std::ostringstream out, err;
+  const std::vector<std::string> args = {"-", "-o", "-", "--emit=ply", "--fit=" + fit,
+                                         fmt::format("--fit-levels={}", levels), "--fit-caps=" + caps};
+  const double w0 = sdl::wall_clock();
+  const int rc = sdl::run_driver(args, in, out, err);
+  Result r;
+  r.seconds = sdl::wall_clock() - w0;
+  if (rc != 0) {
+    std::fprintf(stderr, "%s --fit=%s: exit %d\n%s", shape.name.c_str(), fit.c_str(), rc, err.str().c_str());
+    std::exit(1);
+  }
+  std::string error;
+  const auto mesh = sdl::read_ply(out.str(), error);
+  if (!mesh) {
+    std::fprintf(stderr, "cannot read the PLY back: %s\n", error.c_str());
+    std::exit(1);
+  }
+  sdl::MeshCheckOptions check;
+  check.allow_added_vertices = true;
+  r.checked = sdl::check_mesh(*mesh, check).ok();
+  r.mean = sdl::bench::mean_distance(*mesh, shape.distance);
+  r.sides = sdl::bench::mean_distance(*mesh, shape.distance, true);
+  r.volume = sdl::bench::mesh_volume(*mesh);
+  r.triangles = mesh->triangles.size();
+  return r;
+}
+
+std::string pct(double flat, double fitted) { return fmt::format("{:+.0f}%", 100 * (fitted / flat - 1)); }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int levels = 2;
+  std::string caps = "crease";
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--levels")) levels = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--caps")) caps = argv[i + 1];
+    else {
+      std::fprintf(stderr, "usage: fit_driver [--levels N] [--caps crease|smooth]\n");
+      return 2;
+    }
+  }
+  std::printf("levels %d, caps %s; mean distance to the true surface (area-weighted), volume error against the "
+              "solid between the end sections [and the whole solid]; every mesh passed the checker unless marked\n\n",
+              levels, caps.c_str());
+  std::printf("| shape | sections x points | mean distance: flat | interpolating | approximating | without end caps: flat "
+              "| interpolating | volume error: flat | interpolating | approximating | fit time (interp.) |\n"
+              "|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const auto& shape : sdl::bench::analytic_shapes()) {
+    const Result flat = compile(shape, "none", levels, caps);
+    const Result interp = compile(shape, "interpolating", levels, caps);
+    const Result approx = compile(shape, "approximating", levels, caps);
+    auto err = [&](const Result& r) {
+      const double e = std::fabs(r.volume - shape.sampled_volume) / shape.sampled_volume;
+      const double whole = std::fabs(r.volume - shape.volume) / shape.volume;
+      return fmt::format("{:.3f}% [{:.2f}%]", 100 * e, 100 * whole);
+    };
+    const double ef = std::fabs(flat.volume - shape.sampled_volume), ei = std::fabs(interp.volume - shape.sampled_volume),
+                 ea = std::fabs(approx.volume - shape.sampled_volume);
+    std::printf("| %s | %zu x %zu | %.4f | %.4f (%s) | %.4f (%s) | %.4f | %.4f (%s) | %s | %s (%s) | %s (%s) | %.3f s%s |\n",
+                shape.name.c_str(), shape.sections, shape.points, flat.mean, interp.mean,
+                pct(flat.mean, interp.mean).c_str(), approx.mean, pct(flat.mean, approx.mean).c_str(), flat.sides,
+                interp.sides, pct(flat.sides, interp.sides).c_str(),
+                err(flat).c_str(), err(interp).c_str(), pct(ef, ei).c_str(), err(approx).c_str(),
+                pct(ef, ea).c_str(), interp.seconds - flat.seconds,
+                flat.checked && interp.checked && approx.checked ? "" : " CHECK FAILED");
+  }
+  return 0;
+}
