@@ -6,9 +6,11 @@
 // best of --runs, with the phases of that run from --time-passes. The mesh
 // checker and the writers alone on this tube: bench/mesh_driver.
 //
-//   tube_driver [--sections N] [--points N] [--runs N] [--threads N] [--write FILE]
+//   tube_driver [--sections N] [--points N] [--runs N] [--threads N] [--write FILE] [--fit MODE] [--fit-levels N]
 //
 // Target (2 cores): 2000 x 400 in <= 1 s with exact, <= 0.5 s with fixed-start.
+// With --fit: fixed-start only, without and with --fit=MODE (the fitted PLY
+// written too), and the difference: the target for one level is <= 1.5 s.
 #include <unistd.h>
 
 #include <algorithm>
@@ -57,15 +59,19 @@ Timing run(std::vector<std::string> args, int runs) {
 
 int main(int argc, char** argv) {
   int sections = 2000, points = 400, runs = 3;
-  std::string threads, write_to;
+  std::string threads, write_to, fit;
+  int fit_levels = 1;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--sections")) sections = std::atoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--points")) points = std::atoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--runs")) runs = std::atoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--threads")) threads = argv[i + 1];
     else if (!std::strcmp(argv[i], "--write")) write_to = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--fit")) fit = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--fit-levels")) fit_levels = std::atoi(argv[i + 1]);
     else {
-      std::fprintf(stderr, "usage: tube_driver [--sections N] [--points N] [--runs N] [--threads N] [--write FILE]\n");
+      std::fprintf(stderr, "usage: tube_driver [--sections N] [--points N] [--runs N] [--threads N] [--write FILE] "
+                           "[--fit MODE] [--fit-levels N]\n");
       return 2;
     }
   }
@@ -81,6 +87,20 @@ int main(int argc, char** argv) {
     std::ofstream(in, std::ios::binary) << text;
     std::printf("tube: %d sections x %d points, %.1f MB of SDL; best of %d runs; wall s (process CPU s)\n", sections,
                 points, static_cast<double>(text.size()) / 1e6, runs);
+  }
+  if (!fit.empty()) {
+    std::vector<std::string> base{in, "-o", ply, "--search=fixed-start"};
+    if (!threads.empty()) base.push_back("--threads=" + threads);
+    const Timing flat = run(base, runs);
+    base.push_back("--fit=" + fit);
+    base.push_back(fmt::format("--fit-levels={}", fit_levels));
+    const Timing fitted = run(base, runs);
+    std::printf("\n--search=fixed-start, flat / --fit=%s --fit-levels=%d\n", fit.c_str(), fit_levels);
+    std::printf("  end to end (parse .. PLY write) %7.3f s (%.3f) / %7.3f s (%.3f): fitting adds %.3f s (%.3f)\n",
+                flat.wall, flat.cpu, fitted.wall, fitted.cpu, fitted.wall - flat.wall, fitted.cpu - flat.cpu);
+    std::printf("  the fastest fitted run's --time-passes:\n%s", fitted.phases.c_str());
+    std::filesystem::remove_all(dir);
+    return 0;
   }
   for (const char* search : {"exact", "fixed-start"}) {
     std::vector<std::string> base{in, "-o", ply, fmt::format("--search={}", search)};

@@ -28,44 +28,71 @@ namespace {
 constexpr int kLocalRounds = 8;   // rounds of local blending before giving up
 constexpr int kHalvingRounds = 2; // the first rounds halve the displacement, later ones remove it
 
-SubdivisionSurface start(const Mesh& mesh, const FitOptions& fit) {
-  std::vector<std::uint32_t> patch(mesh.triangles.size(), 0);
-  std::vector<std::uint8_t> free(mesh.triangles.size(), 0);
+// Per triangle: its patch (each crease-rimmed cap its own) and whether it
+// is exempt from keeping layers (canyon floors; caps when smooth).
+struct Classes {
+  std::vector<std::uint32_t> patch;
+  std::vector<std::uint8_t> free;
+};
+
+Classes classify(const Mesh& mesh, const FitOptions& fit) {
+  Classes c{std::vector<std::uint32_t>(mesh.triangles.size(), 0), std::vector<std::uint8_t>(mesh.triangles.size(), 0)};
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
     const TriangleOrigin& o = mesh.triangle_origins[t];
-    if (o.pass == TrianglePass::Canyon) free[t] = 1;
+    if (o.pass == TrianglePass::Canyon) c.free[t] = 1;
     if (o.pass != TrianglePass::Cap) continue;
-    if (fit.caps == FitCaps::Crease) patch[t] = 1 + o.section_pair;
-    else free[t] = 1;  // a smooth cap bulges off its plane
+    if (fit.caps == FitCaps::Crease) c.patch[t] = 1 + o.section_pair;
+    else c.free[t] = 1;  // a smooth cap bulges off its plane
   }
-  return start_surface(mesh, std::move(patch), std::move(free));
+  return c;
+}
+
+SubdivisionSurface subdivide_levels(const Mesh& flat, const Classes& c, unsigned levels, const SubdivisionOptions& so) {
+  SubdivisionSurface s = subdivide(flat, c.patch, c.free, so);
+  for (unsigned level = 1; level < levels; ++level) s = subdivide(s, so);
+  return s;
+}
+
+// The normal of the section planes, exactly a coordinate axis when it is
+// one to rounding (sections written at constant z): the layers to keep.
+Vec3 layer_normal(const ir::Stack& st) {
+  Vec3 n = st.up;
+  for (const auto& sec : st.sections)
+    if (!sec.contours.empty()) {
+      n = sec.plane.normal;
+      break;
+    }
+  if (dot(n, st.up) < 0) n = -n;
+  for (Vec3 axis : {Vec3{0, 0, 1}, Vec3{0, 1, 0}, Vec3{1, 0, 0}})
+    for (double sign : {1.0, -1.0})
+      if (dot(n, sign * axis) > 1 - 1e-9) return sign * axis;
+  return n;
 }
 
 // The blending rounds: `s` holds the fitted positions on entry and the
-// accepted ones on return; `report` is the last check.
+// accepted ones on return; `report` is the last check. `linear` gives the
+// flat mesh's points, subdivided by midpoints, when first needed.
 struct Blend {
   std::size_t moved = 0;  // points not at their fitted position
   int rounds = 0;
   bool undone = false;    // every point went back to the flat mesh
 };
 
-Blend settle(SubdivisionSurface& s, const MeshCheckOptions& check, MeshReport& report) {
-  Mesh& mesh = s.mesh;
-  const std::vector<Vec3> fitted = mesh.positions;
-  std::vector<float> weight(fitted.size(), 1.0f);
-  std::vector<std::vector<std::uint32_t>> fans;  // vertex -> triangles, built on first need
+template <typename Linear>
+Blend settle(Mesh& mesh, const MeshCheckOptions& check, MeshReport& report, Linear&& linear_positions) {
+  std::vector<Vec3> fitted, linear;
+  std::vector<float> weight;
+  std::vector<std::vector<std::uint32_t>> fans;  // vertex -> triangles
   Blend b;
   Mesh storage;
-  auto place = [&](std::uint32_t v) {
-    mesh.positions[v] = weight[v] == 1.0f ? fitted[v]
-                        : weight[v] == 0  ? s.linear[v]
-                                          : s.linear[v] + static_cast<double>(weight[v]) * (fitted[v] - s.linear[v]);
-  };
   for (;;) {
     report = check_mesh(compacted(mesh, storage), check);
     if (report.self_intersections == 0 || report.intersecting_pairs.empty()) return b;
     if (b.rounds == kLocalRounds) break;
-    if (fans.empty()) {
+    if (fans.empty()) {  // the first failure: what blending needs
+      fitted = mesh.positions;
+      linear = linear_positions();
+      weight.assign(fitted.size(), 1.0f);
       fans.resize(mesh.positions.size());
       for (std::uint32_t t = 0; t < mesh.triangles.size(); ++t)
         for (auto v : mesh.triangles[t]) fans[v].push_back(t);
@@ -81,13 +108,13 @@ Blend settle(SubdivisionSurface& s, const MeshCheckOptions& check, MeshReport& r
     near.erase(std::unique(near.begin(), near.end()), near.end());
     const float factor = b.rounds < kHalvingRounds ? 0.5f : 0.0f;
     for (auto v : near) {
-      if (weight[v] == 1.0f && !(fitted[v] == s.linear[v])) ++b.moved;
+      if (weight[v] == 1.0f && !(fitted[v] == linear[v])) ++b.moved;
       weight[v] *= factor;
-      place(v);
+      mesh.positions[v] = weight[v] == 0 ? linear[v] : linear[v] + static_cast<double>(weight[v]) * (fitted[v] - linear[v]);
     }
     ++b.rounds;
   }
-  mesh.positions = s.linear;
+  mesh.positions = linear;
   b.undone = true;
   report = check_mesh(compacted(mesh, storage), check);
   return b;
@@ -121,12 +148,16 @@ void run_fit_surface(Unit& unit, const CompileOptions& options, DiagnosticEngine
   SubdivisionOptions so;
   so.scheme = fit.mode == FitMode::Interpolating ? SubdivisionScheme::Butterfly : SubdivisionScheme::Loop;
   so.keep_layers = fit.keep_layers;
-  so.up = unit.stack.up;
+  so.up = layer_normal(unit.stack);
   so.threads = options.threads;
-  SubdivisionSurface s = start(mesh, fit);
-  for (unsigned level = 0; level < fit.levels; ++level) s = subdivide(s, so);
-
-  const Blend blend = settle(s, unit_check_options(unit, options), unit.mesh_report);
+  const Classes classes = classify(mesh, fit);
+  SubdivisionSurface s = subdivide_levels(mesh, classes, fit.levels, so);
+  auto linear = [&] {
+    SubdivisionOptions lo = so;
+    lo.scheme = SubdivisionScheme::Linear;
+    return std::move(subdivide_levels(mesh, classes, fit.levels, lo).mesh.positions);
+  };
+  const Blend blend = settle(s.mesh, unit_check_options(unit, options), unit.mesh_report, linear);
   if (blend.undone)
     diags.report(DiagKind::FitReduced, SourceRange{},
                  "the fitted surface intersects itself and {} rounds of moving points back did not settle it: the "

@@ -23,6 +23,13 @@ void for_range(std::size_t n, unsigned threads, F&& f) {
   });
 }
 
+// What a level reads: a mesh with per-triangle patches and free flags.
+struct SurfaceView {
+  const Mesh& mesh;
+  const std::vector<std::uint32_t>& patch;
+  const std::vector<std::uint8_t>& free;
+};
+
 // Half-edge h = 3t + i runs from corner i of triangle t to corner i + 1.
 // Outgoing half-edges per vertex (CSR), twins, edge ids, creases.
 struct Topology {
@@ -190,7 +197,7 @@ Vec3 fan_normal(const Topology& t, const std::vector<Vec3>& p, std::uint32_t v) 
 }
 
 // Phase: the positions of the next level (old vertices first, then one per edge).
-std::vector<Vec3> place_points(const Topology& t, const SubdivisionSurface& in, const SubdivisionOptions& o) {
+std::vector<Vec3> place_points(const Topology& t, const SurfaceView& in, const SubdivisionOptions& o) {
   const std::vector<Vec3>& p = in.mesh.positions;
   const std::size_t nv = p.size(), ne = t.edge_he.size();
   std::vector<Vec3> out(nv + ne);
@@ -213,6 +220,10 @@ std::vector<Vec3> place_points(const Topology& t, const SubdivisionSurface& in, 
   for_range(ne, o.threads, [&](std::size_t e) {
     const std::uint32_t h = t.edge_he[e], w = t.twin[h];
     const Vec3 a = p[t.from(h)], b = p[t.to(h)];
+    if (o.scheme == SubdivisionScheme::Linear) {
+      out[nv + e] = 0.5 * (a + b);
+      return;
+    }
     Vec3 f = loop ? loop_edge_point(t, p, h) : butterfly_point(t, p, in.patch, h);
     const bool is_free = in.free[h / 3] || (w != kNone && in.free[w / 3]);
     if (o.keep_layers && !is_free) {
@@ -235,7 +246,7 @@ std::vector<Vec3> place_points(const Topology& t, const SubdivisionSurface& in, 
 }
 
 // Phase: four triangles per triangle, and everything that goes with them.
-void split_triangles(const Topology& t, const SubdivisionSurface& in, SubdivisionSurface& out, unsigned threads) {
+void split_triangles(const Topology& t, const SurfaceView& in, SubdivisionSurface& out, unsigned threads) {
   const std::size_t nt = in.mesh.triangles.size();
   const auto nv = static_cast<std::uint32_t>(in.mesh.positions.size());
   out.mesh.triangles.resize(4 * nt);
@@ -260,7 +271,6 @@ void split_triangles(const Topology& t, const SubdivisionSurface& in, Subdivisio
 
 SubdivisionSurface start_surface(Mesh mesh, std::vector<std::uint32_t> patch, std::vector<std::uint8_t> free) {
   SubdivisionSurface s;
-  s.linear = mesh.positions;
   s.mesh = std::move(mesh);
   s.patch = std::move(patch);
   s.free = std::move(free);
@@ -269,7 +279,13 @@ SubdivisionSurface start_surface(Mesh mesh, std::vector<std::uint32_t> patch, st
   return s;
 }
 
-SubdivisionSurface subdivide(const SubdivisionSurface& in, const SubdivisionOptions& options) {
+SubdivisionSurface subdivide(const SubdivisionSurface& s, const SubdivisionOptions& options) {
+  return subdivide(s.mesh, s.patch, s.free, options);
+}
+
+SubdivisionSurface subdivide(const Mesh& mesh, const std::vector<std::uint32_t>& patch,
+                             const std::vector<std::uint8_t>& free, const SubdivisionOptions& options) {
+  const SurfaceView in{mesh, patch, free};
   const std::size_t nv = in.mesh.positions.size();
   Topology t(in.mesh.triangles);
   build_outgoing(t, nv);
@@ -281,17 +297,14 @@ SubdivisionSurface subdivide(const SubdivisionSurface& in, const SubdivisionOpti
   out.mesh.tube_names = in.mesh.tube_names;
   out.mesh.origins.resize(nv + ne);
   out.mesh.added.resize(nv + ne);
-  out.linear.resize(nv + ne);
   for_range(nv, options.threads, [&](std::size_t v) {
     out.mesh.origins[v] = in.mesh.origins[v];
     out.mesh.added[v] = in.mesh.added[v] || !(out.mesh.positions[v] == in.mesh.positions[v]);
-    out.linear[v] = in.linear[v];
   });
   for_range(ne, options.threads, [&](std::size_t e) {
-    const std::uint32_t h = t.edge_he[e], a = t.from(h), b = t.to(h);
+    const std::uint32_t a = t.from(t.edge_he[e]);
     out.mesh.origins[nv + e] = in.mesh.origins[a];
     out.mesh.added[nv + e] = 1;
-    out.linear[nv + e] = 0.5 * (in.linear[a] + in.linear[b]);
   });
   split_triangles(t, in, out, options.threads);
   return out;

@@ -15,11 +15,14 @@
 // (a flat cap) stays in it. Patch 0 is the smooth surface; any other patch
 // is flat (a cap): butterfly subdivides inside it linearly, since a stencil
 // across its long thin triangles would overshoot its rim.
-// keep_layers: a new point slides along the surface (in the plane of `up`
-// and the flat mesh's normal there) to the height along `up` of its linear
-// position, snapped exactly when `up` is a coordinate axis. Contour stacks
-// then stay layered (every vertex on a section plane or a plane between),
-// which the checker proves free of self-intersections in linear time.
+// keep_layers: a new point moves from its linear position l only within
+// l's plane normal to `up`, along the surface's normal there, as far as the
+// tangent plane at the scheme's point (its height snapped exactly when `up`
+// is a coordinate axis): the fitted displacement without its vertical part
+// and without the sideways wiggle stencils have on slivers, which inside a
+// plane would fold the contour. A stack of sections then stays layered
+// (every vertex on a section plane or a plane between), which the checker
+// proves free of self-intersections in linear time.
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -28,7 +31,8 @@
 
 namespace sdl {
 
-enum class SubdivisionScheme : std::uint8_t { Butterfly, Loop };
+// Linear: midpoints, nothing moves (where the fitted points are blended back to).
+enum class SubdivisionScheme : std::uint8_t { Butterfly, Loop, Linear };
 
 struct SubdivisionOptions {
   SubdivisionScheme scheme = SubdivisionScheme::Butterfly;
@@ -42,10 +46,8 @@ struct SubdivisionSurface {
   Mesh mesh;
   std::vector<std::uint32_t> patch;  // per triangle: creases between different patches; > 0 flat
   std::vector<std::uint8_t> free;    // per triangle: 1 = exempt from keep_layers (canyon floors, smooth caps)
-  std::vector<Vec3> linear;          // per vertex: its position under linear subdivision (on the flat mesh)
 };
 
-// Starts a surface: `linear` is the mesh's own positions.
 SubdivisionSurface start_surface(Mesh mesh, std::vector<std::uint32_t> patch, std::vector<std::uint8_t> free);
 
 // One level. Vertex ids of `in` are kept (new vertices after them, flagged
@@ -54,6 +56,9 @@ SubdivisionSurface start_surface(Mesh mesh, std::vector<std::uint32_t> patch, st
 // orientation and origin. Requires edge-manifold, consistently oriented
 // input (the checked flat mesh); O(V + F).
 SubdivisionSurface subdivide(const SubdivisionSurface& in, const SubdivisionOptions& options);
+// The same from a mesh and its per-triangle patch and free flags, not copied.
+SubdivisionSurface subdivide(const Mesh& mesh, const std::vector<std::uint32_t>& patch,
+                             const std::vector<std::uint8_t>& free, const SubdivisionOptions& options);
 
 // Unit vertex normals for shading. Loop: the limit surface's, from Loop's
 // tangent masks (t1 = sum cos(2 pi j/k) v_j, t2 = sum sin(2 pi j/k) v_j) at
