@@ -25,7 +25,7 @@
 namespace sdl {
 namespace {
 
-constexpr int kLocalRounds = 8;   // rounds of local blending before giving up
+constexpr int kLocalRounds = 32;  // rounds of local blending before giving up (the checker names 16 pairs a round)
 constexpr int kHalvingRounds = 2; // the first rounds halve the displacement, later ones remove it
 
 // Per triangle: its patch (each crease-rimmed cap its own) and whether it
