@@ -15,6 +15,7 @@
 
 #include <fmt/format.h>
 
+#include "bench/fit_branches.hpp"
 #include "bench/fit_shapes.hpp"
 #include "compiler/driver.hpp"
 #include "compiler/pipeline.hpp"
@@ -28,6 +29,55 @@ struct Result {
   std::size_t triangles = 0;
   bool checked = false;
 };
+
+sdl::Mesh compile_mesh(const std::string& sdl, const std::string& name, std::vector<std::string> args, double* seconds) {
+  std::istringstream in(sdl);
+  std::ostringstream out, err;
+  args.insert(args.begin(), {"-", "-o", "-", "--emit=ply"});
+  const double w0 = sdl::wall_clock();
+  const int rc = sdl::run_driver(args, in, out, err);
+  if (seconds) *seconds = sdl::wall_clock() - w0;
+  if (rc != 0) {
+    std::fprintf(stderr, "%s: exit %d\n%s", name.c_str(), rc, err.str().c_str());
+    std::exit(1);
+  }
+  std::string error;
+  auto mesh = sdl::read_ply(out.str(), error);
+  if (!mesh) {
+    std::fprintf(stderr, "cannot read the PLY back: %s\n", error.c_str());
+    std::exit(1);
+  }
+  return std::move(*mesh);
+}
+
+bool checks(const sdl::Mesh& mesh) {
+  sdl::MeshCheckOptions check;
+  check.allow_added_vertices = true;
+  return sdl::check_mesh(mesh, check).ok();
+}
+
+// The branching shapes: two-sided Hausdorff distance near the crotch.
+void branch_table(int levels) {
+  std::printf("\nBranching (unions of radius-1 capsules, compiled with --infer=auto --auto-bridges): two-sided "
+              "Hausdorff distance to the true surface within 1.5 of the crotch height\n\n");
+  std::printf("| shape | sections | flat | interpolating | approximating |\n|---|---|---|---|---|\n");
+  for (const auto& shape : sdl::bench::branch_shapes()) {
+    const std::string text = shape.sdl();
+    std::string row = fmt::format("| {} | {} x {} |", shape.name, shape.zs.size(), shape.points);
+    double flat = 0;
+    for (const char* fit : {"none", "interpolating", "approximating"}) {
+      const sdl::Mesh mesh = compile_mesh(text, shape.name,
+                                          {"--infer=auto", "--auto-bridges", std::string("--fit=") + fit,
+                                           fmt::format("--fit-levels={}", levels)},
+                                          nullptr);
+      const double h = sdl::bench::junction_hausdorff(mesh, shape);
+      if (flat == 0) flat = h;
+      row += flat == h ? fmt::format(" {:.4f}{} |", h, checks(mesh) ? "" : " CHECK FAILED")
+                       : fmt::format(" {:.4f} ({:+.0f}%){} |", h, 100 * (h / flat - 1), checks(mesh) ? "" : " CHECK FAILED");
+    }
+    std::printf("%s\n", row.c_str());
+  }
+}
 
 Result compile(const sdl::bench::AnalyticShape& shape, const std::string& fit, int levels, const std::string& caps) {
   std::istringstream in(shape.sdl);
@@ -98,5 +148,6 @@ int main(int argc, char** argv) {
                 pct(ef, ea).c_str(), interp.seconds - flat.seconds,
                 flat.checked && interp.checked && approx.checked ? "" : " CHECK FAILED");
   }
+  branch_table(levels);
   return 0;
 }

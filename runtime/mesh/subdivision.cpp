@@ -141,9 +141,13 @@ Vec3 ring_mask(const Topology& t, const std::vector<Vec3>& p, std::uint32_t v, s
 Vec3 butterfly_point(const Topology& t, const std::vector<Vec3>& p, const std::vector<std::uint32_t>& patch,
                      std::uint32_t h) {
   const std::uint32_t a = t.from(h), b = t.to(h);
+  const Vec3 mid = 0.5 * (p[a] + p[b]);
+  // A flat patch, rim included, is subdivided linearly: a 4-point rim
+  // bending inward, or stencils across its long thin triangles, would cross
+  // its other points.
+  if (patch[h / 3] != 0 || (t.twin[h] != kNone && patch[t.twin[h] / 3] != 0)) return mid;
   if (t.crease[h])
     return 0.5625 * (p[a] + p[b]) - 0.0625 * (crease_beyond(t, p, a, b) + crease_beyond(t, p, b, a));
-  if (patch[h / 3] != 0) return 0.5 * (p[a] + p[b]);  // inside a flat patch (crease edges are handled above)
   const int ka = t.degree(a) >= 3 ? t.kind(a) : 2, kb = t.degree(b) >= 3 ? t.kind(b) : 2;
   if (ka == 1 && kb == 1) return 0.5 * (ring_mask(t, p, a, h) + ring_mask(t, p, b, t.twin[h]));
   if (ka == 1) return ring_mask(t, p, a, h);

@@ -13,8 +13,9 @@
 // stencil sees no vertex of the other side: a missing wing is the
 // reflection of the stencil's own vertex (a + c - b), so a patch in a plane
 // (a flat cap) stays in it. Patch 0 is the smooth surface; any other patch
-// is flat (a cap): butterfly subdivides inside it linearly, since a stencil
-// across its long thin triangles would overshoot its rim.
+// is flat (a cap): butterfly subdivides it, rim included, linearly, since a
+// stencil across its long thin triangles, or a 4-point rim bending inward,
+// would cross its other points.
 // keep_layers: a new point moves from its linear position l only within
 // l's plane normal to `up`, along the surface's normal there, as far as the
 // tangent plane at the scheme's point (its height snapped exactly when `up`
