@@ -76,6 +76,7 @@ struct Blend {
   std::size_t moved = 0;  // points not at their fitted position
   int rounds = 0;
   bool undone = false;    // every point went back to the flat mesh
+  std::size_t crossings = 0;  // intersecting pairs in the last fitted mesh checked
 };
 
 template <typename Linear>
@@ -88,7 +89,11 @@ Blend settle(Mesh& mesh, const MeshCheckOptions& check, MeshReport& report, Line
   for (;;) {
     report = check_mesh(compacted(mesh, storage), check);
     if (report.self_intersections == 0 || report.intersecting_pairs.empty()) return b;
-    if (b.rounds == kLocalRounds) break;
+    // Each round settles the checker's first few pairs and their neighbours:
+    // give up early when the rounds left cannot reach the rest.
+    if (b.rounds == kLocalRounds || report.self_intersections > 64 * static_cast<std::size_t>(kLocalRounds - b.rounds))
+      break;
+    b.crossings = report.self_intersections;
     if (fans.empty()) {  // the first failure: what blending needs
       fitted = mesh.positions;
       linear = linear_positions();
@@ -114,7 +119,8 @@ Blend settle(Mesh& mesh, const MeshCheckOptions& check, MeshReport& report, Line
     }
     ++b.rounds;
   }
-  mesh.positions = linear;
+  b.crossings = report.self_intersections;
+  mesh.positions = linear.empty() ? linear_positions() : std::move(linear);
   b.undone = true;
   report = check_mesh(compacted(mesh, storage), check);
   return b;
@@ -160,9 +166,9 @@ void run_fit_surface(Unit& unit, const CompileOptions& options, DiagnosticEngine
   const Blend blend = settle(s.mesh, unit_check_options(unit, options), unit.mesh_report, linear);
   if (blend.undone)
     diags.report(DiagKind::FitReduced, SourceRange{},
-                 "the fitted surface intersects itself and {} rounds of moving points back did not settle it: the "
-                 "fit is undone (the flat mesh, subdivided)",
-                 blend.rounds);
+                 "the fitted surface intersects itself ({} crossing triangle pairs after {} rounds of moving points "
+                 "back): the fit is undone (the flat mesh, subdivided)",
+                 blend.crossings, blend.rounds);
   else if (blend.rounds > 0)
     diags.report(DiagKind::FitReduced, SourceRange{},
                  "the fitted surface intersected itself; {} new points near the crossings were moved back toward the "

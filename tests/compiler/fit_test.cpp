@@ -239,3 +239,22 @@ TEST_CASE("--normals: unit vertex normals in PLY and OBJ, Loop's from the limit 
     CHECK_THAT(o, Catch::Contains("\nvn ") && Catch::Contains("//"));
   }
 }
+
+// The shipped real data compiles with both fitting modes into checked
+// meshes (the small RT structures and the bunny; BODY's 96k triangles take
+// minutes of blending rounds and are left to bench runs).
+TEST_CASE("real contours compile with --fit into checked meshes", "[fit][realdata]") {
+  TempDir dir;
+  const std::string out = (dir.path / "mesh.ply").string();
+  const std::string rt = test::shared("realdata/RS.1.2.246.352.71.4.2088656855.2404649.20110920153449.dcm");
+  const std::string bunny = test::shared("realdata/bezier_bunny/bezier_bunny.ser");
+  for (const char* mode : {"--fit=interpolating", "--fit=approximating"})
+    for (const auto& [path, roi] : std::vector<std::pair<std::string, std::string>>{
+             {rt, "PTV"}, {rt, "Rectum"}, {bunny, "BezierBunny"}}) {
+      INFO(mode << " " << roi);
+      const auto r = run_sdlc({path, "--roi", roi, "--infer=auto", mode, "--fit-levels=1", "-o", out, "--stats"});
+      CHECK(r.code == 0);
+      CHECK_THAT(r.out, Catch::Contains("mesh check: ok") && Catch::Contains("fit: area"));
+      CHECK_THAT(r.err, Catch::Contains("[fit-added-points]"));
+    }
+}
