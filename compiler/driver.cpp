@@ -5,11 +5,13 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <climits>
 #include <filesystem>
 #include <map>
 #include <memory>
 #include <ostream>
 #include <sstream>
+#include <malloc.h>
 #include <unistd.h>
 
 #include "compiler/annotate.hpp"
@@ -571,6 +573,12 @@ int run_infer(std::vector<std::string> args, std::istream& in, std::ostream& out
 }  // namespace
 
 int run_driver(const std::vector<std::string>& args_in, std::istream& in, std::ostream& out, std::ostream& err) {
+  // Large arrays from the heap, and freed memory kept: by default glibc maps
+  // every block over 32 MB afresh and unmaps it on free, and touching those
+  // fresh pages cost more than the work on them (half of --fit's time on
+  // the 2000 x 400 tube). A compilation is short; its peak is what counts.
+  static const bool heap_tuned = [] { return mallopt(M_MMAP_MAX, 0) && mallopt(M_TRIM_THRESHOLD, INT_MAX); }();
+  (void)heap_tuned;
   std::vector<std::string> args = args_in;
   std::string mode = args.empty() ? "" : args.front();
   try {
