@@ -113,7 +113,7 @@ inline std::string BranchShape::sdl() const {
 inline BranchShape branching(std::string name, int count, double angle, bool upside_down, double spacing = 0.6) {
   BranchShape s;
   s.name = std::move(name);
-  const double len = 5, flip = upside_down ? -1 : 1;
+  const double len = 8, flip = upside_down ? -1 : 1;  // ends far from the crotch window
   s.capsules.push_back({{0, 0, 0}, {0, 0, -flip * len}, 1});
   for (int i = 0; i < count; ++i) {
     const double az = 2 * std::numbers::pi * i / count;
@@ -160,7 +160,7 @@ inline double point_triangle(Vec3 p, Vec3 a, Vec3 b, Vec3 c) {
 }  // namespace detail_branch
 
 // Two-sided Hausdorff distance between the mesh and the true surface where
-// lo <= z <= hi: mesh points (vertices and centroids) to the surface, and
+// lo <= z <= hi: mesh points (15 per triangle) to the surface, and
 // true surface points (on each capsule, outside the others) to the mesh.
 inline double junction_hausdorff(const Mesh& mesh, const BranchShape& s) {
   double h = 0;
@@ -172,8 +172,11 @@ inline double junction_hausdorff(const Mesh& mesh, const BranchShape& s) {
     const Vec3 g = (1.0 / 3) * (a + b + c);
     if (g.z < s.lo - margin || g.z > s.hi + margin) continue;
     near.push_back(t);
-    for (Vec3 p : {a, g})
-      if (p.z >= s.lo && p.z <= s.hi) h = std::max(h, std::fabs(s.sdf(p)));
+    for (int i = 0; i <= 4; ++i)  // a barycentric grid of 15 points
+      for (int j = 0; i + j <= 4; ++j) {
+        const Vec3 p = 0.25 * (static_cast<double>(i) * a + static_cast<double>(j) * b + static_cast<double>(4 - i - j) * c);
+        if (p.z >= s.lo && p.z <= s.hi) h = std::max(h, std::fabs(s.sdf(p)));
+      }
   }
   for (const Capsule& k : s.capsules) {
     const Vec3 axis = normalized(k.b - k.a);

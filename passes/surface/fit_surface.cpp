@@ -7,7 +7,8 @@
 // so caps stay planar. Canyon floors are smooth: that is where the fitting
 // decides the saddle. Elsewhere new points keep to their layer height
 // (runtime/mesh/subdivision.hpp), which keeps a stack layered for the
-// checker's linear proof.
+// checker's linear proof; the bands of section pairs where a tube branches
+// are exempt too, so the saddle can move off the sections.
 // Then the checker runs on the fitted mesh. Where it finds triangles that
 // intersect, the points around them are blended back toward their linear
 // (flat) positions, halfway and then all the way, and the mesh rechecked, a
@@ -16,6 +17,7 @@
 // origins, verify-mesh's report. Writes: the mesh (vertices added, flagged),
 // its normals with --normals, mesh_report (fitted) and flat_report.
 #include <algorithm>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -35,11 +37,18 @@ struct Classes {
   std::vector<std::uint8_t> free;
 };
 
-Classes classify(const Mesh& mesh, const FitOptions& fit) {
+Classes classify(const ir::Stack& st, const FitOptions& fit) {
+  const Mesh& mesh = st.mesh;
+  // Section pairs where a tube branches (a side of several contours): there
+  // the saddle between the branches must be free to leave the section plane.
+  std::set<std::pair<std::uint32_t, std::uint32_t>> branching;
+  for (const ir::Link& l : st.links)
+    if (l.lower.size() > 1 || l.upper.size() > 1) branching.insert({l.tube, l.lower_section});
   Classes c{std::vector<std::uint32_t>(mesh.triangles.size(), 0), std::vector<std::uint8_t>(mesh.triangles.size(), 0)};
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
     const TriangleOrigin& o = mesh.triangle_origins[t];
     if (o.pass == TrianglePass::Canyon) c.free[t] = 1;
+    if (o.pass == TrianglePass::Tile && !branching.empty() && branching.count({o.tube, o.section_pair})) c.free[t] = 1;
     if (o.pass != TrianglePass::Cap) continue;
     if (fit.caps == FitCaps::Crease) c.patch[t] = 1 + o.section_pair;
     else c.free[t] = 1;  // a smooth cap bulges off its plane
@@ -156,7 +165,7 @@ void run_fit_surface(Unit& unit, const CompileOptions& options, DiagnosticEngine
   so.keep_layers = fit.keep_layers;
   so.up = layer_normal(unit.stack);
   so.threads = options.threads;
-  const Classes classes = classify(mesh, fit);
+  const Classes classes = classify(unit.stack, fit);
   SubdivisionSurface s = subdivide_levels(mesh, classes, fit.levels, so);
   auto linear = [&] {
     SubdivisionOptions lo = so;

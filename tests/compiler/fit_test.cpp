@@ -11,6 +11,7 @@
 #include <set>
 #include <tuple>
 
+#include "bench/fit_branches.hpp"
 #include "bench/fit_shapes.hpp"
 #include "runtime/mesh/mesh_check.hpp"
 #include "runtime/mesh/mesh_io.hpp"
@@ -257,4 +258,18 @@ TEST_CASE("real contours compile with --fit into checked meshes", "[fit][realdat
       CHECK_THAT(r.out, Catch::Contains("mesh check: ok") && Catch::Contains("fit: area"));
       CHECK_THAT(r.err, Catch::Contains("[fit-added-points]"));
     }
+}
+
+// At a branching the saddle between the branches is free to leave the
+// sections: near the crotch the interpolating surface is closer to the
+// true union of capsules (two-sided Hausdorff distance) than the flat web.
+TEST_CASE("at a branching the fitted saddle is closer to the true surface than the flat mesh", "[fit][branch]") {
+  for (const auto& shape : bench::branch_shapes()) {
+    INFO(shape.name);
+    const std::string sdl = shape.sdl();
+    const auto flat = compile(sdl, {"--infer=auto", "--auto-bridges"});
+    const auto fit = compile(sdl, {"--infer=auto", "--auto-bridges", "--fit=interpolating"});
+    CHECK(checks(fit.mesh));
+    CHECK(bench::junction_hausdorff(fit.mesh, shape) < bench::junction_hausdorff(flat.mesh, shape));
+  }
 }
