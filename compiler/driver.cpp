@@ -5,11 +5,13 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <climits>
 #include <filesystem>
 #include <map>
 #include <memory>
 #include <ostream>
 #include <sstream>
+#include <malloc.h>
 #include <unistd.h>
 
 #include "compiler/annotate.hpp"
@@ -305,6 +307,16 @@ std::string kind_from_extension(const std::string& path) {
   return {};
 }
 
+// With --fit: the flat and the fitted mesh's area and volume, for --stats.
+std::string fit_summary(const Unit& unit) {
+  if (!unit.flat_report) return {};
+  const MeshReport &a = *unit.flat_report, &b = unit.mesh_report;
+  auto change = [](double from, double to) { return from != 0 ? fmt::format("{:+.3g}%", 100 * (to / from - 1)) : "";};
+  return fmt::format("fit: area {:.6g} -> {:.6g} ({}), volume {:.6g} -> {:.6g} ({}), triangles {} -> {}\n", a.area,
+                     b.area, change(a.area, b.area), a.volume, b.volume, change(a.volume, b.volume), a.triangles,
+                     b.triangles);
+}
+
 std::string pass_list() {
   std::string s;
   for (const auto& p : all_passes()) s += fmt::format("  {:<21} {}\n", p.name, p.summary);
@@ -338,12 +350,14 @@ std::optional<std::string> batch_usage_error(bool all, const std::string& input,
 struct CompileArgs {
   std::string input, output, emit, metric = "area", search = "exact", caps = "flat", ends = "contour", stop_after;
   std::string ply_encoding = "binary", stl_encoding = "binary", canyon_score = "delaunay", roi, infer = "name";
-  std::string lone = "skip", repair, shard, stats_format;
+  std::string lone = "skip", repair, shard, stats_format, fit = "none", fit_caps = "crease";
+  unsigned fit_levels = 2;
   double slab_thickness = 0;
   std::size_t max_bytes = kMaxInput;
   std::vector<std::string> dump_after;
   bool verify_each = false, stats = false, ply_float = false, obj_normals = false, version = false;
   bool list_passes = false, list_diags = false, auto_bridges = false, time_passes = false, all = false;
+  bool normals = false;
   unsigned threads = 0;
 };
 
@@ -422,6 +436,15 @@ void add_surface_options(CLI::App& app, CompileArgs& a) {
                  "with --lone=slab: the slab thickness (default: the imported series' section thickness, else half "
                  "the spacing to the nearest section)")
       ->check(CLI::PositiveNumber);
+  app.add_option("--fit", a.fit,
+                 "surface fitting after the flat mesh is checked: none (default), interpolating (modified butterfly "
+                 "subdivision through every data point) or approximating (Loop subdivision, for noisy traces)")
+      ->check(CLI::IsMember({"none", "interpolating", "approximating"}));
+  app.add_option("--fit-levels", a.fit_levels, "with --fit: subdivision levels, each 4x the triangles (default 2)")
+      ->check(CLI::Range(1, 6));
+  app.add_option("--fit-caps", a.fit_caps,
+                 "with --fit: the rim of a flat end cap is a crease (default; the cap stays planar) or smooth")
+      ->check(CLI::IsMember({"crease", "smooth"}));
 }
 
 // Output encodings, the pipeline's debugging switches and the queries.
@@ -431,7 +454,10 @@ void add_output_and_debug_options(CLI::App& app, CompileArgs& a) {
   app.add_flag("--ply-float", a.ply_float, "PLY positions as float32 (default float64)");
   app.add_option("--stl-encoding", a.stl_encoding, "STL encoding: binary (float32, default) or ascii (full precision)")
       ->check(CLI::IsMember({"binary", "ascii"}));
-  app.add_flag("--obj-normals", a.obj_normals, "write per-vertex normals in OBJ");
+  app.add_flag("--obj-normals", a.obj_normals, "write per-vertex normals in OBJ (area-weighted; see --normals)");
+  app.add_flag("--normals", a.normals,
+               "write per-vertex normals in PLY and OBJ: with --fit=approximating the limit surface's (Loop's tangent "
+               "masks), else area-weighted over the final mesh");
   app.add_option("--stop-after", a.stop_after, "stop after this pass (see the list below)");
   app.add_option("--dump-after", a.dump_after, "dump the IR to standard error after this pass ('all' for every pass)")
       ->delimiter(',');
@@ -499,6 +525,12 @@ CompileOptions compile_options(const CompileArgs& a) {
   copt.threads = a.threads;
   copt.infer = *infer_method_from_name(a.infer);
   copt.repair = default_repair(a.repair, is_import_path(a.input), copt.infer);
+  copt.fit.mode = a.fit == "interpolating"   ? FitMode::Interpolating
+                  : a.fit == "approximating" ? FitMode::Approximating
+                                             : FitMode::None;
+  copt.fit.levels = a.fit_levels;
+  copt.fit.caps = a.fit_caps == "smooth" ? FitCaps::Smooth : FitCaps::Crease;
+  copt.fit.normals = a.normals;
   return copt;
 }
 
@@ -532,6 +564,7 @@ void write_result(const CompileArgs& a, std::string output, LoadedFile& lf, cons
     PlyOptions o;
     o.encoding = a.ply_encoding == "ascii" ? PlyEncoding::Ascii : PlyEncoding::BinaryLittleEndian;
     o.double_precision = !a.ply_float;
+    o.normals = a.normals;
     // Streamed to the file: a large mesh's PLY is never one block in memory.
     const Mesh& mesh = compacted(lf.unit.stack.mesh, storage);
     return report_io(write_output(output, [&](ByteSink& sink) { write_ply(mesh, o, sink); }, out, error), error);
@@ -542,7 +575,7 @@ void write_result(const CompileArgs& a, std::string output, LoadedFile& lf, cons
   }
   if (emit == "obj") {
     ObjOptions o;
-    o.normals = a.obj_normals;
+    o.normals = a.obj_normals || a.normals;
     bytes = write_obj(compacted(lf.unit.stack.mesh, storage), o);
   } else if (emit == "stl" || emit == "vtp") {
     const Mesh& mesh = compacted(lf.unit.stack.mesh, storage);
@@ -634,7 +667,8 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
   if (!diags.has_errors() || (a.emit == "html" && lf.source))
     timed("write", [&] { write_result(a, output, lf, command_line, diags, out); });
   if (!diags.has_errors() && a.stats && lf.source)
-    (output == "-" ? err : out) << format_report(lf.unit.mesh_report) << "ends: " << a.ends << '\n';
+    (output == "-" ? err : out) << fit_summary(lf.unit) << format_report(lf.unit.mesh_report) << "ends: " << a.ends
+                                << '\n';
   flush_diagnostics(diags, common, err);
   if (a.time_passes) print_times(times, err);
   return diags.has_errors() ? 1 : 0;
@@ -680,6 +714,12 @@ int run_infer(std::vector<std::string> args, std::istream& in, std::ostream& out
 }  // namespace
 
 int run_driver(const std::vector<std::string>& args_in, std::istream& in, std::ostream& out, std::ostream& err) {
+  // Large arrays from the heap, and freed memory kept: by default glibc maps
+  // every block over 32 MB afresh and unmaps it on free, and touching those
+  // fresh pages cost more than the work on them (half of --fit's time on
+  // the 2000 x 400 tube). A compilation is short; its peak is what counts.
+  static const bool heap_tuned = [] { return mallopt(M_MMAP_MAX, 0) && mallopt(M_TRIM_THRESHOLD, INT_MAX); }();
+  (void)heap_tuned;
   std::vector<std::string> args = args_in;
   std::string mode = args.empty() ? "" : args.front();
   try {

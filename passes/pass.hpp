@@ -43,6 +43,20 @@ std::string_view infer_method_name(InferMethod method);
 // self-crossing and overlapping contours, with a warning each, or whether
 // they stay the checker's errors.
 enum class RepairMode : std::uint8_t { None, Auto };
+// Surface fitting (passes/surface/fit_surface.cpp): none (the flat mesh),
+// interpolating (modified butterfly) or approximating (Loop).
+enum class FitMode : std::uint8_t { None, Interpolating, Approximating };
+enum class FitCaps : std::uint8_t { Crease, Smooth };  // a flat cap's rim: crease (cap stays planar) or smooth
+
+struct FitOptions {
+  FitMode mode = FitMode::None;
+  unsigned levels = 2;
+  FitCaps caps = FitCaps::Crease;
+  bool normals = false;  // compute limit normals (--normals)
+  // Slide new points to the height of their linear position, so that a stack
+  // of parallel sections stays layered (see runtime/mesh/subdivision.hpp).
+  bool keep_layers = true;
+};
 
 struct CompileOptions {
   TilingOptions tiling;
@@ -61,17 +75,27 @@ struct CompileOptions {
   bool verify_each = false;
   unsigned threads = 0;  // 0 = hardware concurrency
   RepairMode repair = RepairMode::None;
+  FitOptions fit;
 };
 
 struct Unit {
   const SourceFile* source = nullptr;
   ast::File ast;
   ir::Stack stack;
-  MeshReport mesh_report;  // written by verify-mesh
+  MeshReport mesh_report;  // written by verify-mesh, then by fit-surface for the fitted mesh
+  std::optional<MeshReport> flat_report;  // the flat mesh's, kept by fit-surface when it fits
   // With --repair=auto: self-intersections and overlaps check left for
   // repair-contours instead of reporting them.
   std::size_t left_to_repair = 0;
 };
+
+// The mesh checker on unit.stack.mesh, as verify-mesh runs it: the report
+// goes to unit.mesh_report, a mesh-invalid error when it fails; `what`
+// names the mesh in that error ("the mesh", "the fitted mesh").
+void verify_unit_mesh(Unit& unit, const CompileOptions& options, DiagnosticEngine& diags, std::string_view what);
+MeshCheckOptions unit_check_options(const Unit& unit, const CompileOptions& options);
+// The mesh-invalid error for a failed unit.mesh_report (nothing when it passed).
+void report_mesh_check(const Unit& unit, DiagnosticEngine& diags, std::string_view what);
 
 // Structural invariants of the IR that every pass must keep (indices in
 // range, one vertex per data point, links between consecutive sections).
@@ -94,5 +118,6 @@ void run_triangulate_canyons(Unit&, const CompileOptions&, DiagnosticEngine&);
 void run_cap_ends(Unit&, const CompileOptions&, DiagnosticEngine&);
 void run_extrude_lone(Unit&, const CompileOptions&, DiagnosticEngine&);
 void run_verify_mesh(Unit&, const CompileOptions&, DiagnosticEngine&);
+void run_fit_surface(Unit&, const CompileOptions&, DiagnosticEngine&);
 
 }  // namespace sdl
