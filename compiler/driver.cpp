@@ -296,6 +296,101 @@ std::string pass_list() {
   return s;
 }
 
+// The help text after the options: the passes, what the searches cost, the warning flags.
+void add_compile_footer(CLI::App& app) {
+  app.footer("Passes, in order (for --stop-after / --dump-after):\n" + pass_list() +
+             "\nTiling costs per contour pair of m and n points: --search=fixed-start runs one DP from the\n"
+             "closest pair of points, O(mn) at worst; with the area metric it visits only the grid cells\n"
+             "lower bounds cannot rule out (about 6% for similar sections: ~0.1 ms at 400 x 400).\n"
+             "--search=exact finds the optimum over all tilings: the fixed-start tiling unless a bound over\n"
+             "every other start says otherwise, about 2x fixed-start for similar sections, O(mn log m) at\n"
+             "worst (the other metrics always take that tabulated search, ~0.9 ms at 400 x 400).\n"
+             "Warnings: -W<code> enables, -Wno-<code> disables, -Werror makes them errors (sdlc --list-diagnostics).");
+}
+
+// --version, --list-passes, --list-diagnostics: the exit status once answered.
+std::optional<int> answer_info_flags(bool version, bool list_passes, bool list_diags, std::ostream& out) {
+  if (version) {
+    out << kVersion << '\n';
+    return 0;
+  }
+  if (list_passes) {
+    out << pass_list();
+    return 0;
+  }
+  if (list_diags) {
+    for (const auto& k : all_diag_kinds())
+      out << fmt::format("{:<26} {:<8} {}\n", k.code, severity_name(k.default_severity), k.summary);
+    return 0;
+  }
+  return std::nullopt;
+}
+
+// An input, and passes that exist for --stop-after and --dump-after; false after saying what is wrong.
+bool check_compile_args(const std::string& input, const std::string& stop_after,
+                        const std::vector<std::string>& dump_after, std::ostream& err) {
+  if (input.empty()) {
+    err << "sdlc: error: no input file; try 'sdlc --help'\n";
+    return false;
+  }
+  if (!stop_after.empty() && !find_pass(stop_after)) {
+    err << "sdlc: error: --stop-after: no pass named '" << stop_after << "'; try 'sdlc --list-passes'\n";
+    return false;
+  }
+  for (const auto& d : dump_after)
+    if (d != "all" && !find_pass(d)) {
+      err << "sdlc: error: --dump-after: no pass named '" << d << "'; try 'sdlc --list-passes'\n";
+      return false;
+    }
+  return true;
+}
+
+// The back end: the mesh as OBJ or PLY (streamed), annotated SDL, or the IR dump, written atomically.
+void write_result(LoadedFile& lf, const std::string& emit, std::string& output, const std::string& stop_after,
+                  bool obj_normals, const std::string& ply_encoding, bool ply_float, std::ostream& out,
+                  DiagnosticEngine& diags) {
+  std::string bytes;
+  if (emit == "obj") {
+    ObjOptions o;
+    o.normals = obj_normals;
+    Mesh storage;
+    bytes = write_obj(compacted(lf.unit.stack.mesh, storage), o);
+  } else if (emit == "ply") {
+    PlyOptions o;
+    o.encoding = ply_encoding == "ascii" ? PlyEncoding::Ascii : PlyEncoding::BinaryLittleEndian;
+    o.double_precision = !ply_float;
+    // Streamed to the file: a large mesh's PLY is never one block in memory.
+    std::string error;
+    Mesh storage;
+    const Mesh& mesh = compacted(lf.unit.stack.mesh, storage);
+    if (!write_output(output, [&](ByteSink& sink) { write_ply(mesh, o, sink); }, out, error))
+      diags.report(DiagKind::IoError, SourceRange{}, "{}", error);
+    return;
+  } else if (emit == "sdl") {
+    annotate_bridges(lf.unit);
+    bytes = print_sdl(lf.unit.ast);
+  } else if (emit == "ir") {
+    std::ostringstream ss;
+    dump_ir(ss, lf.unit, stop_after.empty() ? "verify-mesh" : stop_after);
+    bytes = ss.str();
+    if (output.empty()) output = "-";
+  }
+  std::string error;
+  if (emit != "none" && !write_output(output, bytes, out, error))
+    diags.report(DiagKind::IoError, SourceRange{}, "{}", error);
+}
+
+// --time-passes: each phase and the total, on standard error.
+void print_phase_times(const std::vector<PhaseTime>& times, std::ostream& err) {
+  double wall = 0, cpu = 0;
+  err << "sdlc: time per phase: wall s (process CPU s, all threads)\n";
+  for (const auto& t : times) {
+    err << fmt::format("  {:<22} {:8.4f} ({:.4f})\n", t.name, t.wall, t.cpu);
+    wall += t.wall, cpu += t.cpu;
+  }
+  err << fmt::format("  {:<22} {:8.4f} ({:.4f})\n", "total", wall, cpu);
+}
+
 int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& out, std::ostream& err) {
   CommonOptions common;
   if (!take_warning_flags(args, common, err)) return 2;
@@ -306,14 +401,7 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
                "       sdlc check-mesh FILE.{ply,obj}  verify a mesh\n"
                "       sdlc infer FILE [--method=M] -o OUT.sdl  infer correspondence, write annotated SDL\n",
                "sdlc"};
-  app.footer("Passes, in order (for --stop-after / --dump-after):\n" + pass_list() +
-             "\nTiling costs per contour pair of m and n points: --search=fixed-start runs one DP from the\n"
-             "closest pair of points, O(mn) at worst; with the area metric it visits only the grid cells\n"
-             "lower bounds cannot rule out (about 6% for similar sections: ~0.1 ms at 400 x 400).\n"
-             "--search=exact finds the optimum over all tilings: the fixed-start tiling unless a bound over\n"
-             "every other start says otherwise, about 2x fixed-start for similar sections, O(mn log m) at\n"
-             "worst (the other metrics always take that tabulated search, ~0.9 ms at 400 x 400).\n"
-             "Warnings: -W<code> enables, -Wno-<code> disables, -Werror makes them errors (sdlc --list-diagnostics).");
+  add_compile_footer(app);
   std::string input, output, emit, metric = "area", search = "exact", caps = "flat", stop_after;
   std::string ply_encoding = "binary", canyon_score = "delaunay", roi, infer = "name", lone = "skip";
   double slab_thickness = 0;
@@ -371,32 +459,8 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
   app.add_flag("--list-passes", list_passes, "list the passes and exit");
   app.add_flag("--list-diagnostics", list_diags, "list every diagnostic code and exit");
   if (auto code = parse_args(app, args, out, err)) return *code;
-  if (version) {
-    out << kVersion << '\n';
-    return 0;
-  }
-  if (list_passes) {
-    out << pass_list();
-    return 0;
-  }
-  if (list_diags) {
-    for (const auto& k : all_diag_kinds())
-      out << fmt::format("{:<26} {:<8} {}\n", k.code, severity_name(k.default_severity), k.summary);
-    return 0;
-  }
-  if (input.empty()) {
-    err << "sdlc: error: no input file; try 'sdlc --help'\n";
-    return 2;
-  }
-  if (!stop_after.empty() && !find_pass(stop_after)) {
-    err << "sdlc: error: --stop-after: no pass named '" << stop_after << "'; try 'sdlc --list-passes'\n";
-    return 2;
-  }
-  for (const auto& d : dump_after)
-    if (d != "all" && !find_pass(d)) {
-      err << "sdlc: error: --dump-after: no pass named '" << d << "'; try 'sdlc --list-passes'\n";
-      return 2;
-    }
+  if (auto code = answer_info_flags(version, list_passes, list_diags, out)) return *code;
+  if (!check_compile_args(input, stop_after, dump_after, err)) return 2;
   common.diag.error_limit = common.error_limit;
   DiagnosticEngine diags(common.diag);
 
@@ -457,47 +521,11 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
     run_pipeline(lf.unit, copt, pipe, diags, err);
   }
   if (!diags.has_errors()) timed("write", [&] {
-    std::string bytes;
-    if (emit == "obj") {
-      ObjOptions o;
-      o.normals = obj_normals;
-      Mesh storage;
-      bytes = write_obj(compacted(lf.unit.stack.mesh, storage), o);
-    } else if (emit == "ply") {
-      PlyOptions o;
-      o.encoding = ply_encoding == "ascii" ? PlyEncoding::Ascii : PlyEncoding::BinaryLittleEndian;
-      o.double_precision = !ply_float;
-      // Streamed to the file: a large mesh's PLY is never one block in memory.
-      std::string error;
-      Mesh storage;
-      const Mesh& mesh = compacted(lf.unit.stack.mesh, storage);
-      if (!write_output(output, [&](ByteSink& sink) { write_ply(mesh, o, sink); }, out, error))
-        diags.report(DiagKind::IoError, SourceRange{}, "{}", error);
-      return;
-    } else if (emit == "sdl") {
-      annotate_bridges(lf.unit);
-      bytes = print_sdl(lf.unit.ast);
-    } else if (emit == "ir") {
-      std::ostringstream ss;
-      dump_ir(ss, lf.unit, stop_after.empty() ? "verify-mesh" : stop_after);
-      bytes = ss.str();
-      if (output.empty()) output = "-";
-    }
-    std::string error;
-    if (emit != "none" && !write_output(output, bytes, out, error))
-      diags.report(DiagKind::IoError, SourceRange{}, "{}", error);
+    write_result(lf, emit, output, stop_after, obj_normals, ply_encoding, ply_float, out, diags);
   });
   if (!diags.has_errors() && stats && lf.source) (output == "-" ? err : out) << format_report(lf.unit.mesh_report);
   flush_diagnostics(diags, common, err);
-  if (time_passes) {
-    double wall = 0, cpu = 0;
-    err << "sdlc: time per phase: wall s (process CPU s, all threads)\n";
-    for (const auto& t : times) {
-      err << fmt::format("  {:<22} {:8.4f} ({:.4f})\n", t.name, t.wall, t.cpu);
-      wall += t.wall, cpu += t.cpu;
-    }
-    err << fmt::format("  {:<22} {:8.4f} ({:.4f})\n", "total", wall, cpu);
-  }
+  if (time_passes) print_phase_times(times, err);
   return diags.has_errors() ? 1 : 0;
 }
 
