@@ -42,6 +42,7 @@ Run run_child(const std::vector<std::string>& argv, const fs::path& err_file) {
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
+  std::fflush(stdout);  // else the child's freopen writes our buffered lines again
   const auto t0 = std::chrono::steady_clock::now();
   const pid_t pid = ::fork();
   if (pid == 0) {

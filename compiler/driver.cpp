@@ -603,6 +603,16 @@ void print_times(const std::vector<PhaseTime>& times, std::ostream& err) {
   err << fmt::format("  {:<22} {:8.4f} ({:.4f})\n", "total", wall, cpu);
 }
 
+// For --fit: large arrays from the heap, and freed memory kept. By default
+// glibc maps every block over 32 MB afresh and unmaps it on free, and
+// touching those fresh pages cost more than subdivision's work on them (half
+// of --fit's time on the 2000 x 400 tube). Only there: kept memory raises
+// the peak of the other compiles (the vessel tree's by a quarter).
+void tune_heap_for_fitting() {
+  static const bool tuned = [] { return mallopt(M_MMAP_MAX, 0) && mallopt(M_TRIM_THRESHOLD, INT_MAX); }();
+  (void)tuned;
+}
+
 // The phases: parse the command line, answer queries or refuse it, pick the
 // output kind, then read, run the pipeline, write, report.
 int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& out, std::ostream& err) {
@@ -635,6 +645,7 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
     return 1;
   }
   CompileOptions copt = compile_options(a);
+  if (copt.fit.mode != FitMode::None) tune_heap_for_fitting();
   if (a.all) return compile_series(a, copt, common, out, err);
 
   PipelineOptions pipe;
@@ -714,12 +725,6 @@ int run_infer(std::vector<std::string> args, std::istream& in, std::ostream& out
 }  // namespace
 
 int run_driver(const std::vector<std::string>& args_in, std::istream& in, std::ostream& out, std::ostream& err) {
-  // Large arrays from the heap, and freed memory kept: by default glibc maps
-  // every block over 32 MB afresh and unmaps it on free, and touching those
-  // fresh pages cost more than the work on them (half of --fit's time on
-  // the 2000 x 400 tube). A compilation is short; its peak is what counts.
-  static const bool heap_tuned = [] { return mallopt(M_MMAP_MAX, 0) && mallopt(M_TRIM_THRESHOLD, INT_MAX); }();
-  (void)heap_tuned;
   std::vector<std::string> args = args_in;
   std::string mode = args.empty() ? "" : args.front();
   try {
