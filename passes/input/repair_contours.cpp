@@ -31,7 +31,9 @@
 
 // Boost.Geometry's rescale policy trips GCC's -Wmaybe-uninitialized once
 // inlined here (a false positive inside the library).
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <boost/geometry.hpp>
 #include <boost/geometry/geometries/point_xy.hpp>
 #include <boost/geometry/geometries/polygon.hpp>
