@@ -272,6 +272,18 @@ struct Resolved {
 // kTinyLoop of the largest outer contour are filled.
 void drop_tiny_holes(Resolved& res);
 
+// The area after and the points added, and the rings largest first.
+void finish(Resolved& res) {
+  for (const auto& r : res.outers) res.after += std::fabs(ring_area(r));
+  for (const auto& r : res.holes) res.after -= std::fabs(ring_area(r));
+  for (const auto* v : {&res.outers, &res.holes})
+    for (const auto& r : *v)
+      for (const auto& nd : r) res.added_points += nd.added;
+  auto by_area = [](const Ring& a, const Ring& b) { return std::fabs(ring_area(a)) > std::fabs(ring_area(b)); };
+  std::sort(res.outers.begin(), res.outers.end(), by_area);
+  std::sort(res.holes.begin(), res.holes.end(), by_area);
+}
+
 
 Resolved resolve_kept(std::vector<Ring> pieces, const Projection& pr, Span span, double tiny) {
   Resolved res;
@@ -318,14 +330,7 @@ Resolved resolve_kept(std::vector<Ring> pieces, const Projection& pr, Span span,
       (filled ? res.outers : res.holes).push_back(std::move(kept[i]));
     }
   }
-  for (const auto& r : res.outers) res.after += std::fabs(ring_area(r));
-  for (const auto& r : res.holes) res.after -= std::fabs(ring_area(r));
-  for (const auto* v : {&res.outers, &res.holes})
-    for (const auto& r : *v)
-      for (const auto& nd : r) res.added_points += nd.added;
-  auto by_area = [](const Ring& a, const Ring& b) { return std::fabs(ring_area(a)) > std::fabs(ring_area(b)); };
-  std::sort(res.outers.begin(), res.outers.end(), by_area);
-  std::sort(res.holes.begin(), res.holes.end(), by_area);
+  finish(res);
   return res;
 }
 
@@ -496,14 +501,7 @@ struct SectionRepair {
       }
       from_bg(acc, index, pr, s.contours[members.front()].span, res.outers, res.holes);
       drop_tiny_holes(res);
-      for (const auto& r : res.outers) res.after += std::fabs(ring_area(r));
-      for (const auto& r : res.holes) res.after -= std::fabs(ring_area(r));
-      for (const auto* v : {&res.outers, &res.holes})
-        for (const auto& r : *v)
-          for (const auto& nd : r) res.added_points += nd.added;
-      auto by_area = [](const Ring& a, const Ring& b) { return std::fabs(ring_area(a)) > std::fabs(ring_area(b)); };
-      std::sort(res.outers.begin(), res.outers.end(), by_area);
-      std::sort(res.holes.begin(), res.holes.end(), by_area);
+      finish(res);
       // Contours that only touch stay as they are (and check says so).
       if (res.outers.empty() || res.outers.size() >= members.size()) continue;
       // The largest member keeps its place and name.
