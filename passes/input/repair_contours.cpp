@@ -51,6 +51,9 @@ namespace bg = boost::geometry;
 using BgPoint = bg::model::d2::point_xy<double>;
 using BgPolygon = bg::model::polygon<BgPoint, false, true>;  // counter-clockwise, closed
 using BgMulti = bg::model::multi_polygon<BgPolygon>;
+// Where Boost.Geometry's union throws (its integer rescaling overflows on
+// coordinates of very different sizes, which the checker's range allows),
+// the contours stay as they are and check's error stands.
 
 // A loop smaller than this fraction of its contour's largest loop is a slip
 // of the pen where the trace crossed itself, and is dropped.
@@ -304,11 +307,15 @@ Resolved resolve_kept(std::vector<Ring> pieces, const Projection& pr, Span span,
   if (crossing) {  // chords of different cuts cross: take the union of every loop
     BgMulti acc;
     PointIndex index;
-    for (auto& k : kept) {
-      index.add(k);
-      BgMulti next;
-      bg::union_(acc, to_bg(k), next);
-      acc = std::move(next);
+    try {
+      for (auto& k : kept) {
+        index.add(k);
+        BgMulti next;
+        bg::union_(acc, to_bg(k), next);
+        acc = std::move(next);
+      }
+    } catch (const std::exception&) {
+      return {};  // Boost.Geometry gave up: see the note at BgMulti
     }
     from_bg(acc, index, pr, span, res.outers, res.holes);
     drop_tiny_holes(res);
@@ -492,12 +499,16 @@ struct SectionRepair {
       BgMulti acc;
       PointIndex index;
       Resolved res;
-      for (auto i : members) {
-        index.add(rings[i]);
-        res.before += std::fabs(signed_area(q[i]));
-        BgMulti next;
-        bg::union_(acc, to_bg(rings[i]), next);
-        acc = std::move(next);
+      try {
+        for (auto i : members) {
+          index.add(rings[i]);
+          res.before += std::fabs(signed_area(q[i]));
+          BgMulti next;
+          bg::union_(acc, to_bg(rings[i]), next);
+          acc = std::move(next);
+        }
+      } catch (const std::exception&) {
+        continue;  // Boost.Geometry gave up: see the note at BgMulti
       }
       from_bg(acc, index, pr, s.contours[members.front()].span, res.outers, res.holes);
       drop_tiny_holes(res);
