@@ -291,10 +291,6 @@ RepairMode default_repair(const std::string& given, bool imported, InferMethod i
   return imported || infer != InferMethod::Name ? RepairMode::Auto : RepairMode::None;
 }
 
-struct EmitChoice {
-  std::string kind;  // obj, ply, stl, vtp, sdl, ir, none
-};
-
 std::string kind_from_extension(const std::string& path) {
   auto ext = std::filesystem::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
