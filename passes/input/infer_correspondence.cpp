@@ -222,13 +222,8 @@ void Inference::report_gaps() {
   std::vector<std::vector<std::uint8_t>> up(nsec), down(nsec);
   for (std::uint32_t k = 0; k < nsec; ++k) up[k].assign(shapes[k].size(), 0), down[k].assign(shapes[k].size(), 0);
   for (const auto& l : result.links) up[l.section][l.lower] = 1, down[l.section + 1][l.upper] = 1;
-  auto boxes = [&](std::uint32_t k) {
-    std::vector<Box2> out;
-    for (const auto& s : shapes[k]) out.push_back(s.box);
-    return out;
-  };
   for (std::uint32_t k = 0; k + 2 < nsec; ++k)
-    for (auto [i, j] : overlapping_boxes(boxes(k), boxes(k + 2))) {
+    for (auto [i, j] : overlapping_boxes(boxes_of(shapes[k]), boxes_of(shapes[k + 2]))) {
       if (up[k][i] && down[k + 2][j]) continue;
       const double r = overlap_ratio(stack.rings[k][i], shapes[k][i], stack.rings[k + 2][j], shapes[k + 2][j]);
       if (r < kMinOverlap) continue;

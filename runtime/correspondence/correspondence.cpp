@@ -112,13 +112,6 @@ std::size_t split_many_to_many(std::vector<CorrLink>& links, const std::vector<s
   });
 }
 
-std::vector<Box2> boxes_of(const std::vector<ContourShape>& shapes) {
-  std::vector<Box2> out;
-  out.reserve(shapes.size());
-  for (const auto& s : shapes) out.push_back(s.box);
-  return out;
-}
-
 // Shift tolerance: a contour of section k with nothing above it is retried,
 // grown by kOverlapSlack about its centroid, against the contours of k + 1
 // with nothing below them, grown the same way; in section order, the best
@@ -244,6 +237,13 @@ double overlap_ratio(const std::vector<Vec2>& a, const ContourShape& sa, const s
   if (sa.depth != sb.depth || !sa.box.overlaps(sb.box)) return 0;
   const double smaller = std::min(sa.fit.area, sb.fit.area);
   return smaller > 0 ? intersection_area(a, b) / smaller : 0;
+}
+
+std::vector<Box2> boxes_of(const std::vector<ContourShape>& shapes) {
+  std::vector<Box2> out;
+  out.reserve(shapes.size());
+  for (const auto& s : shapes) out.push_back(s.box);
+  return out;
 }
 
 double CorrGeometry::overlap(std::uint32_t k, std::uint32_t lower, std::uint32_t upper) const {

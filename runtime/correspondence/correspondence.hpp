@@ -80,6 +80,9 @@ struct CorrGeometry {
 };
 CorrGeometry analyse(const CorrStack& stack, unsigned threads = 1);
 
+// The contours' boxes, in order (for overlapping_boxes).
+std::vector<Box2> boxes_of(const std::vector<ContourShape>& shapes);
+
 // A link whose centres lie more than this many mean diameters of the larger
 // contour apart is absurd: no method makes it. Two diameters lets a thin
 // oblique tube move well clear of itself between sections.
