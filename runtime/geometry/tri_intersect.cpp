@@ -42,7 +42,118 @@ int fixed_orient3d(const double (&v)[12], int emin) {
   return det.sign();
 }
 
+// Shewchuk's expansion arithmetic (Adaptive Precision Floating-Point
+// Arithmetic, 1997): a value is a sum of nonoverlapping doubles, smallest
+// first, each operation exact. Products by FMA, so exact while nothing
+// underflows or overflows (the caller keeps magnitudes in range).
+struct Expansion {
+  double c[33];  // c[n] = 0: the merge reads one past the last component
+  int n = 0;
+};
+inline void two_sum(double a, double b, double& x, double& y) {
+  x = a + b;
+  const double bv = x - a, av = x - bv;
+  y = (a - av) + (b - bv);
+}
+inline void fast_two_sum(double a, double b, double& x, double& y) {  // |a| >= |b|
+  x = a + b;
+  y = b - (x - a);
+}
+// e * b, zero components dropped.
+void scale(const Expansion& e, double b, Expansion& h) {
+  h.n = 0;
+  double q = e.c[0] * b, hh = std::fma(e.c[0], b, -q);
+  if (hh != 0) h.c[h.n++] = hh;
+  for (int i = 1; i < e.n; ++i) {
+    const double p1 = e.c[i] * b, p0 = std::fma(e.c[i], b, -p1);
+    double sum;
+    two_sum(q, p0, sum, hh);
+    if (hh != 0) h.c[h.n++] = hh;
+    fast_two_sum(p1, sum, q, hh);
+    if (hh != 0) h.c[h.n++] = hh;
+  }
+  if (q != 0 || h.n == 0) h.c[h.n++] = q;
+  h.c[h.n] = 0;
+}
+// e + f, zero components dropped (fast_expansion_sum_zeroelim).
+void add(const Expansion& e, const Expansion& f, Expansion& h) {
+  auto smaller_e = [](double en, double fn) { return (fn > en) == (fn > -en); };
+  int ei = 0, fi = 0;
+  double en = e.c[0], fn = f.c[0], q, qn, hh;
+  h.n = 0;
+  if (smaller_e(en, fn)) q = en, en = e.c[++ei];
+  else q = fn, fn = f.c[++fi];
+  if (ei < e.n && fi < f.n) {
+    if (smaller_e(en, fn)) fast_two_sum(en, q, qn, hh), en = e.c[++ei];
+    else fast_two_sum(fn, q, qn, hh), fn = f.c[++fi];
+    q = qn;
+    if (hh != 0) h.c[h.n++] = hh;
+    while (ei < e.n && fi < f.n) {
+      if (smaller_e(en, fn)) two_sum(q, en, qn, hh), en = e.c[++ei];
+      else two_sum(q, fn, qn, hh), fn = f.c[++fi];
+      q = qn;
+      if (hh != 0) h.c[h.n++] = hh;
+    }
+  }
+  while (ei < e.n) {
+    two_sum(q, en, qn, hh), en = e.c[++ei];
+    q = qn;
+    if (hh != 0) h.c[h.n++] = hh;
+  }
+  while (fi < f.n) {
+    two_sum(q, fn, qn, hh), fn = f.c[++fi];
+    q = qn;
+    if (hh != 0) h.c[h.n++] = hh;
+  }
+  if (q != 0 || h.n == 0) h.c[h.n++] = q;
+  h.c[h.n] = 0;
+}
+// x * y - z * w, exactly: four components.
+void minor(double x, double y, double z, double w, Expansion& h) {
+  const double p = x * y, ep = std::fma(x, y, -p), q = z * w, eq = std::fma(z, w, -q);
+  Expansion a, b;
+  a.c[0] = ep, a.c[1] = p, a.n = 2;
+  b.c[0] = -eq, b.c[1] = -q, b.n = 2;
+  if (ep == 0) a.c[0] = p, a.n = 1;
+  if (eq == 0) b.c[0] = -q, b.n = 1;
+  a.c[a.n] = b.c[b.n] = 0;
+  add(a, b, h);
+}
+// The difference a - b when it is exact (its rounding error is zero).
+bool exact_difference(double a, double b, double& d) {
+  double y;
+  two_sum(a, -b, d, y);
+  return y == 0;
+}
+// The sign of orient3d when the nine differences are exact and of moderate
+// size: the expansion of the determinant of the differences, whose largest
+// component has the sign. 2: not applicable.
+int expansion_orient3d(Vec3 a, Vec3 b, Vec3 c, Vec3 d) {
+  double f[9];
+  const double pts[9][2] = {{a.x, d.x}, {a.y, d.y}, {a.z, d.z}, {b.x, d.x}, {b.y, d.y},
+                            {b.z, d.z}, {c.x, d.x}, {c.y, d.y}, {c.z, d.z}};
+  for (int i = 0; i < 9; ++i) {
+    if (!exact_difference(pts[i][0], pts[i][1], f[i])) return 2;
+    const double m = std::fabs(f[i]);
+    if (m != 0 && !(m > 0x1p-250 && m < 0x1p250)) return 2;
+  }
+  const double adx = f[0], ady = f[1], adz = f[2], bdx = f[3], bdy = f[4], bdz = f[5];
+  const double cdx = f[6], cdy = f[7], cdz = f[8];
+  Expansion bc, ca, ab, t1, t2, t3, s;
+  minor(bdx, cdy, cdx, bdy, bc);
+  minor(cdx, ady, adx, cdy, ca);
+  minor(adx, bdy, bdx, ady, ab);
+  scale(bc, adz, t1);
+  scale(ca, bdz, t2);
+  scale(ab, cdz, t3);
+  add(t1, t2, s);
+  add(s, t3, t1);
+  const double top = t1.c[t1.n - 1];
+  return (top > 0) - (top < 0);
+}
+
 int orient3d_exact(Vec3 a, Vec3 b, Vec3 c, Vec3 d) {
+  if (const int e = expansion_orient3d(a, b, c, d); e != 2) return e;
   const double v[12] = {a.x, a.y, a.z, b.x, b.y, b.z, c.x, c.y, c.z, d.x, d.y, d.z};
   int emin = INT_MAX, emax = INT_MIN;
   for (double x : v) {
@@ -274,6 +385,22 @@ PreparedTriangle prepare(const TrianglePoints& t, const Triangle& ti) {
   return r;
 }
 
+namespace {
+// side() without its exact stage: 2 when the filter cannot decide.
+int side_filtered(const PreparedTriangle& t, Vec3 q) {
+  const Vec3 w = q - t.p[0];
+  const double det = t.n.x * w.x + t.n.y * w.y + t.n.z * w.z;
+  const double perm = t.bound * std::max({std::fabs(w.x), std::fabs(w.y), std::fabs(w.z)});
+  constexpr double eps = std::numeric_limits<double>::epsilon() / 2;
+  if (perm > 1e-250 && perm < 1e250) {  // false for NaN
+    const double bound = 8 * eps * perm;
+    if (det > bound) return -1;
+    if (-det > bound) return 1;
+  }
+  return 2;
+}
+}  // namespace
+
 int side(const PreparedTriangle& t, Vec3 q) {
   // det = n . (q - p0) is Shewchuk's orient3d expansion with p0 as the
   // reference point; its permanent is at most bound * max|q - p0| (up to
@@ -315,14 +442,20 @@ bool triangles_intersect_improperly(const PreparedTriangle& pt, const PreparedTr
   }
   if (shared == 3) return true;
   if (shared == 2) {
-    // Only a flat fold overlaps: coplanar (one side() call, usually decided by
-    // the filter) and both apexes on one side of the edge.
+    // Only a flat fold overlaps: coplanar and both apexes on one side of the
+    // edge. The filter settles bent neighbours; coplanar ones (the quads of
+    // walls between equal sections, flat caps) are settled by the sides in
+    // a projection that keeps t non-degenerate: opposite sides there mean
+    // opposite sides in the plane, if coplanar (u is not degenerate, so q is
+    // not on the line). Only a fold in projection needs the exact side.
     Vec3 q = u[3 - us[0] - us[1]];
-    if (side(pt, q) != 0) return false;
+    const int filtered = side_filtered(pt, q);
+    if (filtered == 1 || filtered == -1) return false;
     Vec3 a = t[ts[0]], b = t[ts[1]], p = t[3 - ts[0] - ts[1]];
     int axis = projection_axis(t);
     Vec2 a2 = drop(a, axis), b2 = drop(b, axis);
-    return orient2d(a2, b2, drop(p, axis)) * orient2d(a2, b2, drop(q, axis)) > 0;
+    if (orient2d(a2, b2, drop(p, axis)) * orient2d(a2, b2, drop(q, axis)) <= 0) return false;
+    return side(pt, q) == 0;
   }
   int i = ts[0], j = us[0];
   Vec3 p = t[(i + 1) % 3], q = t[(i + 2) % 3];

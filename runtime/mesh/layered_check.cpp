@@ -173,8 +173,17 @@ struct Form {
   bool lower;
 };
 
+struct BandBox {
+  double lu, hu, lv, hv;
+  std::uint32_t band;
+};
+
 struct Buffers {
   std::vector<Form> form;
+  std::vector<std::uint32_t> chain;
+  std::vector<BandBox> boxes, sorted_boxes;
+  std::vector<std::uint8_t> certified, is_open;
+  std::vector<std::array<std::uint32_t, 2>> pairs;
   std::vector<std::uint32_t> Pid, Qid;
   std::vector<Item> items;
   std::vector<std::array<std::uint32_t, 3>> flats;
@@ -210,6 +219,11 @@ bool sweep(std::vector<Item>& items, Buffers& buf, std::size_t budget, Test&& te
   return true;
 }
 
+// What a slab's task found: every band certified and apart (Proven), some
+// bands left open (Partial: their triangles in the slab's list), or the
+// slab not split into bands at all (Open).
+enum class Verdict : std::uint8_t { Proven, Partial, Open };
+
 struct Context {
   const Mesh& mesh;
   const Layers& layers;
@@ -224,6 +238,7 @@ struct Context {
   std::uint32_t* out;                      // level: the ring edge a -> out[a] seen
   std::uint32_t* start_a;                  // slab: the (P_i, P_i+1, Q_j) triangle with P_i here
   std::uint32_t* start_b;                  // slab: the (P_i, Q_j+1, Q_j) triangle with Q_j here
+  std::vector<Verdict> slab_verdict;       // per slab, for the levels' shortcut
 };
 
 std::span<const std::uint32_t> level_verts(const Context& c, std::uint32_t L) {
@@ -276,7 +291,10 @@ bool check_level(const Context& c, std::uint32_t L, Buffers& buf) {
           extra += c.out[b] != a;
           return true;
         });
-      if (extra == 0) return true;
+      // Only rings that slab's task proved simple and apart.
+      const bool proven = lower > 0 ? c.slab_verdict[L] == Verdict::Proven
+                                    : L > 0 && c.slab_verdict[L - 1] == Verdict::Proven;
+      if (extra == 0 && proven) return true;
     }
   }
   auto& items = buf.items;
@@ -352,11 +370,46 @@ bool bands_apart_exactly(const Context& c, std::span<const std::uint32_t> slab, 
   });
 }
 
-// Step 3 of the header for slab L.
-bool check_slab(const Context& c, std::uint32_t L, Buffers& buf) {
+// The band through triangle t0 (the cycle of `next`) rebuilt with local ids
+// and certified: band_certified_uncrossed.
+bool certify_band(const Context& c, const std::vector<Form>& form, const std::vector<std::uint32_t>& next,
+                  std::uint32_t t0, Buffers& buf) {
+  const auto& pos = c.mesh.positions;
+  auto& Pid = buf.Pid;
+  auto& Qid = buf.Qid;
+  // Closed: the walk ends on the span it started at.
+  if (Pid.back() != Pid.front() || Qid.back() != Qid.front()) return false;
+  Pid.pop_back(), Qid.pop_back();
+  const std::uint32_t m = static_cast<std::uint32_t>(Pid.size()), n = static_cast<std::uint32_t>(Qid.size());
+  if (m < 3 || n < 3) return false;
+  auto& local = buf.local;
+  local.clear();
+  std::uint32_t i = 0, j = 0, t = t0;
+  do {
+    const Form& f = form[t];
+    if (f.lower) {
+      local.push_back({i, (i + 1) % m, m + j});
+      i = (i + 1) % m;
+    } else {
+      local.push_back({i, m + (j + 1) % n, m + j});
+      j = (j + 1) % n;
+    }
+    t = next[t];
+  } while (t != t0);
+  auto& P = buf.P;
+  auto& Q = buf.Q;
+  P.clear(), Q.clear();
+  for (std::uint32_t v : Pid) P.push_back(pos[v]);
+  for (std::uint32_t v : Qid) Q.push_back(pos[v]);
+  return band_certified_uncrossed(P, Q, local);
+}
+
+// Step 3 of the header for slab L; the triangles of bands left open are
+// appended to `open` (mesh indices).
+Verdict check_slab(const Context& c, std::uint32_t L, Buffers& buf, std::vector<std::uint32_t>& open) {
   const auto slab = bucket(c, std::size_t{2} * L + 1);
   const std::size_t nt = slab.size();
-  if (nt == 0) return true;
+  if (nt == 0) return Verdict::Proven;
   const auto& lev = c.layers.level;
   const auto& tris = c.mesh.triangles;
   const auto& pos = c.mesh.positions;
@@ -364,6 +417,10 @@ bool check_slab(const Context& c, std::uint32_t L, Buffers& buf) {
   for (std::uint32_t v : level_verts(c, L + 1)) c.start_b[v] = kNone;
   auto& form = buf.form;
   form.resize(nt);
+  // Starts per vertex as chains: a vertex of a composite ring (twice in its
+  // walk) starts a triangle at each visit.
+  auto& chain = buf.chain;
+  chain.resize(nt);
   for (std::uint32_t t = 0; t < nt; ++t) {
     const Triangle& tri = tris[slab[t]];
     int lower = 0;
@@ -378,7 +435,7 @@ bool check_slab(const Context& c, std::uint32_t L, Buffers& buf) {
     form[t] = f;
     // Start span (a, q): indexed by a for the first form, by q for the second.
     std::uint32_t& start = f.lower ? c.start_a[f.a] : c.start_b[f.q];
-    if (start != kNone) return false;  // branching or non-manifold: not handled
+    chain[t] = start;
     start = t;
   }
   auto& next = buf.next;
@@ -387,32 +444,31 @@ bool check_slab(const Context& c, std::uint32_t L, Buffers& buf) {
     const Form& f = form[t];
     const std::uint32_t x = f.lower ? f.b : f.a, y = f.lower ? f.q : f.b;  // end span
     std::uint32_t found = kNone;
-    const std::uint32_t sa = c.start_a[x], sb = c.start_b[y];
-    if (sa != kNone && form[sa].q == y) found = sa;
-    if (sb != kNone && form[sb].a == x) {
-      if (found != kNone) return false;
-      found = sb;
-    }
-    if (found == kNone) return false;
+    for (std::uint32_t s = c.start_a[x]; s != kNone; s = chain[s])
+      if (form[s].q == y) {
+        if (found != kNone) return Verdict::Open;  // a span in 3 or more triangles
+        found = s;
+      }
+    for (std::uint32_t s = c.start_b[y]; s != kNone; s = chain[s])
+      if (form[s].a == x) {
+        if (found != kNone) return Verdict::Open;
+        found = s;
+      }
+    if (found == kNone) return Verdict::Open;
     next[t] = found;
   }
   auto& visited = buf.visited;
   visited.assign(nt, 0);
   auto& band_of = buf.band_of;
   band_of.assign(nt, kNone);
-  struct Box {
-    double lu, hu, lv, hv;
-    std::uint32_t band;
-  };
-  std::vector<Box> boxes;
+  auto& boxes = buf.boxes;
+  boxes.clear();
+  auto& certified = buf.certified;
+  certified.clear();
   for (std::uint32_t t0 = 0; t0 < nt; ++t0) {
     if (visited[t0]) continue;
-    auto& P = buf.P;
-    auto& Q = buf.Q;
-    auto& local = buf.local;
-    P.clear(), Q.clear(), local.clear();
     const std::uint32_t band = static_cast<std::uint32_t>(boxes.size());
-    // First pass: rings in walk order.
+    // Rings in walk order.
     std::uint32_t t = t0;
     auto& Pid = buf.Pid;
     auto& Qid = buf.Qid;
@@ -420,7 +476,7 @@ bool check_slab(const Context& c, std::uint32_t L, Buffers& buf) {
     Pid.push_back(form[t0].a);
     Qid.push_back(form[t0].q);
     do {
-      if (visited[t]) return false;  // "next" is not a permutation
+      if (visited[t]) return Verdict::Open;  // "next" is not a permutation
       visited[t] = 1;
       band_of[t] = band;
       const Form& f = form[t];
@@ -428,47 +484,42 @@ bool check_slab(const Context& c, std::uint32_t L, Buffers& buf) {
       else Qid.push_back(f.b);
       t = next[t];
     } while (t != t0);
-    // Closed: the walk ends on the span it started at.
-    if (Pid.back() != Pid.front() || Qid.back() != Qid.front()) return false;
-    Pid.pop_back(), Qid.pop_back();
-    const std::uint32_t m = static_cast<std::uint32_t>(Pid.size()), n = static_cast<std::uint32_t>(Qid.size());
-    if (m < 3 || n < 3) return false;
-    std::uint32_t i = 0, j = 0;
-    t = t0;
-    do {
-      const Form& f = form[t];
-      if (f.lower) {
-        local.push_back({i, (i + 1) % m, m + j});
-        i = (i + 1) % m;
-      } else {
-        local.push_back({i, m + (j + 1) % n, m + j});
-        j = (j + 1) % n;
-      }
-      t = next[t];
-    } while (t != t0);
-    Box box{INFINITY, -INFINITY, INFINITY, -INFINITY, band};
-    for (std::uint32_t v : Pid) P.push_back(pos[v]);
-    for (std::uint32_t v : Qid) Q.push_back(pos[v]);
+    BandBox box{INFINITY, -INFINITY, INFINITY, -INFINITY, band};
     for (auto* ring : {&Pid, &Qid})
       for (std::uint32_t v : *ring) {
         const Vec2 p = c.p2[v];
         box.lu = std::min(box.lu, p.x), box.hu = std::max(box.hu, p.x);
         box.lv = std::min(box.lv, p.y), box.hv = std::max(box.hv, p.y);
       }
-    if (!band_certified_uncrossed(P, Q, local)) return false;
     boxes.push_back(box);
+    certified.push_back(certify_band(c, form, next, t0, buf));
   }
-  if (boxes.size() == 1) return true;
-  std::sort(boxes.begin(), boxes.end(), [](const Box& a, const Box& b) { return a.lu < b.lu; });
-  std::vector<std::array<std::uint32_t, 2>> pairs;
-  for (std::size_t a = 0; a < boxes.size(); ++a)
-    for (std::size_t b = a + 1; b < boxes.size() && boxes[b].lu <= boxes[a].hu; ++b)
-      if (!(boxes[b].lv > boxes[a].hv || boxes[a].lv > boxes[b].hv)) {
-        if (pairs.size() > 64) return false;
-        pairs.push_back({std::min(boxes[a].band, boxes[b].band), std::max(boxes[a].band, boxes[b].band)});
+  // Bands whose boxes meet: both open when one is, else tested exactly.
+  auto& sorted = buf.sorted_boxes;
+  sorted = boxes;
+  std::sort(sorted.begin(), sorted.end(), [](const BandBox& a, const BandBox& b) { return a.lu < b.lu; });
+  auto& pairs = buf.pairs;
+  pairs.clear();
+  auto& is_open = buf.is_open;
+  is_open.assign(boxes.size(), 0);
+  for (std::size_t b = 0; b < boxes.size(); ++b) is_open[b] = !certified[b];
+  for (std::size_t a = 0; a < sorted.size(); ++a)
+    for (std::size_t b = a + 1; b < sorted.size() && sorted[b].lu <= sorted[a].hu; ++b) {
+      if (sorted[b].lv > sorted[a].hv || sorted[a].lv > sorted[b].hv) continue;
+      const std::uint32_t x = std::min(sorted[a].band, sorted[b].band), y = std::max(sorted[a].band, sorted[b].band);
+      if (!certified[x] || !certified[y]) {
+        is_open[x] = is_open[y] = 1;
+        continue;
       }
-  if (pairs.empty()) return true;
-  return bands_apart_exactly(c, slab, band_of, pairs, buf);
+      if (pairs.size() > 64) return Verdict::Open;
+      pairs.push_back({x, y});
+    }
+  if (!pairs.empty() && !bands_apart_exactly(c, slab, band_of, pairs, buf))
+    for (auto [x, y] : pairs) is_open[x] = is_open[y] = 1;
+  if (std::find(is_open.begin(), is_open.end(), 1) == is_open.end()) return Verdict::Proven;
+  for (std::uint32_t t = 0; t < nt; ++t)
+    if (is_open[band_of[t]]) open.push_back(slab[t]);
+  return Verdict::Partial;
 }
 
 }  // namespace
@@ -482,11 +533,11 @@ void chunked(std::size_t n, unsigned threads, F&& f) {
                [&](std::size_t ch) { f(ch, n * ch / kChunks, n * (ch + 1) / kChunks); });
 }
 
-bool proven_free_of_self_intersections(const Mesh& mesh, unsigned threads) {
+LayeredProof layered_proof(const Mesh& mesh, unsigned threads) {
   const auto& pos = mesh.positions;
   const auto& tris = mesh.triangles;
   const std::size_t nv = pos.size(), nt = tris.size();
-  if (nt == 0 || nv >= kNone || nt >= kNone / 2) return false;
+  if (nt == 0 || nv >= kNone || nt >= kNone / 2) return {};
   std::vector<std::uint8_t> used(nv, 0);
   std::atomic<bool> bad{false};
   chunked(nt, threads, [&](std::size_t, std::size_t b, std::size_t e) {
@@ -499,13 +550,13 @@ bool proven_free_of_self_intersections(const Mesh& mesh, unsigned threads) {
       for (std::uint32_t v : tri) std::atomic_ref<std::uint8_t>(used[v]).store(1, std::memory_order_relaxed);
     }
   });
-  if (bad.load()) return false;
+  if (bad.load()) return {};
   std::size_t used_count = 0;
   for (std::size_t v = 0; v < nv; ++v)
     if (used[v]) {
       ++used_count;
       const Vec3& p = pos[v];
-      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) return false;
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) return {};
     }
   // Levels on the first axis where every triangle is flat or spans two
   // adjacent levels; with it the triangles' buckets (2L: flat at L, 2L+1:
@@ -549,7 +600,7 @@ bool proven_free_of_self_intersections(const Mesh& mesh, unsigned threads) {
       break;
     }
   }
-  if (!found) return false;
+  if (!found) return {};
   const std::uint32_t nl = layers.levels;
   const auto& lev = layers.level;
   std::unique_ptr<std::uint32_t[]> out(new std::uint32_t[nv]), start_a(new std::uint32_t[nv]),
@@ -587,21 +638,45 @@ bool proven_free_of_self_intersections(const Mesh& mesh, unsigned threads) {
     for (std::size_t v = 0; v < nv; ++v)
       if (used[v]) c.verts[fill[lev[v]]++] = static_cast<std::uint32_t>(v);
   }
-  // Tasks: levels 0..nl-1, then slabs 0..nl-2, in chunks sharing buffers.
-  const std::size_t tasks = std::size_t{2} * nl - 1;
-  const std::size_t chunk = std::max<std::size_t>(1, tasks / 64);
-  const std::size_t chunks = (tasks + chunk - 1) / chunk;
-  std::atomic<bool> failed{false};
-  parallel_for(chunks, threads_for(nt, 16384, threads), [&](std::size_t ch) {
-    Buffers buf;
-    for (std::size_t task = ch * chunk; task < std::min(tasks, (ch + 1) * chunk); ++task) {
-      if (failed.load(std::memory_order_relaxed)) return;
-      const bool ok = task < nl ? check_level(c, static_cast<std::uint32_t>(task), buf)
-                                : check_slab(c, static_cast<std::uint32_t>(task - nl), buf);
-      if (!ok) failed.store(true, std::memory_order_relaxed);
+  // Slabs first (0..nl-2), then levels (0..nl-1), whose shortcut needs the
+  // slabs' verdicts; in chunks sharing buffers.
+  c.slab_verdict.assign(nl - 1, Verdict::Proven);
+  std::vector<std::vector<std::uint32_t>> slab_open(nl - 1);
+  std::vector<std::uint8_t> level_ok(nl, 0);
+  const unsigned workers = threads_for(nt, 16384, threads);
+  auto run = [&](std::size_t tasks, auto&& task) {
+    const std::size_t chunk = std::max<std::size_t>(1, tasks / 64);
+    parallel_for((tasks + chunk - 1) / chunk, workers, [&](std::size_t ch) {
+      Buffers buf;
+      for (std::size_t k = ch * chunk; k < std::min(tasks, (ch + 1) * chunk); ++k) task(static_cast<std::uint32_t>(k), buf);
+    });
+  };
+  run(nl - 1, [&](std::uint32_t L, Buffers& buf) { c.slab_verdict[L] = check_slab(c, L, buf, slab_open[L]); });
+  run(nl, [&](std::uint32_t L, Buffers& buf) { level_ok[L] = check_level(c, L, buf); });
+  // Open: slabs beside a level not proven, and that level's flat triangles;
+  // the open bands of the other slabs.
+  LayeredProof proof;
+  proof.everything_open = false;
+  for (std::uint32_t L = 0; L < nl; ++L) {
+    const bool slab = L + 1 < nl;
+    if (slab && (!level_ok[L] || !level_ok[L + 1] || c.slab_verdict[L] == Verdict::Open)) {
+      const auto b = bucket(c, std::size_t{2} * L + 1);
+      proof.open.insert(proof.open.end(), b.begin(), b.end());
+    } else if (slab) {
+      proof.open.insert(proof.open.end(), slab_open[L].begin(), slab_open[L].end());
     }
-  });
-  return !failed.load();
+    if (!level_ok[L]) {
+      const auto b = bucket(c, std::size_t{2} * L);
+      proof.open.insert(proof.open.end(), b.begin(), b.end());
+    }
+  }
+  std::sort(proof.open.begin(), proof.open.end());
+  return proof;
+}
+
+bool proven_free_of_self_intersections(const Mesh& mesh, unsigned threads) {
+  const LayeredProof proof = layered_proof(mesh, threads);
+  return !proof.everything_open && proof.open.empty();
 }
 
 }  // namespace sdl

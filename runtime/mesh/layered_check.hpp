@@ -65,17 +65,36 @@
 // checked) and does not throw except std::bad_alloc.
 #pragma once
 
+#include <cstdint>
+#include <vector>
+
 #include "runtime/mesh/mesh.hpp"
 
 namespace sdl {
 
+// What the proof leaves to the pair search. With everything_open, nothing
+// is proven (not layered, bad indices, non-finite coordinates). Otherwise
+// every pair of triangles that meet improperly has both triangles in `open`
+// (ascending mesh indices), so the pair search over `open` alone finds every
+// such pair of the mesh: a slab's open bands (and the bands whose boxes
+// meet theirs), the whole slabs beside a level not proven and that level's
+// flat triangles.
+struct LayeredProof {
+  bool everything_open = true;
+  std::vector<std::uint32_t> open;
+};
+
+// The proof above. Unused vertices are ignored. O(V + F) plus, per level
+// that is not just rings (caps, canyon floors, composites), a sort and box
+// sweep of its items; on `threads` threads (0 = all cores), the answer the
+// same for any thread count. For the 1.6e6-triangle tube of
+// bench/mesh_driver: 0.10 s CPU, 0.06 s wall on 2 cores.
+LayeredProof layered_proof(const Mesh& mesh, unsigned threads = 0);
+
 // True only when no two triangles of the mesh meet other than at the vertex
 // or along the edge whose indices they share, i.e. only when check_mesh would
-// count 0 self-intersecting pairs; false means "not proven". Unused vertices
-// are ignored. O(V + F) plus, per level that is not just rings (caps,
-// canyon floors), a sort and box sweep of its items; on `threads` threads
-// (0 = all cores), the answer the same for any thread count. For the
-// 1.6e6-triangle tube of bench/mesh_driver: 0.10 s CPU, 0.06 s wall on 2 cores.
+// count 0 self-intersecting pairs; false means "not proven". layered_proof
+// with nothing open.
 bool proven_free_of_self_intersections(const Mesh& mesh, unsigned threads = 0);
 
 }  // namespace sdl

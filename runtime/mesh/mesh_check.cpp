@@ -654,7 +654,7 @@ struct MeshCheck {
   void sum_by_component_and_tube();
   // The layered proof, else the exact pair search.
   void find_self_intersections();
-  void search_pairs();
+  void search_pairs(const std::vector<std::uint32_t>* only = nullptr);
   // What fails, most fundamental first.
   std::vector<std::string> list_problems() const;
 
@@ -1272,30 +1272,55 @@ void MeshCheck::find_self_intersections() {
   const bool clean = r.invalid_triangles == 0 && r.nonfinite_vertices == 0 && r.boundary_edges == 0 &&
                      r.nonmanifold_edges == 0 && r.nonmanifold_vertices == 0 && r.misoriented_edges == 0 &&
                      r.degenerate_triangles == 0;
-  if (options.check_self_intersections && options.layered_proof && clean &&
-      proven_free_of_self_intersections(mesh, options.threads)) {
-    r.self_intersections_checked = true;
-    r.self_intersections_proven_layered = true;
-  } else if (options.check_self_intersections) {
-    search_pairs();
+  if (!options.check_self_intersections) return;
+  if (options.layered_proof && clean) {
+    const LayeredProof proof = layered_proof(mesh, options.threads);
+    if (!proof.everything_open && proof.open.empty()) {
+      r.self_intersections_checked = true;
+      r.self_intersections_proven_layered = true;
+      return;
+    }
+    // Every improper pair has both triangles open: search those alone.
+    if (!proof.everything_open) return search_pairs(&proof.open);
   }
+  search_pairs();
 }
 
-// A bounding-volume hierarchy over the testable triangles, exact tests of its overlapping pairs.
-void MeshCheck::search_pairs() {
+// A bounding-volume hierarchy over the testable triangles (of `only`, when
+// given: ascending indices), exact tests of its overlapping pairs.
+void MeshCheck::search_pairs(const std::vector<std::uint32_t>* only) {
   r.self_intersections_checked = true;
-  std::vector<std::size_t> chunk_offset(chunks + 1, 0);
-  for (std::size_t c = 0; c < chunks; ++c) chunk_offset[c + 1] = chunk_offset[c] + chunk_testable[c];
-  Array<Box> boxes(chunk_offset[chunks]);
-  Array<std::uint32_t> items(chunk_offset[chunks]);
-  for_chunks(nt, options.threads, [&](std::size_t c, std::size_t begin, std::size_t end) {
-    std::size_t i = chunk_offset[c];
-    for (std::size_t t = begin; t < end; ++t) {
-      if (role[t] != kTestable) continue;
-      boxes[i] = box_of({pos[tris[t][0]], pos[tris[t][1]], pos[tris[t][2]]});
-      items[i++] = static_cast<std::uint32_t>(t);
-    }
-  });
+  Array<Box> boxes;
+  Array<std::uint32_t> items;
+  if (only) {
+    std::size_t n = 0;
+    for (std::uint32_t t : *only) n += role[t] == kTestable;
+    boxes = Array<Box>(n);
+    items = Array<std::uint32_t>(n);
+    std::size_t i = 0;
+    for (std::uint32_t t : *only)
+      if (role[t] == kTestable) items[i++] = t;
+    for_chunks(n, options.threads, [&](std::size_t, std::size_t begin, std::size_t end) {
+      for (std::size_t k = begin; k < end; ++k) {
+        const Triangle& tr = tris[items[k]];
+        boxes[k] = box_of({pos[tr[0]], pos[tr[1]], pos[tr[2]]});
+      }
+    });
+  } else {
+    std::vector<std::size_t> chunk_offset(chunks + 1, 0);
+    for (std::size_t c = 0; c < chunks; ++c) chunk_offset[c + 1] = chunk_offset[c] + chunk_testable[c];
+    boxes = Array<Box>(chunk_offset[chunks]);
+    items = Array<std::uint32_t>(chunk_offset[chunks]);
+    for_chunks(nt, options.threads, [&](std::size_t c, std::size_t begin, std::size_t end) {
+      std::size_t i = chunk_offset[c];
+      for (std::size_t t = begin; t < end; ++t) {
+        if (role[t] != kTestable) continue;
+        boxes[i] = box_of({pos[tris[t][0]], pos[tris[t][1]], pos[tris[t][2]]});
+        items[i++] = static_cast<std::uint32_t>(t);
+      }
+    });
+  }
+  r.self_intersections_searched = items.size();
   Bvh bvh(boxes, items, options.threads);
   boxes = {};
   // The triangles in the tree's order, with their planes: a pair's data is

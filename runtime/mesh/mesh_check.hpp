@@ -58,6 +58,7 @@ struct MeshReport {
   std::size_t nonfinite_vertices = 0;   // referenced, with a NaN or infinite coordinate
   bool self_intersections_checked = false;
   bool self_intersections_proven_layered = false;  // decided by the layered proof, no pair search
+  std::size_t self_intersections_searched = 0;     // triangles the pair search ran on (what the proof left open)
   // The first few intersecting pairs (smallest triangle indices first), each {i, j} with i < j.
   std::vector<std::array<std::uint32_t, 2>> intersecting_pairs;
   std::size_t components = 0;

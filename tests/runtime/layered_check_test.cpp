@@ -11,8 +11,12 @@
 #include "runtime/mesh/mesh_check.hpp"
 #include "runtime/mesh/mesh_io.hpp"
 #include "runtime/tiling/tiling.hpp"
+#include "runtime/geometry/tri_intersect.hpp"
 #include "tests/runtime/mesh_test_shapes.hpp"
 #include "tests/support.hpp"
+#include "tests/support_branching.hpp"
+#include "tests/support_pipeline.hpp"
+#include "tests/support_random_stacks.hpp"
 
 using namespace sdl;
 
@@ -137,6 +141,54 @@ std::vector<Vec2> random_ring(std::mt19937& rng, Vec2 c, double r, double grid, 
   }
   if (clockwise) std::reverse(out.begin(), out.end());
   return out;
+}
+
+// The checker's report with the layered proof and with the pair search
+// alone must agree (pairs, counts, everything printed). Returns what the
+// proof left open: 0 when it proved the mesh, the open triangles otherwise.
+std::size_t same_verdicts(const Mesh& m, unsigned threads = 1) {
+  MeshCheckOptions with, without;
+  with.allow_added_vertices = without.allow_added_vertices = true;
+  with.allow_unused_vertices = without.allow_unused_vertices = true;
+  with.threads = without.threads = threads;
+  without.layered_proof = false;
+  const MeshReport a = check_mesh(m, with), b = check_mesh(m, without);
+  REQUIRE(a.self_intersections == b.self_intersections);
+  REQUIRE(a.intersecting_pairs == b.intersecting_pairs);
+  REQUIRE(format_report(a) == format_report(b));
+  return a.self_intersections_proven_layered ? 0 : a.self_intersections_searched;
+}
+
+// Every improperly meeting pair has both triangles open (brute force over all
+// pairs, for small meshes of any topology).
+void open_covers_every_crossing(const Mesh& m, unsigned threads = 1) {
+  const LayeredProof proof = layered_proof(m, threads);
+  const LayeredProof again = layered_proof(m, threads == 1 ? 2 : 1);
+  REQUIRE(proof.everything_open == again.everything_open);
+  REQUIRE(proof.open == again.open);  // the same for any thread count
+  if (proof.everything_open) return;
+  REQUIRE(std::is_sorted(proof.open.begin(), proof.open.end()));
+  std::vector<std::uint8_t> open(m.triangles.size(), 0);
+  for (std::uint32_t t : proof.open) open[t] = 1;
+  const auto& pos = m.positions;
+  auto pts = [&](const Triangle& t) { return detail::TrianglePoints{pos[t[0]], pos[t[1]], pos[t[2]]}; };
+  for (std::size_t i = 0; i < m.triangles.size(); ++i) {
+    if (open[i] || detail::is_collinear(pts(m.triangles[i]))) continue;
+    for (std::size_t j = 0; j < m.triangles.size(); ++j) {
+      if (j == i || detail::is_collinear(pts(m.triangles[j]))) continue;
+      INFO("closed triangle " << i << " meets " << j << " improperly");
+      REQUIRE_FALSE(detail::triangles_intersect_improperly(pts(m.triangles[i]), m.triangles[i],
+                                                           pts(m.triangles[j]), m.triangles[j]));
+    }
+  }
+}
+
+Mesh compile_mesh(const std::string& text, bool& ok) {
+  CompileOptions options;
+  options.threads = 1;
+  auto c = test::compile_in_process(text, options);
+  ok = c.ok && !c.unit.stack.mesh.triangles.empty();
+  return ok ? compact_mesh(c.unit.stack.mesh) : Mesh{};
 }
 
 Mesh compile_ply(const std::string& sdl_path, const TempDir& dir, bool& ok) {
@@ -443,4 +495,131 @@ TEST_CASE("layered proof: mutated meshes and soups (sound, never crashes)", "[la
   }
   WARN(fmt::format("mutated meshes: {} of {} proven", proven, total));
   CHECK(proven > 0);
+}
+
+namespace {
+using SceneMaker = test::GenStack (*)(test::SceneDice&);
+test::GenStack y_plain(test::SceneDice& d) { return test::y_scene(d); }
+test::GenStack y_auto(test::SceneDice& d) { return test::y_scene(d, true); }
+test::GenStack x_plain(test::SceneDice& d) { return test::x_scene(d); }
+test::GenStack x_crossed(test::SceneDice& d) { return test::x_scene(d, true); }
+const std::pair<const char*, SceneMaker> kScenes[] = {
+    {"Y", y_plain},
+    {"Y, automatic bridge", y_auto},
+    {"2 to 1 over a canyon", test::canyon_merge_scene},
+    {"1 to 3", test::one_to_three_scene},
+    {"X", x_plain},
+    {"X, crossed names", x_crossed},
+    {"long canyon", test::long_canyon_scene},
+    {"torus", test::torus_scene},
+};
+
+// A vertex moved within its plane (x or y only), by up to `amount` of the
+// mesh's size: it stays layered, and often makes triangles cross.
+void nudge_in_plane(Mesh& m, std::mt19937& rng, double amount) {
+  std::uniform_real_distribution<double> unit(-1, 1);
+  double lo = INFINITY, hi = -INFINITY;
+  for (const Vec3& p : m.positions) lo = std::min(lo, p.x), hi = std::max(hi, p.x);
+  const std::size_t v = rng() % m.positions.size();
+  (rng() % 2 ? m.positions[v].x : m.positions[v].y) += amount * (hi - lo) * unit(rng);
+}
+}  // namespace
+
+TEST_CASE("layered proof: branching meshes get the pair search's verdicts", "[layered_check][branching]") {
+  // Composite bands (bridges), canyon floors and caps: the proof settles what
+  // it can and leaves the rest open; the checker's report is the pair
+  // search's, on the meshes as built and on mutated ones that cross.
+  std::mt19937 rng(2024);
+  std::size_t meshes = 0, proven = 0, partly = 0, crossing = 0, open_sum = 0, tri_sum = 0;
+  for (const auto& [name, make] : kScenes)
+    for (std::uint32_t seed = 1; seed <= 40; ++seed) {
+      test::SceneDice dice(seed);
+      const std::string text = test::to_sdl(make(dice));
+      bool ok = false;
+      const Mesh built = compile_mesh(text, ok);
+      if (!ok) continue;
+      INFO(name << ", seed " << seed);
+      for (int variant = 0; variant < 6; ++variant) {
+        Mesh m = built;
+        for (int k = 0; k < variant; ++k) nudge_in_plane(m, rng, variant < 3 ? 0.02 : 0.3);
+        INFO("variant " << variant);
+        const std::size_t open = same_verdicts(m, 1 + variant % 2);
+        ++meshes;
+        proven += open == 0;
+        partly += open > 0 && open < m.triangles.size();
+        open_sum += open;
+        tri_sum += m.triangles.size();
+        crossing += crossings(m) > 0;
+        if (m.triangles.size() < 300 && variant % 2 == 0) open_covers_every_crossing(m, 1 + variant % 2);
+      }
+    }
+  WARN(fmt::format("branching meshes: {} checked, {} proven, {} partly proven ({} of {} triangles left open "
+                   "in all), {} self-intersecting",
+                   meshes, proven, partly, open_sum, tri_sum, crossing));
+  CHECK(meshes > 1500);
+  CHECK(crossing > meshes / 10);
+  CHECK(open_sum < tri_sum / 2);  // the proof does most of the work
+}
+
+TEST_CASE("layered proof: random stacks get the pair search's verdicts", "[layered_check][branching]") {
+  std::mt19937 rng(7);
+  std::size_t meshes = 0, crossing = 0, open_sum = 0, tri_sum = 0;
+  for (std::uint32_t seed = 1; seed <= 300; ++seed) {
+    const test::RandomStack stack = test::random_stack(seed);
+    bool ok = false;
+    const Mesh built = compile_mesh(stack.sdl, ok);
+    if (!ok) continue;
+    INFO("seed " << seed << ": " << stack.description);
+    for (int variant = 0; variant < 3; ++variant) {
+      Mesh m = built;
+      for (int k = 0; k < 2 * variant; ++k) nudge_in_plane(m, rng, 0.05);
+      INFO("variant " << variant);
+      const std::size_t open = same_verdicts(m, 1 + variant % 2);
+      ++meshes;
+      open_sum += open;
+      tri_sum += m.triangles.size();
+      crossing += crossings(m) > 0;
+    }
+  }
+  WARN(fmt::format("random stacks: {} meshes, {} of {} triangles left open, {} self-intersecting", meshes, open_sum,
+                   tri_sum, crossing));
+  CHECK(meshes > 300);
+  CHECK(crossing > 0);
+}
+
+TEST_CASE("layered proof: what it leaves open covers every crossing", "[layered_check]") {
+  // The mutated tubes of the soundness test above, now with the open list:
+  // no pair outside it meets improperly, whatever the topology.
+  std::mt19937 rng(4242);
+  std::uniform_real_distribution<double> unit(0, 1);
+  std::size_t partial = 0;
+  for (std::size_t iter = 0; iter < 2000; ++iter) {
+    Mesh mesh;
+    const Vec2 c0{0, 0}, c1{2.5, 0}, c2{1.2, 0};
+    TubeSpec a = spec({circle(6, 1), circle(6, 1.2, {}, 0.2), circle(6, 1), circle(7, 1.1, {}, 0.5)});
+    a.centre = &c0;
+    add_tube(mesh, a);
+    TubeSpec b = spec({circle(5, 1, rng() % 2 ? c1 : c2), circle(5, 1, c1, 0.3), circle(5, 1, c1, 0.1)});
+    b.centre = &c1;
+    add_tube(mesh, b);
+    const std::uint32_t nv = static_cast<std::uint32_t>(mesh.positions.size());
+    for (int k = 0, n = 1 + static_cast<int>(rng() % 3); k < n; ++k) {
+      auto& tris = mesh.triangles;
+      const std::size_t t = rng() % tris.size();
+      switch (rng() % 6) {
+        case 0: std::swap(tris[t][1], tris[t][2]); break;
+        case 1: tris[t][rng() % 3] = static_cast<std::uint32_t>(rng() % nv); break;
+        case 2: mesh.positions[rng() % nv] = mesh.positions[rng() % nv]; break;
+        case 3: mesh.positions[rng() % nv].x += 0.6 * (unit(rng) - 0.5); break;
+        case 4: mesh.positions[rng() % nv].y += 1.5 * (unit(rng) - 0.5); break;
+        default: break;
+      }
+    }
+    INFO("iteration " << iter);
+    open_covers_every_crossing(mesh, 1 + static_cast<unsigned>(iter % 2));
+    const LayeredProof p = layered_proof(mesh, 1);
+    partial += !p.everything_open && !p.open.empty() && p.open.size() < mesh.triangles.size();
+  }
+  WARN(fmt::format("mutated tubes: {} of 2000 partly proven", partial));
+  CHECK(partial > 100);
 }

@@ -361,6 +361,34 @@ TEST_CASE("orient3d_fast agrees with orient3d", "[mesh_check]") {
   CHECK(detail::orient3d_fast({0, 0, 0}, {s, 0, 0}, {0, s, 0}, {0, 0, s}) == -1);
 }
 
+TEST_CASE("orient3d_fast decides exactly the coplanar quads of extruded rings", "[mesh_check]") {
+  // The walls of a tube whose sections repeat: each quad (P_i, P_i+1 below,
+  // the same x, y above) is exactly planar, the float filter cannot decide,
+  // and the exact stage must say 0; a nudge by one ulp must give the sign.
+  std::mt19937_64 rng(99);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  std::uniform_int_distribution<int> expo(-200, 200);
+  long zeros = 0, nonzeros = 0;
+  for (int iter = 0; iter < 20000; ++iter) {
+    const double scale = std::ldexp(1.0, iter % 5 == 0 ? expo(rng) : 0);
+    const double cx = 100 * unit(rng), cy = 100 * unit(rng), r = 1 + 10 * std::fabs(unit(rng));
+    const double a0 = 3.2 * unit(rng), a1 = a0 + 0.3 * unit(rng), z0 = unit(rng), z1 = z0 + 1 + unit(rng);
+    const Vec3 p{scale * (cx + r * std::cos(a0)), scale * (cy + r * std::sin(a0)), scale * z0};
+    const Vec3 q{scale * (cx + r * std::cos(a1)), scale * (cy + r * std::sin(a1)), scale * z0};
+    Vec3 pts[4] = {p, q, {q.x, q.y, scale * z1}, {p.x, p.y, scale * z1}};
+    if (iter % 3 == 1) pts[3].x = std::nextafter(pts[3].x, 1e300);
+    if (iter % 3 == 2) pts[2].y = std::nextafter(pts[2].y, -1e300);
+    for (int k = 0; k < 4; ++k) {
+      const Vec3 &a = pts[k], &b = pts[(k + 1) % 4], &c = pts[(k + 2) % 4], &d = pts[(k + 3) % 4];
+      const int want = orient3d(a, b, c, d);
+      (want == 0 ? zeros : nonzeros) += 1;
+      REQUIRE(detail::orient3d_fast(a, b, c, d) == want);
+    }
+  }
+  CHECK(zeros > 20000);
+  CHECK(nonzeros > 20000);
+}
+
 TEST_CASE("added and unused vertices", "[mesh_check]") {
   Mesh m = tetrahedron();
   m.added[3] = 1;
