@@ -1,8 +1,9 @@
 // The back half of a compilation, alone: the mesh checker and the writers on
-// the mesh of bench/tube_driver's long wavy tube (built once with sdlc), each
-// timed with process CPU and wall time, the checker per thread count.
+// the mesh of bench/tube_driver's long wavy tube (built once with sdlc), or
+// of any SDL file with --sdl, each timed with process CPU and wall time, the
+// checker per thread count; with how much the layered proof leaves open.
 //
-//   mesh_driver [--sections N] [--points N] [--runs N]
+//   mesh_driver [--sections N] [--points N] [--runs N] [--sdl FILE]
 #include <time.h>
 #include <unistd.h>
 
@@ -48,23 +49,28 @@ void time(const char* what, int runs, const std::function<void()>& f) {
 
 int main(int argc, char** argv) {
   int sections = 2000, points = 400, runs = 3;
+  std::string sdl_file;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--sections")) sections = std::atoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--points")) points = std::atoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--runs")) runs = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--sdl")) sdl_file = argv[i + 1];
     else {
-      std::fprintf(stderr, "usage: mesh_driver [--sections N] [--points N] [--runs N]\n");
+      std::fprintf(stderr, "usage: mesh_driver [--sections N] [--points N] [--runs N] [--sdl FILE]\n");
       return 2;
     }
   }
   const auto dir = std::filesystem::temp_directory_path() / fmt::format("sdlc_mesh_driver_{}", ::getpid());
   std::filesystem::create_directories(dir);
   const std::string in = (dir / "in.sdl").string(), ply = (dir / "out.ply").string();
-  std::ofstream(in, std::ios::binary) << sdl::bench::wavy_tube_sdl(sections, points);
+  if (sdl_file.empty()) std::ofstream(in, std::ios::binary) << sdl::bench::wavy_tube_sdl(sections, points);
   {
     std::istringstream cin;
     std::ostringstream cout, cerr;
-    if (sdl::run_driver({in, "-o", ply, "--search=fixed-start"}, cin, cout, cerr) != 0) {
+    const std::vector<std::string> args = sdl_file.empty()
+                                              ? std::vector<std::string>{in, "-o", ply, "--search=fixed-start"}
+                                              : std::vector<std::string>{sdl_file, "-o", ply};
+    if (sdl::run_driver(args, cin, cout, cerr) != 0) {
       std::fprintf(stderr, "sdlc failed:\n%s", cerr.str().c_str());
       return 1;
     }
@@ -77,9 +83,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "reading %s: %s\n", ply.c_str(), error.c_str());
     return 1;
   }
-  std::printf("tube mesh: %d sections x %d points, %zu vertices, %zu triangles; best of %d runs; wall s (process "
-              "CPU s)\n",
-              sections, points, mesh->positions.size(), mesh->triangles.size(), runs);
+  if (sdl_file.empty())
+    std::printf("tube mesh: %d sections x %d points, ", sections, points);
+  else
+    std::printf("mesh of %s: ", sdl_file.c_str());
+  std::printf("%zu vertices, %zu triangles; best of %d runs; wall s (process CPU s)\n", mesh->positions.size(),
+              mesh->triangles.size(), runs);
   for (unsigned threads : {1u, 2u}) {
     for (bool si : {false, true}) {
       sdl::MeshCheckOptions o;
@@ -94,10 +103,16 @@ int main(int argc, char** argv) {
     }
   }
   for (unsigned threads : {1u, 2u}) {
-    bool proven = false;
-    time(fmt::format("proven_free_of_self_intersections, {} thread{}", threads, threads == 1 ? "" : "s").c_str(), runs,
-         [&] { proven = sdl::proven_free_of_self_intersections(*mesh, threads); });
-    std::printf("    (%s)\n", proven ? "proven" : "not proven");
+    sdl::LayeredProof proof;
+    time(fmt::format("layered_proof, {} thread{}", threads, threads == 1 ? "" : "s").c_str(), runs,
+         [&] { proof = sdl::layered_proof(*mesh, threads); });
+    if (proof.everything_open)
+      std::printf("    (not layered: everything left to the pair search)\n");
+    else if (proof.open.empty())
+      std::printf("    (proven)\n");
+    else
+      std::printf("    (%zu of %zu triangles left open to the pair search)\n", proof.open.size(),
+                  mesh->triangles.size());
   }
   std::size_t sink = 0;
   time("compact_mesh", runs, [&] { sink += sdl::compact_mesh(*mesh).triangles.size(); });

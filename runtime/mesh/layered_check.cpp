@@ -184,6 +184,8 @@ struct Buffers {
   std::vector<BandBox> boxes, sorted_boxes;
   std::vector<std::uint8_t> certified, is_open;
   std::vector<std::array<std::uint32_t, 2>> pairs;
+  std::vector<std::uint32_t> ring_start, ring_verts, on_boundary;
+  std::vector<std::pair<std::uint64_t, bool>> flat_edges;  // (lower << 32 | higher, lower first)
   std::vector<std::uint32_t> Pid, Qid;
   std::vector<Item> items;
   std::vector<std::array<std::uint32_t, 3>> flats;
@@ -263,6 +265,114 @@ bool each_level_edge(const Context& c, std::size_t b, std::uint32_t L, F&& f) {
   return true;
 }
 
+// p lies strictly inside the simple ring (exact crossing count); false
+// when outside, and `on` set when on it.
+bool inside_ring(Vec2 p, std::span<const std::uint32_t> ring, const Plane& p2, bool& on) {
+  bool in = false;
+  for (std::size_t i = 0; i < ring.size(); ++i) {
+    const Vec2 a = p2[ring[i]], b = p2[ring[i + 1 == ring.size() ? 0 : i + 1]];
+    if (a == p) on = true;
+    if ((a.y > p.y) == (b.y > p.y)) continue;
+    const int o = orient2d(a, b, p);
+    if (o == 0) on = true;
+    if ((b.y > a.y) == (o > 0)) in = !in;
+  }
+  return in && !on;
+}
+
+// Step 2'' of the header: level L's flat triangles cap whole rings of the
+// slab marked in out[] (each level vertex on exactly one such ring).
+bool caps_proven(const Context& c, std::uint32_t L, Buffers& buf) {
+  const auto& tris = c.mesh.triangles;
+  const auto verts = level_verts(c, L);
+  // Rings: the cycles of out[], labelled in start_a (free once the slabs are done).
+  std::uint32_t* ring_of = c.start_a;
+  for (std::uint32_t v : verts) {
+    if (c.out[v] == kNone) return false;
+    ring_of[v] = kNone;
+  }
+  auto& ring_start = buf.ring_start;
+  auto& ring_verts = buf.ring_verts;
+  ring_start.assign(1, 0);
+  ring_verts.clear();
+  for (std::uint32_t v : verts) {
+    if (ring_of[v] != kNone) continue;
+    const std::uint32_t r = static_cast<std::uint32_t>(ring_start.size() - 1);
+    std::uint32_t x = v;
+    do {
+      if (ring_of[x] != kNone || c.layers.level[x] != L) return false;  // not disjoint cycles
+      ring_of[x] = r;
+      ring_verts.push_back(x);
+      x = c.out[x];
+    } while (x != v);
+    ring_start.push_back(static_cast<std::uint32_t>(ring_verts.size()));
+  }
+  const std::size_t rings = ring_start.size() - 1;
+  // Flat edges: interior ones twice, opposite ways; the others ring edges.
+  auto& edges = buf.flat_edges;
+  edges.clear();
+  int sign = 0;
+  for (std::uint32_t t : bucket(c, std::size_t{2} * L)) {
+    const Triangle& tri = tris[t];
+    const int o = orient2d(c.p2[tri[0]], c.p2[tri[1]], c.p2[tri[2]]);
+    if (o == 0 || (sign != 0 && o != sign)) return false;
+    sign = o;
+    for (int e = 0; e < 3; ++e) {
+      const std::uint32_t a = tri[e], b = tri[(e + 1) % 3];
+      edges.push_back({(std::uint64_t{std::min(a, b)} << 32) | std::max(a, b), a < b});
+    }
+  }
+  std::sort(edges.begin(), edges.end());
+  auto& on_boundary = buf.on_boundary;
+  on_boundary.assign(rings, 0);
+  for (std::size_t i = 0; i < edges.size();) {
+    const std::uint64_t key = edges[i].first;
+    std::size_t j = i;
+    while (j < edges.size() && edges[j].first == key) ++j;
+    if (j - i == 2 && edges[i].second != edges[i + 1].second) {
+      i = j;
+      continue;
+    }
+    if (j - i != 1) return false;
+    const std::uint32_t lo = static_cast<std::uint32_t>(key >> 32), hi = static_cast<std::uint32_t>(key & 0xffffffffu);
+    if (c.out[lo] != hi && c.out[hi] != lo) return false;
+    ++on_boundary[ring_of[lo]];
+    i = j;
+  }
+  // Capped rings are capped all round; flats touch only capped rings.
+  for (std::size_t r = 0; r < rings; ++r)
+    if (on_boundary[r] != 0 && on_boundary[r] != ring_start[r + 1] - ring_start[r]) return false;
+  for (std::uint32_t t : bucket(c, std::size_t{2} * L))
+    for (std::uint32_t v : tris[t])
+      if (on_boundary[ring_of[v]] == 0) return false;
+  // No ring inside a capped one: rings are disjoint, so one vertex decides.
+  auto& boxes = buf.boxes;
+  boxes.clear();
+  for (std::uint32_t r = 0; r < rings; ++r) {
+    BandBox box{INFINITY, -INFINITY, INFINITY, -INFINITY, r};
+    for (std::uint32_t k = ring_start[r]; k < ring_start[r + 1]; ++k) {
+      const Vec2 p = c.p2[ring_verts[k]];
+      box.lu = std::min(box.lu, p.x), box.hu = std::max(box.hu, p.x);
+      box.lv = std::min(box.lv, p.y), box.hv = std::max(box.hv, p.y);
+    }
+    boxes.push_back(box);
+  }
+  std::sort(boxes.begin(), boxes.end(), [](const BandBox& a, const BandBox& b) { return a.lu < b.lu; });
+  std::size_t work = 0;
+  for (std::size_t a = 0; a < boxes.size(); ++a)
+    for (std::size_t b = a + 1; b < boxes.size() && boxes[b].lu <= boxes[a].hu; ++b) {
+      if (boxes[b].lv > boxes[a].hv || boxes[a].lv > boxes[b].hv) continue;
+      for (auto [r, h] : {std::pair{boxes[a].band, boxes[b].band}, std::pair{boxes[b].band, boxes[a].band}}) {
+        if (on_boundary[r] == 0) continue;
+        const std::span<const std::uint32_t> ring{ring_verts.data() + ring_start[r], ring_verts.data() + ring_start[r + 1]};
+        if ((work += ring.size()) > 64 * ring_verts.size() + 100000) return false;
+        bool on = false;
+        if (inside_ring(c.p2[ring_verts[ring_start[h]]], ring, c.p2, on) || on) return false;
+      }
+    }
+  return true;
+}
+
 // Step 2 of the header for level L.
 bool check_level(const Context& c, std::uint32_t L, Buffers& buf) {
   const auto& tris = c.mesh.triangles;
@@ -272,31 +382,38 @@ bool check_level(const Context& c, std::uint32_t L, Buffers& buf) {
   const std::size_t above = std::size_t{2} * L + 1;
   const bool has_above = above + 1 < c.tri_start.size();
   for (std::uint32_t v : level_verts(c, L)) c.out[v] = kNone;
-  if (bucket(c, std::size_t{2} * L).empty()) {
-    // The usual level: no flat triangles, no isolated vertex, and every
-    // in-plane edge on a ring of slab L's bands (or, with none, of slab
-    // L-1's): slab L's task proves those rings simple and apart (header, 2').
-    bool isolated = false;
-    for (std::uint32_t i = c.vert_start[L]; i < c.vert_start[L + 1]; ++i) isolated |= !c.in_edge[c.verts[i]];
-    if (!isolated) {
-      std::size_t lower = 0, extra = 0;
-      if (has_above)
-        each_level_edge(c, above, L, [&](std::uint32_t a, std::uint32_t b) {
-          if (c.out[a] == kNone) c.out[a] = b;
-          ++lower;
-          return true;
-        });
-      if (L > 0 && lower > 0)
-        each_level_edge(c, std::size_t{2} * L - 1, L, [&](std::uint32_t a, std::uint32_t b) {
-          extra += c.out[b] != a;
-          return true;
-        });
-      // Only rings that slab's task proved simple and apart.
-      const bool proven = lower > 0 ? c.slab_verdict[L] == Verdict::Proven
-                                    : L > 0 && c.slab_verdict[L - 1] == Verdict::Proven;
-      if (extra == 0 && proven) return true;
-    }
+  const bool flat = !bucket(c, std::size_t{2} * L).empty();
+  // The usual level: no isolated vertex, and every in-plane edge of the
+  // slabs on a ring of slab L's bands (or, with none, of slab L-1's): that
+  // slab's task proved those rings simple and apart (header, 2'). Its flat
+  // triangles, if any, must be caps of those rings (2'').
+  bool isolated = false;
+  for (std::uint32_t i = c.vert_start[L]; i < c.vert_start[L + 1]; ++i) isolated |= !c.in_edge[c.verts[i]];
+  if (!isolated) {
+    std::size_t lower = 0, extra = 0, twice = 0;
+    auto mark = [&](std::uint32_t a, std::uint32_t b) {
+      if (c.out[a] == kNone) c.out[a] = b;
+      else twice += c.out[a] != b;
+      return true;
+    };
+    if (has_above)
+      each_level_edge(c, above, L, [&](std::uint32_t a, std::uint32_t b) {
+        ++lower;
+        return mark(a, b);
+      });
+    if (L > 0 && lower > 0)
+      each_level_edge(c, std::size_t{2} * L - 1, L, [&](std::uint32_t a, std::uint32_t b) {
+        extra += c.out[b] != a;
+        return true;
+      });
+    else if (L > 0 && flat)
+      each_level_edge(c, std::size_t{2} * L - 1, L, mark);
+    // Only rings that slab's task proved simple and apart.
+    const bool proven = lower > 0 ? c.slab_verdict[L] == Verdict::Proven
+                                  : L > 0 && c.slab_verdict[L - 1] == Verdict::Proven;
+    if (extra == 0 && proven && (!flat || (twice == 0 && caps_proven(c, L, buf)))) return true;
   }
+  for (std::uint32_t v : level_verts(c, L)) c.out[v] = kNone;  // marks from below would skip edges
   auto& items = buf.items;
   items.clear();
   auto add_edge = [&](std::uint32_t a, std::uint32_t b) {
@@ -412,7 +529,6 @@ Verdict check_slab(const Context& c, std::uint32_t L, Buffers& buf, std::vector<
   if (nt == 0) return Verdict::Proven;
   const auto& lev = c.layers.level;
   const auto& tris = c.mesh.triangles;
-  const auto& pos = c.mesh.positions;
   for (std::uint32_t v : level_verts(c, L)) c.start_a[v] = kNone;
   for (std::uint32_t v : level_verts(c, L + 1)) c.start_b[v] = kNone;
   auto& form = buf.form;
@@ -605,7 +721,7 @@ LayeredProof layered_proof(const Mesh& mesh, unsigned threads) {
   const auto& lev = layers.level;
   std::unique_ptr<std::uint32_t[]> out(new std::uint32_t[nv]), start_a(new std::uint32_t[nv]),
       start_b(new std::uint32_t[nv]);
-  Context c{mesh, layers, {}, {}, {}, {}, {}, {}, out.get(), start_a.get(), start_b.get()};
+  Context c{mesh, layers, {}, {}, {}, {}, {}, {}, out.get(), start_a.get(), start_b.get(), {}};
   c.in_edge = std::move(in_edge);
   c.p2 = {pos.data(), layers.axis};
   // Counting sort of the triangles into buckets, chunk by chunk (so mesh

@@ -38,15 +38,34 @@
 //    sweep: the certificate of 3. makes each ring simple (star-shaped), and
 //    rings of distinct bands are apart (boxes) or their triangles, hence
 //    their edges as faces of those simplices, meet only in shared indices.
+// 2''. A level whose edges are as in 2' and whose flat triangles are caps
+//    needs no sweep either: every level vertex is on a ring of that slab
+//    (the rings are the cycles of its in-plane edges, each vertex on one),
+//    every flat triangle has the same strict orientation s (orient2d), the
+//    flat edges cancel in pairs (one triangle each way) except ring edges,
+//    each used once, and a ring is capped all round or not at all; flat
+//    triangles touch only capped rings, and no ring has a vertex inside a
+//    capped ring (exact crossing count; rings are disjoint, so one vertex
+//    says where all of it is). Why: for a point x on no edge, the number of
+//    flat triangles holding x is s times the winding number of the chain's
+//    boundary, the capped rings, around x; they are simple and none inside
+//    another, so it is at most 1: interiors are disjoint. A vertex inside
+//    another triangle's edge e would have its own triangles overlap the one
+//    or two triangles on e (an interior edge has one on each side), unless
+//    e is a ring edge, which no vertex lies on (rings simple, and every flat
+//    vertex a ring vertex, so no two at one position); so flat triangles
+//    meet in shared indices only, each lies in its ring's closed inside,
+//    which holds no other ring, and a slab triangle meets the level in a
+//    ring feature: every pair is proper.
 // 3. Per slab: a slab triangle has two span edges (one end on each level);
 //    written as (P_i, P_i+1, Q_j) or (P_i, Q_j+1, Q_j), as the certificate
 //    takes them, it starts at span P_i Q_j and ends at P_i+1 Q_j or P_i Q_j+1.
 //    In a consistently oriented manifold band a triangle's end span is the
 //    start span of its neighbour there. Starts are looked up per vertex (P_i
-//    for the first form, Q_j for the second; a vertex where bands branch
-//    gives up), and "next = the one starting where this ends" must be a
-//    permutation (checked), so the slab falls into cycles, each triangle in
-//    one: bands. Each band's rings are rebuilt in walk order, with local-id
+//    for the first form, Q_j for the second; a chain of them where a
+//    composite ring passes a vertex twice), and "next = the one starting
+//    where this ends" must be unique and a permutation (checked), so the
+//    slab falls into cycles, each triangle in one: bands. Each band's rings are rebuilt in walk order, with local-id
 //    triangles that are the mesh's own point for point, and
 //    band_certified_uncrossed must certify it (the rings lie exactly in the
 //    two level planes; it proves them simple, so distinct local ids are
@@ -55,8 +74,18 @@
 //    are strictly apart they are disjoint; otherwise (a hole inside a
 //    contour) their triangles are tested pairwise with the checker's exact
 //    test (detail::triangles_intersect_improperly) over overlapping boxes.
+// What is not proven is left open rather than given up (LayeredProof): a
+// band that is not certified (a composite ring: bridges, canyons), with
+// every band whose box meets its own, or a pair of bands not apart; a whole
+// slab that does not split into bands, or beside a level not proven, with
+// that level's flat triangles. Every other pair is settled above: a pair in
+// one slab lies in one certified band or in two apart; a pair across a
+// plane meets there in the level's arrangement, proven by its sweep (2.)
+// or by 2'/2'' only when the slab whose rings they use was proven whole.
+// So every improper pair has both triangles open, and the pair search over
+// the open triangles finds exactly the pairs it finds over the mesh.
 // Any doubt, or a sweep over its budget (about 256 pairs per item plus 1e6
-// per level; a 2000-triangle fan of slivers exceeds it): false.
+// per level; a 2000-triangle fan of slivers exceeds it): not proven.
 //
 // Precondition for usefulness (not for soundness): clean topology, i.e.
 // watertight, edge- and vertex-manifold, consistently oriented, no

@@ -623,3 +623,29 @@ TEST_CASE("layered proof: what it leaves open covers every crossing", "[layered_
   WARN(fmt::format("mutated tubes: {} of 2000 partly proven", partial));
   CHECK(partial > 100);
 }
+
+TEST_CASE("layered proof: caps are proven without a sweep only when nothing lies inside them", "[layered_check]") {
+  // Two capped tubes side by side: proven. One inside the other, both
+  // capped: the outer caps cover the inner ones (the pair search finds the
+  // overlaps); the inner one shorter: its top cap lies inside the outer's
+  // ring, where the outer has no cap, and only the bottom caps overlap.
+  const Vec2 c0{0, 0}, c1{5, 0};
+  for (int layout = 0; layout < 3; ++layout) {
+    Mesh m;
+    TubeSpec outer = spec({circle(16, 2), circle(16, 2.1, {}, 0.1), circle(16, 2)});
+    outer.centre = &c0;
+    add_tube(m, outer);
+    const Vec2 at = layout == 0 ? c1 : c0;
+    std::vector<std::vector<Vec2>> rings{circle(8, 0.5, at), circle(8, 0.6, at, 0.2)};
+    if (layout != 2) rings.push_back(circle(8, 0.5, at));
+    TubeSpec inner = spec(rings);
+    inner.centre = layout == 0 ? &c1 : &c0;
+    add_tube(m, inner);
+    INFO("layout " << layout);
+    const bool crossing = crossings(m) > 0;
+    CHECK(crossing == (layout != 0));
+    CHECK(sound(m) == !crossing);
+    same_verdicts(m);
+    open_covers_every_crossing(m);
+  }
+}
