@@ -1,9 +1,9 @@
 // The mesh checker. Topology comes from each vertex's list of triangles;
 // geometry sums against a reference point at the centre of the bounding box;
 // self-intersections are found by a bounding-volume hierarchy over triangle
-// boxes and decided by exact predicates (runtime/geometry/tri_intersect.hpp), unless
-// the mesh is clean and layered and runtime/mesh/layered_check.hpp proves there
-// are none.
+// boxes and decided by exact predicates (runtime/geometry/tri_intersect.hpp), over
+// the triangles runtime/mesh/layered_check.hpp leaves open when the mesh is
+// clean and layered (none, usually), over all of them otherwise.
 #include "runtime/mesh/mesh_check.hpp"
 #include "runtime/union_find.hpp"
 

@@ -77,9 +77,10 @@ struct MeshReport {
 // vertex's fan (its triangles) gives its edges and its link, with a sort only
 // where the fan is not a closed, consistently oriented disc. Self-
 // intersections: on a clean layered mesh (runtime/mesh/layered_check.hpp) first
-// the linear proof; otherwise, or when it cannot prove, a bounding-volume
-// hierarchy over a Morton order and exact predicates, O(n log n + k) for k
-// pairs with overlapping boxes. The per-triangle and per-vertex passes and
+// the linear proof; then, over the triangles it leaves open (composite bands,
+// slabs it cannot prove; every triangle when the mesh is not layered or not
+// clean), a bounding-volume hierarchy over a Morton order and exact
+// predicates, O(n log n + k) for k pairs with overlapping boxes. The per-triangle and per-vertex passes and
 // the pair search run on `threads` threads. For the 1.6e6-triangle tube of
 // bench/mesh_driver: 0.1 s CPU for topology and geometry, as much for the
 // layered proof (the pair search alone, with layered_proof off, 1.0 s wall).
