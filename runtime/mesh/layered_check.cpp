@@ -559,17 +559,22 @@ Verdict check_slab(const Context& c, std::uint32_t L, Buffers& buf, std::vector<
   for (std::uint32_t t = 0; t < nt; ++t) {
     const Form& f = form[t];
     const std::uint32_t x = f.lower ? f.b : f.a, y = f.lower ? f.q : f.b;  // end span
-    std::uint32_t found = kNone;
-    for (std::uint32_t s = c.start_a[x]; s != kNone; s = chain[s])
+    // A chain is as long as the ring's visits to its vertex: past a few, junk.
+    std::uint32_t found = kNone, steps = 0;
+    for (std::uint32_t s = c.start_a[x]; s != kNone; s = chain[s]) {
+      if (++steps > 16) return Verdict::Open;
       if (form[s].q == y) {
         if (found != kNone) return Verdict::Open;  // a span in 3 or more triangles
         found = s;
       }
-    for (std::uint32_t s = c.start_b[y]; s != kNone; s = chain[s])
+    }
+    for (std::uint32_t s = c.start_b[y]; s != kNone; s = chain[s]) {
+      if (++steps > 32) return Verdict::Open;
       if (form[s].a == x) {
         if (found != kNone) return Verdict::Open;
         found = s;
       }
+    }
     if (found == kNone) return Verdict::Open;
     next[t] = found;
   }
