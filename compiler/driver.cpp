@@ -135,6 +135,7 @@ constexpr std::size_t kMaxInput = 0xFFFFFFFEull;  // offsets are 32-bit
 bool load(const std::string& path, std::istream& in, DiagnosticEngine& diags, LoadedFile& lf,
           std::size_t max_bytes = kMaxInput, unsigned threads = 1) {
   std::string error;
+  auto stamp = path == "-" ? std::nullopt : SourceFile::stamp(path);  // before reading: see release_text
   auto text = read_input(path, in, error);
   if (!text) {
     diags.report(DiagKind::IoError, SourceRange{}, "{}", error);
@@ -146,6 +147,7 @@ bool load(const std::string& path, std::istream& in, DiagnosticEngine& diags, Lo
     return false;
   }
   lf.source = std::make_unique<SourceFile>(path == "-" ? "<stdin>" : path, std::move(*text));
+  if (stamp) lf.source->read_from(std::move(*stamp));
   lf.unit.source = lf.source.get();
   lf.unit.ast = parse_sdl(*lf.source, diags, threads);
   return true;
@@ -561,9 +563,11 @@ void write_result(const CompileArgs& a, std::string output, LoadedFile& lf, cons
     o.encoding = a.ply_encoding == "ascii" ? PlyEncoding::Ascii : PlyEncoding::BinaryLittleEndian;
     o.double_precision = !a.ply_float;
     o.normals = a.normals;
-    // Streamed to the file: a large mesh's PLY is never one block in memory.
-    const Mesh& mesh = compacted(lf.unit.stack.mesh, storage);
-    return report_io(write_output(output, [&](ByteSink& sink) { write_ply(mesh, o, sink); }, out, error), error);
+    // Streamed to the file: a large mesh's PLY is never one block in memory,
+    // nor copied to leave out unused vertices.
+    const Mesh& mesh = lf.unit.stack.mesh;
+    return report_io(write_output(output, [&](ByteSink& sink) { write_compacted_ply(mesh, o, sink); }, out, error),
+                     error);
   }
   if (emit == "html") {
     ReportInput report{{ReportUnit{&lf.unit, a.input, diags.diagnostics()}}, command_line, a.input};
@@ -591,12 +595,14 @@ void write_result(const CompileArgs& a, std::string output, LoadedFile& lf, cons
 
 void print_times(const std::vector<PhaseTime>& times, std::ostream& err) {
   double wall = 0, cpu = 0;
-  err << "sdlc: time per phase: wall s (process CPU s, all threads)\n";
+  err << "sdlc: time per phase: wall s (process CPU s, all threads), resident MB at its end (peak so far)\n";
   for (const auto& t : times) {
-    err << fmt::format("  {:<22} {:8.4f} ({:.4f})\n", t.name, t.wall, t.cpu);
+    err << fmt::format("  {:<22} {:8.4f} ({:.4f}) {:7.1f} ({:.1f})\n", t.name, t.wall, t.cpu, t.resident_mb,
+                       t.peak_mb);
     wall += t.wall, cpu += t.cpu;
   }
-  err << fmt::format("  {:<22} {:8.4f} ({:.4f})\n", "total", wall, cpu);
+  err << fmt::format("  {:<22} {:8.4f} ({:.4f}) {:7.1f} ({:.1f})\n", "total", wall, cpu, resident_mb(),
+                     peak_resident_mb());
 }
 
 // For --fit: large arrays from the heap, and freed memory kept. By default
@@ -653,7 +659,8 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
   auto timed = [&](const char* name, auto&& f) {
     const double w0 = wall_clock(), c0 = process_cpu_clock();
     f();
-    if (a.time_passes) times.push_back({name, wall_clock() - w0, process_cpu_clock() - c0});
+    if (a.time_passes)
+      times.push_back({name, wall_clock() - w0, process_cpu_clock() - c0, peak_resident_mb(), resident_mb()});
   };
 
   LoadedFile lf;
@@ -668,6 +675,7 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
     // (inferred names and bridges, bridge points).
     if (a.emit == "sdl" && a.stop_after.empty()) pipe.stop_after = "lower-branches";
     copt.import_thickness = lf.section_thickness;
+    pipe.release_front_end = a.emit != "sdl" && a.emit != "html";
     run_pipeline(lf.unit, copt, pipe, diags, err);
   }
   // The HTML report is also written for an input with errors: it shows them.

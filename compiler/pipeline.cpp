@@ -1,6 +1,13 @@
 #include "compiler/pipeline.hpp"
 
+#include <sys/resource.h>
 #include <time.h>
+#include <unistd.h>
+
+#include <cstdio>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 #include <algorithm>
 #include <chrono>
@@ -69,6 +76,21 @@ double process_cpu_clock() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
+double resident_mb() {
+  long pages = 0, resident = 0;
+  if (FILE* f = std::fopen("/proc/self/statm", "r")) {
+    if (std::fscanf(f, "%ld %ld", &pages, &resident) != 2) resident = 0;
+    std::fclose(f);
+  }
+  return static_cast<double>(resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
+}
+
+double peak_resident_mb() {
+  rusage use{};
+  getrusage(RUSAGE_SELF, &use);
+  return static_cast<double>(use.ru_maxrss) / 1024.0;  // KiB on Linux
+}
+
 std::string run_pipeline(Unit& unit, const CompileOptions& options, const PipelineOptions& pipeline,
                          DiagnosticEngine& diags, std::ostream& dump) {
   std::string last;
@@ -79,8 +101,19 @@ std::string run_pipeline(Unit& unit, const CompileOptions& options, const Pipeli
   for (const auto& pass : all_passes()) {
     const double w0 = pipeline.times ? wall_clock() : 0, c0 = pipeline.times ? process_cpu_clock() : 0;
     pass.run(unit, options, diags);
+    if (pipeline.release_front_end && pass.name == "lower-to-ir" && !diags.has_errors()) {
+      unit.ast = ast::File{};
+      if (unit.source) unit.source->release_text();
+#ifdef __GLIBC__
+      // The tree's many small blocks, freed on the threads that parsed them,
+      // stay with those threads' arenas, where the main thread's later
+      // allocations cannot reuse them: give their pages back now.
+      malloc_trim(0);
+#endif
+    }
     if (pipeline.times)
-      pipeline.times->push_back({std::string(pass.name), wall_clock() - w0, process_cpu_clock() - c0});
+      pipeline.times->push_back(
+          {std::string(pass.name), wall_clock() - w0, process_cpu_clock() - c0, peak_resident_mb(), resident_mb()});
     last = std::string(pass.name);
     if (pipeline.verify_each || options.verify_each) {
       std::string broken = verify_ir(unit);

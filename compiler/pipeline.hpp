@@ -9,21 +9,31 @@
 
 namespace sdl {
 
-// Wall-clock and process CPU seconds of one phase (--time-passes).
+// Wall-clock and process CPU seconds of one phase, and the process's peak
+// and current resident memory at its end (--time-passes).
 struct PhaseTime {
   std::string name;
-  double wall = 0, cpu = 0;
+  double wall = 0, cpu = 0, peak_mb = 0, resident_mb = 0;
 };
 
 // Seconds since an arbitrary start: steady wall clock, and CPU time of the
 // whole process (every thread), for --time-passes.
 double wall_clock();
 double process_cpu_clock();
+// The process's peak resident set so far, in MB (getrusage's ru_maxrss),
+// and its resident set now (/proc/self/statm; 0 where there is none).
+double peak_resident_mb();
+double resident_mb();
 
 struct PipelineOptions {
   std::string stop_after;               // empty: run every pass
   std::vector<std::string> dump_after;  // pass names, or "all"
   bool verify_each = false;
+  // After lower-to-ir: free the syntax tree and release the source text
+  // (SourceFile::release_text), which nothing after needs but diagnostics;
+  // with them, the peak holds one copy of the input's points, not three.
+  // Not for what reads the tree later (--emit=sdl, the HTML report).
+  bool release_front_end = false;
   std::vector<PhaseTime>* times = nullptr;  // when set, one entry per pass run is appended
 };
 

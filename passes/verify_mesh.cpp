@@ -18,8 +18,7 @@ MeshCheckOptions unit_check_options(const Unit& unit, const CompileOptions& opti
 }
 
 void verify_unit_mesh(Unit& unit, const CompileOptions& options, DiagnosticEngine& diags, std::string_view what) {
-  Mesh storage;
-  unit.mesh_report = check_mesh(compacted(unit.stack.mesh, storage), unit_check_options(unit, options));
+  unit.mesh_report = check_compacted_mesh(unit.stack.mesh, unit_check_options(unit, options));
   report_mesh_check(unit, diags, what);
 }
 

@@ -109,8 +109,11 @@ void print_one(std::ostream& out, const SourceRange& range, Severity severity,
   const char* bold = opt.color ? "\x1b[1m" : "";
   const char* reset = opt.color ? "\x1b[0m" : "";
   if (range.file) {
+    // Line 0: a released text whose file changed since (SourceFile::release_text).
     LineCol lc = range.file->line_col(range.span.begin);
-    out << bold << range.file->name() << ':' << lc.line << ':' << lc.column << ": " << reset;
+    out << bold << range.file->name();
+    if (lc.line != 0) out << ':' << lc.line << ':' << lc.column;
+    out << ": " << reset;
   } else {
     out << bold << "sdlc: " << reset;
   }
@@ -120,6 +123,7 @@ void print_one(std::ostream& out, const SourceRange& range, Severity severity,
   out << '\n';
   if (!range.file || !opt.show_source) return;
   LineCol lc = range.file->line_col(range.span.begin);
+  if (lc.line == 0) return;
   std::string_view line = range.file->line_text(lc.line);
   out << line << '\n';
   // Caret line: keep tabs so the caret lines up under the source.

@@ -1,14 +1,64 @@
 #include "runtime/source.hpp"
 
+#include <sys/stat.h>
+
 #include <algorithm>
 #include <cstring>
+#include <fstream>
 
 namespace sdl {
 
 SourceFile::SourceFile(std::string name, std::string text) : name_(std::move(name)), text_(std::move(text)) {}
 
+std::optional<SourceFile::FileStamp> SourceFile::stamp(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) return std::nullopt;
+  FileStamp id;
+  id.path = path;
+  id.device = static_cast<std::uint64_t>(st.st_dev);
+  id.inode = static_cast<std::uint64_t>(st.st_ino);
+  id.size = static_cast<std::uint64_t>(st.st_size);
+  id.mtime_ns = static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec;
+  return id;
+}
+
+void SourceFile::release_text() const {
+  std::lock_guard<std::mutex> lock(lines_.mutex);
+  // Only a text that is all of the file as stat() saw it can be read back.
+  if (!file_ || released_ || text_.size() != file_->size) return;
+  std::string().swap(text_);
+  lines_.built = false;
+  std::vector<std::uint32_t>().swap(lines_.starts);
+  released_ = true;
+}
+
+bool SourceFile::restore_text() const {
+  if (!released_ || lost_) return !lost_;
+  std::string text;
+  if (stamp(file_->path) == file_) {
+    std::ifstream f(file_->path, std::ios::binary);
+    text.resize(file_->size);
+    f.read(text.data(), static_cast<std::streamsize>(text.size()));
+    if (!f || static_cast<std::uint64_t>(f.gcount()) != file_->size) text.clear();
+  }
+  if (text.size() != file_->size) {
+    lost_ = true;
+    return false;
+  }
+  text_ = std::move(text);
+  released_ = false;
+  return true;
+}
+
+std::string_view SourceFile::text() const {
+  std::lock_guard<std::mutex> lock(lines_.mutex);
+  restore_text();
+  return text_;
+}
+
 const std::vector<std::uint32_t>& SourceFile::line_starts() const {
   std::lock_guard<std::mutex> lock(lines_.mutex);
+  restore_text();
   if (!lines_.built) {
     auto& starts = lines_.starts;
     starts.push_back(0);
@@ -24,8 +74,9 @@ const std::vector<std::uint32_t>& SourceFile::line_starts() const {
 }
 
 LineCol SourceFile::line_col(std::uint32_t offset) const {
+  const auto& starts = line_starts();  // first: it reads a released text back
+  if (lost_) return {0, 0};
   offset = std::min<std::uint32_t>(offset, static_cast<std::uint32_t>(text_.size()));
-  const auto& starts = line_starts();
   auto it = std::upper_bound(starts.begin(), starts.end(), offset);
   auto line = static_cast<std::uint32_t>(it - starts.begin());
   std::uint32_t start = starts[line - 1];
@@ -37,7 +88,7 @@ LineCol SourceFile::line_col(std::uint32_t offset) const {
 
 std::string_view SourceFile::line_text(std::uint32_t line) const {
   const auto& starts = line_starts();
-  if (line == 0 || line > starts.size()) return {};
+  if (lost_ || line == 0 || line > starts.size()) return {};
   std::uint32_t start = starts[line - 1];
   std::uint32_t end = line < starts.size() ? starts[line] - 1 : static_cast<std::uint32_t>(text_.size());
   std::string_view s(text_.data() + start, end - start);

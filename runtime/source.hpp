@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -27,11 +28,31 @@ class SourceFile {
   SourceFile(std::string name, std::string text);
 
   const std::string& name() const { return name_; }
-  std::string_view text() const { return text_; }
+  std::string_view text() const;
   LineCol line_col(std::uint32_t offset) const;
   // The text of the line holding offset, without its line terminator.
   std::string_view line_text(std::uint32_t line) const;
   std::uint32_t line_count() const { return static_cast<std::uint32_t>(line_starts().size()); }
+
+  // What stat() says of a regular file (nothing for a pipe, a terminal, or
+  // no file), taken before reading it so that a change while reading shows.
+  struct FileStamp {
+    std::string path;
+    std::uint64_t device = 0, inode = 0, size = 0;
+    std::int64_t mtime_ns = 0;
+    friend bool operator==(const FileStamp&, const FileStamp&) = default;
+  };
+  static std::optional<FileStamp> stamp(const std::string& path);
+  // The text is all of that file: only such a text can be released.
+  void read_from(FileStamp file) { file_ = std::move(file); }
+  // Frees the text until something asks for it again (a diagnostic's line
+  // and caret, at the end), when it is read back from the file: on a large
+  // input the text is as big as the mesh's vertices, and after lowering
+  // nothing but diagnostics needs it. Does nothing for a text from no file.
+  // Should the file have changed meanwhile, locations print without line,
+  // column and source line. Not while another thread reads the text.
+  void release_text() const;
+  bool text_released() const { return released_; }
 
  private:
   // Built on first use, under a lock (workers may report at once): only a
@@ -51,9 +72,14 @@ class SourceFile {
     }
   };
   const std::vector<std::uint32_t>& line_starts() const;
+  // Reads a released text back, under lines_.mutex; false when the file changed.
+  bool restore_text() const;
 
   std::string name_;
-  std::string text_;
+  mutable std::string text_;
+  std::optional<FileStamp> file_;
+  mutable bool released_ = false;
+  mutable bool lost_ = false;  // released, and the file changed since: no text to show
   mutable LineIndex lines_;
 };
 

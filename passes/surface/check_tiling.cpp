@@ -68,7 +68,7 @@ namespace {
 struct Band {
   std::size_t link = 0;
   std::vector<std::uint32_t> lower, upper;
-  std::vector<std::size_t> triangles;  // indices into mesh.triangles
+  std::vector<std::uint32_t> triangles;  // indices into mesh.triangles (32-bit: a tenth of the peak, once)
 };
 
 struct Box {
@@ -233,7 +233,7 @@ void run_check_tiling(Unit& unit, const CompileOptions& options, DiagnosticEngin
     if (o.pass != TrianglePass::Tile) continue;
     for (std::uint32_t v : mesh.triangles[t])
       if (v < mesh.origins.size() && mesh.origins[v].section == o.section_pair && band_of_lower[v] != kNone) {
-        bands[band_of_lower[v]].triangles.push_back(t);
+        bands[band_of_lower[v]].triangles.push_back(static_cast<std::uint32_t>(t));
         break;
       }
   }

@@ -612,6 +612,17 @@ bool closed_fan(Fan& f, std::uint32_t d) {
   return true;
 }
 
+// A triangle's area and volume term (six times the signed volume of the
+// tetrahedron on ref), from n = (p1 - p0) x (p2 - p0). The totals take them
+// as measure_triangles computes them; the sums by component and tube compute
+// them again here, so both see the same bits.
+struct Measure {
+  double area, det;
+};
+Measure measure(const detail::TrianglePoints& p, Vec3 n, Vec3 ref) {
+  return {0.5 * norm(n), dot(p[0] - ref, cross(p[1] - ref, p[2] - ref))};
+}
+
 constexpr std::uint32_t kMixed = kNone - 1;  // a chunk's summed triangles are in several tubes
 enum : std::uint8_t { kSkip, kSummed, kTestable };  // a triangle's part in the sums; kTestable is summed too
 
@@ -652,6 +663,10 @@ struct MeshCheck {
   void euler_and_genus();
   // Area and volume per component and per tube.
   void sum_by_component_and_tube();
+  // What only the phases before needed (incidence, sets, per-triangle sums):
+  // freed before the self-intersection search allocates its own, so the two
+  // never add up at the peak.
+  void release_topology();
   // The layered proof, else the exact pair search.
   void find_self_intersections();
   void search_pairs();
@@ -694,7 +709,9 @@ struct MeshCheck {
   // Geometry.
   Vec3 ref;
   Array<std::uint8_t> role;
-  Array<double> tri_area, tri_det;
+  // Per chunk, its triangles' measures until the totals have taken them:
+  // the whole mesh's would be 16 bytes a triangle at the checker's peak.
+  std::vector<Array<Measure>> chunk_measures;
   std::vector<std::size_t> chunk_degenerate, chunk_testable, chunk_summed, chunk_roots;
   std::vector<std::uint32_t> chunk_first_degenerate, chunk_first_root, chunk_tube;
   Sum total_area, total_det;
@@ -937,7 +954,7 @@ void MeshCheck::measure_triangles() {
   // triangle order, as the compensated sums depend on the order.
   ref = lo.x <= hi.x ? 0.5 * lo + 0.5 * hi : Vec3{};
   role = Array<std::uint8_t>(nt);
-  tri_area = Array<double>(nt), tri_det = Array<double>(nt);
+  chunk_measures.resize(chunks);
   chunk_degenerate.assign(chunks, 0), chunk_testable.assign(chunks, 0), chunk_summed.assign(chunks, 0);
   chunk_roots.assign(chunks, 0);
   chunk_first_degenerate.assign(chunks, kNone), chunk_first_root.assign(chunks, kNone);
@@ -950,16 +967,19 @@ void MeshCheck::measure_triangles() {
   std::vector<std::uint8_t> chunk_done(chunks, 0);
   auto sum_chunk = [&](std::size_t c) {
     auto [begin, end] = chunk_bounds(nt, c);
+    const Array<Measure>& m = chunk_measures[c];
     for (std::size_t t = begin; t < end; ++t)
       if (role[t] != kSkip) {
-        total_area.add(tri_area[t]);
-        total_det.add(tri_det[t]);
+        total_area.add(m[t - begin].area);
+        total_det.add(m[t - begin].det);
       }
+    chunk_measures[c] = {};
   };
   for_chunks(nt, threads, [&](std::size_t c, std::size_t begin, std::size_t end) {
     // Counted in locals, stored at the end: no false sharing between chunks.
     std::size_t degenerate = 0, testable = 0, summed_here = 0, roots = 0;
     std::uint32_t first_degenerate_here = kNone, first_root = kNone, tube_here = kNone;
+    Array<Measure> m(end - begin);
     for (std::size_t t = begin; t < end; ++t) {
       role[t] = kSkip;
       if (kind[t] == TriKind::Invalid) continue;
@@ -978,8 +998,7 @@ void MeshCheck::measure_triangles() {
         role[t] = kTestable;
         ++testable;
       }
-      tri_area[t] = 0.5 * norm(n);
-      tri_det[t] = dot(p[0] - ref, cross(p[1] - ref, p[2] - ref));
+      m[t - begin] = measure(p, n, ref);
       ++summed_here;
       if (with_tubes && tube_here != kMixed) {
         const std::uint32_t tube = tube_of(t);
@@ -994,6 +1013,7 @@ void MeshCheck::measure_triangles() {
     chunk_first_root[c] = first_root;
     chunk_tube[c] = tube_here;
     std::unique_lock lock(sum_mutex);
+    chunk_measures[c] = std::move(m);
     chunk_done[c] = 1;
     if (summing) return;  // the one summing takes this chunk when its turn comes
     summing = true;
@@ -1230,14 +1250,16 @@ void MeshCheck::sum_by_component_and_tube() {
     if ((family == 0 && !per_component) || (family == 1 && !per_tube)) return;
     for (std::size_t t = 0; t < nt; ++t) {
       if (role[t] == kSkip) continue;
+      const detail::TrianglePoints p{pos[tris[t][0]], pos[tris[t][1]], pos[tris[t][2]]};
+      const Measure m = measure(p, cross(p[1] - p[0], p[2] - p[0]), ref);
       if (family == 0) {
-        work[comp[t]].area.add(tri_area[t]);
-        work[comp[t]].det.add(tri_det[t]);
+        work[comp[t]].area.add(m.area);
+        work[comp[t]].det.add(m.det);
       } else {
         const std::uint32_t tube = tube_of(t);
         ++r.tubes[tube].triangles;
-        tube_area[tube].add(tri_area[t]);
-        tube_det[tube].add(tri_det[t]);
+        tube_area[tube].add(m.area);
+        tube_det[tube].add(m.det);
       }
     }
   });
@@ -1263,6 +1285,12 @@ void MeshCheck::sum_by_component_and_tube() {
     }
     if (r.tubes.back().triangles == 0) r.tubes.pop_back();
   }
+}
+
+void MeshCheck::release_topology() {
+  parent = {}, start = {}, incident = {}, comp = {};
+  std::vector<TriangleChunk>().swap(tc);
+  std::vector<VertexChunk>().swap(vcs);
 }
 
 void MeshCheck::find_self_intersections() {
@@ -1297,7 +1325,7 @@ void MeshCheck::search_pairs() {
     }
   });
   Bvh bvh(boxes, items, options.threads);
-  boxes = {};
+  boxes = {}, items = {};  // the tree holds its own, in its order
   // The triangles in the tree's order, with their planes: a pair's data is
   // two nearby slots, not indices into the mesh.
   const auto& ids = bvh.ids();
@@ -1414,9 +1442,31 @@ MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
   c.check_orientability();
   c.euler_and_genus();
   c.sum_by_component_and_tube();
+  c.release_topology();
   c.find_self_intersections();
   r.problems = c.list_problems();
   return r;
+}
+
+MeshReport check_compacted_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
+  std::vector<std::uint8_t> used(mesh.positions.size(), 0);
+  for (const auto& t : mesh.triangles)
+    for (auto v : t)
+      if (v < used.size()) used[v] = 1;
+  std::size_t unused = 0, unused_added = 0;
+  for (std::size_t v = 0; v < used.size(); ++v)
+    if (!used[v]) ++unused, unused_added += v < mesh.added.size() && mesh.added[v];
+  if (unused == 0) return check_mesh(mesh, options);
+  std::vector<std::uint8_t>().swap(used);
+  MeshCheckOptions allowing = options;
+  allowing.allow_unused_vertices = true;
+  MeshReport r = check_mesh(mesh, allowing);
+  if (r.ok()) {
+    r.unused_vertices = 0;
+    r.added_vertices -= unused_added;
+    return r;
+  }
+  return check_mesh(compact_mesh(mesh), options);
 }
 
 std::string format_report(const MeshReport& r) {

@@ -88,6 +88,14 @@ struct MeshReport {
 // non-finite triangles take no part in intersection tests.
 MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options = {});
 
+// The report of check_mesh(compacted(mesh)), what the back ends write,
+// without compacting when the mesh passes: its unused vertices are allowed,
+// then taken out of the counts (the mesh of a compile with contours linked to
+// nothing has some, and its copy would add a fifth to the checker's peak). A
+// failing mesh is checked again on the compacted copy, so that its problems
+// number vertices as the written mesh does. O(size) more than check_mesh.
+MeshReport check_compacted_mesh(const Mesh& mesh, const MeshCheckOptions& options = {});
+
 // Multi-line human-readable report (what `sdlc --stats` and `check-mesh` print),
 // ending with `mesh check: ok` or `mesh check: FAILED` and one line per problem. O(size).
 std::string format_report(const MeshReport& report);

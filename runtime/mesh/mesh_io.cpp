@@ -125,16 +125,16 @@ std::string write_obj(const Mesh& mesh, const ObjOptions& options) {
 
 namespace {
 
-std::string ply_header(const Mesh& mesh, const PlyOptions& options) {
+// `vertices`: how many the file holds (fewer than the mesh's when compacting).
+std::string ply_header(const Mesh& mesh, const PlyOptions& options, std::size_t vertices) {
   const bool dbl = options.double_precision;
   std::string s;
   s += "ply\n";
   s += options.encoding == PlyEncoding::Ascii ? "format ascii 1.0\n" : "format binary_little_endian 1.0\n";
-  s += fmt::format("comment sdlc mesh: {} vertices, {} triangles\n", mesh.positions.size(),
-                   mesh.triangles.size());
+  s += fmt::format("comment sdlc mesh: {} vertices, {} triangles\n", vertices, mesh.triangles.size());
   for (std::size_t i = 0; i < mesh.tube_names.size(); ++i)
     s += fmt::format("comment tube {}\n", clean_name(mesh.tube_names[i], false, i));
-  s += fmt::format("element vertex {}\n", mesh.positions.size());
+  s += fmt::format("element vertex {}\n", vertices);
   for (const char* axis : {"x", "y", "z"}) s += fmt::format("property {} {}\n", dbl ? "double" : "float", axis);
   if (options.normals)
     for (const char* axis : {"nx", "ny", "nz"}) s += fmt::format("property {} {}\n", dbl ? "double" : "float", axis);
@@ -174,19 +174,26 @@ std::string ascii_ply(std::string header, const Mesh& mesh, const PlyOptions& op
   return out.take();
 }
 
+constexpr std::uint32_t kNoVertex = 0xFFFFFFFFu;
+
 // Binary records, filled through a pointer: appending value by value costs
 // a capacity check and a size update per byte group.
 struct BinaryBody {
   const Mesh& mesh;
   bool dbl, tube_ids;
   const std::vector<Vec3>* normals = nullptr;  // written after each position when set
+  // When set: the file's vertex of each mesh vertex, kNoVertex for one left out.
+  const std::vector<std::uint32_t>* renumber = nullptr;
+  std::size_t vertex_count = mesh.positions.size();  // in the file
 
   std::size_t vertex_bytes() const { return (normals ? 6 : 3) * (dbl ? 8 : 4); }
   std::size_t face_bytes() const { return 1 + 12 + (tube_ids ? 4 : 0); }
-  std::size_t size() const { return mesh.positions.size() * vertex_bytes() + mesh.triangles.size() * face_bytes(); }
+  std::size_t size() const { return vertex_count * vertex_bytes() + mesh.triangles.size() * face_bytes(); }
 
+  // Mesh vertices [from, to); with renumber, only the kept ones.
   char* vertices(char* out, std::size_t from, std::size_t to) const {
     for (std::size_t v = from; v < to; ++v) {
+      if (renumber && (*renumber)[v] == kNoVertex) continue;
       out = vec(out, mesh.positions[v]);
       if (normals) out = vec(out, (*normals)[v]);
     }
@@ -205,17 +212,37 @@ struct BinaryBody {
   char* faces(char* out, std::size_t from, std::size_t to) const {
     for (std::size_t t = from; t < to; ++t) {
       out = put<std::uint8_t>(out, 3);
-      for (auto v : mesh.triangles[t]) out = put<std::uint32_t>(out, v);
+      for (auto v : mesh.triangles[t])
+        out = put<std::uint32_t>(out, renumber && v < renumber->size() ? (*renumber)[v] : v);
       if (tube_ids) out = put<std::int32_t>(out, static_cast<std::int32_t>(tube_of(mesh, t)));
     }
     return out;
   }
 };
 
+void write_binary_ply(const BinaryBody& body, const PlyOptions& options, ByteSink& sink) {
+  const Mesh& mesh = body.mesh;
+  const std::string header = ply_header(mesh, options, body.vertex_count);
+  sink.expect(header.size() + body.size());
+  sink.append(header);
+  // One buffer that stays in cache, refilled per piece.
+  constexpr std::size_t kPiece = 256 << 10;
+  std::vector<char> buffer(kPiece);
+  auto pieces = [&](std::size_t count, std::size_t record, auto fill) {
+    const std::size_t per = kPiece / record;
+    for (std::size_t i = 0; i < count; i += per) {
+      const char* end = (body.*fill)(buffer.data(), i, std::min(count, i + per));
+      sink.append({buffer.data(), static_cast<std::size_t>(end - buffer.data())});
+    }
+  };
+  pieces(mesh.positions.size(), body.vertex_bytes(), &BinaryBody::vertices);
+  pieces(mesh.triangles.size(), body.face_bytes(), &BinaryBody::faces);
+}
+
 }  // namespace
 
 std::string write_ply(const Mesh& mesh, const PlyOptions& options) {
-  std::string s = ply_header(mesh, options);
+  std::string s = ply_header(mesh, options, mesh.positions.size());
   if (options.encoding == PlyEncoding::Ascii) return ascii_ply(std::move(s), mesh, options);
   const std::vector<Vec3> normals = options.normals ? normals_to_write(mesh) : std::vector<Vec3>{};
   const BinaryBody body{mesh, options.double_precision, options.tube_ids, options.normals ? &normals : nullptr};
@@ -233,23 +260,27 @@ void write_ply(const Mesh& mesh, const PlyOptions& options, ByteSink& sink) {
     sink.append(s);
     return;
   }
-  const std::string header = ply_header(mesh, options);
   const std::vector<Vec3> normals = options.normals ? normals_to_write(mesh) : std::vector<Vec3>{};
-  const BinaryBody body{mesh, options.double_precision, options.tube_ids, options.normals ? &normals : nullptr};
-  sink.expect(header.size() + body.size());
-  sink.append(header);
-  // One buffer that stays in cache, refilled per piece.
-  constexpr std::size_t kPiece = 256 << 10;
-  std::vector<char> buffer(kPiece);
-  auto pieces = [&](std::size_t count, std::size_t record, auto fill) {
-    const std::size_t per = kPiece / record;
-    for (std::size_t i = 0; i < count; i += per) {
-      const char* end = (body.*fill)(buffer.data(), i, std::min(count, i + per));
-      sink.append({buffer.data(), static_cast<std::size_t>(end - buffer.data())});
-    }
-  };
-  pieces(mesh.positions.size(), body.vertex_bytes(), &BinaryBody::vertices);
-  pieces(mesh.triangles.size(), body.face_bytes(), &BinaryBody::faces);
+  write_binary_ply(BinaryBody{mesh, options.double_precision, options.tube_ids, options.normals ? &normals : nullptr},
+                   options, sink);
+}
+
+void write_compacted_ply(const Mesh& mesh, const PlyOptions& options, ByteSink& sink) {
+  Mesh storage;
+  if (options.encoding == PlyEncoding::Ascii || options.normals) return write_ply(compacted(mesh, storage), options, sink);
+  // compact_mesh's numbering: the used vertices in order.
+  std::vector<std::uint32_t> renumber(mesh.positions.size(), kNoVertex);
+  for (const auto& t : mesh.triangles)
+    for (auto v : t)
+      if (v < renumber.size()) renumber[v] = 0;
+  std::uint32_t kept = 0;
+  for (auto& r : renumber)
+    if (r != kNoVertex) r = kept++;
+  if (kept == renumber.size()) return write_ply(mesh, options, sink);
+  BinaryBody body{mesh, options.double_precision, options.tube_ids};
+  body.renumber = &renumber;
+  body.vertex_count = kept;
+  write_binary_ply(body, options, sink);
 }
 
 // ---------------------------------------------------------------- PLY reader

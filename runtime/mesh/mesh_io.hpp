@@ -35,6 +35,10 @@ std::string write_ply(const Mesh& mesh, const PlyOptions& options = {});
 // The same bytes to a sink, its total size announced first; binary bodies
 // go in pieces of a few hundred KiB, never as one block.
 void write_ply(const Mesh& mesh, const PlyOptions& options, ByteSink& sink);
+// write_ply(compacted(mesh), options, sink), the same bytes: a binary PLY
+// without normals is streamed from `mesh` itself through a renumbering of its
+// vertices (4 bytes a vertex, not a copy of the mesh); otherwise the copy.
+void write_compacted_ply(const Mesh& mesh, const PlyOptions& options, ByteSink& sink);
 
 // Readers for `sdlc check-mesh`: positions and triangles only (polygons with
 // more sides are fan-split). On failure, returns nullopt and sets `error`

@@ -129,3 +129,20 @@ TEST_CASE("fmt --check lists files that are not canonical", "[driver][fmt]") {
   CHECK(again.out.empty());
   CHECK_THAT(test::read_file(messy), Catch::StartsWith("{ SECTION S0 1\n  { CONTOUR C0 3\n    { 0 0 0 }\n"));
 }
+
+TEST_CASE("a warning of a pass after lowering still shows its source line, though the text was released",
+          "[driver]") {
+  TempDir dir;
+  const std::string sdl =
+      "{ SECTION S0 1\n  { CONTOUR C0 3 { 0 0 0 } { 1 0 0 } { 0 1 0 } }\n}\n"
+      "{ SECTION S1 2\n  { CONTOUR C0 3 { 0 0 1 } { 1 0 1 } { 0 1 1 } }\n"
+      "  { CONTOUR lone 3 { 5 5 1 } { 6 5 1 } { 5 6 1 } }\n}\n";
+  auto in = dir.write("lone.sdl", sdl);
+  auto r = run_sdlc({in, "-o", (dir.path / "t.ply").string()});
+  CHECK(r.code == 0);
+  CHECK_THAT(r.err, Catch::Contains(in + ":6:15: warning: ") &&
+                        Catch::Contains("\n  { CONTOUR lone 3 { 5 5 1 } { 6 5 1 } { 5 6 1 } }\n              ^~~~\n"));
+  // Standard input keeps its text: the same lines.
+  auto piped = run_sdlc({"-", "-o", (dir.path / "u.ply").string()}, sdl);
+  CHECK_THAT(piped.err, Catch::Contains("<stdin>:6:15: warning: ") && Catch::Contains("              ^~~~\n"));
+}

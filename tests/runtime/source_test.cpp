@@ -1,6 +1,9 @@
 #include "runtime/source.hpp"
 
 #include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+#include <random>
 #include <thread>
 #include <vector>
 
@@ -31,4 +34,57 @@ TEST_CASE("a copied or reassigned source indexes its own text", "[source]") {
   CHECK(b.line_count() == 4);
   CHECK(b.line_text(4) == "w");
   CHECK(a.line_count() == 3);
+}
+
+namespace {
+struct TempFile {
+  std::filesystem::path path = std::filesystem::temp_directory_path() /
+                               ("sdlc-source-" + std::to_string(std::random_device{}()) + ".sdl");
+  explicit TempFile(const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
+  ~TempFile() {
+    std::error_code ec;
+    std::filesystem::remove(path, ec);
+  }
+};
+}  // namespace
+
+TEST_CASE("a released text is read back from its file when a location is asked for", "[source]") {
+  const std::string text = "one\ntw\xC3\xA9o\nthree";
+  TempFile file(text);
+  auto stamp = SourceFile::stamp(file.path.string());
+  REQUIRE(stamp);
+  SourceFile f("t.sdl", text);
+  f.read_from(*stamp);
+  CHECK(f.line_col(9).column == 4);
+  f.release_text();
+  CHECK(f.text_released());
+  CHECK(f.line_col(10).line == 2);
+  CHECK(f.line_col(10).column == 5);  // é is one character
+  CHECK(f.line_text(2) == "tw\xC3\xA9o");
+  CHECK(!f.text_released());
+  f.release_text();
+  CHECK(f.text() == text);
+}
+
+TEST_CASE("a text from no file, or not all of it, is kept", "[source]") {
+  SourceFile piped("<stdin>", "a\nb");
+  piped.release_text();
+  CHECK(!piped.text_released());
+  CHECK(piped.line_text(2) == "b");
+  TempFile file("a\nb\nc");
+  SourceFile part("t.sdl", "a\nb");  // what was read is not the file as stamped
+  part.read_from(*SourceFile::stamp(file.path.string()));
+  part.release_text();
+  CHECK(!part.text_released());
+  CHECK(!SourceFile::stamp(file.path.parent_path().string()));  // a folder is no regular file
+}
+
+TEST_CASE("a released text whose file changed gives no line, column or source line", "[source]") {
+  TempFile file("a\nb\nc");
+  SourceFile f("t.sdl", "a\nb\nc");
+  f.read_from(*SourceFile::stamp(file.path.string()));
+  f.release_text();
+  std::ofstream(file.path, std::ios::binary) << "a\nB\nc\nd";
+  CHECK(f.line_col(2).line == 0);
+  CHECK(f.line_text(2).empty());
 }
