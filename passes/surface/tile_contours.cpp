@@ -6,7 +6,9 @@
 // worker threads and appended in link order: the output does not depend on
 // the thread count. Adds triangles only, never vertices.
 #include <algorithm>
+#include <atomic>
 #include <cassert>
+#include <optional>
 #include <vector>
 
 #include "passes/pass.hpp"
@@ -38,64 +40,101 @@ std::size_t later_triangles(const ir::Stack& s) {
   return total;
 }
 
+// How many triangles tile_contours gives rings of m and n points (see
+// runtime/tiling/tiling.hpp): what each band's slot in the mesh is sized by.
+std::size_t band_triangles(std::size_t m, std::size_t n) {
+  if (m == 0 || n == 0) return 0;
+  return m == 1 ? n : n == 1 ? m : m + n;
+}
+
+std::size_t side_size(const ir::Stack& s, const ir::Link& link, bool upper) {
+  const std::vector<std::uint32_t>& group = upper ? link.upper : link.lower;
+  if (group.size() != 1) return (upper ? link.upper_ring : link.lower_ring).size();
+  return s.sections[link.lower_section + (upper ? 1 : 0)].contours[group[0]].points.size();
+}
+
 }  // namespace
 
+// Each band's slot is known before it is tiled, so the workers write the
+// triangles straight into the mesh: no band's tiling outlives its placing
+// (all of them held at once were as large as the mesh's triangles).
 void run_tile_contours(Unit& unit, const CompileOptions& options, DiagnosticEngine&) {
   ir::Stack& stack = unit.stack;
-  struct Work {
-    std::size_t link;
-    std::vector<std::uint32_t> lower, upper;  // vertex ids
-  };
-  std::vector<Work> work;
+  Mesh& mesh = stack.mesh;
+  std::vector<std::size_t> work;  // links with both rings
+  std::vector<std::size_t> at{mesh.triangles.size()};
   for (std::size_t i = 0; i < stack.links.size(); ++i) {
     const ir::Link& link = stack.links[i];
     assert(link.lower_section + 1 < stack.sections.size());
-    Work w{i, ir::side_ring(stack, link, false), ir::side_ring(stack, link, true)};
-    if (w.lower.empty() || w.upper.empty()) continue;
-    work.push_back(std::move(w));
+    const std::size_t m = side_size(stack, link, false), n = side_size(stack, link, true);
+    if (m == 0 || n == 0) continue;
+    work.push_back(i);
+    at.push_back(at.back() + band_triangles(m, n));
   }
   if (work.empty()) return;
 
-  std::vector<Tiling> tilings(work.size());
-  auto tile = [&](std::size_t w) {
-    std::vector<Vec3> P, Q;
-    P.reserve(work[w].lower.size());
-    Q.reserve(work[w].upper.size());
-    for (auto v : work[w].lower) P.push_back(stack.mesh.positions[v]);
-    for (auto v : work[w].upper) Q.push_back(stack.mesh.positions[v]);
-    tilings[w] = tile_contours(P, Q, options.tiling);
-    // A composite joined at a single bridge visits vertices twice: keep the band manifold there.
-    const ir::Link& link = stack.links[work[w].link];
-    if ((link.lower.size() > 1 || link.upper.size() > 1) && band_repeats_edge(work[w].lower, work[w].upper, tilings[w]))
-      if (auto fixed = tile_composite_band(P, Q, work[w].lower, work[w].upper)) tilings[w] = std::move(*fixed);
-  };
-
-  parallel_for(work.size(), options.threads, tile);
-
   // Room for the later passes too: growing past the bands would copy them all.
-  // Each band's slot is known up front, so they are filled on the workers.
-  std::vector<std::size_t> at(work.size() + 1, stack.mesh.triangles.size());
-  for (std::size_t w = 0; w < work.size(); ++w) at[w + 1] = at[w] + tilings[w].triangles.size();
   const std::size_t bands = at.back() - at.front(), total = bands + later_triangles(stack);
-  stack.mesh.triangles.reserve(stack.mesh.triangles.size() + total);
-  stack.mesh.triangle_origins.reserve(stack.mesh.triangle_origins.size() + total);
-  stack.mesh.triangles.resize(at.back());
-  stack.mesh.triangle_origins.resize(at.back());
-  auto place = [&](std::size_t w) {
-    const ir::Link& link = stack.links[work[w].link];
-    const auto& lo = work[w].lower;
-    const auto& hi = work[w].upper;
+  mesh.triangles.reserve(mesh.triangles.size() + total);
+  mesh.triangle_origins.reserve(mesh.triangle_origins.size() + total);
+  mesh.triangles.resize(at.back());
+  mesh.triangle_origins.resize(at.back());
+  // A tiling of another size than its slot (none is known) waits here.
+  std::vector<std::optional<Tiling>> odd(work.size());
+  std::atomic<bool> any_odd{false};
+  auto place = [&](std::size_t w, const std::vector<std::uint32_t>& lo, const std::vector<std::uint32_t>& hi,
+                   const Tiling& tiling, std::size_t i) {
+    const ir::Link& link = stack.links[work[w]];
     const auto m = static_cast<std::uint32_t>(lo.size());
     const TriangleOrigin origin{TrianglePass::Tile, link.tube, link.lower_section};
-    std::size_t i = at[w];
-    for (const Triangle& t : tilings[w].triangles) {
+    for (const Triangle& t : tiling.triangles) {
       Triangle g;
       for (int e = 0; e < 3; ++e) g[e] = t[e] < m ? lo[t[e]] : hi[t[e] - m];
-      stack.mesh.triangles[i] = g;
-      stack.mesh.triangle_origins[i++] = origin;
+      mesh.triangles[i] = g;
+      mesh.triangle_origins[i++] = origin;
     }
   };
-  parallel_for(work.size(), threads_for(bands, 1 << 16, options.threads), place);
+  auto tile = [&](std::size_t w) {
+    const ir::Link& link = stack.links[work[w]];
+    const std::vector<std::uint32_t> lower = ir::side_ring(stack, link, false), upper = ir::side_ring(stack, link, true);
+    std::vector<Vec3> P, Q;
+    P.reserve(lower.size());
+    Q.reserve(upper.size());
+    for (auto v : lower) P.push_back(mesh.positions[v]);
+    for (auto v : upper) Q.push_back(mesh.positions[v]);
+    Tiling tiling = tile_contours(P, Q, options.tiling);
+    // A composite joined at a single bridge visits vertices twice: keep the band manifold there.
+    if ((link.lower.size() > 1 || link.upper.size() > 1) && band_repeats_edge(lower, upper, tiling))
+      if (auto fixed = tile_composite_band(P, Q, lower, upper)) tiling = std::move(*fixed);
+    if (tiling.triangles.size() == at[w + 1] - at[w]) {
+      place(w, lower, upper, tiling, at[w]);
+    } else {
+      odd[w] = std::move(tiling);
+      any_odd.store(true, std::memory_order_relaxed);
+    }
+  };
+  parallel_for(work.size(), options.threads, tile);
+  if (!any_odd.load()) return;
+
+  // Slots by the true sizes: the placed bands move, the odd ones go in.
+  const std::vector<Triangle> placed(mesh.triangles.begin() + static_cast<std::ptrdiff_t>(at.front()), mesh.triangles.end());
+  std::vector<std::size_t> real{at.front()};
+  for (std::size_t w = 0; w < work.size(); ++w)
+    real.push_back(real.back() + (odd[w] ? odd[w]->triangles.size() : at[w + 1] - at[w]));
+  mesh.triangles.resize(real.back());
+  mesh.triangle_origins.resize(real.back());
+  for (std::size_t w = work.size(); w-- > 0;) {
+    const ir::Link& link = stack.links[work[w]];
+    if (odd[w]) {
+      place(w, ir::side_ring(stack, link, false), ir::side_ring(stack, link, true), *odd[w], real[w]);
+      continue;
+    }
+    const TriangleOrigin origin{TrianglePass::Tile, link.tube, link.lower_section};
+    for (std::size_t k = 0; k < at[w + 1] - at[w]; ++k) {
+      mesh.triangles[real[w] + k] = placed[at[w] - at.front() + k];
+      mesh.triangle_origins[real[w] + k] = origin;
+    }
+  }
 }
 
 }  // namespace sdl
