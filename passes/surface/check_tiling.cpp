@@ -68,8 +68,29 @@ namespace {
 struct Band {
   std::size_t link = 0;
   std::vector<std::uint32_t> lower, upper;
-  std::vector<std::uint32_t> triangles;  // indices into mesh.triangles (32-bit: a tenth of the peak, once)
+  std::vector<std::uint32_t> triangles;  // indices into mesh.triangles
 };
+
+// What the pass keeps of each band until a worker expands it: its triangles
+// as one run [first, last] when they are (tile-contours writes each band's
+// together), else listed. Every band's rings and triangle list at once were
+// a fifth of the mesh, at the peak.
+struct BandRef {
+  std::size_t link = 0;
+  std::uint32_t first = 0, last = 0, count = 0;
+  std::vector<std::uint32_t> listed;  // when not one run
+  bool run() const { return count == 0 || last - first + 1 == count; }
+};
+
+Band expand(const ir::Stack& stack, const BandRef& r) {
+  const ir::Link& link = stack.links[r.link];
+  Band b{r.link, ir::side_ring(stack, link, false), ir::side_ring(stack, link, true), r.listed};
+  if (r.run()) {
+    b.triangles.resize(r.count);
+    for (std::uint32_t i = 0; i < r.count; ++i) b.triangles[i] = r.first + i;
+  }
+  return b;
+}
 
 struct Box {
   std::array<double, 3> lo, hi;
@@ -215,32 +236,42 @@ void run_check_tiling(Unit& unit, const CompileOptions& options, DiagnosticEngin
 
   // Which band each tiled triangle belongs to: through its vertices in the
   // lower section, each on the lower ring of exactly one link.
-  std::vector<Band> bands;
+  std::vector<BandRef> bands;
   std::vector<std::uint32_t> band_of_lower(mesh.positions.size(), kNone);
   for (std::size_t i = 0; i < stack.links.size(); ++i) {
     const ir::Link& link = stack.links[i];
     if (link.lower_section + 1 >= stack.sections.size()) continue;
-    Band b{i,
-           ir::side_ring(stack, link, false), ir::side_ring(stack, link, true),
-           {}};
-    if (b.lower.empty() || b.upper.empty()) continue;
-    for (std::uint32_t v : b.lower)
+    const std::vector<std::uint32_t> lower = ir::side_ring(stack, link, false);
+    if (lower.empty() || ir::side_ring(stack, link, true).empty()) continue;
+    for (std::uint32_t v : lower)
       if (v < band_of_lower.size()) band_of_lower[v] = static_cast<std::uint32_t>(bands.size());
-    bands.push_back(std::move(b));
+    bands.emplace_back().link = i;
   }
-  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+  auto band_of = [&](std::size_t t) {
     const TriangleOrigin& o = mesh.triangle_origins[t];
-    if (o.pass != TrianglePass::Tile) continue;
+    if (o.pass != TrianglePass::Tile) return kNone;
     for (std::uint32_t v : mesh.triangles[t])
-      if (v < mesh.origins.size() && mesh.origins[v].section == o.section_pair && band_of_lower[v] != kNone) {
-        bands[band_of_lower[v]].triangles.push_back(static_cast<std::uint32_t>(t));
-        break;
-      }
+      if (v < mesh.origins.size() && mesh.origins[v].section == o.section_pair && band_of_lower[v] != kNone)
+        return band_of_lower[v];
+    return kNone;
+  };
+  bool scattered = false;
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const std::uint32_t bi = band_of(t);
+    if (bi == kNone) continue;
+    BandRef& b = bands[bi];
+    if (b.count++ == 0) b.first = static_cast<std::uint32_t>(t);
+    b.last = static_cast<std::uint32_t>(t);
+    scattered = scattered || !b.run();
   }
+  if (scattered)
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+      if (const std::uint32_t bi = band_of(t); bi != kNone && !bands[bi].run())
+        bands[bi].listed.push_back(static_cast<std::uint32_t>(t));
 
   std::vector<Verdict> verdicts(bands.size());
   auto check = [&](std::size_t bi) {
-    const Band& band = bands[bi];
+    const Band band = expand(stack, bands[bi]);
     if (certified(stack, band)) return;
     const ir::Plane& plane = stack.sections[stack.links[band.link].lower_section].plane;
     // Local numbering: lower ring then upper ring (a composite repeats a
@@ -292,13 +323,12 @@ void run_check_tiling(Unit& unit, const CompileOptions& options, DiagnosticEngin
   parallel_for(bands.size(), options.threads, check);
 
   // Report in link order; splice each kept fallback in where its band was.
-  std::vector<std::uint32_t> replace_band(mesh.triangles.size(), kNone);
+  std::vector<std::uint32_t> replace_band;  // sized at the first fallback kept
   bool any_replaced = false;
   for (std::size_t bi = 0; bi < bands.size(); ++bi) {
     const Verdict& v = verdicts[bi];
     if (v.crossings == 0) continue;
-    const Band& band = bands[bi];
-    const ir::Link& link = stack.links[band.link];
+    const ir::Link& link = stack.links[bands[bi].link];
     const ir::Section& lo = stack.sections[link.lower_section];
     const ir::Section& hi = stack.sections[link.lower_section + 1];
     const ir::Contour& at = hi.contours[link.upper[0]];
@@ -309,7 +339,8 @@ void run_check_tiling(Unit& unit, const CompileOptions& options, DiagnosticEngin
     if (v.replaced) {
       d.note(SourceRange{}, "with {}; used {} instead, whose tiling does not cross itself", describe(options.tiling),
              describe(*v.replaced));
-      for (std::size_t t : band.triangles) replace_band[t] = static_cast<std::uint32_t>(bi);
+      if (replace_band.empty()) replace_band.assign(mesh.triangles.size(), kNone);
+      for (std::size_t t : expand(stack, bands[bi]).triangles) replace_band[t] = static_cast<std::uint32_t>(bi);
       any_replaced = true;
     } else {
       d.note(SourceRange{},

@@ -15,6 +15,9 @@
 #include <limits>
 #include <memory>
 #include <mutex>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 #include <numeric>
 
 #include "runtime/mesh/layered_check.hpp"
@@ -649,6 +652,10 @@ struct MeshCheck {
   void merge_vertex_chunks();
   // Boundary edges joined into loops.
   void count_boundary_loops();
+  // Without pinched vertices or misoriented edges the phases after need of
+  // each vertex only one of its triangles: 4 bytes a vertex instead of the
+  // incidence lists' 12 a triangle, freed before geometry makes its arrays.
+  void keep_first_incident();
   // Per triangle: area, volume term, degenerate or testable; the total sums alongside.
   void measure_triangles();
   // Components in order of their first triangle, and each triangle's.
@@ -701,6 +708,7 @@ struct MeshCheck {
   std::vector<std::uint8_t> repeated_used;
   // Incidence.
   Array<std::uint32_t> incident;
+  Array<std::uint32_t> first_incident;  // once incident is freed: a triangle at each used vertex
   // Topology.
   std::vector<VertexChunk> vcs;
   Tally unused, nonfinite, added, boundary, nonmanifold, misoriented;
@@ -948,6 +956,17 @@ void MeshCheck::count_boundary_loops() {
   }
 }
 
+void MeshCheck::keep_first_incident() {
+  if (r.misoriented_edges > 0) return;
+  for (const auto& ch : vcs)
+    if (!ch.pinched.empty()) return;
+  first_incident = Array<std::uint32_t>(nv);
+  for_chunks(nv, threads, [&](std::size_t, std::size_t begin, std::size_t end) {
+    for (std::size_t v = begin; v < end; ++v) first_incident[v] = start[v] == start[v + 1] ? kNone : incident[start[v]];
+  });
+  incident = {};
+}
+
 void MeshCheck::measure_triangles() {
   // Geometry per triangle, in parallel, against the centre of the bounding
   // box; with each triangle's component root. The sums come after, in
@@ -1096,7 +1115,7 @@ void MeshCheck::count_component_edges_and_vertices() {
           ++pinched;
           continue;
         }
-        const std::uint32_t c = comp[incident[start[v]]];
+        const std::uint32_t c = comp[incident.size() > 0 ? incident[start[v]] : first_incident[v]];
         if (!run.empty() && run.back().first == c) ++run.back().second;
         else run.push_back({c, 1});
       }
@@ -1288,9 +1307,16 @@ void MeshCheck::sum_by_component_and_tube() {
 }
 
 void MeshCheck::release_topology() {
-  parent = {}, start = {}, incident = {}, comp = {};
+  parent = {}, start = {}, incident = {}, first_incident = {}, comp = {};
   std::vector<TriangleChunk>().swap(tc);
   std::vector<VertexChunk>().swap(vcs);
+#ifdef __GLIBC__
+  // Give the freed pages back: the search's arrays are as large, and glibc
+  // would map most of them afresh rather than reuse these (its threshold for
+  // mapping large blocks rises with the first one freed), so the two would
+  // add up at the peak.
+  malloc_trim(0);
+#endif
 }
 
 void MeshCheck::find_self_intersections() {
@@ -1435,6 +1461,7 @@ MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
   c.build_incidence_lists();
   c.walk_fans();
   c.count_boundary_loops();
+  c.keep_first_incident();
   c.measure_triangles();
   c.number_components();
   c.count_component_edges_and_vertices();

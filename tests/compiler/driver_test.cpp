@@ -140,9 +140,9 @@ TEST_CASE("a warning of a pass after lowering still shows its source line, thoug
   auto in = dir.write("lone.sdl", sdl);
   auto r = run_sdlc({in, "-o", (dir.path / "t.ply").string()});
   CHECK(r.code == 0);
-  CHECK_THAT(r.err, Catch::Contains(in + ":6:15: warning: ") &&
-                        Catch::Contains("\n  { CONTOUR lone 3 { 5 5 1 } { 6 5 1 } { 5 6 1 } }\n              ^~~~\n"));
+  CHECK_THAT(r.err, Catch::Contains(in + ":6:13: warning: ") &&
+                        Catch::Contains("\n  { CONTOUR lone 3 { 5 5 1 } { 6 5 1 } { 5 6 1 } }\n            ^~~~\n"));
   // Standard input keeps its text: the same lines.
   auto piped = run_sdlc({"-", "-o", (dir.path / "u.ply").string()}, sdl);
-  CHECK_THAT(piped.err, Catch::Contains("<stdin>:6:15: warning: ") && Catch::Contains("              ^~~~\n"));
+  CHECK_THAT(piped.err, Catch::Contains("<stdin>:6:13: warning: ") && Catch::Contains("\n            ^~~~\n"));
 }

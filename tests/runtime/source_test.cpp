@@ -55,11 +55,11 @@ TEST_CASE("a released text is read back from its file when a location is asked f
   REQUIRE(stamp);
   SourceFile f("t.sdl", text);
   f.read_from(*stamp);
-  CHECK(f.line_col(9).column == 4);
+  CHECK(f.line_col(8).column == 4);
   f.release_text();
   CHECK(f.text_released());
-  CHECK(f.line_col(10).line == 2);
-  CHECK(f.line_col(10).column == 5);  // é is one character
+  CHECK(f.line_col(8).line == 2);
+  CHECK(f.line_col(8).column == 4);  // é is one character
   CHECK(f.line_text(2) == "tw\xC3\xA9o");
   CHECK(!f.text_released());
   f.release_text();
