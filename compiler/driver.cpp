@@ -462,7 +462,8 @@ void add_output_and_debug_options(CLI::App& app, CompileArgs& a) {
   app.add_flag("--verify-each", a.verify_each, "check the IR's invariants after every pass");
   app.add_flag("--stats", a.stats, "print the mesh checker's report (counts, area, volume, genus, per tube)");
   app.add_flag("--time-passes", a.time_passes,
-               "print the wall-clock and process CPU time of reading, each pass and writing, to standard error");
+               "print the wall-clock and process CPU time of reading, each pass and writing, and the resident and "
+               "peak memory after each, to standard error");
   app.add_option("-j,--threads", a.threads,
                  "worker threads for the passes that split by section or section pair (default: all cores)");
   app.add_flag("--version", a.version, "print the version");
