@@ -3,19 +3,15 @@
 // spacing small against size). The project target is 2000 x 400-point
 // sections in 1 s on 2 cores with Exact: well under 1 ms per 400 x 400 pair.
 //
-// BM_Dissimilar*: pairs whose shape changes a lot between sections (issue
-// 13), at the spacing of a CT body outline (2.5 mm against a 150 mm radius):
-// a circle against a five-lobed star, an ellipse against itself turned by
-// 90 degrees, a circle that grows a bump (an arm or breast joining), and a
-// circle of 300 points against a seven-lobed star of 800. Arguments: the
-// case, then the number of points.
+// BM_Dissimilar*: pairs whose shape changes a lot between sections
+// (bench/dissimilar_pairs.hpp). Arguments: the case, then the number of points.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 #include <numbers>
-#include <utility>
 #include <vector>
 
+#include "bench/dissimilar_pairs.hpp"
 #include "runtime/tiling/tiling.hpp"
 
 namespace {
@@ -59,36 +55,8 @@ void BM_FixedStartTables(benchmark::State& s) {
 void BM_ExactSpan(benchmark::State& s) { run(s, sdl::TilingSearch::Exact, sdl::TilingMetric::SpanLength); }
 void BM_ExactVolume(benchmark::State& s) { run(s, sdl::TilingSearch::Exact, sdl::TilingMetric::Volume); }
 
-// The dissimilar pairs (see the header); `n` points on each side, except
-// case 3 (n / 2 against 4n / 3).
-std::pair<std::vector<sdl::Vec3>, std::vector<sdl::Vec3>> dissimilar(int which, int n) {
-  auto ring = [](int count, double z, auto radius, double sx, double sy, double rot) {
-    std::vector<sdl::Vec3> out;
-    for (int i = 0; i < count; ++i) {
-      const double t = 2 * std::numbers::pi * i / count, r = radius(t);
-      const double x = sx * r * std::cos(t), y = sy * r * std::sin(t);
-      out.push_back({x * std::cos(rot) - y * std::sin(rot), x * std::sin(rot) + y * std::cos(rot), z});
-    }
-    return out;
-  };
-  const double R = 150, gap = 2.5;
-  auto round = [](double) { return 1.0; };
-  switch (which) {
-    case 0: return {ring(n, 0, round, R, R, 0), ring(n, gap, [](double t) { return 1 + 0.3 * std::sin(5 * t); }, R, R, 0)};
-    case 1: return {ring(n, 0, round, R, R / 2, 0), ring(n, gap, round, R, R / 2, std::numbers::pi / 2)};
-    case 2: {
-      auto bump = [](double t) { return 1 + 0.5 * std::exp(-20 * (t - 1) * (t - 1)); };
-      return {ring(n, 0, round, R, R, 0), ring(n, gap, bump, R, R, 0)};
-    }
-    default: {
-      auto star = [](double t) { return 1 + 0.2 * std::sin(7 * t); };
-      return {ring(n / 2, 0, round, R, R, 0), ring(4 * n / 3, gap, star, R, R, 0)};
-    }
-  }
-}
-
 void run_dissimilar(benchmark::State& state, sdl::TilingSearch search, sdl::TilingPlan plan) {
-  const auto [P, Q] = dissimilar(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  const auto [P, Q] = sdl::bench::dissimilar_pair(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   sdl::TilingOptions options{sdl::TilingMetric::Area, search, true};
   options.plan = plan;
   bool tabulated = false;
@@ -111,7 +79,7 @@ void BM_DissimilarExactTables(benchmark::State& s) {
 }
 
 void dissimilar_sizes(benchmark::internal::Benchmark* b) {
-  for (int which = 0; which < 4; ++which) b->Args({which, 600});
+  for (int which = 0; which < sdl::bench::kDissimilarPairs; ++which) b->Args({which, 600});
   b->Unit(benchmark::kMicrosecond);
 }
 

@@ -113,6 +113,15 @@ class Grid {
   // Near the optimum for similar contours, so the pruning is tight.
   double step_bound(int k) const;
 
+  // The gap's lower bound on every tiling: the sum of all arcs' lower bounds
+  // (after area_bounds).
+  double gap_bound() const {
+    double s = 0;
+    for (double b : ws_.lbx) s += b;
+    for (double b : ws_.lby) s += b;
+    return s;
+  }
+
   // The region of a pruned search (see pruned_search): starts klo..khi
   // (columns of row 0, khi - klo < M), each with potential phi[b - klo];
   // paths weakly right of `lo` and weakly left of `hi` when those are set.

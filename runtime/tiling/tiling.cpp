@@ -30,6 +30,18 @@ using detail::kInf;
 using detail::make_frame;
 using detail::Workspace;
 
+// Exact goes to the tabulated search at once when the in-step path costs
+// more than kWeakGapBound times the gap's lower bound on every tiling and
+// the grid has at least kWeakGapCells vertices. The ratio is about 1 for
+// neighbouring sections of one shape (1.0-1.1 on the wavy tube and the
+// RT body outline, at most 2.5 on the Reconstruct bunny), 3.7 where a
+// circle grows a bump, 4-18 for a circle against a star or an ellipse
+// turned 90 degrees, whose pruned searches the tables then decide anyway.
+// Small grids stay pruned: there both ways cost the same (the bundle's 100 x
+// 100 pairs, ratio 2.7-5.8: 55-57 us a pair either way).
+constexpr double kWeakGapBound = 4;
+constexpr double kWeakGapCells = 200.0 * 200.0;
+
 // Fuchs-Kedem-Uselton over starts 0..M-1. Every path between the paths of
 // lo and hi passes through every vertex those two share, and between the
 // first and the last shared vertex may follow lo (optimal between them), so
@@ -245,6 +257,14 @@ Tiling tile_contours(std::span<const Vec3> P, std::span<const Vec3> Q, const Til
   if (!pruned || !apart) return options.search == TilingSearch::Exact ? full_exact() : full_fixed();
 
   double limit = g.step_bound(k0);
+  // Sections that differ in shape: the gap explains a small part of the cost
+  // (most of it is the lateral area between the outlines, which the bounds
+  // cannot see), so the pruned searches visit most of the grid, and Exact's
+  // bound on the other starts rarely settles them: the tabulated search
+  // alone is then 1.5-2x faster (tiling_bench's dissimilar rows). Decided on
+  // the in-step path before any search, so Full decides alike.
+  if (options.search == TilingSearch::Exact && double(M) * N >= kWeakGapCells && limit > kWeakGapBound * g.gap_bound())
+    return full_exact();
   // Every figure compared is a sum along a path of at most 2M + N arcs
   // (potentials included), each term below mag.
   const double tol = 64.0 * (2.0 * M + N + 2) * std::numeric_limits<double>::epsilon() * (mag + limit);

@@ -37,7 +37,8 @@ enum class TilingSearch : std::uint8_t {
   // the first path and its copy one turn on, with the seam row's costs as
   // potential), pruned like FixedStart's DP; a cycle cheaper by more than
   // rounding (about 1e-9 relative) is taken when the relaxed optimum is one,
-  // otherwise the tabulated search decides. Similar contours: about 3x
+  // otherwise the tabulated search decides; sections very unlike in shape
+  // (see Tiling::tabulated) go to it at once. Similar contours: about 3x
   // FixedStart's vertices (~0.2 ms for 400 x 400 on one core of the dev
   // machine). Other metrics, or TilingPlan::Tables: Fuchs-Kedem-Uselton with
   // branch and bound (TilingOptions::bound) over tabulated arc costs,
@@ -98,8 +99,9 @@ struct Tiling {
   std::vector<Triangle> triangles;  // m + n triangles
   double cost = 0;                  // in the metric (normalised coordinates)
   // Found by the tabulated search: TilingPlan::Tables, the other metrics,
-  // contours not apart along the axis, or an Exact whose relaxed bound did
-  // not settle it.
+  // contours not apart along the axis, an Exact whose relaxed bound did not
+  // settle it, or an Exact on large sections so unlike in shape that the
+  // gap's bounds could not prune (the in-step path costs over 4x their sum).
   bool tabulated = false;
 };
 

@@ -11,6 +11,7 @@
 #include <random>
 #include <utility>
 
+#include "bench/dissimilar_pairs.hpp"
 #include "bench/wavy_tube.hpp"
 #include "runtime/tiling/tiling.hpp"
 
@@ -453,6 +454,83 @@ TEST_CASE("pruning the grid changes no tiling", "[tiling]") {
   // to the tables.
   CHECK(kept > 400);
   CHECK(handed_over > 30);
+}
+
+TEST_CASE("sections that differ in shape tile to the optimum of every start", "[tiling]") {
+  // Pairs whose outline changes a lot (bench/dissimilar_pairs.hpp, and
+  // random lobed outlines against circles and turned ellipses): Exact, by
+  // whichever search it takes, gives bitwise what it gives over every vertex
+  // (Full), the optimum of an all-starts DP on the small ones, the tables'
+  // cost on the larger ones, and FixedStart never beats it. The shapes that
+  // differ most go to the tables at once, the bump and slightly changed
+  // outlines stay pruned.
+  std::mt19937 rng(1313);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int tabulated = 0, pruned = 0;
+  auto check = [&](const std::vector<Vec3>& P, const std::vector<Vec3>& Q, bool brute) {
+    TilingOptions opt{TilingMetric::Area, TilingSearch::Exact, true};
+    const Tiling exact = tile_contours(P, Q, opt);
+    opt.plan = TilingPlan::Full;
+    const Tiling full = tile_contours(P, Q, opt);
+    opt.plan = TilingPlan::Tables;
+    const Tiling tables = tile_contours(P, Q, opt);
+    check_band(exact.triangles, static_cast<std::uint32_t>(P.size()), static_cast<std::uint32_t>(Q.size()));
+    REQUIRE(exact.tabulated == full.tabulated);
+    REQUIRE(std::memcmp(&exact.cost, &full.cost, sizeof(double)) == 0);
+    REQUIRE(exact.triangles == full.triangles);
+    REQUIRE(exact.cost == Approx(tables.cost).margin(tolerance(tables.cost)));
+    if (brute) REQUIRE(exact.cost == Approx(brute_force(frame(P, Q, true), TilingMetric::Area)).margin(tolerance(exact.cost)));
+    const Tiling fixed = tile_contours(P, Q, {TilingMetric::Area, TilingSearch::FixedStart, true});
+    REQUIRE(fixed.cost >= exact.cost - tolerance(exact.cost));
+    ++(exact.tabulated ? tabulated : pruned);
+    return exact.tabulated;
+  };
+  for (int which = 0; which < bench::kDissimilarPairs; ++which)
+    for (int n : {12, 30, 120, 400}) {
+      INFO("case " << which << " n " << n);
+      const auto [P, Q] = bench::dissimilar_pair(which, n);
+      const bool tables = check(P, Q, n <= 30);
+      if (n == 400 && which < 2) CHECK(tables);   // far beyond the gap bounds
+      if (n == 400 && which == 2) CHECK(!tables); // the bump stays pruned
+    }
+  for (int trial = 0; trial < 40; ++trial) {
+    const int m = 20 + trial * 7, n = trial % 3 == 0 ? m : 30 + trial * 5;
+    INFO("trial " << trial << " m " << m << " n " << n);
+    const std::array<double, 4> a{0.3 * u(rng), 0.3 * u(rng), 0.2 * u(rng), 0.2 * u(rng)};
+    // Evenly sampled lobed outline of radius 100 at height z, turned by `turn`.
+    auto even = [](int count, const std::array<double, 4>& c, double turn, double z) {
+      std::vector<Vec3> ring;
+      for (int i = 0; i < count; ++i) {
+        const double t = 2 * std::numbers::pi * i / count;
+        double r = 100;
+        for (std::size_t k = 0; k < c.size(); ++k) r += 100 * c[k] * std::sin(static_cast<double>(k + 1) * t);
+        ring.push_back({r * std::cos(t + turn), r * std::sin(t + turn), z});
+      }
+      return ring;
+    };
+    const auto P = trial % 2 ? smooth_ring(rng, m, a, 0, {0, 0, 0}, 100) : circle(m, 100, 0);
+    std::vector<Vec3> Q;
+    if (trial % 5 == 1) {  // the same outline a section on, a little changed: stays pruned
+      std::array<double, 4> b = a;
+      for (double& x : b) x += 0.005 * u(rng);
+      const double turn = 0.005 * u(rng);
+      const bool tables = check(even(m, a, 0, 0), even(n, b, turn, 2.5), false);
+      CHECK(!tables);
+      continue;
+    }
+    if (trial % 4 == 0) {  // an ellipse turned by a random angle
+      const double turn = std::numbers::pi * u(rng);
+      for (Vec3 q : circle(n, 100, 2.5))
+        Q.push_back({1.6 * q.x * std::cos(turn) - 0.6 * q.y * std::sin(turn),
+                     1.6 * q.x * std::sin(turn) + 0.6 * q.y * std::cos(turn), q.z});
+    } else {
+      const std::array<double, 4> b{0.3 * u(rng), 0.3 * u(rng), 0.3 * u(rng), 0.3 * u(rng)};
+      Q = smooth_ring(rng, n, b, u(rng), {5 * u(rng), 5 * u(rng), 2.5}, 100 * (1 + 0.2 * u(rng)));
+    }
+    check(P, Q, false);
+  }
+  CHECK(tabulated > 20);
+  CHECK(pruned > 8);
 }
 
 TEST_CASE("metric and search names", "[tiling]") {
