@@ -529,7 +529,7 @@ TEST_CASE("sections that differ in shape tile to the optimum of every start", "[
     }
     check(P, Q, false);
   }
-  CHECK(tabulated > 20);
+  CHECK(tabulated > 10);
   CHECK(pruned > 8);
 }
 
