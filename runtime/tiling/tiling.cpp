@@ -261,8 +261,9 @@ Tiling tile_contours(std::span<const Vec3> P, std::span<const Vec3> Q, const Til
   // (most of it is the lateral area between the outlines, which the bounds
   // cannot see), so the pruned searches visit most of the grid, and Exact's
   // bound on the other starts rarely settles them: the tabulated search
-  // alone is then 1.5-2x faster (tiling_bench's dissimilar rows). Decided on
-  // the in-step path before any search, so Full decides alike.
+  // alone then takes about half the instructions (tiling_bench's dissimilar
+  // rows; 24% more on the 300 x 800 star, which the pruned search settled).
+  // Decided on the in-step path before any search, so Full decides alike.
   if (options.search == TilingSearch::Exact && double(M) * N >= kWeakGapCells && limit > kWeakGapBound * g.gap_bound())
     return full_exact();
   // Every figure compared is a sum along a path of at most 2M + N arcs
