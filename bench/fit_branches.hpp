@@ -159,11 +159,24 @@ inline double point_triangle(Vec3 p, Vec3 a, Vec3 b, Vec3 c) {
 
 }  // namespace detail_branch
 
+// Where the Hausdorff distance is attained: the point, and whether it is on
+// the mesh (else on the true surface).
+struct Worst {
+  double distance = 0;
+  Vec3 at;
+  bool on_mesh = false;
+};
+
 // Two-sided Hausdorff distance between the mesh and the true surface where
 // lo <= z <= hi: mesh points (15 per triangle) to the surface, and
 // true surface points (on each capsule, outside the others) to the mesh.
-inline double junction_hausdorff(const Mesh& mesh, const BranchShape& s) {
+inline double junction_hausdorff(const Mesh& mesh, const BranchShape& s, Worst* worst = nullptr) {
   double h = 0;
+  auto note = [&](double d, Vec3 p, bool on_mesh) {
+    if (d <= h) return;
+    h = d;
+    if (worst) *worst = {d, p, on_mesh};
+  };
   std::vector<std::size_t> near;
   const double margin = 1.5;
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
@@ -175,7 +188,7 @@ inline double junction_hausdorff(const Mesh& mesh, const BranchShape& s) {
     for (int i = 0; i <= 4; ++i)  // a barycentric grid of 15 points
       for (int j = 0; i + j <= 4; ++j) {
         const Vec3 p = 0.25 * (static_cast<double>(i) * a + static_cast<double>(j) * b + static_cast<double>(4 - i - j) * c);
-        if (p.z >= s.lo && p.z <= s.hi) h = std::max(h, std::fabs(s.sdf(p)));
+        if (p.z >= s.lo && p.z <= s.hi) note(std::fabs(s.sdf(p)), p, true);
       }
   }
   for (const Capsule& k : s.capsules) {
@@ -193,7 +206,7 @@ inline double junction_hausdorff(const Mesh& mesh, const BranchShape& s) {
           d = std::min(d, detail_branch::point_triangle(p, mesh.positions[mesh.triangles[tri][0]],
                                                         mesh.positions[mesh.triangles[tri][1]],
                                                         mesh.positions[mesh.triangles[tri][2]]));
-        h = std::max(h, d);
+        note(d, p, false);
       }
   }
   return h;

@@ -3,9 +3,11 @@
 // --fit=MODE --fit-levels=N` (in-process, SDL on standard input, PLY on
 // standard output), reads the PLY back and prints, flat versus fitted, the
 // area-weighted mean distance to the true surface and the volume error
-// against the solid between the end sections (and the whole solid).
+// against the whole solid (and the solid between the end sections).
 //
-//   fit_driver [--levels N] [--caps crease|smooth]
+//   fit_driver [--levels N] [--caps dome|crease|smooth] [--worst]
+//
+// --worst: where each branching shape's Hausdorff distance is attained (stderr).
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -25,7 +27,7 @@
 namespace {
 
 struct Result {
-  double mean = 0, sides = 0, volume = 0, seconds = 0;
+  double mean = 0, volume = 0, seconds = 0;
   std::size_t triangles = 0;
   bool checked = false;
 };
@@ -57,7 +59,7 @@ bool checks(const sdl::Mesh& mesh) {
 }
 
 // The branching shapes: two-sided Hausdorff distance near the crotch.
-void branch_table(int levels) {
+void branch_table(int levels, bool show_worst) {
   std::printf("\nBranching (unions of radius-1 capsules, compiled with --infer=auto --auto-bridges): two-sided "
               "Hausdorff distance to the true surface within 1.5 of the crotch height\n\n");
   std::printf("| shape | sections | flat | interpolating | approximating |\n|---|---|---|---|---|\n");
@@ -70,7 +72,11 @@ void branch_table(int levels) {
                                           {"--infer=auto", "--auto-bridges", std::string("--fit=") + fit,
                                            fmt::format("--fit-levels={}", levels)},
                                           nullptr);
-      const double h = sdl::bench::junction_hausdorff(mesh, shape);
+      sdl::bench::Worst worst;
+      const double h = sdl::bench::junction_hausdorff(mesh, shape, &worst);
+      if (show_worst)
+        std::fprintf(stderr, "%s --fit=%s: worst %.4f at (%.3f, %.3f, %.3f) on the %s\n", shape.name.c_str(), fit,
+                     worst.distance, worst.at.x, worst.at.y, worst.at.z, worst.on_mesh ? "mesh" : "true surface");
       if (flat == 0) flat = h;
       row += flat == h ? fmt::format(" {:.4f}{} |", h, checks(mesh) ? "" : " CHECK FAILED")
                        : fmt::format(" {:.4f} ({:+.0f}%){} |", h, 100 * (h / flat - 1), checks(mesh) ? "" : " CHECK FAILED");
@@ -102,7 +108,6 @@ Result compile(const sdl::bench::AnalyticShape& shape, const std::string& fit, i
   check.allow_added_vertices = true;
   r.checked = sdl::check_mesh(*mesh, check).ok();
   r.mean = sdl::bench::mean_distance(*mesh, shape.distance);
-  r.sides = sdl::bench::mean_distance(*mesh, shape.distance, true);
   r.volume = sdl::bench::mesh_volume(*mesh);
   r.triangles = mesh->triangles.size();
   return r;
@@ -114,40 +119,42 @@ std::string pct(double flat, double fitted) { return fmt::format("{:+.0f}%", 100
 
 int main(int argc, char** argv) {
   int levels = 2;
-  std::string caps = "crease";
-  for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--levels")) levels = std::atoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--caps")) caps = argv[i + 1];
+  std::string caps = "dome";
+  bool worst = false;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--worst")) worst = true;
+    else if (!std::strcmp(argv[i], "--levels") && i + 1 < argc) levels = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--caps") && i + 1 < argc) caps = argv[++i];
     else {
-      std::fprintf(stderr, "usage: fit_driver [--levels N] [--caps crease|smooth]\n");
+      std::fprintf(stderr, "usage: fit_driver [--levels N] [--caps dome|crease|smooth] [--worst]\n");
       return 2;
     }
   }
-  std::printf("levels %d, caps %s; mean distance to the true surface (area-weighted), volume error against the "
-              "solid between the end sections [and the whole solid]; every mesh passed the checker unless marked\n\n",
+  std::printf("levels %d, caps %s (and crease to compare); mean distance to the true surface (area-weighted), volume "
+              "error against the whole solid [and against the solid between the end sections]; every mesh passed "
+              "the checker unless marked\n\n",
               levels, caps.c_str());
-  std::printf("| shape | sections x points | mean distance: flat | interpolating | approximating | without end caps: flat "
-              "| interpolating | volume error: flat | interpolating | approximating | fit time (interp.) |\n"
-              "|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("| shape | sections x points | mean distance: flat | interpolating | interpolating, caps crease | "
+              "approximating | volume error: flat | interpolating | interpolating, caps crease | approximating | fit "
+              "time (interp.) |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& shape : sdl::bench::analytic_shapes()) {
     const Result flat = compile(shape, "none", levels, caps);
     const Result interp = compile(shape, "interpolating", levels, caps);
+    const Result crease = compile(shape, "interpolating", levels, "crease");
     const Result approx = compile(shape, "approximating", levels, caps);
+    auto whole = [&](const Result& r) { return std::fabs(r.volume - shape.volume) / shape.volume; };
     auto err = [&](const Result& r) {
-      const double e = std::fabs(r.volume - shape.sampled_volume) / shape.sampled_volume;
-      const double whole = std::fabs(r.volume - shape.volume) / shape.volume;
-      return fmt::format("{:.3f}% [{:.2f}%]", 100 * e, 100 * whole);
+      const double sampled = std::fabs(r.volume - shape.sampled_volume) / shape.sampled_volume;
+      return fmt::format("{:.3f}% [{:.3f}%]", 100 * whole(r), 100 * sampled);
     };
-    const double ef = std::fabs(flat.volume - shape.sampled_volume), ei = std::fabs(interp.volume - shape.sampled_volume),
-                 ea = std::fabs(approx.volume - shape.sampled_volume);
-    std::printf("| %s | %zu x %zu | %.4f | %.4f (%s) | %.4f (%s) | %.4f | %.4f (%s) | %s | %s (%s) | %s (%s) | %.3f s%s |\n",
-                shape.name.c_str(), shape.sections, shape.points, flat.mean, interp.mean,
-                pct(flat.mean, interp.mean).c_str(), approx.mean, pct(flat.mean, approx.mean).c_str(), flat.sides,
-                interp.sides, pct(flat.sides, interp.sides).c_str(),
-                err(flat).c_str(), err(interp).c_str(), pct(ef, ei).c_str(), err(approx).c_str(),
-                pct(ef, ea).c_str(), interp.seconds - flat.seconds,
-                flat.checked && interp.checked && approx.checked ? "" : " CHECK FAILED");
+    auto dist = [&](const Result& r) { return fmt::format("{:.4f} ({})", r.mean, pct(flat.mean, r.mean)); };
+    auto vol = [&](const Result& r) { return fmt::format("{} ({})", err(r), pct(whole(flat), whole(r))); };
+    const bool ok = flat.checked && interp.checked && crease.checked && approx.checked;
+    std::printf("| %s | %zu x %zu | %.4f | %s | %s | %s | %s | %s | %s | %s | %.3f s%s |\n", shape.name.c_str(),
+                shape.sections, shape.points, flat.mean, dist(interp).c_str(), dist(crease).c_str(),
+                dist(approx).c_str(), err(flat).c_str(), vol(interp).c_str(), vol(crease).c_str(),
+                vol(approx).c_str(), interp.seconds - flat.seconds, ok ? "" : " CHECK FAILED");
   }
-  branch_table(levels);
+  branch_table(levels, worst);
   return 0;
 }

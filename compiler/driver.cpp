@@ -346,7 +346,7 @@ std::optional<std::string> batch_usage_error(bool all, const std::string& input,
 struct CompileArgs {
   std::string input, output, emit, metric = "area", search = "exact", caps = "flat", ends = "contour", stop_after;
   std::string ply_encoding = "binary", stl_encoding = "binary", canyon_score = "delaunay", roi, infer = "name";
-  std::string lone = "skip", repair, shard, stats_format, fit = "none", fit_caps = "crease";
+  std::string lone = "skip", repair, shard, stats_format, fit = "none", fit_caps = "dome";
   unsigned fit_levels = 2;
   double slab_thickness = 0;
   std::size_t max_bytes = kMaxInput;
@@ -439,8 +439,10 @@ void add_surface_options(CLI::App& app, CompileArgs& a) {
   app.add_option("--fit-levels", a.fit_levels, "with --fit: subdivision levels, each 4x the triangles (default 2)")
       ->check(CLI::Range(1, 6));
   app.add_option("--fit-caps", a.fit_caps,
-                 "with --fit: the rim of a flat end cap is a crease (default; the cap stays planar) or smooth")
-      ->check(CLI::IsMember({"crease", "smooth"}));
+                 "with --fit: the rim of a flat end cap is a crease and the cap rises to a dome where the last band "
+                 "says the solid closes (dome, the default; planar where it is a cut), a crease with every cap "
+                 "planar (crease), or smooth")
+      ->check(CLI::IsMember({"dome", "crease", "smooth"}));
 }
 
 // Output encodings, the pipeline's debugging switches and the queries.
@@ -525,7 +527,7 @@ CompileOptions compile_options(const CompileArgs& a) {
                   : a.fit == "approximating" ? FitMode::Approximating
                                              : FitMode::None;
   copt.fit.levels = a.fit_levels;
-  copt.fit.caps = a.fit_caps == "smooth" ? FitCaps::Smooth : FitCaps::Crease;
+  copt.fit.caps = a.fit_caps == "smooth" ? FitCaps::Smooth : a.fit_caps == "crease" ? FitCaps::Crease : FitCaps::Dome;
   copt.fit.normals = a.normals;
   return copt;
 }

@@ -46,12 +46,15 @@ enum class RepairMode : std::uint8_t { None, Auto };
 // Surface fitting (passes/surface/fit_surface.cpp): none (the flat mesh),
 // interpolating (modified butterfly) or approximating (Loop).
 enum class FitMode : std::uint8_t { None, Interpolating, Approximating };
-enum class FitCaps : std::uint8_t { Crease, Smooth };  // a flat cap's rim: crease (cap stays planar) or smooth
+// A flat cap's rim: a crease, the cap rising to a dome where the last band
+// says the solid closes (runtime/mesh/cap_domes.hpp), planar elsewhere;
+// a crease, every cap planar; or smooth.
+enum class FitCaps : std::uint8_t { Dome, Crease, Smooth };
 
 struct FitOptions {
   FitMode mode = FitMode::None;
   unsigned levels = 2;
-  FitCaps caps = FitCaps::Crease;
+  FitCaps caps = FitCaps::Dome;
   bool normals = false;  // compute limit normals (--normals)
   // Slide new points to the height of their linear position, so that a stack
   // of parallel sections stays layered (see runtime/mesh/subdivision.hpp).

@@ -17,17 +17,24 @@
 // origins, verify-mesh's report. Writes: the mesh (vertices added, flagged),
 // its normals with --normals, mesh_report (fitted) and flat_report.
 #include <algorithm>
+#include <limits>
 #include <set>
 #include <string>
 #include <vector>
 
 #include "passes/pass.hpp"
+#include "runtime/mesh/cap_domes.hpp"
+#include "runtime/mesh/moving_check.hpp"
 #include "runtime/mesh/subdivision.hpp"
 
 namespace sdl {
 namespace {
 
-constexpr int kLocalRounds = 32;  // rounds of local blending before giving up (the checker names 16 pairs a round)
+// Rounds of local blending before giving up. Each round settles every
+// crossing pair the checker names (it names them all), and from the third
+// round on a point near a crossing goes all the way back, so the rounds end
+// when the crossings do; the bound only guards against a checker surprise.
+constexpr int kLocalRounds = 32;
 constexpr int kHalvingRounds = 2; // the first rounds halve the displacement, later ones remove it
 
 // Per triangle: its patch (each crease-rimmed cap its own) and whether it
@@ -50,7 +57,7 @@ Classes classify(const ir::Stack& st, const FitOptions& fit) {
     if (o.pass == TrianglePass::Canyon) c.free[t] = 1;
     if (o.pass == TrianglePass::Tile && !branching.empty() && branching.count({o.tube, o.section_pair})) c.free[t] = 1;
     if (o.pass != TrianglePass::Cap) continue;
-    if (fit.caps == FitCaps::Crease) c.patch[t] = 1 + o.section_pair;
+    if (fit.caps != FitCaps::Smooth) c.patch[t] = 1 + o.section_pair;
     else c.free[t] = 1;  // a smooth cap bulges off its plane
   }
   return c;
@@ -88,32 +95,30 @@ struct Blend {
   std::size_t crossings = 0;  // intersecting pairs in the last fitted mesh checked
 };
 
+bool settled(const MeshReport& r) { return r.self_intersections == 0 || r.intersecting_pairs.empty(); }
+
 template <typename Linear>
-Blend settle(Mesh& mesh, const MeshCheckOptions& check, MeshReport& report, Linear&& linear_positions) {
-  std::vector<Vec3> fitted, linear;
-  std::vector<float> weight;
-  std::vector<std::vector<std::uint32_t>> fans;  // vertex -> triangles
+Blend settle(Mesh& mesh, MeshCheckOptions check, MeshReport& report, Linear&& linear_positions) {
+  check.pairs_kept = std::numeric_limits<std::size_t>::max();
   Blend b;
   Mesh storage;
-  for (;;) {
-    report = check_mesh(compacted(mesh, storage), check);
-    if (report.self_intersections == 0 || report.intersecting_pairs.empty()) return b;
-    // Each round settles the checker's first few pairs and their neighbours:
-    // give up early when the rounds left cannot reach the rest.
-    if (b.rounds == kLocalRounds || report.self_intersections > 64 * static_cast<std::size_t>(kLocalRounds - b.rounds))
-      break;
-    b.crossings = report.self_intersections;
-    if (fans.empty()) {  // the first failure: what blending needs
-      fitted = mesh.positions;
-      linear = linear_positions();
-      weight.assign(fitted.size(), 1.0f);
-      fans.resize(mesh.positions.size());
-      for (std::uint32_t t = 0; t < mesh.triangles.size(); ++t)
-        for (auto v : mesh.triangles[t]) fans[v].push_back(t);
-    }
+  report = check_mesh(compacted(mesh, storage), check);
+  if (settled(report)) return b;
+  // The first failure: what blending needs. Between full checks, a round
+  // re-tests only the triangles it moved (runtime/mesh/moving_check.hpp).
+  const std::vector<Vec3> fitted = mesh.positions;
+  std::vector<Vec3> linear = linear_positions();
+  std::vector<float> weight(fitted.size(), 1.0f);
+  std::vector<std::vector<std::uint32_t>> fans(mesh.positions.size());  // vertex -> triangles
+  for (std::uint32_t t = 0; t < mesh.triangles.size(); ++t)
+    for (auto v : mesh.triangles[t]) fans[v].push_back(t);
+  const MovingCheck moving(mesh.triangles, fitted, linear);
+  std::vector<std::array<std::uint32_t, 2>> pairs = std::move(report.intersecting_pairs);
+  b.crossings = report.self_intersections;
+  while (b.rounds < kLocalRounds) {
     // The offending triangles' points and their neighbours.
-    std::vector<std::uint32_t> near;
-    for (const auto& pair : report.intersecting_pairs)
+    std::vector<std::uint32_t> near, moved;
+    for (const auto& pair : pairs)
       for (auto t : pair)
         for (auto v : mesh.triangles[t])
           for (auto u : fans[v])
@@ -124,12 +129,23 @@ Blend settle(Mesh& mesh, const MeshCheckOptions& check, MeshReport& report, Line
     for (auto v : near) {
       if (weight[v] == 1.0f && !(fitted[v] == linear[v])) ++b.moved;
       weight[v] *= factor;
-      mesh.positions[v] = weight[v] == 0 ? linear[v] : linear[v] + static_cast<double>(weight[v]) * (fitted[v] - linear[v]);
+      const Vec3 p = weight[v] == 0 ? linear[v] : linear[v] + static_cast<double>(weight[v]) * (fitted[v] - linear[v]);
+      if (p == mesh.positions[v]) continue;
+      mesh.positions[v] = p;
+      moved.insert(moved.end(), fans[v].begin(), fans[v].end());
     }
+    std::sort(moved.begin(), moved.end());
+    moved.erase(std::unique(moved.begin(), moved.end()), moved.end());
     ++b.rounds;
+    pairs = moving.crossings(mesh.positions, moved);
+    b.crossings = pairs.size();
+    if (!pairs.empty()) continue;
+    report = check_mesh(compacted(mesh, storage), check);  // the last word
+    if (settled(report)) return b;
+    pairs = std::move(report.intersecting_pairs);
+    b.crossings = report.self_intersections;
   }
-  b.crossings = report.self_intersections;
-  mesh.positions = linear.empty() ? linear_positions() : std::move(linear);
+  mesh.positions = std::move(linear);
   b.undone = true;
   report = check_mesh(compacted(mesh, storage), check);
   return b;
@@ -167,6 +183,16 @@ void run_fit_surface(Unit& unit, const CompileOptions& options, DiagnosticEngine
   so.threads = options.threads;
   const Classes classes = classify(unit.stack, fit);
   SubdivisionSurface s = subdivide_levels(mesh, classes, fit.levels, so);
+  if (fit.caps == FitCaps::Dome) {
+    const DomePlan plan = plan_domes(mesh, so.up);
+    const DomeLift lift = lift_domes(s.mesh, plan, fit.levels);
+    if (lift.domes > 0)
+      diags.report(DiagKind::FitDomedCaps, SourceRange{},
+                   "{} of the {} end caps close beyond their section (the last band narrows toward them): their {} "
+                   "inner points rise to domes up to {:.4g} high (at most half a section spacing); the other caps "
+                   "stay planar",
+                   lift.domes, plan.cap_count, lift.points, lift.highest);
+  }
   auto linear = [&] {
     SubdivisionOptions lo = so;
     lo.scheme = SubdivisionScheme::Linear;

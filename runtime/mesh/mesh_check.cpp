@@ -25,7 +25,6 @@ namespace sdl {
 namespace {
 
 constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
-constexpr std::size_t kMaxPairsKept = 16;
 
 // A fixed-size array left uninitialised, so that the threads filling it also
 // take its page faults (std::vector would zero it on one thread first).
@@ -1309,9 +1308,12 @@ void MeshCheck::search_pairs() {
     }
   });
   // Each search keeps its smallest pairs; together they hold the smallest overall.
+  const std::size_t keep = std::max<std::size_t>(options.pairs_kept, 1);
+  const std::size_t sort_at = keep > std::numeric_limits<std::size_t>::max() / 64 ? keep : 64 * keep;  // a huge keep never sorts
   struct Search {
     const Array<detail::PreparedTriangle>* prepared;
     const Array<std::uint32_t>* ids;
+    std::size_t keep, sort_at;
     std::size_t found = 0;
     std::vector<std::array<std::uint32_t, 2>> kept;
     void operator()(std::uint32_t si, std::uint32_t sj) {
@@ -1323,13 +1325,13 @@ void MeshCheck::search_pairs() {
       if (!detail::triangles_intersect_improperly((*prepared)[si], (*prepared)[sj])) return;
       ++found;
       kept.push_back({i, j});
-      if (kept.size() >= 64 * kMaxPairsKept) {
+      if (kept.size() >= sort_at) {
         std::sort(kept.begin(), kept.end());
-        kept.resize(kMaxPairsKept);
+        kept.resize(keep);
       }
     }
   };
-  std::vector<Search> searches(bvh.plan_searches(), Search{&prepared, &ids, 0, {}});
+  std::vector<Search> searches(bvh.plan_searches(), Search{&prepared, &ids, keep, sort_at, 0, {}});
   bvh.for_each_overlapping_pair(searches, options.threads);
   auto& kept = r.intersecting_pairs;
   for (auto& s : searches) {
@@ -1337,7 +1339,7 @@ void MeshCheck::search_pairs() {
     kept.insert(kept.end(), s.kept.begin(), s.kept.end());
   }
   std::sort(kept.begin(), kept.end());
-  if (kept.size() > kMaxPairsKept) kept.resize(kMaxPairsKept);
+  if (kept.size() > keep) kept.resize(keep);
 }
 
 std::vector<std::string> MeshCheck::list_problems() const {

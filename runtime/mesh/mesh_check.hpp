@@ -21,6 +21,9 @@ struct MeshCheckOptions {
   bool layered_proof = true;
   bool allow_added_vertices = false;
   bool allow_unused_vertices = false;   // true: unused vertices are counted, not failures
+  // How many intersecting pairs the report lists (the smallest indices);
+  // fit-surface asks for all (SIZE_MAX) to settle every crossing in one round.
+  std::size_t pairs_kept = 16;
   unsigned threads = 0;                 // for every pass that splits; 0 = all cores; same report
 };
 
@@ -58,7 +61,7 @@ struct MeshReport {
   std::size_t nonfinite_vertices = 0;   // referenced, with a NaN or infinite coordinate
   bool self_intersections_checked = false;
   bool self_intersections_proven_layered = false;  // decided by the layered proof, no pair search
-  // The first few intersecting pairs (smallest triangle indices first), each {i, j} with i < j.
+  // The first options.pairs_kept intersecting pairs (smallest triangle indices first), each {i, j} with i < j.
   std::vector<std::array<std::uint32_t, 2>> intersecting_pairs;
   std::size_t components = 0;
   long euler = 0;          // V - E + F

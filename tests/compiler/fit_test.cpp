@@ -95,24 +95,47 @@ TEST_CASE("interpolating fitting keeps every data point bit for bit and passes t
 }
 
 // The README's table: on every solid the fitted surface is at least 40%
-// closer on the sides and its volume error 30% smaller. With the end caps
-// counted, the sphere, ellipsoid and torus gain less: their flat caps lie
-// inside the solid, where no section says anything, and stay as they are.
+// closer to the true surface, end caps included, and its volume error 30%
+// smaller: where the solid closes beyond its end sections (sphere,
+// ellipsoid, torus) the caps rise to domes; where its ends are cuts
+// (cylinder, bent tube) they stay planar and true.
 TEST_CASE("interpolating fitting is closer to the true surface and volume than the flat mesh", "[fit]") {
   for (const auto& shape : bench::analytic_shapes()) {
     INFO(shape.name << " " << shape.sections << " sections");
     const auto flat = compile(shape.sdl, {});
     const auto fit = compile(shape.sdl, {"--fit=interpolating"});
-    const double d0 = bench::mean_distance(flat.mesh, shape.distance, true);
-    const double d1 = bench::mean_distance(fit.mesh, shape.distance, true);
-    CHECK(d1 <= 0.6 * d0);
-    CHECK(bench::mean_distance(fit.mesh, shape.distance) < bench::mean_distance(flat.mesh, shape.distance));
-    const double e0 = std::fabs(bench::mesh_volume(flat.mesh) - shape.sampled_volume);
-    const double e1 = std::fabs(bench::mesh_volume(fit.mesh) - shape.sampled_volume);
+    CHECK(bench::mean_distance(fit.mesh, shape.distance) <= 0.6 * bench::mean_distance(flat.mesh, shape.distance));
+    const double e0 = std::fabs(bench::mesh_volume(flat.mesh) - shape.volume);
+    const double e1 = std::fabs(bench::mesh_volume(fit.mesh) - shape.volume);
     CHECK(e1 <= 0.7 * e0);
-    if (shape.name == "cylinder" || shape.name == "bent tube")  // ends that are true surface
-      CHECK(bench::mean_distance(fit.mesh, shape.distance) <= 0.6 * bench::mean_distance(flat.mesh, shape.distance));
   }
+}
+
+TEST_CASE("caps where the solid closes rise to domes; caps at cuts stay planar", "[fit]") {
+  // Sections at slab midpoints 2 apart: the sphere's poles lie 1 beyond the
+  // end sections at z = -9 and 9; its last bands narrow toward them.
+  const auto sphere = bench::sphere_shape(10, 96);
+  const auto domed = compile(sphere.sdl, {"--fit=interpolating"});
+  CHECK(checks(domed.mesh));
+  CHECK_THAT(domed.run.err, Catch::Contains("2 of the 2 end caps close beyond their section") &&
+                                Catch::Contains("[fit-domed-caps]"));
+  double lo = INFINITY, hi = -INFINITY;
+  for (const Vec3& p : domed.mesh.positions) lo = std::min(lo, p.z), hi = std::max(hi, p.z);
+  CHECK(hi > 9.9);
+  CHECK(hi <= 10);  // half a spacing at most
+  CHECK(lo < -9.9);
+  CHECK(lo >= -10);
+  const auto creased = compile(sphere.sdl, {"--fit=interpolating", "--fit-caps=crease"});
+  CHECK_THAT(creased.run.err, !Catch::Contains("[fit-domed-caps]"));
+  hi = -INFINITY;
+  for (const Vec3& p : creased.mesh.positions) hi = std::max(hi, p.z);
+  CHECK(hi == 9);
+  // A cylinder's and a bent tube's bands do not narrow toward their ends.
+  for (const auto& shape : {bench::cylinder_shape(6, 64), bench::bent_tube_shape(8, 96)})
+    for (const char* mode : {"--fit=interpolating", "--fit=approximating"}) {
+      INFO(shape.name << " " << mode);
+      CHECK_THAT(compile(shape.sdl, {mode}).run.err, !Catch::Contains("[fit-domed-caps]"));
+    }
 }
 
 TEST_CASE("approximating fitting moves the data points, says so, and passes the checker", "[fit]") {
@@ -121,9 +144,11 @@ TEST_CASE("approximating fitting moves the data points, says so, and passes the 
     const auto fit = compile(shape.sdl, {"--fit=approximating"});
     CHECK(checks(fit.mesh));
     CHECK_THAT(fit.run.err, Catch::Contains("Loop subdivision approximates them) [fit-added-points]"));
-    // Loop shrinks a convex solid toward the inside of its control mesh.
+    // Loop shrinks a convex solid toward the inside of its control mesh
+    // (with planar caps; domes add the ends back).
     if (shape.name != "bent tube" && shape.name != "torus")
-      CHECK(bench::mesh_volume(fit.mesh) < bench::mesh_volume(compile(shape.sdl, {}).mesh));
+      CHECK(bench::mesh_volume(compile(shape.sdl, {"--fit=approximating", "--fit-caps=crease"}).mesh) <
+            bench::mesh_volume(compile(shape.sdl, {}).mesh));
   }
 }
 
@@ -203,10 +228,11 @@ TEST_CASE("where the fitted surface would cross itself, points go back toward th
     CHECK_THAT(fit.run.err, Catch::Contains("moved back toward the flat mesh") && Catch::Contains("[fit-reduced]"));
     CHECK(checks(fit.mesh));
   }
-  // Butterfly stencils across the long thin triangles of smooth caps cannot
-  // be settled locally: the fit is undone, and the mesh still checks.
+  // Butterfly stencils across the long thin triangles of smooth caps cross
+  // thousands of times: every crossing is settled each round, locally.
   const auto smooth = compile(bench::sphere_shape(10, 96).sdl, {"--fit=interpolating", "--fit-caps=smooth"});
-  CHECK_THAT(smooth.run.err, Catch::Contains("the fit is undone") && Catch::Contains("[fit-reduced]"));
+  CHECK_THAT(smooth.run.err, Catch::Contains("moved back toward the flat mesh") && Catch::Contains("[fit-reduced]"));
+  CHECK_THAT(smooth.run.err, !Catch::Contains("the fit is undone"));
   CHECK(checks(smooth.mesh));
 }
 

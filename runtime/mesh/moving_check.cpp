@@ -1,0 +1,129 @@
+#include "runtime/mesh/moving_check.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "runtime/geometry/tri_intersect.hpp"
+
+namespace sdl {
+namespace {
+
+constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+constexpr std::int64_t kMaxCells = 64;  // a box over more goes to the short list
+
+struct Box3 {
+  Vec3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
+  void add(Vec3 p) {
+    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+  }
+  bool overlaps(const Box3& o) const {
+    return lo.x <= o.hi.x && o.lo.x <= hi.x && lo.y <= o.hi.y && o.lo.y <= hi.y && lo.z <= o.hi.z && o.lo.z <= hi.z;
+  }
+};
+
+Box3 box(const Triangle& t, const std::vector<Vec3>& p) {
+  Box3 b;
+  for (auto v : t) b.add(p[v]);
+  return b;
+}
+
+bool degenerate(const Triangle& t) { return t[0] == t[1] || t[1] == t[2] || t[0] == t[2]; }
+
+}  // namespace
+
+std::uint64_t MovingCheck::key(std::int64_t x, std::int64_t y, std::int64_t z) const {
+  constexpr std::uint64_t m = (1u << 21) - 1;  // wrapping only adds candidates
+  return (static_cast<std::uint64_t>(x) & m) << 42 | (static_cast<std::uint64_t>(y) & m) << 21 |
+         (static_cast<std::uint64_t>(z) & m);
+}
+
+MovingCheck::MovingCheck(const std::vector<Triangle>& triangles, const std::vector<Vec3>& a,
+                         const std::vector<Vec3>& b)
+    : tris_(triangles) {
+  const std::size_t nt = triangles.size();
+  std::vector<Box3> boxes(nt);
+  std::vector<double> extent(nt);
+  Box3 all;
+  for (std::size_t t = 0; t < nt; ++t) {
+    boxes[t] = box(triangles[t], a);
+    for (auto v : triangles[t]) boxes[t].add(b[v]);
+    const Vec3 d = boxes[t].hi - boxes[t].lo;
+    extent[t] = std::max({d.x, d.y, d.z});
+    all.add(boxes[t].lo), all.add(boxes[t].hi);
+  }
+  if (nt == 0) return;
+  origin_ = all.lo;
+  std::vector<double> sorted = extent;
+  std::nth_element(sorted.begin(), sorted.begin() + nt / 2, sorted.end());
+  cell_ = sorted[nt / 2] > 0 && std::isfinite(sorted[nt / 2]) ? sorted[nt / 2] : 1.0;
+  const double pad = 1e-6 * cell_;  // a blended point may round an ulp outside its segment
+  for (std::size_t t = 0; t < nt; ++t) {
+    Box3 bx = boxes[t];
+    if (!std::isfinite(extent[t])) continue;
+    bx.add(bx.lo - Vec3{pad, pad, pad});
+    bx.add(bx.hi + Vec3{pad, pad, pad});
+    const auto x0 = static_cast<std::int64_t>((bx.lo.x - origin_.x) / cell_),
+               x1 = static_cast<std::int64_t>((bx.hi.x - origin_.x) / cell_),
+               y0 = static_cast<std::int64_t>((bx.lo.y - origin_.y) / cell_),
+               y1 = static_cast<std::int64_t>((bx.hi.y - origin_.y) / cell_),
+               z0 = static_cast<std::int64_t>((bx.lo.z - origin_.z) / cell_),
+               z1 = static_cast<std::int64_t>((bx.hi.z - origin_.z) / cell_);
+    if ((x1 - x0 + 1) * (y1 - y0 + 1) * (z1 - z0 + 1) > kMaxCells) {
+      large_.push_back(static_cast<std::uint32_t>(t));
+      continue;
+    }
+    for (auto x = x0; x <= x1; ++x)
+      for (auto y = y0; y <= y1; ++y)
+        for (auto z = z0; z <= z1; ++z) cells_.push_back({key(x, y, z), static_cast<std::uint32_t>(t)});
+  }
+  std::sort(cells_.begin(), cells_.end(),
+            [](const Cell& l, const Cell& r) { return l.key < r.key || (l.key == r.key && l.triangle < r.triangle); });
+}
+
+std::vector<std::array<std::uint32_t, 2>> MovingCheck::crossings(const std::vector<Vec3>& p,
+                                                                 const std::vector<std::uint32_t>& moved) const {
+  std::vector<std::array<std::uint32_t, 2>> pairs;
+  std::vector<std::uint32_t> stamp(tris_.size(), kNone);
+  auto points = [&](std::uint32_t t) {
+    return detail::TrianglePoints{p[tris_[t][0]], p[tris_[t][1]], p[tris_[t][2]]};
+  };
+  for (const std::uint32_t m : moved) {
+    if (degenerate(tris_[m])) continue;
+    const detail::TrianglePoints tm = points(m);
+    if (detail::is_collinear(tm)) continue;
+    const Box3 bm = box(tris_[m], p);
+    auto test = [&](std::uint32_t u) {
+      if (u == m || stamp[u] == m) return;
+      stamp[u] = m;
+      if (degenerate(tris_[u]) || !bm.overlaps(box(tris_[u], p))) return;
+      const detail::TrianglePoints tu = points(u);
+      if (detail::is_collinear(tu) || !detail::triangles_intersect_improperly(tm, tris_[m], tu, tris_[u])) return;
+      pairs.push_back({std::min(m, u), std::max(m, u)});
+    };
+    for (auto u : large_) test(u);
+    const auto x0 = static_cast<std::int64_t>((bm.lo.x - origin_.x) / cell_),
+               x1 = static_cast<std::int64_t>((bm.hi.x - origin_.x) / cell_),
+               y0 = static_cast<std::int64_t>((bm.lo.y - origin_.y) / cell_),
+               y1 = static_cast<std::int64_t>((bm.hi.y - origin_.y) / cell_),
+               z0 = static_cast<std::int64_t>((bm.lo.z - origin_.z) / cell_),
+               z1 = static_cast<std::int64_t>((bm.hi.z - origin_.z) / cell_);
+    if ((x1 - x0 + 1) * (y1 - y0 + 1) * (z1 - z0 + 1) > kMaxCells) {  // a large one: against everything
+      for (std::uint32_t u = 0; u < tris_.size(); ++u) test(u);
+      continue;
+    }
+    for (auto x = x0; x <= x1; ++x)
+      for (auto y = y0; y <= y1; ++y)
+        for (auto z = z0; z <= z1; ++z) {
+          const std::uint64_t k = key(x, y, z);
+          auto it = std::lower_bound(cells_.begin(), cells_.end(), k, [](const Cell& c, std::uint64_t v) { return c.key < v; });
+          for (; it != cells_.end() && it->key == k; ++it) test(it->triangle);
+        }
+  }
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  return pairs;
+}
+
+}  // namespace sdl
