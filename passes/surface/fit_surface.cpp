@@ -4,18 +4,22 @@
 // is; the saddles at composites and canyons rise between the sections),
 // --fit=approximating by Loop's scheme (for noisy traces: the data points
 // move too). The rim of each flat cap is a crease unless --fit-caps=smooth,
-// so caps stay planar. Canyon floors are smooth: that is where the fitting
-// decides the saddle. Elsewhere new points keep to their layer height
-// (runtime/mesh/subdivision.hpp), which keeps a stack layered for the
-// checker's linear proof; the bands of section pairs where a tube branches
-// are exempt too, so the saddle can move off the sections.
+// so caps stay planar; with --fit-caps=dome (the default) a cap whose last
+// band narrows toward it as a closing solid's does rises to a dome beyond
+// its section (runtime/mesh/cap_domes.hpp). Canyon floors are smooth: that
+// is where the fitting decides the saddle. Elsewhere new points keep to
+// their layer height (runtime/mesh/subdivision.hpp), which keeps a stack
+// layered for the checker's linear proof; the bands of section pairs where
+// a tube branches are exempt too, so the saddle can move off the sections.
 // Then the checker runs on the fitted mesh. Where it finds triangles that
-// intersect, the points around them are blended back toward their linear
-// (flat) positions, halfway and then all the way, and the mesh rechecked, a
-// few rounds; if that does not settle it, every point goes back (the flat
-// mesh, subdivided) and a warning says so. Reads: the mesh, its triangle
-// origins, verify-mesh's report. Writes: the mesh (vertices added, flagged),
-// its normals with --normals, mesh_report (fitted) and flat_report.
+// intersect, the points around every crossing pair are blended back toward
+// their linear (flat) positions, halfway twice and then all the way, the
+// moved triangles re-tested (runtime/mesh/moving_check.hpp) until none
+// cross, and the checker has the last word; if rounds run out, every point
+// goes back (the flat mesh, subdivided) and a warning says so. Reads: the
+// mesh, its triangle origins, verify-mesh's report. Writes: the mesh
+// (vertices added, flagged), its normals with --normals, mesh_report
+// (fitted) and flat_report.
 #include <algorithm>
 #include <limits>
 #include <set>

@@ -42,18 +42,20 @@ Neighbourhood gather(const Mesh& mesh) {
   Neighbourhood n{mesh, {}, {}};
   // The lower sections of the bands a cap may end, of any tube (a cap's
   // holes are other tubes).
-  std::unordered_set<std::uint32_t> bands;
+  std::vector<std::uint8_t> bands;
   for (std::uint32_t t = 0; t < mesh.triangles.size(); ++t) {
     const TriangleOrigin& o = mesh.triangle_origins[t];
     if (o.pass != TrianglePass::Cap) continue;
     n.caps.push_back(t);
-    bands.insert(o.section_pair);
-    if (o.section_pair > 0) bands.insert(o.section_pair - 1);
+    if (bands.size() <= o.section_pair) bands.resize(o.section_pair + 1, 0);
+    bands[o.section_pair] = 1;
+    if (o.section_pair > 0) bands[o.section_pair - 1] = 1;
   }
   if (n.caps.empty()) return n;
   for (std::uint32_t t = 0; t < mesh.triangles.size(); ++t) {
     const TriangleOrigin& o = mesh.triangle_origins[t];
-    if (o.pass != TrianglePass::Cap && !(o.pass == TrianglePass::Tile && bands.count(o.section_pair))) continue;
+    const bool band = o.pass == TrianglePass::Tile && o.section_pair < bands.size() && bands[o.section_pair];
+    if (o.pass != TrianglePass::Cap && !band) continue;
     const Triangle& tr = mesh.triangles[t];
     for (int i = 0; i < 3; ++i) n.edge.emplace(key(tr[i], tr[(i + 1) % 3]), t);
   }
@@ -143,6 +145,10 @@ bool measure_cap(const Neighbourhood& n, const std::vector<std::uint32_t>& tris,
   cap.depth = chi == 0 ? area / p_end
                        : (p_end - std::sqrt(std::max(0.0, p_end * p_end - 4 * pi * chi * area))) / (2 * pi * chi);
   if (!(cap.depth > 0) || !std::isfinite(cap.depth)) return false;
+  const double spacing = std::fabs(far), grown = (cap.depth + cap.step) * (cap.depth + cap.step) - cap.depth * cap.depth;
+  const double closes_at = cap.depth * cap.depth * spacing / grown;  // H of the w² model
+  if (!(closes_at <= spacing)) return false;
+  cap.height = std::min(closes_at, 0.5 * spacing);
   cap.spacing = std::fabs(far);
   cap.out = far > 0 ? -1.0 * up : up;
   for (const auto& [a, b] : rim) cap.rim.push_back({p[a], p[b]});
@@ -210,11 +216,7 @@ DomeLift lift_domes(Mesh& fitted, const DomePlan& plan, unsigned levels) {
       for (const auto& [a, b] : cap.rim) best = std::min(best, segment_distance(fitted.positions[pts[i]], a, b));
       d[i] = best;
     });
-    const double depth = cap.depth;
-    const double grown = (depth + cap.step) * (depth + cap.step) - depth * depth;
-    const double closes_at = depth * depth * cap.spacing / grown;  // H of the w² model
-    if (!(closes_at <= cap.spacing)) continue;
-    const double top = std::min(closes_at, 0.5 * cap.spacing);
+    const double depth = cap.depth, top = cap.height;
     for (std::size_t i = 0; i < pts.size(); ++i) {
       const double u = std::min(d[i] / depth, 1.0);
       fitted.positions[pts[i]] += (top * u * (2 - u)) * cap.out;

@@ -33,14 +33,15 @@
 
 namespace sdl {
 
-// From the flat mesh: the caps whose band shrinks toward them (δ > 0), the
-// candidates for a dome. O(F) plus the caps and their bands.
+// From the flat mesh: the caps to dome (δ > 0 and H <= Δz) and how high.
+// O(F) plus the caps and their bands.
 struct DomePlan {
   struct Cap {
     Vec3 out;            // unit outward normal of the cap's plane
     double step = 0;     // δ
     double spacing = 0;  // Δz
     double depth = 0;    // D
+    double height = 0;   // min(H, Δz / 2)
     std::vector<std::array<Vec3, 2>> rim;  // the rim's segments
   };
   std::vector<std::uint32_t> cap_of;  // per flat triangle: index into caps, or UINT32_MAX
