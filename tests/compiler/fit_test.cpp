@@ -269,8 +269,8 @@ TEST_CASE("--normals: unit vertex normals in PLY and OBJ, Loop's from the limit 
 }
 
 // The shipped real data compiles with both fitting modes into checked
-// meshes (the small RT structures and the bunny; BODY's 96k triangles take
-// minutes of blending rounds and are left to bench runs).
+// meshes (the small RT structures and the bunny; BODY's 1.5 M fitted
+// triangles take seconds of checking and are left to bench runs).
 TEST_CASE("real contours compile with --fit into checked meshes", "[fit][realdata]") {
   const auto rt_path = test::realdata("RS.1.2.246.352.71.4.2088656855.2404649.20110920153449.dcm");
   const auto bunny_path = test::realdata("bezier_bunny/bezier_bunny.ser");
