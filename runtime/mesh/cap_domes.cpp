@@ -63,9 +63,10 @@ Neighbourhood gather(const Mesh& mesh) {
 }
 
 // One cap (a component of cap triangles of one tube and section) as a
-// dome candidate: its rim, the bands behind it, δ and Δz. False when the
-// cap is not planar, is bordered by anything but bands from one section,
-// or they do not narrow toward it.
+// dome: its rim, the bands behind it, δ, Δz, D and the height. False
+// when the cap is not planar, is bordered by anything but bands from one
+// section, or they do not say the solid closes within one more spacing.
+// Phases: the rim; the bands, flooded; the rings' sums; D; the test.
 bool measure_cap(const Neighbourhood& n, const std::vector<std::uint32_t>& tris, Vec3 up, DomePlan::Cap& cap) {
   const Mesh& mesh = n.mesh;
   const auto& p = mesh.positions;
