@@ -15,8 +15,8 @@
 // min(H, Δz / 2): the half-slab convention of --ends=half-slab (a section
 // stands for the slab of its spacing; nothing beyond half of it is seen).
 // A cap point at distance d from the rim rises by h (2u - u²), u = d / D:
-// the w² model's profile, level at the top, rising at the rim as the band
-// approaches it.
+// the w² model's profile, level at the top, with the model's slope 2h/D at
+// the rim.
 //
 // Rim points (shared with the sides) and hence every data point stay where
 // they are; only points inside the cap, all added by subdivision, move,
