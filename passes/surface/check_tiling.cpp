@@ -59,6 +59,7 @@
 #include "passes/pass.hpp"
 #include "runtime/mesh/band_certificate.hpp"
 #include "runtime/parallel.hpp"
+#include "runtime/tiling/composite_band.hpp"
 #include "runtime/geometry/tri_intersect.hpp"
 
 namespace sdl {
@@ -177,7 +178,7 @@ std::string side_name(const ir::Section& s, const std::vector<std::uint32_t>& gr
 
 struct Verdict {
   std::size_t crossings = 0;              // in the band as tiled
-  std::optional<TilingOptions> replaced;  // the fallback kept, if any
+  std::optional<std::string> replaced;    // the fallback kept, if any, in words
   std::vector<Triangle> triangles;        // its triangles (mesh vertex ids)
 };
 
@@ -272,8 +273,11 @@ void run_check_tiling(Unit& unit, const CompileOptions& options, DiagnosticEngin
     const std::vector<Vec3> P(pos.begin(), pos.begin() + static_cast<std::ptrdiff_t>(band.lower.size()));
     const std::vector<Vec3> Q(pos.begin() + static_cast<std::ptrdiff_t>(band.lower.size()), pos.end());
     const auto m = static_cast<std::uint32_t>(band.lower.size());
-    for (const TilingOptions& o : fallbacks(options.tiling)) {
-      const Tiling tiling = tile_contours(P, Q, o);
+    const ir::Link& link = stack.links[band.link];
+    const bool composite = link.lower.size() > 1 || link.upper.size() > 1;
+    // A composite band must also not use an edge twice (tile_contours.cpp).
+    auto keeps = [&](const Tiling& tiling) {
+      if (composite && band_repeats_edge(band.lower, band.upper, tiling)) return false;
       std::vector<Triangle> global, trial;
       for (const Triangle& t : tiling.triangles) {
         Triangle g;
@@ -281,12 +285,18 @@ void run_check_tiling(Unit& unit, const CompileOptions& options, DiagnosticEngin
         global.push_back(g);
         trial.push_back({local(g[0]), local(g[1]), local(g[2])});
       }
-      if (count_crossings(upos, trial, plane, 1) == 0) {
-        verdict.replaced = o;
-        verdict.triangles = std::move(global);
+      if (count_crossings(upos, trial, plane, 1) != 0) return false;
+      verdict.triangles = std::move(global);
+      return true;
+    };
+    for (const TilingOptions& o : fallbacks(options.tiling))
+      if (keeps(tile_contours(P, Q, o))) {
+        verdict.replaced = describe(o);
         return;
       }
-    }
+    if (composite)
+      if (auto tiling = tile_composite_band(P, Q, band.lower, band.upper); tiling && keeps(*tiling))
+        verdict.replaced = "the least-area tiling that spans no bridge point twice to one point";
   };
 
   parallel_for(bands.size(), options.threads, check);
@@ -308,7 +318,7 @@ void run_check_tiling(Unit& unit, const CompileOptions& options, DiagnosticEngin
                      side_name(lo, link.lower), side_name(hi, link.upper), v.crossings, v.crossings == 1 ? "" : "s");
     if (v.replaced) {
       d.note(SourceRange{}, "with {}; used {} instead, whose tiling does not cross itself", describe(options.tiling),
-             describe(*v.replaced));
+             *v.replaced);
       for (std::size_t t : band.triangles) replace_band[t] = static_cast<std::uint32_t>(bi);
       any_replaced = true;
     } else {

@@ -22,6 +22,7 @@
 // Bridges may not cross a contour of the group, run through a point that is
 // not their own end, or cross each other (invalid-bridge).
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -221,9 +222,23 @@ struct Builder {
         if (o.a == b.a && o.b == b.b) taken.emplace_back(o.a_point, o.b_point);
         if (o.a == b.b && o.b == b.a) taken.emplace_back(o.b_point, o.a_point);
       }
-      auto chosen = choose_bridges(A, B, spacing, true, taken);
-      if (chosen.size() > 1 && !canyon_bridges_clear(sec, b.a, b.b, chosen))
-        chosen = choose_bridges(A, B, spacing, false, taken);
+      std::vector<AutoBridge> chosen;
+      if (taken.size() == 2) {
+        // The other direction bridges these contours across a canyon: this
+        // one takes the same two bridges, so the composite goes on through
+        // the section and neither canyon is capped (see shared canyons
+        // below). Any other bridge would lie in or across that canyon,
+        // whose face then meets this side's band at four triangles.
+        const char* other = dir == ir::Direction::Next ? "ADJPREV" : "ADJNEXT";
+        for (auto [i, j] : taken)
+          chosen.push_back({i, j, fmt::format("the {} bridges' canyon: the composite goes on through the section", other)});
+      } else {
+        // Beside a single bridge of the other direction, a canyon would
+        // hold that bridge: its face and both bands would meet on it.
+        chosen = choose_bridges(A, B, spacing, taken.empty(), taken);
+        if (chosen.size() > 1 && !canyon_bridges_clear(sec, b.a, b.b, chosen))
+          chosen = choose_bridges(A, B, spacing, false, taken);
+      }
       b.has_points = true;
       b.automatic = true;
       b.a_point = chosen[0].a_point;
@@ -237,6 +252,24 @@ struct Builder {
       }
     }
     sec.bridges.insert(sec.bridges.end(), added.begin(), added.end());
+  }
+
+  // Both directions bridge b's two contours by the same two bridges: one
+  // canyon, open on both sides, whose bridges each carry one triangle of
+  // each band.
+  static bool shares_canyon(const ir::Section& sec, const ir::Bridge& b) {
+    std::vector<std::array<std::uint32_t, 4>> mine, theirs;
+    for (const auto& o : sec.bridges) {
+      if (!o.has_points) continue;
+      std::array<std::uint32_t, 4> key;
+      if (o.a == b.a && o.b == b.b) key = {o.a, o.a_point, o.b, o.b_point};
+      else if (o.a == b.b && o.b == b.a) key = {o.b, o.b_point, o.a, o.a_point};
+      else continue;
+      (o.direction == b.direction ? mine : theirs).push_back(key);
+    }
+    std::sort(mine.begin(), mine.end());
+    std::sort(theirs.begin(), theirs.end());
+    return mine.size() == 2 && mine == theirs;
   }
 
   // A bridge may not cross a contour of its section or another bridge.
@@ -280,7 +313,7 @@ struct Builder {
         const auto& o = sec.bridges[bj];
         bool same_edge = o.has_points && ((o.a == b.a && o.a_point == b.a_point && o.b == b.b && o.b_point == b.b_point) ||
                                           (o.a == b.b && o.a_point == b.b_point && o.b == b.a && o.b_point == b.a_point));
-        if (o.direction != dir && same_edge) {
+        if (o.direction != dir && same_edge && !shares_canyon(sec, b)) {
           diags.report(DiagKind::InvalidBridge, b.range,
                        "this bridge from {} point {} to {} point {} is also the {} bridge: an edge bridged toward "
                        "both neighbouring sections would carry four triangles; move one of them",
@@ -367,6 +400,27 @@ struct Builder {
   }
 };
 
+// A canyon traced on both sides of its section (both directions share its
+// bridges) has material above and below: neither face is surface.
+void drop_shared_canyons(std::vector<ir::Canyon>& canyons) {
+  std::map<std::pair<std::uint32_t, std::vector<std::uint32_t>>, std::vector<std::size_t>> by_ring;
+  for (std::size_t i = 0; i < canyons.size(); ++i) {
+    std::vector<std::uint32_t> key = canyons[i].ring;
+    std::sort(key.begin(), key.end());
+    by_ring[{canyons[i].section, std::move(key)}].push_back(i);
+  }
+  std::vector<char> drop(canyons.size(), 0);
+  for (const auto& [key, at] : by_ring)
+    if (at.size() == 2 && canyons[at[0]].faces_up != canyons[at[1]].faces_up) drop[at[0]] = drop[at[1]] = 1;
+  std::size_t out = 0;
+  for (std::size_t i = 0; i < canyons.size(); ++i)
+    if (!drop[i]) {
+      if (out != i) canyons[out] = std::move(canyons[i]);
+      ++out;
+    }
+  canyons.resize(out);
+}
+
 }  // namespace
 
 void run_lower_branches(Unit& unit, const CompileOptions&, DiagnosticEngine& diags) {
@@ -377,6 +431,7 @@ void run_lower_branches(Unit& unit, const CompileOptions&, DiagnosticEngine& dia
     if (link.lower.size() > 1) b.build(li, link.lower_section, ir::Direction::Next, link.lower, link.lower_ring);
     if (link.upper.size() > 1) b.build(li, link.lower_section + 1, ir::Direction::Prev, link.upper, link.upper_ring);
   }
+  drop_shared_canyons(unit.stack.canyons);
 }
 
 }  // namespace sdl

@@ -79,15 +79,66 @@ bool band_repeats_edge(std::span<const std::uint32_t> lower, std::span<const std
   return false;
 }
 
+namespace {
+
+// Row pairs (a, b), a < b, of consecutive visits of one vertex along rows
+// 0..len of a ring read from position `shift` (row r is position
+// (shift + r) % len; row len is row 0 again). A run of triangles fanning rows
+// a..b to one vertex of the other ring would use that span from both visits.
+// limit[r] is the largest a of a pair with b <= r (-1 when none): a run
+// ending at row r must start after it.
+std::vector<long> run_limits(std::span<const std::uint32_t> ids, std::size_t shift) {
+  const std::size_t len = ids.size();
+  std::map<std::uint32_t, std::vector<std::size_t>> rows;
+  for (std::size_t r = 0; r < len; ++r) rows[ids[(shift + r) % len]].push_back(r);
+  std::vector<long> limit(len + 1, -1);
+  for (auto& [v, rs] : rows) {
+    if (rs.size() < 2) continue;
+    if (rs.front() == 0) rs.push_back(len);
+    for (std::size_t k = 0; k + 1 < rs.size(); ++k)
+      limit[rs[k + 1]] = std::max(limit[rs[k + 1]], static_cast<long>(rs[k]));
+  }
+  for (std::size_t r = 1; r <= len; ++r) limit[r] = std::max(limit[r], limit[r - 1]);
+  return limit;
+}
+
+// A monotone queue of run starts (row, value), smallest value in front.
+struct RunQueue {
+  std::vector<std::pair<long, double>> q;
+  std::size_t head = 0;
+  void clear() { q.clear(), head = 0; }
+  void push(long r, double v) {
+    if (!(v < std::numeric_limits<double>::infinity())) return;
+    while (q.size() > head && q.back().second >= v) q.pop_back();
+    q.emplace_back(r, v);
+  }
+  void drop_through(long limit) {
+    while (head < q.size() && q[head].first <= limit) ++head;
+  }
+  bool empty() const { return head >= q.size(); }
+  const std::pair<long, double>& front() const { return q[head]; }
+};
+
+}  // namespace
+
 std::optional<Tiling> tile_composite_band(std::span<const Vec3> P, std::span<const Vec3> Q,
                                           std::span<const std::uint32_t> lower, std::span<const std::uint32_t> upper) {
   const std::size_t m = P.size(), n = Q.size();
   if (m < 2 || n < 2) return std::nullopt;
   const Visits vp(lower), vq(upper);
   const double inf = std::numeric_limits<double>::infinity();
-  std::vector<double> cost((m + 1) * (n + 1));
-  std::vector<char> from((m + 1) * (n + 1));
+  // The path through the (m + 1) x (n + 1) grid alternates runs of P steps
+  // (triangles on P edges fanned to one Q point) and runs of Q steps. hp:
+  // the cheapest arrival at a cell by a P run, gq: by a Q run; with where
+  // that run started, for the way back.
+  const std::size_t cells = (m + 1) * (n + 1);
+  std::vector<double> hp(cells), gq(cells);
+  std::vector<std::uint32_t> hp_start(cells), gq_start(cells);
   auto at = [&](std::size_t i, std::size_t j) { return i * (n + 1) + j; };
+  const std::vector<long> limit_p = run_limits(lower, 0);
+  std::vector<RunQueue> column(n + 1);
+  RunQueue row;
+  std::vector<double> cp(n + 1);  // per column: area of the P triangles of rows 0..i-1
   std::vector<Tiling> candidates;  // one per variant and start, without repeated edges
 
   // Each variant lets a pair of repeated vertices be spanned at one chosen
@@ -102,38 +153,59 @@ std::optional<Tiling> tile_composite_band(std::span<const Vec3> P, std::span<con
     for (std::size_t t = 0; t < n; t += stride) {
       if (!allowed(0, t)) continue;
       auto q_of = [&](std::size_t j) { return (t + j) % n; };
-      std::fill(cost.begin(), cost.end(), inf);
-      cost[at(0, 0)] = 0;
-      for (std::size_t i = 0; i <= m; ++i)
+      const std::vector<long> limit_q = run_limits(upper, t);
+      std::fill(hp.begin(), hp.end(), inf);
+      std::fill(gq.begin(), gq.end(), inf);
+      std::fill(cp.begin(), cp.end(), 0.0);
+      for (auto& c : column) c.clear();
+      for (std::size_t i = 0; i <= m; ++i) {
+        row.clear();
+        double cq = 0;  // area of the Q triangles of this row, columns 0..j-1
         for (std::size_t j = 0; j <= n; ++j) {
-          if ((i == 0 && j == 0) || !allowed(i % m, q_of(j))) continue;
-          double c = inf;
-          char how = 0;
-          if (i > 0 && cost[at(i - 1, j)] < inf) {
-            double v = cost[at(i - 1, j)] + area(P[i - 1], P[i % m], Q[q_of(j)]);
-            if (v < c) c = v, how = 1;
+          const std::size_t c = at(i, j);
+          if (i > 0) cp[j] += area(P[i - 1], P[i % m], Q[q_of(j)]);
+          if (j > 0) cq += area(P[i % m], Q[q_of(j)], Q[q_of(j - 1)]);
+          if (!allowed(i % m, q_of(j))) {
+            column[j].clear();
+            row.clear();
+            continue;
           }
-          if (j > 0 && cost[at(i, j - 1)] < inf) {
-            double v = cost[at(i, j - 1)] + area(P[i % m], Q[q_of(j)], Q[q_of(j - 1)]);
-            if (v < c) c = v, how = 2;
+          if (i == 0 && j == 0) {
+            hp[c] = gq[c] = 0;
+          } else {
+            // A P run into (i, j) starts where a Q run (or the start) left column j.
+            column[j].drop_through(limit_p[i]);
+            if (!column[j].empty()) {
+              hp[c] = cp[j] + column[j].front().second;
+              hp_start[c] = static_cast<std::uint32_t>(column[j].front().first);
+            }
+            row.drop_through(limit_q[j]);
+            if (!row.empty()) {
+              gq[c] = cq + row.front().second;
+              gq_start[c] = static_cast<std::uint32_t>(row.front().first);
+            }
           }
-          cost[at(i, j)] = c;
-          from[at(i, j)] = how;
+          column[j].push(static_cast<long>(i), gq[c] - cp[j]);
+          row.push(static_cast<long>(j), hp[c] - cq);
         }
-      double total = cost[at(m, n)];
+      }
+      const double total = std::min(hp[at(m, n)], gq[at(m, n)]);
       if (!(total < inf)) continue;
       Tiling tiling;
       tiling.cost = total;
       const auto M = static_cast<std::uint32_t>(m);
-      for (std::size_t i = m, j = n; i > 0 || j > 0;) {
-        auto qi = static_cast<std::uint32_t>(q_of(j));
-        if (from[at(i, j)] == 1) {
-          tiling.triangles.push_back({static_cast<std::uint32_t>(i - 1), static_cast<std::uint32_t>(i % m), M + qi});
-          --i;
+      bool by_p = hp[at(m, n)] <= gq[at(m, n)];
+      for (std::size_t i = m, j = n; i > 0 || j > 0; by_p = !by_p) {
+        if (by_p) {
+          const std::size_t r = hp_start[at(i, j)];
+          const auto qi = M + static_cast<std::uint32_t>(q_of(j));
+          for (; i > r; --i)
+            tiling.triangles.push_back({static_cast<std::uint32_t>(i - 1), static_cast<std::uint32_t>(i % m), qi});
         } else {
-          tiling.triangles.push_back(
-              {static_cast<std::uint32_t>(i % m), M + qi, M + static_cast<std::uint32_t>(q_of(j - 1))});
-          --j;
+          const std::size_t s = gq_start[at(i, j)];
+          for (; j > s; --j)
+            tiling.triangles.push_back({static_cast<std::uint32_t>(i % m), M + static_cast<std::uint32_t>(q_of(j)),
+                                        M + static_cast<std::uint32_t>(q_of(j - 1))});
         }
       }
       std::reverse(tiling.triangles.begin(), tiling.triangles.end());
