@@ -352,7 +352,7 @@ struct CompileArgs {
   std::size_t max_bytes = kMaxInput;
   std::vector<std::string> dump_after;
   bool verify_each = false, stats = false, ply_float = false, obj_normals = false, version = false;
-  bool list_passes = false, list_diags = false, auto_bridges = false, time_passes = false, all = false;
+  bool list_passes = false, list_diags = false, auto_bridges = false, no_added_points = false, time_passes = false, all = false;
   bool normals = false;
   unsigned threads = 0;
 };
@@ -424,6 +424,9 @@ void add_surface_options(CLI::App& app, CompileArgs& a) {
   app.add_flag("--auto-bridges", a.auto_bridges,
                "where contours link ambiguously, add the missing ADJNEXT/ADJPREV bridge (with a remark) instead of "
                "an error");
+  app.add_flag("--no-added-points", a.no_added_points,
+               "where no tiling of a band is free of crossings (mend-bands), refuse with an error naming the band "
+               "instead of rebuilding it with added points (walls to mid-height, flat faces there)");
   app.add_option("--lone", a.lone,
                  "contours linked to nothing in either neighbouring section: skip (default, with a warning) or slab "
                  "(extrude each into a slab of the section thickness; adds one point per point)")
@@ -516,6 +519,7 @@ CompileOptions compile_options(const CompileArgs& a) {
   copt.canyon_score = a.canyon_score == "cross-canyon" ? CanyonScore::CrossCanyon : CanyonScore::Delaunay;
   copt.verify_each = a.verify_each;
   copt.auto_bridges = a.auto_bridges;
+  copt.no_added_points = a.no_added_points;
   copt.lone = a.lone == "slab" ? LoneMode::Slab : LoneMode::Skip;
   copt.slab_thickness = a.slab_thickness;
   copt.threads = a.threads;

@@ -75,6 +75,9 @@ struct CompileOptions {
   bool verify_each = false;
   unsigned threads = 0;  // 0 = hardware concurrency
   RepairMode repair = RepairMode::None;
+  // --no-added-points: where a band needs mend-bands' construction, refuse
+  // (an error naming the band) instead of adding its points.
+  bool no_added_points = false;
   FitOptions fit;
 };
 
@@ -87,6 +90,10 @@ struct Unit {
   // With --repair=auto: self-intersections and overlaps check left for
   // repair-contours instead of reporting them.
   std::size_t left_to_repair = 0;
+  // Links whose band check-tiling could not keep from crossing itself, for
+  // mend-bands; and the points mend-bands added (the checker allows them).
+  std::vector<std::uint32_t> crossing_links;
+  std::size_t band_points = 0;
 };
 
 // The mesh checker on unit.stack.mesh, as verify-mesh runs it: the report
@@ -114,6 +121,7 @@ void run_link_contours(Unit&, const CompileOptions&, DiagnosticEngine&);
 void run_lower_branches(Unit&, const CompileOptions&, DiagnosticEngine&);
 void run_tile_contours(Unit&, const CompileOptions&, DiagnosticEngine&);
 void run_check_tiling(Unit&, const CompileOptions&, DiagnosticEngine&);
+void run_mend_bands(Unit&, const CompileOptions&, DiagnosticEngine&);
 void run_triangulate_canyons(Unit&, const CompileOptions&, DiagnosticEngine&);
 void run_cap_ends(Unit&, const CompileOptions&, DiagnosticEngine&);
 void run_extrude_lone(Unit&, const CompileOptions&, DiagnosticEngine&);

@@ -325,6 +325,7 @@ void run_check_tiling(Unit& unit, const CompileOptions& options, DiagnosticEngin
       d.note(SourceRange{},
              "with {}; no other metric or search, normalised or not, gives a tiling that does not cross itself",
              describe(options.tiling));
+      unit.crossing_links.push_back(static_cast<std::uint32_t>(band.link));
     }
   }
   if (!any_replaced) return;

@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 
 #include "passes/pass.hpp"
 #include "runtime/geometry/polygon.hpp"
@@ -114,12 +115,31 @@ std::vector<Tri> open_curve_tiling(const std::vector<Vec2>& ring, std::size_t m)
   return tris;
 }
 
+// A canyon traced on both sides of its section (both directions share its
+// bridges, lower-branches) has material above and below: neither face is
+// surface. Marks both of each such pair.
+std::vector<char> shared_canyons(const std::vector<ir::Canyon>& canyons) {
+  std::map<std::pair<std::uint32_t, std::vector<std::uint32_t>>, std::vector<std::size_t>> by_ring;
+  for (std::size_t i = 0; i < canyons.size(); ++i) {
+    std::vector<std::uint32_t> key = canyons[i].ring;
+    std::sort(key.begin(), key.end());
+    by_ring[{canyons[i].section, std::move(key)}].push_back(i);
+  }
+  std::vector<char> shared(canyons.size(), 0);
+  for (const auto& [key, at] : by_ring)
+    if (at.size() == 2 && canyons[at[0]].faces_up != canyons[at[1]].faces_up) shared[at[0]] = shared[at[1]] = 1;
+  return shared;
+}
+
 }  // namespace
 
 void run_triangulate_canyons(Unit& unit, const CompileOptions& options, DiagnosticEngine& diags) {
   auto& stack = unit.stack;
   auto& mesh = stack.mesh;
-  for (const auto& cy : stack.canyons) {
+  const std::vector<char> shared = shared_canyons(stack.canyons);
+  for (std::size_t ci = 0; ci < stack.canyons.size(); ++ci) {
+    if (shared[ci]) continue;
+    const auto& cy = stack.canyons[ci];
     const auto& sec = stack.sections[cy.section];
     std::vector<Vec2> ring;
     for (auto v : cy.ring) ring.push_back(sec.plane.project(mesh.positions[v]));

@@ -226,8 +226,8 @@ struct Builder {
       if (taken.size() == 2) {
         // The other direction bridges these contours across a canyon: this
         // one takes the same two bridges, so the composite goes on through
-        // the section and neither canyon is capped (see shared canyons
-        // below). Any other bridge would lie in or across that canyon,
+        // the section and neither canyon is surface (triangulate-canyons
+        // skips such a pair). Any other bridge would lie in or across that canyon,
         // whose face then meets this side's band at four triangles.
         const char* other = dir == ir::Direction::Next ? "ADJPREV" : "ADJNEXT";
         for (auto [i, j] : taken)
@@ -400,27 +400,6 @@ struct Builder {
   }
 };
 
-// A canyon traced on both sides of its section (both directions share its
-// bridges) has material above and below: neither face is surface.
-void drop_shared_canyons(std::vector<ir::Canyon>& canyons) {
-  std::map<std::pair<std::uint32_t, std::vector<std::uint32_t>>, std::vector<std::size_t>> by_ring;
-  for (std::size_t i = 0; i < canyons.size(); ++i) {
-    std::vector<std::uint32_t> key = canyons[i].ring;
-    std::sort(key.begin(), key.end());
-    by_ring[{canyons[i].section, std::move(key)}].push_back(i);
-  }
-  std::vector<char> drop(canyons.size(), 0);
-  for (const auto& [key, at] : by_ring)
-    if (at.size() == 2 && canyons[at[0]].faces_up != canyons[at[1]].faces_up) drop[at[0]] = drop[at[1]] = 1;
-  std::size_t out = 0;
-  for (std::size_t i = 0; i < canyons.size(); ++i)
-    if (!drop[i]) {
-      if (out != i) canyons[out] = std::move(canyons[i]);
-      ++out;
-    }
-  canyons.resize(out);
-}
-
 }  // namespace
 
 void run_lower_branches(Unit& unit, const CompileOptions&, DiagnosticEngine& diags) {
@@ -431,7 +410,6 @@ void run_lower_branches(Unit& unit, const CompileOptions&, DiagnosticEngine& dia
     if (link.lower.size() > 1) b.build(li, link.lower_section, ir::Direction::Next, link.lower, link.lower_ring);
     if (link.upper.size() > 1) b.build(li, link.lower_section + 1, ir::Direction::Prev, link.upper, link.upper_ring);
   }
-  drop_shared_canyons(unit.stack.canyons);
 }
 
 }  // namespace sdl

@@ -75,17 +75,18 @@ TEST_CASE("a figure-eight with many points becomes its two lobes, with no point 
 }
 
 TEST_CASE("generated stacks compile to checked meshes or are refused with an input error", "[repair][random]") {
-  // A ratchet, not a goal: mesh-invalid is item 2 of issue 12 (bands valid by
-  // construction), not yet done; this bound may only go down.
-  constexpr std::size_t kMeshInvalidCeiling = 20;
+  // Issue 12, item 2: no generated stack ends in mesh-invalid (composite
+  // junctions are manifold by construction; mend-bands rebuilds the bands
+  // no tiling gets right).
   std::size_t mesh_invalid = 0;
   for (std::uint32_t seed = 1; seed <= 200; ++seed) {
     auto stack = test::random_stack(seed);
     auto c = test::classify(stack.sdl, with_repair(RepairMode::Auto, InferMethod::Auto));
     INFO(stack.description << "\n" << c.diagnostics);
     CHECK(c.outcome != test::Outcome::InternalError);
+    CHECK(c.outcome != test::Outcome::MeshInvalid);
     if (c.outcome == test::Outcome::InputError) CHECK_FALSE(c.code.empty());
     mesh_invalid += c.outcome == test::Outcome::MeshInvalid;
   }
-  CHECK(mesh_invalid <= kMeshInvalidCeiling);
+  CHECK(mesh_invalid == 0);
 }

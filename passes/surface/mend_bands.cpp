@@ -1,0 +1,253 @@
+// mend-bands: the bands no tiling gets right are rebuilt by a construction
+// that cannot fail (runtime/tiling/mid_band.hpp): walls straight up from the
+// lower contours to mid-height, down from the upper ones, and flat faces at
+// mid-height where only one side has material. A band needs it when
+//   - check-tiling found no metric or search whose tiling does not cross
+//     itself (unit.crossing_links);
+//   - a composite band still uses a mesh edge twice (an edge in more than
+//     two triangles at a junction, which tile-contours could not avoid);
+//   - it crosses another band of its section pair (two tubes that drift
+//     through each other's place, say).
+// The bands rebuilt together are those, plus every band of the section pair
+// whose rings' box meets theirs (a hole's band lies inside its parent's),
+// so that the new faces meet no band left as it was. Their canyons go too:
+// the walls rise from the contours themselves. Points are added only in
+// those bands; a warning names each group and says how many, and under
+// --no-added-points it is an error instead. Bands that need none of this
+// are untouched, so meshes that compiled before stay byte for byte.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
+#include <set>
+#include <vector>
+
+#include "passes/pass.hpp"
+#include "runtime/geometry/tri_intersect.hpp"
+#include "runtime/tiling/mid_band.hpp"
+#include "runtime/union_find.hpp"
+
+namespace sdl {
+namespace {
+
+struct Band {
+  std::size_t link = 0;
+  std::vector<std::uint32_t> lower, upper;  // ring vertex ids
+  std::vector<std::size_t> triangles;       // indices into mesh.triangles
+  std::array<double, 4> box{INFINITY, INFINITY, -INFINITY, -INFINITY};  // rings, in the lower plane's (u, v)
+};
+
+bool boxes_meet(const std::array<double, 4>& a, const std::array<double, 4>& b) {
+  return a[0] <= b[2] && b[0] <= a[2] && a[1] <= b[3] && b[1] <= a[3];
+}
+
+// Two bands' triangles meet other than at shared vertices (a screen by 3D
+// boxes, then the exact test). O(s log s + k) for s triangles, k box pairs.
+bool bands_cross(const Mesh& mesh, const Band& a, const Band& b) {
+  struct Item {
+    std::size_t t;
+    Vec3 lo, hi;
+    int band;
+  };
+  std::vector<Item> items;
+  for (int k = 0; k < 2; ++k)
+    for (std::size_t t : (k ? b : a).triangles) {
+      const Triangle& tri = mesh.triangles[t];
+      Item it{t, mesh.positions[tri[0]], mesh.positions[tri[0]], k};
+      for (auto v : tri) {
+        const Vec3 p = mesh.positions[v];
+        it.lo = {std::min(it.lo.x, p.x), std::min(it.lo.y, p.y), std::min(it.lo.z, p.z)};
+        it.hi = {std::max(it.hi.x, p.x), std::max(it.hi.y, p.y), std::max(it.hi.z, p.z)};
+      }
+      items.push_back(it);
+    }
+  std::sort(items.begin(), items.end(), [](const Item& x, const Item& y) { return x.lo.x < y.lo.x; });
+  auto points = [&](std::size_t t) {
+    const Triangle& tri = mesh.triangles[t];
+    return detail::TrianglePoints{mesh.positions[tri[0]], mesh.positions[tri[1]], mesh.positions[tri[2]]};
+  };
+  for (std::size_t i = 0; i < items.size(); ++i)
+    for (std::size_t j = i + 1; j < items.size() && items[j].lo.x <= items[i].hi.x; ++j) {
+      const Item &x = items[i], &y = items[j];
+      if (x.band == y.band || x.hi.y < y.lo.y || y.hi.y < x.lo.y || x.hi.z < y.lo.z || y.hi.z < x.lo.z) continue;
+      const auto px = points(x.t), py = points(y.t);
+      if (detail::is_collinear(px) || detail::is_collinear(py)) continue;
+      if (detail::triangles_intersect_improperly(px, mesh.triangles[x.t], py, mesh.triangles[y.t])) return true;
+    }
+  return false;
+}
+
+std::string side_name(const ir::Section& s, const std::vector<std::uint32_t>& group) {
+  std::string names;
+  for (std::uint32_t c : group) names += (names.empty() ? "" : "+") + s.contours[c].name;
+  return s.name + "/" + names;
+}
+
+}  // namespace
+
+void run_mend_bands(Unit& unit, const CompileOptions& options, DiagnosticEngine& diags) {
+  ir::Stack& stack = unit.stack;
+  Mesh& mesh = stack.mesh;
+  constexpr std::uint32_t kNone = 0xFFFFFFFFu;
+
+  // The bands, as check-tiling finds them: each tiled triangle through a
+  // vertex of its pair's lower section, on the lower ring of one link.
+  std::vector<Band> bands;
+  std::vector<std::uint32_t> band_of_link(stack.links.size(), kNone), band_of_lower(mesh.positions.size(), kNone);
+  for (std::size_t i = 0; i < stack.links.size(); ++i) {
+    const ir::Link& link = stack.links[i];
+    Band b{i, ir::side_ring(stack, link, false), ir::side_ring(stack, link, true), {}, {}};
+    if (b.lower.empty() || b.upper.empty()) continue;
+    const ir::Plane& plane = stack.sections[link.lower_section].plane;
+    for (const auto* ring : {&b.lower, &b.upper})
+      for (auto v : *ring) {
+        const Vec2 p = plane.project(mesh.positions[v]);
+        b.box = {std::min(b.box[0], p.x), std::min(b.box[1], p.y), std::max(b.box[2], p.x), std::max(b.box[3], p.y)};
+      }
+    for (auto v : b.lower) band_of_lower[v] = static_cast<std::uint32_t>(bands.size());
+    band_of_link[i] = static_cast<std::uint32_t>(bands.size());
+    bands.push_back(std::move(b));
+  }
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const TriangleOrigin& o = mesh.triangle_origins[t];
+    if (o.pass != TrianglePass::Tile) continue;
+    for (std::uint32_t v : mesh.triangles[t])
+      if (mesh.origins[v].section == o.section_pair && band_of_lower[v] != kNone) {
+        bands[band_of_lower[v]].triangles.push_back(t);
+        break;
+      }
+  }
+
+  // Which bands need rebuilding.
+  UnionFind groups(bands.size());
+  std::vector<char> bad(bands.size(), 0);
+  for (auto li : unit.crossing_links)
+    if (li < band_of_link.size() && band_of_link[li] != kNone) bad[band_of_link[li]] = 1;
+  for (std::size_t bi = 0; bi < bands.size(); ++bi) {
+    const ir::Link& link = stack.links[bands[bi].link];
+    if (link.lower.size() == 1 && link.upper.size() == 1) continue;
+    // A directed mesh edge in two triangles: three or more on its edge.
+    std::set<std::pair<std::uint32_t, std::uint32_t>> seen;
+    for (std::size_t t : bands[bi].triangles)
+      for (int e = 0; e < 3; ++e)
+        if (!seen.emplace(mesh.triangles[t][e], mesh.triangles[t][(e + 1) % 3]).second) bad[bi] = 1;
+  }
+  std::map<std::uint32_t, std::vector<std::size_t>> by_pair;
+  for (std::size_t bi = 0; bi < bands.size(); ++bi) by_pair[stack.links[bands[bi].link].lower_section].push_back(bi);
+  for (const auto& [k, in_pair] : by_pair)
+    for (std::size_t x = 0; x < in_pair.size(); ++x)
+      for (std::size_t y = x + 1; y < in_pair.size(); ++y) {
+        const Band &a = bands[in_pair[x]], &b = bands[in_pair[y]];
+        if (boxes_meet(a.box, b.box) && bands_cross(mesh, a, b)) {
+          bad[in_pair[x]] = bad[in_pair[y]] = 1;
+          groups.unite(in_pair[x], in_pair[y]);
+        }
+      }
+  if (std::find(bad.begin(), bad.end(), 1) == bad.end()) return;
+
+  // Grow each group by the bands of its pair whose box meets the group's.
+  std::vector<char> in_group = bad;
+  for (const auto& [k, in_pair] : by_pair)
+    for (bool grew = true; grew;) {
+      grew = false;
+      std::map<std::size_t, std::array<double, 4>> box;
+      for (auto bi : in_pair) {
+        if (!in_group[bi]) continue;
+        auto& g = box.try_emplace(groups.find(bi), bands[bi].box).first->second;
+        const auto& b = bands[bi].box;
+        g = {std::min(g[0], b[0]), std::min(g[1], b[1]), std::max(g[2], b[2]), std::max(g[3], b[3])};
+      }
+      for (auto bi : in_pair)
+        for (const auto& [root, g] : box)
+          if (groups.find(bi) != groups.find(root) && boxes_meet(bands[bi].box, g)) {
+            groups.unite(bi, root);
+            in_group[bi] = 1;
+            grew = true;
+            break;
+          }
+    }
+
+  // Rebuild each group.
+  std::map<std::size_t, std::vector<std::size_t>> members;
+  for (std::size_t bi = 0; bi < bands.size(); ++bi)
+    if (in_group[bi]) members[groups.find(bi)].push_back(bi);
+  std::vector<char> drop_triangle(mesh.triangles.size(), 0);
+  std::set<std::size_t> rebuilt_links;
+  std::vector<Triangle> new_triangles;
+  std::vector<TriangleOrigin> new_origins;
+  for (const auto& [root, group] : members) {
+    const ir::Link& first = stack.links[bands[group.front()].link];
+    const std::uint32_t k = first.lower_section;
+    const ir::Section& lo = stack.sections[k];
+    const ir::Section& hi = stack.sections[k + 1];
+    // The bands that failed by name; those rebuilt only beside them by count.
+    std::string names;
+    std::size_t beside = 0;
+    const ir::Link* named = nullptr;
+    for (auto bi : group) {
+      if (!bad[bi]) {
+        ++beside;
+        continue;
+      }
+      const ir::Link& l = stack.links[bands[bi].link];
+      if (!named) named = &l;
+      names += (names.empty() ? "" : ", ") + side_name(lo, l.lower) + " to " + side_name(hi, l.upper);
+    }
+    const std::string also =
+        beside == 0 ? "" : fmt::format(" (with the {} band{} beside it)", beside, beside == 1 ? "" : "s");
+    const ir::Contour& at = hi.contours[named->upper.front()];
+    if (options.no_added_points) {
+      diags.report(DiagKind::BandNeedsPoints, at.name_range,
+                   "no tiling of {} is free of crossings and of edges in three triangles; rebuilding it{} needs "
+                   "added points, which --no-added-points forbids",
+                   names, also);
+      continue;
+    }
+    MidBandInput in;
+    in.origin = lo.plane.origin, in.u = lo.plane.u, in.v = lo.plane.v, in.normal = lo.plane.normal;
+    if (dot(lo.plane.normal, hi.plane.normal) < 1 - 1e-9) continue;  // not parallel: left to the checker's verdict
+    in.lower_height = 0;
+    in.upper_height = dot(hi.plane.origin - lo.plane.origin, lo.plane.normal);
+    for (auto bi : group) {
+      const ir::Link& l = stack.links[bands[bi].link];
+      for (int side = 0; side < 2; ++side) {
+        const ir::Section& s = side ? hi : lo;
+        for (auto c : side ? l.upper : l.lower) {
+          MidRing r;
+          for (std::uint32_t i = 0; i < s.contours[c].points.size(); ++i) r.ids.push_back(s.contours[c].first_vertex + i);
+          (side ? in.upper : in.lower).push_back(std::move(r));
+        }
+      }
+    }
+    const auto first_new = static_cast<std::uint32_t>(mesh.positions.size());
+    auto built = build_mid_band(in, mesh.positions, first_new);
+    if (!built) continue;  // not expected; the checker then says what is wrong
+    for (std::size_t i = 0; i < built->positions.size(); ++i)
+      mesh.add_vertex(built->positions[i], mesh.origins[built->copy_of[i]], true);
+    for (auto bi : group) {
+      for (std::size_t t : bands[bi].triangles) drop_triangle[t] = 1;
+      rebuilt_links.insert(bands[bi].link);
+    }
+    const TriangleOrigin origin{TrianglePass::Tile, first.tube, k};
+    for (const Triangle& t : built->triangles) new_triangles.push_back(t), new_origins.push_back(origin);
+    unit.band_points += built->positions.size();
+    diags.report(DiagKind::BandAddedPoints, at.name_range,
+                 "no tiling of {} is free of crossings and of edges in three triangles: rebuilt{} as walls to "
+                 "mid-height and flat faces there, adding {} points ({} where the two sides cross)",
+                 names, also, built->positions.size(), built->crossings);
+  }
+  if (rebuilt_links.empty()) return;
+  std::size_t out = 0;
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+    if (!drop_triangle[t]) {
+      mesh.triangles[out] = mesh.triangles[t];
+      mesh.triangle_origins[out++] = mesh.triangle_origins[t];
+    }
+  mesh.triangles.resize(out);
+  mesh.triangle_origins.resize(out);
+  mesh.triangles.insert(mesh.triangles.end(), new_triangles.begin(), new_triangles.end());
+  mesh.triangle_origins.insert(mesh.triangle_origins.end(), new_origins.begin(), new_origins.end());
+  std::erase_if(stack.canyons, [&](const ir::Canyon& c) { return rebuilt_links.count(c.link) > 0; });
+}
+
+}  // namespace sdl
