@@ -346,7 +346,7 @@ std::optional<std::string> batch_usage_error(bool all, const std::string& input,
 struct CompileArgs {
   std::string input, output, emit, metric = "area", search = "exact", caps = "flat", ends = "contour", stop_after;
   std::string ply_encoding = "binary", stl_encoding = "binary", canyon_score = "delaunay", roi, infer = "name";
-  std::string lone = "skip", repair, shard, stats_format, fit = "none", fit_caps = "crease";
+  std::string lone = "auto", repair, shard, stats_format, fit = "none", fit_caps = "crease";
   unsigned fit_levels = 2;
   double slab_thickness = 0;
   std::size_t max_bytes = kMaxInput;
@@ -428,9 +428,10 @@ void add_surface_options(CLI::App& app, CompileArgs& a) {
                "where no tiling of a band is free of crossings (mend-bands), refuse with an error naming the band "
                "instead of rebuilding it with added points (walls to mid-height, flat faces there)");
   app.add_option("--lone", a.lone,
-                 "contours linked to nothing in either neighbouring section: skip (default, with a warning) or slab "
-                 "(extrude each into a slab of the section thickness; adds one point per point)")
-      ->check(CLI::IsMember({"skip", "slab"}));
+                 "contours linked to nothing in either neighbouring section: skip (with a warning), slab (extrude "
+                 "each into a slab of the section thickness; adds one point per point) or auto (default: slab for "
+                 "an imported object with a section thickness that no contour links, with a warning; else skip)")
+      ->check(CLI::IsMember({"skip", "slab", "auto"}));
   app.add_option("--slab-thickness", a.slab_thickness,
                  "with --lone=slab: the slab thickness (default: the imported series' section thickness, else half "
                  "the spacing to the nearest section)")
@@ -520,7 +521,7 @@ CompileOptions compile_options(const CompileArgs& a) {
   copt.verify_each = a.verify_each;
   copt.auto_bridges = a.auto_bridges;
   copt.no_added_points = a.no_added_points;
-  copt.lone = a.lone == "slab" ? LoneMode::Slab : LoneMode::Skip;
+  copt.lone = a.lone == "slab" ? LoneMode::Slab : a.lone == "skip" ? LoneMode::Skip : LoneMode::Auto;
   copt.slab_thickness = a.slab_thickness;
   copt.threads = a.threads;
   copt.infer = *infer_method_from_name(a.infer);

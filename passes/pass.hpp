@@ -24,8 +24,11 @@ enum class CapMode : std::uint8_t { Flat, None };
 enum class EndsMode : std::uint8_t { Contour, HalfSlab };
 
 // Contours linked to nothing in either neighbouring section: left out
-// (warned), or each extruded into a slab (passes/topology/extrude_lone.cpp).
-enum class LoneMode : std::uint8_t { Skip, Slab };
+// (warned), or each extruded into a slab (passes/topology/extrude_lone.cpp);
+// Auto (sdlc's default): slabs for an imported object with a section
+// thickness of which no contour links (one traced in a single section,
+// which would otherwise make nothing), with a warning; else Skip.
+enum class LoneMode : std::uint8_t { Skip, Slab, Auto };
 
 // The evaluation function that edge flips minimise in canyon triangulations.
 enum class CanyonScore : std::uint8_t {
@@ -80,6 +83,10 @@ struct CompileOptions {
   bool no_added_points = false;
   FitOptions fit;
 };
+
+struct Unit;
+// Whether extrude-lone makes slabs of this unit's lone contours (after link-contours).
+bool slabs_lone(const ir::Stack& stack, const CompileOptions& options);
 
 struct Unit {
   const SourceFile* source = nullptr;

@@ -13,7 +13,7 @@ MeshCheckOptions unit_check_options(const Unit& unit, const CompileOptions& opti
   // Slabs, half-slab ends and fitting add points (Loop also moves the data
   // points); each says how many.
   check.allow_added_vertices =
-      options.lone == LoneMode::Slab || options.ends == EndsMode::HalfSlab || unit.flat_report.has_value() ||
+      slabs_lone(unit.stack, options) || options.ends == EndsMode::HalfSlab || unit.flat_report.has_value() ||
       unit.band_points > 0;
   return check;
 }

@@ -288,7 +288,7 @@ CompiledMesh py_compile(const py::object& input, const std::string& infer, const
   copt.caps = choice<CapMode>("caps", caps, {{"flat", CapMode::Flat}, {"none", CapMode::None}});
   copt.canyon_score = choice<CanyonScore>(
       "canyon_score", canyon_score, {{"delaunay", CanyonScore::Delaunay}, {"cross-canyon", CanyonScore::CrossCanyon}});
-  copt.lone = choice<LoneMode>("lone", lone, {{"skip", LoneMode::Skip}, {"slab", LoneMode::Slab}});
+  copt.lone = choice<LoneMode>("lone", lone, {{"skip", LoneMode::Skip}, {"slab", LoneMode::Slab}, {"auto", LoneMode::Auto}});
   choice<int>("ply_encoding", ply_encoding, {{"binary", 0}, {"ascii", 1}});
   if (slab_thickness < 0) throw py::value_error("slab_thickness: must be positive (0: the default)");
   copt.slab_thickness = slab_thickness;

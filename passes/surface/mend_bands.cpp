@@ -7,7 +7,9 @@
 //   - a composite band still uses a mesh edge twice (an edge in more than
 //     two triangles at a junction, which tile-contours could not avoid);
 //   - it crosses another band of its section pair (two tubes that drift
-//     through each other's place, say).
+//     through each other's place, say);
+//   - it joins two holes whose contours are not tiled to each other
+//     (link-contours: a hole that moves from one branch to another).
 // The bands rebuilt together are those, plus every band of the section pair
 // whose rings' box meets theirs (a hole's band lies inside its parent's),
 // so that the new faces meet no band left as it was. Their canyons go too:
@@ -198,8 +200,9 @@ void run_mend_bands(Unit& unit, const CompileOptions& options, DiagnosticEngine&
     const ir::Contour& at = hi.contours[named->upper.front()];
     if (options.no_added_points) {
       diags.report(DiagKind::BandNeedsPoints, at.name_range,
-                   "no tiling of {} is free of crossings and of edges in three triangles; rebuilding it{} needs "
-                   "added points, which --no-added-points forbids",
+                   "no tiling makes a valid band of {} (it would cross itself or a neighbour, put an edge in three "
+                   "triangles, or join holes of contours not tiled to each other); rebuilding it{} needs added "
+                   "points, which --no-added-points forbids",
                    names, also);
       continue;
     }
@@ -232,8 +235,9 @@ void run_mend_bands(Unit& unit, const CompileOptions& options, DiagnosticEngine&
     for (const Triangle& t : built->triangles) new_triangles.push_back(t), new_origins.push_back(origin);
     unit.band_points += built->positions.size();
     diags.report(DiagKind::BandAddedPoints, at.name_range,
-                 "no tiling of {} is free of crossings and of edges in three triangles: rebuilt{} as walls to "
-                 "mid-height and flat faces there, adding {} points ({} where the two sides cross)",
+                 "no tiling makes a valid band of {} (it would cross itself or a neighbour, put an edge in three "
+                 "triangles, or join holes of contours not tiled to each other): rebuilt{} as walls to mid-height "
+                 "and flat faces there, adding {} points ({} where the two sides cross)",
                  names, also, built->positions.size(), built->crossings);
   }
   if (rebuilt_links.empty()) return;

@@ -55,8 +55,14 @@ int surface_around(const ir::Section& sec, const ir::Contour& c) {
 
 }  // namespace
 
+bool slabs_lone(const ir::Stack& stack, const CompileOptions& options) {
+  return options.lone == LoneMode::Slab ||
+         (options.lone == LoneMode::Auto && options.import_thickness > 0 && stack.links.empty());
+}
+
 void run_extrude_lone(Unit& unit, const CompileOptions& options, DiagnosticEngine& diags) {
-  if (options.lone != LoneMode::Slab) return;
+  if (!slabs_lone(unit.stack, options)) return;
+  const bool automatic = options.lone == LoneMode::Auto;
   ir::Stack& st = unit.stack;
   Mesh& mesh = st.mesh;
   for (std::size_t k = 0; k < st.sections.size(); ++k) {
@@ -122,9 +128,15 @@ void run_extrude_lone(Unit& unit, const CompileOptions& options, DiagnosticEngin
           mesh.add_triangle({bottom[r][i], top[r][j], top[r][i]}, side);
         }
       }
-      diags.report(DiagKind::LoneSlab, c.name_range,
-                   "{}/{} is linked to nothing; extruded into a slab {:.6g} thick ({}), adding {} points", sec.name,
-                   c.name, t.value, t.why, added);
+      if (automatic)
+        diags.report(DiagKind::AutoSlab, c.name_range,
+                     "no contour of this imported object links to another section: {}/{} extruded into a slab "
+                     "{:.6g} thick ({}), adding {} points (--lone=skip leaves it out)",
+                     sec.name, c.name, t.value, t.why, added);
+      else
+        diags.report(DiagKind::LoneSlab, c.name_range,
+                     "{}/{} is linked to nothing; extruded into a slab {:.6g} thick ({}), adding {} points", sec.name,
+                     c.name, t.value, t.why, added);
       if (options.caps == CapMode::None) continue;  // open, like every tube end under --caps=none
       // Caps: one triangulation of the face, facing down at the bottom and up at the top.
       std::vector<Tri> tris;

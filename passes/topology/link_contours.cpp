@@ -106,9 +106,23 @@ int parent_of(const ir::Section& s, std::uint32_t c) { return s.contours[c].pare
 
 // A tiled hole must stay inside the material it is a hole of: the contours
 // around its two ends are tiled to each other. (An island may leave its hole:
-// it lies in empty space either way.)
-void check_hole_links(const ir::Stack& stack, DiagnosticEngine& diags) {
-  for (const auto& link : stack.links) {
+// it lies in empty space either way.) Where they are not but both go on
+// through the section pair (a hole that moves from one branch to another),
+// no tiling gives the surface: the link is left to mend-bands, which
+// rebuilds it with the bands around it from the regions the contours bound.
+// Where one of them ends there, it is not compiled yet.
+void check_hole_links(Unit& unit, DiagnosticEngine& diags) {
+  const ir::Stack& stack = unit.stack;
+  auto goes_on = [&](std::uint32_t k, int c, bool up) {
+    for (const auto& o : stack.links)
+      if (o.lower_section + (up ? 0 : 1) == k) {
+        const auto& side = up ? o.lower : o.upper;
+        if (std::find(side.begin(), side.end(), static_cast<std::uint32_t>(c)) != side.end()) return true;
+      }
+    return false;
+  };
+  for (std::size_t li = 0; li < stack.links.size(); ++li) {
+    const auto& link = stack.links[li];
     const auto& lo = stack.sections[link.lower_section];
     const auto& hi = stack.sections[link.lower_section + 1];
     if (link.lower.empty() || link.upper.empty() || !is_hole(lo.contours[link.lower.front()])) continue;
@@ -123,6 +137,10 @@ void check_hole_links(const ir::Stack& stack, DiagnosticEngine& diags) {
           ok = true;
     }
     if (ok) continue;
+    if (pl >= 0 && ph >= 0 && goes_on(link.lower_section, pl, true) && goes_on(link.lower_section + 1, ph, false)) {
+      unit.crossing_links.push_back(static_cast<std::uint32_t>(li));
+      continue;
+    }
     const auto& a = lo.contours[link.lower.front()];
     const auto& b = hi.contours[link.upper.front()];
     diags.report(DiagKind::NotImplemented, b.name_range,
@@ -257,7 +275,7 @@ void number_tubes(ir::Stack& stack, const std::vector<std::uint32_t>& base, cons
       std::uint32_t id = base[k] + i;
       if (!linked[id]) {
         // Under --lone=slab extrude-lone says what becomes of it instead.
-        if (options.lone != LoneMode::Slab)
+        if (!slabs_lone(stack, options))
           diags.report(DiagKind::IsolatedContour, c.name_range,
                        "{}/{} has no same-named contour in a neighbouring section; it makes no surface (--lone=slab "
                        "would extrude it)",
@@ -319,7 +337,8 @@ void run_link_contours(Unit& unit, const CompileOptions& options, DiagnosticEngi
     }
   }
 
-  check_hole_links(stack, diags);
+  unit.crossing_links.clear();
+  check_hole_links(unit, diags);
   if (diags.has_errors()) return;  // an ambiguous link leaves no tubes to number
   number_tubes(stack, base, linked, tubes, options, diags);
 }

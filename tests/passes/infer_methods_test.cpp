@@ -134,3 +134,26 @@ TEST_CASE("no method depends on the order contours are written in", "[infer][shu
       }
     }
 }
+
+TEST_CASE("a branch that overlaps its parent substantially is kept beside a far neighbour", "[infer][branches]") {
+  // Issue 12, item 3: a parent splits into a branch mostly over it and one
+  // half over it; a separate blob goes on beside them. Neither branch is
+  // dropped by drop_untouching_branches or drop_loose_branches (they drop
+  // only links whose contours overlap less than kMinOverlap), and the blob
+  // is never joined into the junction.
+  GenStack g;
+  g.name = "overlapping branches";
+  const auto parent = g.add(0, test::blob({0, 0}, 2, 1.6));
+  const auto far0 = g.add(0, test::blob({7, 0}, 1, 1));
+  const auto a = g.add(1, test::blob({-0.9, 0}, 1.2, 1.1));
+  const auto b = g.add(1, test::blob({1.6, 0}, 1.0, 0.9));
+  const auto far1 = g.add(1, test::blob({7.2, 0}, 1, 1));
+  g.link(0, parent, a), g.link(0, parent, b), g.link(0, far0, far1);
+  for (const char* method : {"mst", "auto"}) {
+    const auto r = run(method, g.stack);
+    INFO(method);
+    for (const auto& l : r.links)
+      if (l.lower == parent) CHECK(l.overlap >= kMinOverlap);
+    CHECK(links_of(r) == g.truth);
+  }
+}

@@ -61,7 +61,7 @@ TEST_CASE("--no-added-points refuses that band with an error naming it", "[mend-
   o.no_added_points = true;
   auto r = test::compile_in_process(kFold, o);
   CHECK_FALSE(r.ok);
-  CHECK(r.diagnostics.find("no tiling of S0/horseshoe to S1/horseshoe") != std::string::npos);
+  CHECK(r.diagnostics.find("no tiling makes a valid band of S0/horseshoe to S1/horseshoe") != std::string::npos);
   CHECK(r.diagnostics.find("[band-needs-points]") != std::string::npos);
 }
 
