@@ -429,8 +429,9 @@ void add_surface_options(CLI::App& app, CompileArgs& a) {
                "instead of rebuilding it with added points (walls to mid-height, flat faces there)");
   app.add_option("--lone", a.lone,
                  "contours linked to nothing in either neighbouring section: skip (with a warning), slab (extrude "
-                 "each into a slab of the section thickness; adds one point per point) or auto (default: slab for "
-                 "an imported object with a section thickness that no contour links, with a warning; else skip)")
+                 "each into a slab of the section thickness; adds one point per point) or auto (default: under "
+                 "--infer, slab for an imported object with a section thickness that no contour links, with a "
+                 "warning; else skip)")
       ->check(CLI::IsMember({"skip", "slab", "auto"}));
   app.add_option("--slab-thickness", a.slab_thickness,
                  "with --lone=slab: the slab thickness (default: the imported series' section thickness, else half "

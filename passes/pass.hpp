@@ -25,9 +25,9 @@ enum class EndsMode : std::uint8_t { Contour, HalfSlab };
 
 // Contours linked to nothing in either neighbouring section: left out
 // (warned), or each extruded into a slab (passes/topology/extrude_lone.cpp);
-// Auto (sdlc's default): slabs for an imported object with a section
-// thickness of which no contour links (one traced in a single section,
-// which would otherwise make nothing), with a warning; else Skip.
+// Auto (sdlc's default): under --infer, slabs for an imported object with
+// a section thickness of which no contour links (one traced in a single
+// section, which would otherwise make nothing), with a warning; else Skip.
 enum class LoneMode : std::uint8_t { Skip, Slab, Auto };
 
 // The evaluation function that edge flips minimise in canyon triangulations.

@@ -57,7 +57,8 @@ int surface_around(const ir::Section& sec, const ir::Contour& c) {
 
 bool slabs_lone(const ir::Stack& stack, const CompileOptions& options) {
   return options.lone == LoneMode::Slab ||
-         (options.lone == LoneMode::Auto && options.import_thickness > 0 && stack.links.empty());
+         (options.lone == LoneMode::Auto && options.infer != InferMethod::Name && options.import_thickness > 0 &&
+          stack.links.empty());
 }
 
 void run_extrude_lone(Unit& unit, const CompileOptions& options, DiagnosticEngine& diags) {

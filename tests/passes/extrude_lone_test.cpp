@@ -5,6 +5,7 @@
 #include <regex>
 
 #include "tests/support.hpp"
+#include "tests/support_pipeline.hpp"
 
 using namespace sdl;
 
@@ -96,4 +97,26 @@ TEST_CASE("a lone contour inside a contour that makes a surface is left out, not
   CHECK_THAT(r.err, !Catch::Contains("[lone-slab]"));
   CHECK_THAT(r.err, Catch::Contains("S1/speck") && Catch::Contains("lies inside S1/t") &&
                         Catch::Contains("[isolated-contour]"));
+}
+
+TEST_CASE("--lone=auto makes a slab of an imported one-section object under --infer, and nothing else", "[extrude-lone]") {
+  // Test1DenShaft in class_series.jser: one trace in one section of a 0.05 um series.
+  const std::string sdl = "{ SECTION s0070 1 { CONTOUR shaft 4 { 0 0 3.5 } { 1 0 3.5 } { 1 1 3.5 } { 0 1 3.5 } } }\n";
+  CompileOptions o;
+  o.threads = 1;
+  o.lone = LoneMode::Auto;
+  o.import_thickness = 0.05;
+  o.infer = InferMethod::Auto;
+  auto r = test::compile_in_process(sdl, o);
+  INFO(r.diagnostics);
+  REQUIRE(r.ok);
+  CHECK(r.diagnostics.find("[auto-slab]") != std::string::npos);
+  CHECK(r.unit.stack.mesh.added_vertex_count() == 4);
+  CHECK(r.unit.mesh_report.volume == Approx(0.05));
+  // By name, or without a section thickness, it stays what it was: nothing to mesh.
+  o.infer = InferMethod::Name;
+  CHECK_FALSE(test::compile_in_process(sdl, o).ok);
+  o.infer = InferMethod::Auto;
+  o.import_thickness = 0;
+  CHECK_FALSE(test::compile_in_process(sdl, o).ok);
 }

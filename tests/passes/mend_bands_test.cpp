@@ -101,3 +101,28 @@ TEST_CASE("bands of two tubes that cross each other are rebuilt together", "[men
   CHECK(r.unit.mesh_report.ok());
   CHECK(r.unit.band_points == r.unit.stack.mesh.added_vertex_count());
 }
+
+TEST_CASE("a hole that moves from one contour to another is rebuilt with the bands around it", "[mend-bands]") {
+  // By name: A and B go on, h is a hole of A below and of B above. No band
+  // of the hole can stay inside its material; mend-bands builds the pair
+  // from the regions the contours bound.
+  auto square = [](const char* name, double x0, double y0, double s, double z, bool hole) {
+    std::string pts;
+    const double xs[4] = {x0, x0 + s, x0 + s, x0}, ys[4] = {y0, y0, y0 + s, y0 + s};
+    for (int i = 0; i < 4; ++i) {
+      const int j = hole ? 3 - i : i;
+      pts += fmt::format(" {{ {} {} {} }}", xs[j], ys[j], z);
+    }
+    return fmt::format("  {{ CONTOUR {} 4{} }}\n", name, pts);
+  };
+  std::string sdl = "{ SECTION S0 3\n" + square("A", 0, 0, 4, 0, false) + square("h", 1, 1, 2, 0, true) +
+                    square("B", 6, 0, 4, 0, false) + "}\n{ SECTION S1 3\n" + square("A", 0, 0, 4, 1, false) +
+                    square("B", 6, 0, 4, 1, false) + square("h", 7, 1, 2, 1, true) + "}\n";
+  auto r = test::compile_in_process(sdl);
+  INFO(sdl << r.diagnostics);
+  REQUIRE(r.ok);
+  CHECK(r.diagnostics.find("[band-added-points]") != std::string::npos);
+  CHECK(r.unit.mesh_report.ok());
+  // Below mid-height A less h and B, above A and B less h: 2 x (16 - 4 + 16) / 2.
+  CHECK(r.unit.mesh_report.volume == Approx(28.0));
+}
