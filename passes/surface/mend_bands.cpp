@@ -92,6 +92,16 @@ void run_mend_bands(Unit& unit, const CompileOptions& options, DiagnosticEngine&
   Mesh& mesh = stack.mesh;
   constexpr std::uint32_t kNone = 0xFFFFFFFFu;
 
+  // Nothing to look at (one band per section pair, none composite, none
+  // flagged, as for any single tube): no pass over the mesh at all.
+  {
+    bool any = !unit.crossing_links.empty();
+    std::map<std::uint32_t, int> per_pair;
+    for (const ir::Link& l : stack.links)
+      any = any || l.lower.size() > 1 || l.upper.size() > 1 || ++per_pair[l.lower_section] > 1;
+    if (!any) return;
+  }
+
   // The bands, as check-tiling finds them: each tiled triangle through a
   // vertex of its pair's lower section, on the lower ring of one link.
   std::vector<Band> bands;

@@ -87,8 +87,8 @@ TEST_CASE("every RTSTRUCT structure compiles from the DICOM file into a checked 
 // section. With --infer=auto every object of at least two sections compiles
 // into a checked mesh; with five or more, its volume is within 5% of the
 // trapezoid estimate unless sdlc warns of a missing trace. A one-section
-// object can make no surface and says so; with --lone=slab it becomes a slab
-// of the series' section thickness.
+// object becomes a slab of the series' section thickness (--lone=auto under
+// --infer, with a warning); with --lone=skip it makes no surface and says so.
 TEST_CASE("every Reconstruct and PyReconstruct object compiles with --infer=auto", "[realdata][infer]") {
   TempDir dir;
   for (const std::string rel : {"bezier_bunny/bezier_bunny.ser", "class_series.jser"}) {
@@ -103,10 +103,14 @@ TEST_CASE("every Reconstruct and PyReconstruct object compiles with --infer=auto
       auto out = (dir.path / "mesh.ply").string();
       auto r = run_sdlc({path, "--roi", s.name, "--infer=auto", "-o", out, "--stats"});
       if (s.sections < 2) {
-        CHECK(r.code == 1);
-        CHECK_THAT(r.err, Catch::Contains("nothing to mesh") && Catch::Contains("[mesh-invalid]"));
-        // Asked for, it becomes a slab of the series' section thickness.
-        auto slab = run_sdlc({path, "--roi", s.name, "--infer=auto", "--lone=slab", "-o", out, "--stats"});
+        // Under --infer the default --lone=auto makes it a slab of the
+        // series' section thickness, with a warning; --lone=skip leaves it
+        // out, and then there is nothing to mesh.
+        auto skip = run_sdlc({path, "--roi", s.name, "--infer=auto", "--lone=skip", "-o", out, "--stats"});
+        CHECK(skip.code == 1);
+        CHECK_THAT(skip.err, Catch::Contains("nothing to mesh") && Catch::Contains("[mesh-invalid]"));
+        CHECK_THAT(r.err, Catch::Contains("[auto-slab]"));
+        const auto& slab = r;
         CHECK(slab.code == 0);
         CHECK_THAT(slab.out, Catch::Contains("mesh check: ok") && Catch::Contains("genus 0"));
         REQUIRE(s.sections == 1);
