@@ -135,6 +135,7 @@ constexpr std::size_t kMaxInput = 0xFFFFFFFEull;  // offsets are 32-bit
 bool load(const std::string& path, std::istream& in, DiagnosticEngine& diags, LoadedFile& lf,
           std::size_t max_bytes = kMaxInput, unsigned threads = 1) {
   std::string error;
+  auto stamp = path == "-" ? std::nullopt : SourceFile::stamp(path);  // before reading: see release_text
   auto text = read_input(path, in, error);
   if (!text) {
     diags.report(DiagKind::IoError, SourceRange{}, "{}", error);
@@ -146,6 +147,7 @@ bool load(const std::string& path, std::istream& in, DiagnosticEngine& diags, Lo
     return false;
   }
   lf.source = std::make_unique<SourceFile>(path == "-" ? "<stdin>" : path, std::move(*text));
+  if (stamp) lf.source->read_from(std::move(*stamp));
   lf.unit.source = lf.source.get();
   lf.unit.ast = parse_sdl(*lf.source, diags, threads);
   return true;
@@ -346,7 +348,7 @@ std::optional<std::string> batch_usage_error(bool all, const std::string& input,
 struct CompileArgs {
   std::string input, output, emit, metric = "area", search = "exact", caps = "flat", ends = "contour", stop_after;
   std::string ply_encoding = "binary", stl_encoding = "binary", canyon_score = "delaunay", roi, infer = "name";
-  std::string lone = "auto", repair, shard, stats_format, fit = "none", fit_caps = "crease";
+  std::string lone = "auto", repair, shard, stats_format, fit = "none", fit_caps = "dome";
   unsigned fit_levels = 2;
   double slab_thickness = 0;
   std::size_t max_bytes = kMaxInput;
@@ -444,8 +446,10 @@ void add_surface_options(CLI::App& app, CompileArgs& a) {
   app.add_option("--fit-levels", a.fit_levels, "with --fit: subdivision levels, each 4x the triangles (default 2)")
       ->check(CLI::Range(1, 6));
   app.add_option("--fit-caps", a.fit_caps,
-                 "with --fit: the rim of a flat end cap is a crease (default; the cap stays planar) or smooth")
-      ->check(CLI::IsMember({"crease", "smooth"}));
+                 "with --fit: the rim of a flat end cap is a crease and the cap rises to a dome where the last band "
+                 "says the solid closes (dome, the default; planar where it is a cut), a crease with every cap "
+                 "planar (crease), or smooth")
+      ->check(CLI::IsMember({"dome", "crease", "smooth"}));
 }
 
 // Output encodings, the pipeline's debugging switches and the queries.
@@ -465,7 +469,8 @@ void add_output_and_debug_options(CLI::App& app, CompileArgs& a) {
   app.add_flag("--verify-each", a.verify_each, "check the IR's invariants after every pass");
   app.add_flag("--stats", a.stats, "print the mesh checker's report (counts, area, volume, genus, per tube)");
   app.add_flag("--time-passes", a.time_passes,
-               "print the wall-clock and process CPU time of reading, each pass and writing, to standard error");
+               "print the wall-clock and process CPU time of reading, each pass and writing, and the resident and "
+               "peak memory after each, to standard error");
   app.add_option("-j,--threads", a.threads,
                  "worker threads for the passes that split by section or section pair (default: all cores)");
   app.add_flag("--version", a.version, "print the version");
@@ -531,7 +536,7 @@ CompileOptions compile_options(const CompileArgs& a) {
                   : a.fit == "approximating" ? FitMode::Approximating
                                              : FitMode::None;
   copt.fit.levels = a.fit_levels;
-  copt.fit.caps = a.fit_caps == "smooth" ? FitCaps::Smooth : FitCaps::Crease;
+  copt.fit.caps = a.fit_caps == "smooth" ? FitCaps::Smooth : a.fit_caps == "crease" ? FitCaps::Crease : FitCaps::Dome;
   copt.fit.normals = a.normals;
   return copt;
 }
@@ -567,9 +572,11 @@ void write_result(const CompileArgs& a, std::string output, LoadedFile& lf, cons
     o.encoding = a.ply_encoding == "ascii" ? PlyEncoding::Ascii : PlyEncoding::BinaryLittleEndian;
     o.double_precision = !a.ply_float;
     o.normals = a.normals;
-    // Streamed to the file: a large mesh's PLY is never one block in memory.
-    const Mesh& mesh = compacted(lf.unit.stack.mesh, storage);
-    return report_io(write_output(output, [&](ByteSink& sink) { write_ply(mesh, o, sink); }, out, error), error);
+    // Streamed to the file: a large mesh's PLY is never one block in memory,
+    // nor copied to leave out unused vertices.
+    const Mesh& mesh = lf.unit.stack.mesh;
+    return report_io(write_output(output, [&](ByteSink& sink) { write_compacted_ply(mesh, o, sink); }, out, error),
+                     error);
   }
   if (emit == "html") {
     ReportInput report{{ReportUnit{&lf.unit, a.input, diags.diagnostics()}}, command_line, a.input};
@@ -597,12 +604,14 @@ void write_result(const CompileArgs& a, std::string output, LoadedFile& lf, cons
 
 void print_times(const std::vector<PhaseTime>& times, std::ostream& err) {
   double wall = 0, cpu = 0;
-  err << "sdlc: time per phase: wall s (process CPU s, all threads)\n";
+  err << "sdlc: time per phase: wall s (process CPU s, all threads), resident MB at its end (peak so far)\n";
   for (const auto& t : times) {
-    err << fmt::format("  {:<22} {:8.4f} ({:.4f})\n", t.name, t.wall, t.cpu);
+    err << fmt::format("  {:<22} {:8.4f} ({:.4f}) {:7.1f} ({:.1f})\n", t.name, t.wall, t.cpu, t.resident_mb,
+                       t.peak_mb);
     wall += t.wall, cpu += t.cpu;
   }
-  err << fmt::format("  {:<22} {:8.4f} ({:.4f})\n", "total", wall, cpu);
+  err << fmt::format("  {:<22} {:8.4f} ({:.4f}) {:7.1f} ({:.1f})\n", "total", wall, cpu, resident_mb(),
+                     peak_resident_mb());
 }
 
 // For --fit: large arrays from the heap, and freed memory kept. By default
@@ -659,7 +668,8 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
   auto timed = [&](const char* name, auto&& f) {
     const double w0 = wall_clock(), c0 = process_cpu_clock();
     f();
-    if (a.time_passes) times.push_back({name, wall_clock() - w0, process_cpu_clock() - c0});
+    if (a.time_passes)
+      times.push_back({name, wall_clock() - w0, process_cpu_clock() - c0, peak_resident_mb(), resident_mb()});
   };
 
   LoadedFile lf;
@@ -674,6 +684,7 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
     // (inferred names and bridges, bridge points).
     if (a.emit == "sdl" && a.stop_after.empty()) pipe.stop_after = "lower-branches";
     copt.import_thickness = lf.section_thickness;
+    pipe.release_front_end = a.emit != "sdl" && a.emit != "html";
     run_pipeline(lf.unit, copt, pipe, diags, err);
   }
   // The HTML report is also written for an input with errors: it shows them.

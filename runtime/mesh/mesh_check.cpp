@@ -15,6 +15,9 @@
 #include <limits>
 #include <memory>
 #include <mutex>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 #include <numeric>
 
 #include "runtime/mesh/layered_check.hpp"
@@ -25,7 +28,6 @@ namespace sdl {
 namespace {
 
 constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
-constexpr std::size_t kMaxPairsKept = 16;
 
 // A fixed-size array left uninitialised, so that the threads filling it also
 // take its page faults (std::vector would zero it on one thread first).
@@ -612,6 +614,17 @@ bool closed_fan(Fan& f, std::uint32_t d) {
   return true;
 }
 
+// A triangle's area and volume term (six times the signed volume of the
+// tetrahedron on ref), from n = (p1 - p0) x (p2 - p0). The totals take them
+// as measure_triangles computes them; the sums by component and tube compute
+// them again here, so both see the same bits.
+struct Measure {
+  double area, det;
+};
+Measure measure(const detail::TrianglePoints& p, Vec3 n, Vec3 ref) {
+  return {0.5 * norm(n), dot(p[0] - ref, cross(p[1] - ref, p[2] - ref))};
+}
+
 constexpr std::uint32_t kMixed = kNone - 1;  // a chunk's summed triangles are in several tubes
 enum : std::uint8_t { kSkip, kSummed, kTestable };  // a triangle's part in the sums; kTestable is summed too
 
@@ -638,6 +651,10 @@ struct MeshCheck {
   void merge_vertex_chunks();
   // Boundary edges joined into loops.
   void count_boundary_loops();
+  // Without pinched vertices or misoriented edges the phases after need of
+  // each vertex only one of its triangles: 4 bytes a vertex instead of the
+  // incidence lists' 12 a triangle, freed before geometry makes its arrays.
+  void keep_first_incident();
   // Per triangle: area, volume term, degenerate or testable; the total sums alongside.
   void measure_triangles();
   // Components in order of their first triangle, and each triangle's.
@@ -652,6 +669,10 @@ struct MeshCheck {
   void euler_and_genus();
   // Area and volume per component and per tube.
   void sum_by_component_and_tube();
+  // What only the phases before needed (incidence, sets, per-triangle sums):
+  // freed before the self-intersection search allocates its own, so the two
+  // never add up at the peak.
+  void release_topology();
   // The layered proof, else the exact pair search.
   void find_self_intersections();
   void search_pairs();
@@ -686,6 +707,7 @@ struct MeshCheck {
   std::vector<std::uint8_t> repeated_used;
   // Incidence.
   Array<std::uint32_t> incident;
+  Array<std::uint32_t> first_incident;  // once incident is freed: a triangle at each used vertex
   // Topology.
   std::vector<VertexChunk> vcs;
   Tally unused, nonfinite, added, boundary, nonmanifold, misoriented;
@@ -694,7 +716,9 @@ struct MeshCheck {
   // Geometry.
   Vec3 ref;
   Array<std::uint8_t> role;
-  Array<double> tri_area, tri_det;
+  // Per chunk, its triangles' measures until the totals have taken them:
+  // the whole mesh's would be 16 bytes a triangle at the checker's peak.
+  std::vector<Array<Measure>> chunk_measures;
   std::vector<std::size_t> chunk_degenerate, chunk_testable, chunk_summed, chunk_roots;
   std::vector<std::uint32_t> chunk_first_degenerate, chunk_first_root, chunk_tube;
   Sum total_area, total_det;
@@ -931,13 +955,24 @@ void MeshCheck::count_boundary_loops() {
   }
 }
 
+void MeshCheck::keep_first_incident() {
+  if (r.misoriented_edges > 0) return;
+  for (const auto& ch : vcs)
+    if (!ch.pinched.empty()) return;
+  first_incident = Array<std::uint32_t>(nv);
+  for_chunks(nv, threads, [&](std::size_t, std::size_t begin, std::size_t end) {
+    for (std::size_t v = begin; v < end; ++v) first_incident[v] = start[v] == start[v + 1] ? kNone : incident[start[v]];
+  });
+  incident = {};
+}
+
 void MeshCheck::measure_triangles() {
   // Geometry per triangle, in parallel, against the centre of the bounding
   // box; with each triangle's component root. The sums come after, in
   // triangle order, as the compensated sums depend on the order.
   ref = lo.x <= hi.x ? 0.5 * lo + 0.5 * hi : Vec3{};
   role = Array<std::uint8_t>(nt);
-  tri_area = Array<double>(nt), tri_det = Array<double>(nt);
+  chunk_measures.resize(chunks);
   chunk_degenerate.assign(chunks, 0), chunk_testable.assign(chunks, 0), chunk_summed.assign(chunks, 0);
   chunk_roots.assign(chunks, 0);
   chunk_first_degenerate.assign(chunks, kNone), chunk_first_root.assign(chunks, kNone);
@@ -950,16 +985,19 @@ void MeshCheck::measure_triangles() {
   std::vector<std::uint8_t> chunk_done(chunks, 0);
   auto sum_chunk = [&](std::size_t c) {
     auto [begin, end] = chunk_bounds(nt, c);
+    const Array<Measure>& m = chunk_measures[c];
     for (std::size_t t = begin; t < end; ++t)
       if (role[t] != kSkip) {
-        total_area.add(tri_area[t]);
-        total_det.add(tri_det[t]);
+        total_area.add(m[t - begin].area);
+        total_det.add(m[t - begin].det);
       }
+    chunk_measures[c] = {};
   };
   for_chunks(nt, threads, [&](std::size_t c, std::size_t begin, std::size_t end) {
     // Counted in locals, stored at the end: no false sharing between chunks.
     std::size_t degenerate = 0, testable = 0, summed_here = 0, roots = 0;
     std::uint32_t first_degenerate_here = kNone, first_root = kNone, tube_here = kNone;
+    Array<Measure> m(end - begin);
     for (std::size_t t = begin; t < end; ++t) {
       role[t] = kSkip;
       if (kind[t] == TriKind::Invalid) continue;
@@ -978,8 +1016,7 @@ void MeshCheck::measure_triangles() {
         role[t] = kTestable;
         ++testable;
       }
-      tri_area[t] = 0.5 * norm(n);
-      tri_det[t] = dot(p[0] - ref, cross(p[1] - ref, p[2] - ref));
+      m[t - begin] = measure(p, n, ref);
       ++summed_here;
       if (with_tubes && tube_here != kMixed) {
         const std::uint32_t tube = tube_of(t);
@@ -994,6 +1031,7 @@ void MeshCheck::measure_triangles() {
     chunk_first_root[c] = first_root;
     chunk_tube[c] = tube_here;
     std::unique_lock lock(sum_mutex);
+    chunk_measures[c] = std::move(m);
     chunk_done[c] = 1;
     if (summing) return;  // the one summing takes this chunk when its turn comes
     summing = true;
@@ -1076,7 +1114,7 @@ void MeshCheck::count_component_edges_and_vertices() {
           ++pinched;
           continue;
         }
-        const std::uint32_t c = comp[incident[start[v]]];
+        const std::uint32_t c = comp[incident.size() > 0 ? incident[start[v]] : first_incident[v]];
         if (!run.empty() && run.back().first == c) ++run.back().second;
         else run.push_back({c, 1});
       }
@@ -1230,14 +1268,16 @@ void MeshCheck::sum_by_component_and_tube() {
     if ((family == 0 && !per_component) || (family == 1 && !per_tube)) return;
     for (std::size_t t = 0; t < nt; ++t) {
       if (role[t] == kSkip) continue;
+      const detail::TrianglePoints p{pos[tris[t][0]], pos[tris[t][1]], pos[tris[t][2]]};
+      const Measure m = measure(p, cross(p[1] - p[0], p[2] - p[0]), ref);
       if (family == 0) {
-        work[comp[t]].area.add(tri_area[t]);
-        work[comp[t]].det.add(tri_det[t]);
+        work[comp[t]].area.add(m.area);
+        work[comp[t]].det.add(m.det);
       } else {
         const std::uint32_t tube = tube_of(t);
         ++r.tubes[tube].triangles;
-        tube_area[tube].add(tri_area[t]);
-        tube_det[tube].add(tri_det[t]);
+        tube_area[tube].add(m.area);
+        tube_det[tube].add(m.det);
       }
     }
   });
@@ -1263,6 +1303,19 @@ void MeshCheck::sum_by_component_and_tube() {
     }
     if (r.tubes.back().triangles == 0) r.tubes.pop_back();
   }
+}
+
+void MeshCheck::release_topology() {
+  parent = {}, start = {}, incident = {}, first_incident = {}, comp = {};
+  std::vector<TriangleChunk>().swap(tc);
+  std::vector<VertexChunk>().swap(vcs);
+#ifdef __GLIBC__
+  // Give the freed pages back: the search's arrays are as large, and glibc
+  // would map most of them afresh rather than reuse these (its threshold for
+  // mapping large blocks rises with the first one freed), so the two would
+  // add up at the peak.
+  malloc_trim(0);
+#endif
 }
 
 void MeshCheck::find_self_intersections() {
@@ -1297,7 +1350,7 @@ void MeshCheck::search_pairs() {
     }
   });
   Bvh bvh(boxes, items, options.threads);
-  boxes = {};
+  boxes = {}, items = {};  // the tree holds its own, in its order
   // The triangles in the tree's order, with their planes: a pair's data is
   // two nearby slots, not indices into the mesh.
   const auto& ids = bvh.ids();
@@ -1309,9 +1362,12 @@ void MeshCheck::search_pairs() {
     }
   });
   // Each search keeps its smallest pairs; together they hold the smallest overall.
+  const std::size_t keep = std::max<std::size_t>(options.pairs_kept, 1);
+  const std::size_t sort_at = keep > std::numeric_limits<std::size_t>::max() / 64 ? keep : 64 * keep;  // a huge keep never sorts
   struct Search {
     const Array<detail::PreparedTriangle>* prepared;
     const Array<std::uint32_t>* ids;
+    std::size_t keep, sort_at;
     std::size_t found = 0;
     std::vector<std::array<std::uint32_t, 2>> kept;
     void operator()(std::uint32_t si, std::uint32_t sj) {
@@ -1323,13 +1379,13 @@ void MeshCheck::search_pairs() {
       if (!detail::triangles_intersect_improperly((*prepared)[si], (*prepared)[sj])) return;
       ++found;
       kept.push_back({i, j});
-      if (kept.size() >= 64 * kMaxPairsKept) {
+      if (kept.size() >= sort_at) {
         std::sort(kept.begin(), kept.end());
-        kept.resize(kMaxPairsKept);
+        kept.resize(keep);
       }
     }
   };
-  std::vector<Search> searches(bvh.plan_searches(), Search{&prepared, &ids, 0, {}});
+  std::vector<Search> searches(bvh.plan_searches(), Search{&prepared, &ids, keep, sort_at, 0, {}});
   bvh.for_each_overlapping_pair(searches, options.threads);
   auto& kept = r.intersecting_pairs;
   for (auto& s : searches) {
@@ -1337,7 +1393,7 @@ void MeshCheck::search_pairs() {
     kept.insert(kept.end(), s.kept.begin(), s.kept.end());
   }
   std::sort(kept.begin(), kept.end());
-  if (kept.size() > kMaxPairsKept) kept.resize(kMaxPairsKept);
+  if (kept.size() > keep) kept.resize(keep);
 }
 
 std::vector<std::string> MeshCheck::list_problems() const {
@@ -1407,6 +1463,7 @@ MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
   c.build_incidence_lists();
   c.walk_fans();
   c.count_boundary_loops();
+  c.keep_first_incident();
   c.measure_triangles();
   c.number_components();
   c.count_component_edges_and_vertices();
@@ -1414,9 +1471,31 @@ MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
   c.check_orientability();
   c.euler_and_genus();
   c.sum_by_component_and_tube();
+  c.release_topology();
   c.find_self_intersections();
   r.problems = c.list_problems();
   return r;
+}
+
+MeshReport check_compacted_mesh(const Mesh& mesh, const MeshCheckOptions& options) {
+  std::vector<std::uint8_t> used(mesh.positions.size(), 0);
+  for (const auto& t : mesh.triangles)
+    for (auto v : t)
+      if (v < used.size()) used[v] = 1;
+  std::size_t unused = 0, unused_added = 0;
+  for (std::size_t v = 0; v < used.size(); ++v)
+    if (!used[v]) ++unused, unused_added += v < mesh.added.size() && mesh.added[v];
+  if (unused == 0) return check_mesh(mesh, options);
+  std::vector<std::uint8_t>().swap(used);
+  MeshCheckOptions allowing = options;
+  allowing.allow_unused_vertices = true;
+  MeshReport r = check_mesh(mesh, allowing);
+  if (r.ok()) {
+    r.unused_vertices = 0;
+    r.added_vertices -= unused_added;
+    return r;
+  }
+  return check_mesh(compact_mesh(mesh), options);
 }
 
 std::string format_report(const MeshReport& r) {

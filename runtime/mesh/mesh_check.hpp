@@ -21,6 +21,9 @@ struct MeshCheckOptions {
   bool layered_proof = true;
   bool allow_added_vertices = false;
   bool allow_unused_vertices = false;   // true: unused vertices are counted, not failures
+  // How many intersecting pairs the report lists (the smallest indices);
+  // fit-surface asks for all (SIZE_MAX) to settle every crossing in one round.
+  std::size_t pairs_kept = 16;
   unsigned threads = 0;                 // for every pass that splits; 0 = all cores; same report
 };
 
@@ -58,7 +61,7 @@ struct MeshReport {
   std::size_t nonfinite_vertices = 0;   // referenced, with a NaN or infinite coordinate
   bool self_intersections_checked = false;
   bool self_intersections_proven_layered = false;  // decided by the layered proof, no pair search
-  // The first few intersecting pairs (smallest triangle indices first), each {i, j} with i < j.
+  // The first options.pairs_kept intersecting pairs (smallest triangle indices first), each {i, j} with i < j.
   std::vector<std::array<std::uint32_t, 2>> intersecting_pairs;
   std::size_t components = 0;
   long euler = 0;          // V - E + F
@@ -87,6 +90,14 @@ struct MeshReport {
 // triangles are degenerate and take no part in topology; zero-area and
 // non-finite triangles take no part in intersection tests.
 MeshReport check_mesh(const Mesh& mesh, const MeshCheckOptions& options = {});
+
+// The report of check_mesh(compacted(mesh)), what the back ends write,
+// without compacting when the mesh passes: its unused vertices are allowed,
+// then taken out of the counts (the mesh of a compile with contours linked to
+// nothing has some, and its copy would add a fifth to the checker's peak). A
+// failing mesh is checked again on the compacted copy, so that its problems
+// number vertices as the written mesh does. O(size) more than check_mesh.
+MeshReport check_compacted_mesh(const Mesh& mesh, const MeshCheckOptions& options = {});
 
 // Multi-line human-readable report (what `sdlc --stats` and `check-mesh` print),
 // ending with `mesh check: ok` or `mesh check: FAILED` and one line per problem. O(size).
