@@ -348,13 +348,13 @@ std::optional<std::string> batch_usage_error(bool all, const std::string& input,
 struct CompileArgs {
   std::string input, output, emit, metric = "area", search = "exact", caps = "flat", ends = "contour", stop_after;
   std::string ply_encoding = "binary", stl_encoding = "binary", canyon_score = "delaunay", roi, infer = "name";
-  std::string lone = "skip", repair, shard, stats_format, fit = "none", fit_caps = "dome";
+  std::string lone = "auto", repair, shard, stats_format, fit = "none", fit_caps = "dome";
   unsigned fit_levels = 2;
   double slab_thickness = 0;
   std::size_t max_bytes = kMaxInput;
   std::vector<std::string> dump_after;
   bool verify_each = false, stats = false, ply_float = false, obj_normals = false, version = false;
-  bool list_passes = false, list_diags = false, auto_bridges = false, time_passes = false, all = false;
+  bool list_passes = false, list_diags = false, auto_bridges = false, no_added_points = false, time_passes = false, all = false;
   bool normals = false;
   unsigned threads = 0;
 };
@@ -426,10 +426,15 @@ void add_surface_options(CLI::App& app, CompileArgs& a) {
   app.add_flag("--auto-bridges", a.auto_bridges,
                "where contours link ambiguously, add the missing ADJNEXT/ADJPREV bridge (with a remark) instead of "
                "an error");
+  app.add_flag("--no-added-points", a.no_added_points,
+               "where no tiling of a band is free of crossings (mend-bands), refuse with an error naming the band "
+               "instead of rebuilding it with added points (walls to mid-height, flat faces there)");
   app.add_option("--lone", a.lone,
-                 "contours linked to nothing in either neighbouring section: skip (default, with a warning) or slab "
-                 "(extrude each into a slab of the section thickness; adds one point per point)")
-      ->check(CLI::IsMember({"skip", "slab"}));
+                 "contours linked to nothing in either neighbouring section: skip (with a warning), slab (extrude "
+                 "each into a slab of the section thickness; adds one point per point) or auto (default: under "
+                 "--infer, slab for an imported object with a section thickness that no contour links, with a "
+                 "warning; else skip)")
+      ->check(CLI::IsMember({"skip", "slab", "auto"}));
   app.add_option("--slab-thickness", a.slab_thickness,
                  "with --lone=slab: the slab thickness (default: the imported series' section thickness, else half "
                  "the spacing to the nearest section)")
@@ -521,7 +526,8 @@ CompileOptions compile_options(const CompileArgs& a) {
   copt.canyon_score = a.canyon_score == "cross-canyon" ? CanyonScore::CrossCanyon : CanyonScore::Delaunay;
   copt.verify_each = a.verify_each;
   copt.auto_bridges = a.auto_bridges;
-  copt.lone = a.lone == "slab" ? LoneMode::Slab : LoneMode::Skip;
+  copt.no_added_points = a.no_added_points;
+  copt.lone = a.lone == "slab" ? LoneMode::Slab : a.lone == "skip" ? LoneMode::Skip : LoneMode::Auto;
   copt.slab_thickness = a.slab_thickness;
   copt.threads = a.threads;
   copt.infer = *infer_method_from_name(a.infer);

@@ -24,8 +24,11 @@ enum class CapMode : std::uint8_t { Flat, None };
 enum class EndsMode : std::uint8_t { Contour, HalfSlab };
 
 // Contours linked to nothing in either neighbouring section: left out
-// (warned), or each extruded into a slab (passes/topology/extrude_lone.cpp).
-enum class LoneMode : std::uint8_t { Skip, Slab };
+// (warned), or each extruded into a slab (passes/topology/extrude_lone.cpp);
+// Auto (sdlc's default): under --infer, slabs for an imported object with
+// a section thickness of which no contour links (one traced in a single
+// section, which would otherwise make nothing), with a warning; else Skip.
+enum class LoneMode : std::uint8_t { Skip, Slab, Auto };
 
 // The evaluation function that edge flips minimise in canyon triangulations.
 enum class CanyonScore : std::uint8_t {
@@ -78,8 +81,15 @@ struct CompileOptions {
   bool verify_each = false;
   unsigned threads = 0;  // 0 = hardware concurrency
   RepairMode repair = RepairMode::None;
+  // --no-added-points: where a band needs mend-bands' construction, refuse
+  // (an error naming the band) instead of adding its points.
+  bool no_added_points = false;
   FitOptions fit;
 };
+
+struct Unit;
+// Whether extrude-lone makes slabs of this unit's lone contours (after link-contours).
+bool slabs_lone(const ir::Stack& stack, const CompileOptions& options);
 
 struct Unit {
   const SourceFile* source = nullptr;
@@ -90,6 +100,10 @@ struct Unit {
   // With --repair=auto: self-intersections and overlaps check left for
   // repair-contours instead of reporting them.
   std::size_t left_to_repair = 0;
+  // Links whose band check-tiling could not keep from crossing itself, for
+  // mend-bands; and the points mend-bands added (the checker allows them).
+  std::vector<std::uint32_t> crossing_links;
+  std::size_t band_points = 0;
 };
 
 // The mesh checker on unit.stack.mesh, as verify-mesh runs it: the report
@@ -117,6 +131,7 @@ void run_link_contours(Unit&, const CompileOptions&, DiagnosticEngine&);
 void run_lower_branches(Unit&, const CompileOptions&, DiagnosticEngine&);
 void run_tile_contours(Unit&, const CompileOptions&, DiagnosticEngine&);
 void run_check_tiling(Unit&, const CompileOptions&, DiagnosticEngine&);
+void run_mend_bands(Unit&, const CompileOptions&, DiagnosticEngine&);
 void run_triangulate_canyons(Unit&, const CompileOptions&, DiagnosticEngine&);
 void run_cap_ends(Unit&, const CompileOptions&, DiagnosticEngine&);
 void run_extrude_lone(Unit&, const CompileOptions&, DiagnosticEngine&);
