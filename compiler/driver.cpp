@@ -23,6 +23,7 @@
 #include "grammar/parser.hpp"
 #include "grammar/printer.hpp"
 #include "passes/registry.hpp"
+#include "runtime/heap.hpp"
 #include "runtime/mesh/mesh_check.hpp"
 #include "runtime/mesh/mesh_io.hpp"
 #include "runtime/mesh/mesh_stl.hpp"
@@ -620,7 +621,10 @@ void print_times(const std::vector<PhaseTime>& times, std::ostream& err) {
 // of --fit's time on the 2000 x 400 tube). Only there: kept memory raises
 // the peak of the other compiles (the vessel tree's by a quarter).
 void tune_heap_for_fitting() {
-  static const bool tuned = [] { return mallopt(M_MMAP_MAX, 0) && mallopt(M_TRIM_THRESHOLD, INT_MAX); }();
+  static const bool tuned = [] {
+    keep_freed_memory();
+    return mallopt(M_MMAP_MAX, 0) && mallopt(M_TRIM_THRESHOLD, INT_MAX);
+  }();
   (void)tuned;
 }
 

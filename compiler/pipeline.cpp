@@ -5,15 +5,13 @@
 #include <unistd.h>
 
 #include <cstdio>
-#ifdef __GLIBC__
-#include <malloc.h>
-#endif
 
 #include <algorithm>
 #include <chrono>
 #include <ostream>
 
 #include "passes/registry.hpp"
+#include "runtime/heap.hpp"
 
 namespace sdl {
 namespace {
@@ -104,12 +102,10 @@ std::string run_pipeline(Unit& unit, const CompileOptions& options, const Pipeli
     if (pipeline.release_front_end && pass.name == "lower-to-ir" && !diags.has_errors()) {
       unit.ast = ast::File{};
       if (unit.source) unit.source->release_text();
-#ifdef __GLIBC__
       // The tree's many small blocks, freed on the threads that parsed them,
       // stay with those threads' arenas, where the main thread's later
       // allocations cannot reuse them: give their pages back now.
-      malloc_trim(0);
-#endif
+      give_back_freed_memory();
     }
     if (pipeline.times)
       pipeline.times->push_back(

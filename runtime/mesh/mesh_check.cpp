@@ -15,11 +15,9 @@
 #include <limits>
 #include <memory>
 #include <mutex>
-#ifdef __GLIBC__
-#include <malloc.h>
-#endif
 #include <numeric>
 
+#include "runtime/heap.hpp"
 #include "runtime/mesh/layered_check.hpp"
 #include "runtime/parallel.hpp"
 #include "runtime/geometry/tri_intersect.hpp"
@@ -1309,13 +1307,11 @@ void MeshCheck::release_topology() {
   parent = {}, start = {}, incident = {}, first_incident = {}, comp = {};
   std::vector<TriangleChunk>().swap(tc);
   std::vector<VertexChunk>().swap(vcs);
-#ifdef __GLIBC__
   // Give the freed pages back: the search's arrays are as large, and glibc
   // would map most of them afresh rather than reuse these (its threshold for
   // mapping large blocks rises with the first one freed), so the two would
   // add up at the peak.
-  malloc_trim(0);
-#endif
+  give_back_freed_memory();
 }
 
 void MeshCheck::find_self_intersections() {
