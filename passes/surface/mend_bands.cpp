@@ -108,7 +108,7 @@ void run_mend_bands(Unit& unit, const CompileOptions& options, DiagnosticEngine&
   std::vector<std::uint32_t> band_of_link(stack.links.size(), kNone), band_of_lower(mesh.positions.size(), kNone);
   for (std::size_t i = 0; i < stack.links.size(); ++i) {
     const ir::Link& link = stack.links[i];
-    Band b{i, ir::side_ring(stack, link, false), ir::side_ring(stack, link, true), {}, {}};
+    Band b{i, ir::side_ring(stack, link, false), ir::side_ring(stack, link, true), {}};  // box: its default
     if (b.lower.empty() || b.upper.empty()) continue;
     const ir::Plane& plane = stack.sections[link.lower_section].plane;
     for (const auto* ring : {&b.lower, &b.upper})
