@@ -9,6 +9,23 @@
 #include <malloc.h>
 #endif
 
+// Under AddressSanitizer the heap is its allocator, not glibc's: trimming
+// glibc's arenas there is pointless, and with worker threads (--all) it
+// broke glibc's arena bookkeeping at thread exit.
+#if defined(__SANITIZE_ADDRESS__)
+#define SDLC_TRIM_HEAP 0
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define SDLC_TRIM_HEAP 0
+#endif
+#endif
+#if !defined(SDLC_TRIM_HEAP) && defined(__GLIBC__)
+#define SDLC_TRIM_HEAP 1
+#endif
+#ifndef SDLC_TRIM_HEAP
+#define SDLC_TRIM_HEAP 0
+#endif
+
 namespace sdl {
 
 inline std::atomic<bool>& freed_memory_kept() {
@@ -20,7 +37,7 @@ inline std::atomic<bool>& freed_memory_kept() {
 inline void keep_freed_memory() { freed_memory_kept() = true; }
 
 inline void give_back_freed_memory() {
-#ifdef __GLIBC__
+#if SDLC_TRIM_HEAP
   if (!freed_memory_kept()) malloc_trim(0);
 #endif
 }
