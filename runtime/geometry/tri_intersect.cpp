@@ -394,7 +394,7 @@ int side_filtered(const PreparedTriangle& t, Vec3 q) {
   constexpr double eps = std::numeric_limits<double>::epsilon() / 2;
   if (perm > 1e-250 && perm < 1e250) {  // false for NaN
     const double bound = 8 * eps * perm;
-    if (det > bound) return -1;
+    if (det > bound) return -1;  // orient3d is positive below the plane, det above
     if (-det > bound) return 1;
   }
   return 2;
@@ -406,16 +406,8 @@ int side(const PreparedTriangle& t, Vec3 q) {
   // reference point; its permanent is at most bound * max|q - p0| (up to
   // rounding, covered by 8 eps instead of his 7 eps + 60 eps^2). Same safe range
   // as orient3d_fast; undecided cases go to it.
-  const Vec3 w = q - t.p[0];
-  const double det = t.n.x * w.x + t.n.y * w.y + t.n.z * w.z;
-  const double perm = t.bound * std::max({std::fabs(w.x), std::fabs(w.y), std::fabs(w.z)});
-  constexpr double eps = std::numeric_limits<double>::epsilon() / 2;
-  if (perm > 1e-250 && perm < 1e250) {  // false for NaN
-    const double bound = 8 * eps * perm;
-    if (det > bound) return -1;  // orient3d is positive below the plane, det above
-    if (-det > bound) return 1;
-  }
-  return orient3d_fast(t.p[0], t.p[1], t.p[2], q);
+  const int s = side_filtered(t, q);
+  return s != 2 ? s : orient3d_fast(t.p[0], t.p[1], t.p[2], q);
 }
 
 bool triangles_intersect_improperly(const PreparedTriangle& pt, const PreparedTriangle& pu) {

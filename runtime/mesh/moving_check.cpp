@@ -23,6 +23,18 @@ struct Box3 {
   }
 };
 
+// The grid cells (of size cell, from origin) a box covers.
+struct CellRange {
+  std::int64_t x0, x1, y0, y1, z0, z1;
+  std::int64_t count() const { return (x1 - x0 + 1) * (y1 - y0 + 1) * (z1 - z0 + 1); }
+};
+
+CellRange cells_of(const Box3& b, Vec3 origin, double cell) {
+  auto at = [&](double v, double o) { return static_cast<std::int64_t>((v - o) / cell); };
+  return {at(b.lo.x, origin.x), at(b.hi.x, origin.x), at(b.lo.y, origin.y),
+          at(b.hi.y, origin.y), at(b.lo.z, origin.z), at(b.hi.z, origin.z)};
+}
+
 Box3 box(const Triangle& t, const std::vector<Vec3>& p) {
   Box3 b;
   for (auto v : t) b.add(p[v]);
@@ -64,13 +76,9 @@ MovingCheck::MovingCheck(const std::vector<Triangle>& triangles, const std::vect
     if (!std::isfinite(extent[t])) continue;
     bx.add(bx.lo - Vec3{pad, pad, pad});
     bx.add(bx.hi + Vec3{pad, pad, pad});
-    const auto x0 = static_cast<std::int64_t>((bx.lo.x - origin_.x) / cell_),
-               x1 = static_cast<std::int64_t>((bx.hi.x - origin_.x) / cell_),
-               y0 = static_cast<std::int64_t>((bx.lo.y - origin_.y) / cell_),
-               y1 = static_cast<std::int64_t>((bx.hi.y - origin_.y) / cell_),
-               z0 = static_cast<std::int64_t>((bx.lo.z - origin_.z) / cell_),
-               z1 = static_cast<std::int64_t>((bx.hi.z - origin_.z) / cell_);
-    if ((x1 - x0 + 1) * (y1 - y0 + 1) * (z1 - z0 + 1) > kMaxCells) {
+    const CellRange range = cells_of(bx, origin_, cell_);
+    const auto [x0, x1, y0, y1, z0, z1] = range;
+    if (range.count() > kMaxCells) {
       large_.push_back(static_cast<std::uint32_t>(t));
       continue;
     }
@@ -103,13 +111,9 @@ std::vector<std::array<std::uint32_t, 2>> MovingCheck::crossings(const std::vect
       pairs.push_back({std::min(m, u), std::max(m, u)});
     };
     for (auto u : large_) test(u);
-    const auto x0 = static_cast<std::int64_t>((bm.lo.x - origin_.x) / cell_),
-               x1 = static_cast<std::int64_t>((bm.hi.x - origin_.x) / cell_),
-               y0 = static_cast<std::int64_t>((bm.lo.y - origin_.y) / cell_),
-               y1 = static_cast<std::int64_t>((bm.hi.y - origin_.y) / cell_),
-               z0 = static_cast<std::int64_t>((bm.lo.z - origin_.z) / cell_),
-               z1 = static_cast<std::int64_t>((bm.hi.z - origin_.z) / cell_);
-    if ((x1 - x0 + 1) * (y1 - y0 + 1) * (z1 - z0 + 1) > kMaxCells) {  // a large one: against everything
+    const CellRange range = cells_of(bm, origin_, cell_);
+    const auto [x0, x1, y0, y1, z0, z1] = range;
+    if (range.count() > kMaxCells) {  // a large one: against everything
       for (std::uint32_t u = 0; u < tris_.size(); ++u) test(u);
       continue;
     }
