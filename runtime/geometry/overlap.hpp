@@ -9,8 +9,13 @@
 namespace sdl {
 
 // Area of the intersection of two simple polygons; 0 when they are
-// disjoint or when the overlay rejects the input. O((n + m) log(n + m)).
+// disjoint or when the overlay rejects the input. O((n + m) log(n + m));
+// rings that only cross properly (no point on the other ring) take a fast
+// path, O(n + m + k) for k crossings (see overlap.cpp).
 double intersection_area(std::span<const Vec2> a, std::span<const Vec2> b);
+// The same by the general overlay alone, whatever the rings' shape: what the
+// convex fast path is tested against.
+double overlay_intersection_area(std::span<const Vec2> a, std::span<const Vec2> b);
 
 // The pieces of a simple polygon on the left of the directed line through
 // `p` along `dir` (counter-clockwise rings, largest first).
