@@ -10,8 +10,9 @@ namespace sdl {
 
 // Area of the intersection of two simple polygons; 0 when they are
 // disjoint or when the overlay rejects the input. O((n + m) log(n + m));
-// rings that only cross properly (no point on the other ring) take a fast
-// path, O(n + m + k) for k crossings (see overlap.cpp).
+// the usual rings (no edge of zero length) take a fast path by edge sums
+// over their crossings, O((n + m) log(n + m) + edge pairs side by side)
+// (see overlap.cpp).
 double intersection_area(std::span<const Vec2> a, std::span<const Vec2> b);
 // The same by the general overlay alone, whatever the rings' shape: what the
 // convex fast path is tested against.
