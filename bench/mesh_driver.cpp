@@ -109,10 +109,10 @@ int main(int argc, char** argv) {
     if (proof.everything_open)
       std::printf("    (not layered: everything left to the pair search)\n");
     else if (proof.open.empty())
-      std::printf("    (proven)\n");
+      std::printf("    (proven; %zu levels swept)\n", proof.levels_swept);
     else
-      std::printf("    (%zu of %zu triangles left open to the pair search)\n", proof.open.size(),
-                  mesh->triangles.size());
+      std::printf("    (%zu of %zu triangles left open to the pair search; %zu levels swept)\n", proof.open.size(),
+                  mesh->triangles.size(), proof.levels_swept);
   }
   std::size_t sink = 0;
   time("compact_mesh", runs, [&] { sink += sdl::compact_mesh(*mesh).triangles.size(); });

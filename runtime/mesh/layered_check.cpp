@@ -20,6 +20,7 @@ namespace sdl {
 namespace {
 
 constexpr std::uint32_t kNone = 0xffffffffu;
+constexpr std::uint32_t kInner = kNone - 1;  // caps_proven: a level vertex on no ring
 
 double coord(const Vec3& p, int k) { return k == 0 ? p.x : k == 1 ? p.y : p.z; }
 
@@ -285,12 +286,10 @@ bool inside_ring(Vec2 p, std::span<const std::uint32_t> ring, const Plane& p2, b
 bool caps_proven(const Context& c, std::uint32_t L, Buffers& buf) {
   const auto& tris = c.mesh.triangles;
   const auto verts = level_verts(c, L);
-  // Rings: the cycles of out[], labelled in start_a (free once the slabs are done).
+  // Rings: the cycles of out[], labelled in start_a (free once the slabs
+  // are done); a vertex with no ring edge is an inner vertex of a cap.
   std::uint32_t* ring_of = c.start_a;
-  for (std::uint32_t v : verts) {
-    if (c.out[v] == kNone) return false;
-    ring_of[v] = kNone;
-  }
+  for (std::uint32_t v : verts) ring_of[v] = c.out[v] == kNone ? kInner : kNone;
   auto& ring_start = buf.ring_start;
   auto& ring_verts = buf.ring_verts;
   ring_start.assign(1, 0);
@@ -335,7 +334,7 @@ bool caps_proven(const Context& c, std::uint32_t L, Buffers& buf) {
     }
     if (j - i != 1) return false;
     const std::uint32_t lo = static_cast<std::uint32_t>(key >> 32), hi = static_cast<std::uint32_t>(key & 0xffffffffu);
-    if (c.out[lo] != hi && c.out[hi] != lo) return false;
+    if ((c.out[lo] != hi && c.out[hi] != lo) || ring_of[lo] == kInner) return false;
     ++on_boundary[ring_of[lo]];
     i = j;
   }
@@ -344,7 +343,7 @@ bool caps_proven(const Context& c, std::uint32_t L, Buffers& buf) {
     if (on_boundary[r] != 0 && on_boundary[r] != ring_start[r + 1] - ring_start[r]) return false;
   for (std::uint32_t t : bucket(c, std::size_t{2} * L))
     for (std::uint32_t v : tris[t])
-      if (on_boundary[ring_of[v]] == 0) return false;
+      if (ring_of[v] != kInner && on_boundary[ring_of[v]] == 0) return false;
   // No ring inside a capped one: rings are disjoint, so one vertex decides.
   auto& boxes = buf.boxes;
   boxes.clear();
@@ -374,7 +373,8 @@ bool caps_proven(const Context& c, std::uint32_t L, Buffers& buf) {
 }
 
 // Step 2 of the header for level L.
-bool check_level(const Context& c, std::uint32_t L, Buffers& buf) {
+enum class LevelVerdict : std::uint8_t { Unproven, Swept, Shortcut };  // Shortcut: 2' or 2'', no sweep
+LevelVerdict check_level(const Context& c, std::uint32_t L, Buffers& buf) {
   const auto& tris = c.mesh.triangles;
   // In-plane edges: lower edges of slab L, upper edges of slab L-1, flat
   // edges. A ring edge is in one triangle of each slab, a -> b in the one
@@ -411,7 +411,7 @@ bool check_level(const Context& c, std::uint32_t L, Buffers& buf) {
     // Only rings that slab's task proved simple and apart.
     const bool proven = lower > 0 ? c.slab_verdict[L] == Verdict::Proven
                                   : L > 0 && c.slab_verdict[L - 1] == Verdict::Proven;
-    if (extra == 0 && proven && (!flat || (twice == 0 && caps_proven(c, L, buf)))) return true;
+    if (extra == 0 && proven && (!flat || (twice == 0 && caps_proven(c, L, buf)))) return LevelVerdict::Shortcut;
   }
   for (std::uint32_t v : level_verts(c, L)) c.out[v] = kNone;  // marks from below would skip edges
   auto& items = buf.items;
@@ -427,21 +427,21 @@ bool check_level(const Context& c, std::uint32_t L, Buffers& buf) {
         if (c.out[a] == kNone) c.out[a] = b;
         return add_edge(a, b);
       }))
-    return false;
+    return LevelVerdict::Unproven;
   if (L > 0 && !each_level_edge(c, std::size_t{2} * L - 1, L,
                                 [&](std::uint32_t a, std::uint32_t b) { return c.out[b] == a || add_edge(a, b); }))
-    return false;
+    return LevelVerdict::Unproven;
   auto& flats = buf.flats;
   flats.clear();
   for (std::uint32_t t : bucket(c, std::size_t{2} * L)) {
     for (int e = 0; e < 3; ++e)
-      if (!add_edge(tris[t][e], tris[t][(e + 1) % 3])) return false;
+      if (!add_edge(tris[t][e], tris[t][(e + 1) % 3])) return LevelVerdict::Unproven;
     std::array<std::uint32_t, 3> s = tris[t];
     std::sort(s.begin(), s.end());
     flats.push_back(s);
   }
   std::sort(flats.begin(), flats.end());
-  if (std::adjacent_find(flats.begin(), flats.end()) != flats.end()) return false;
+  if (std::adjacent_find(flats.begin(), flats.end()) != flats.end()) return LevelVerdict::Unproven;
   for (std::uint32_t t : bucket(c, std::size_t{2} * L)) items.push_back(item_of(Flat, tris[t].data(), 3, c.p2));
   const bool all_points = !flats.empty();
   for (std::uint32_t i = c.vert_start[L]; i < c.vert_start[L + 1]; ++i) {
@@ -449,7 +449,9 @@ bool check_level(const Context& c, std::uint32_t L, Buffers& buf) {
     if (all_points || !c.in_edge[v]) items.push_back(item_of(Point, &v, 1, c.p2));
   }
   const std::size_t budget = 256 * items.size() + 1000000;
-  return sweep(items, buf, budget, [&](const Item& a, const Item& b) { return improper(a, b, c.p2); });
+  return sweep(items, buf, budget, [&](const Item& a, const Item& b) { return improper(a, b, c.p2); })
+             ? LevelVerdict::Swept
+             : LevelVerdict::Unproven;
 }
 
 // Exact pairwise test between bands whose boxes are not apart.
@@ -763,7 +765,7 @@ LayeredProof layered_proof(const Mesh& mesh, unsigned threads) {
   // slabs' verdicts; in chunks sharing buffers.
   c.slab_verdict.assign(nl - 1, Verdict::Proven);
   std::vector<std::vector<std::uint32_t>> slab_open(nl - 1);
-  std::vector<std::uint8_t> level_ok(nl, 0);
+  std::vector<LevelVerdict> level(nl, LevelVerdict::Unproven);
   const unsigned workers = threads_for(nt, 16384, threads);
   auto run = [&](std::size_t tasks, auto&& task) {
     const std::size_t chunk = std::max<std::size_t>(1, tasks / 64);
@@ -773,20 +775,22 @@ LayeredProof layered_proof(const Mesh& mesh, unsigned threads) {
     });
   };
   run(nl - 1, [&](std::uint32_t L, Buffers& buf) { c.slab_verdict[L] = check_slab(c, L, buf, slab_open[L]); });
-  run(nl, [&](std::uint32_t L, Buffers& buf) { level_ok[L] = check_level(c, L, buf); });
+  run(nl, [&](std::uint32_t L, Buffers& buf) { level[L] = check_level(c, L, buf); });
   // Open: slabs beside a level not proven, and that level's flat triangles;
   // the open bands of the other slabs.
   LayeredProof proof;
   proof.everything_open = false;
+  auto level_ok = [&](std::uint32_t L) { return level[L] != LevelVerdict::Unproven; };
+  for (LevelVerdict v : level) proof.levels_swept += v == LevelVerdict::Swept;
   for (std::uint32_t L = 0; L < nl; ++L) {
     const bool slab = L + 1 < nl;
-    if (slab && (!level_ok[L] || !level_ok[L + 1] || c.slab_verdict[L] == Verdict::Open)) {
+    if (slab && (!level_ok(L) || !level_ok(L + 1) || c.slab_verdict[L] == Verdict::Open)) {
       const auto b = bucket(c, std::size_t{2} * L + 1);
       proof.open.insert(proof.open.end(), b.begin(), b.end());
     } else if (slab) {
       proof.open.insert(proof.open.end(), slab_open[L].begin(), slab_open[L].end());
     }
-    if (!level_ok[L]) {
+    if (!level_ok(L)) {
       const auto b = bucket(c, std::size_t{2} * L);
       proof.open.insert(proof.open.end(), b.begin(), b.end());
     }

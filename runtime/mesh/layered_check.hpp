@@ -39,24 +39,28 @@
 //    rings of distinct bands are apart (boxes) or their triangles, hence
 //    their edges as faces of those simplices, meet only in shared indices.
 // 2''. A level whose edges are as in 2' and whose flat triangles are caps
-//    needs no sweep either: every level vertex is on a ring of that slab
-//    (the rings are the cycles of its in-plane edges, each vertex on one),
+//    needs no sweep either. Its vertices are ring vertices (on the rings of
+//    that slab: the cycles of its in-plane edges, each vertex on one) and
+//    inner vertices (on no ring: the points subdivision adds inside a cap);
 //    every flat triangle has the same strict orientation s (orient2d), the
 //    flat edges cancel in pairs (one triangle each way) except ring edges,
-//    each used once, and a ring is capped all round or not at all; flat
-//    triangles touch only capped rings, and no ring has a vertex inside a
-//    capped ring (exact crossing count; rings are disjoint, so one vertex
-//    says where all of it is). Why: for a point x on no edge, the number of
-//    flat triangles holding x is s times the winding number of the chain's
-//    boundary, the capped rings, around x; they are simple and none inside
-//    another, so it is at most 1: interiors are disjoint. A vertex inside
-//    another triangle's edge e would have its own triangles overlap the one
-//    or two triangles on e (an interior edge has one on each side), unless
-//    e is a ring edge, which no vertex lies on (rings simple, and every flat
-//    vertex a ring vertex, so no two at one position); so flat triangles
-//    meet in shared indices only, each lies in its ring's closed inside,
-//    which holds no other ring, and a slab triangle meets the level in a
-//    ring feature: every pair is proper.
+//    each used once, so every edge at an inner vertex cancels; a ring is
+//    capped all round or not at all; flat triangles touch only capped
+//    rings, and no ring has a vertex inside a capped ring (exact crossing
+//    count; rings are disjoint, so one vertex says where all of it is).
+//    Why: for a point x on no edge, the number of flat triangles holding x
+//    is s times the winding number of the chain's boundary, the capped
+//    rings, around x; they are simple and none inside another, so it is at
+//    most 1: interiors are disjoint. The triangles at an inner vertex wind
+//    around it at least once, so an inner vertex on a ring (outside which
+//    the count is 0) or inside another flat triangle or its edge, or two at
+//    one position, would make a count of 0 or 2 hold a triangle; a ring
+//    vertex inside an interior edge would have its own triangles overlap
+//    the two on that edge; ring edges hold no vertex (rings simple and
+//    apart). So flat triangles meet in shared indices only, each lies in
+//    its ring's closed inside, which holds no other ring, and a slab
+//    triangle meets the level in a ring feature or an inner vertex, which
+//    lies in no flat triangle but its own: every pair is proper.
 // 3. Per slab: a slab triangle has two span edges (one end on each level);
 //    written as (P_i, P_i+1, Q_j) or (P_i, Q_j+1, Q_j), as the certificate
 //    takes them, it starts at span P_i Q_j and ends at P_i+1 Q_j or P_i Q_j+1.
@@ -111,6 +115,7 @@ namespace sdl {
 struct LayeredProof {
   bool everything_open = true;
   std::vector<std::uint32_t> open;
+  std::size_t levels_swept = 0;  // levels proven by the sweep of 2. (the rest by 2'/2'' or not at all)
 };
 
 // The proof above. Unused vertices are ignored. O(V + F) plus, per level

@@ -10,6 +10,7 @@
 
 #include "runtime/mesh/mesh_check.hpp"
 #include "runtime/mesh/mesh_io.hpp"
+#include "runtime/mesh/subdivision.hpp"
 #include "runtime/tiling/tiling.hpp"
 #include "runtime/geometry/tri_intersect.hpp"
 #include "tests/runtime/mesh_test_shapes.hpp"
@@ -648,4 +649,51 @@ TEST_CASE("layered proof: caps are proven without a sweep only when nothing lies
     same_verdicts(m);
     open_covers_every_crossing(m);
   }
+}
+
+TEST_CASE("layered proof: subdivided caps, with points inside them, are proven without a sweep", "[layered_check]") {
+  // One level of midpoint subdivision (what --fit makes of a capped stack):
+  // new levels halfway, and cap points on no ring, at the midpoints of the
+  // caps' inner edges. Proven whole; a cap point moved across its ring, or
+  // onto it, folds the cap and is left to the pair search, which agrees.
+  const Vec2 c0{0, 0}, c1{5, 0};
+  for (int layout = 0; layout < 2; ++layout)
+    for (bool centred : {false, true}) {
+      Mesh flat;
+      TubeSpec a = spec({circle(12, 2), circle(12, 2.2, {}, 0.1), circle(12, 2)});
+      TubeSpec b = spec({circle(9, 1, c1), circle(9, 1.2, c1, 0.2), circle(9, 1, c1)});
+      if (centred) a.centre = &c0, b.centre = &c1;
+      add_tube(flat, a);
+      if (layout == 1) add_tube(flat, b);
+      SubdivisionOptions linear;
+      linear.scheme = SubdivisionScheme::Linear;
+      linear.threads = 1;
+      Mesh m = subdivide(start_surface(flat, {}, {}), linear).mesh;
+      INFO("layout " << layout << (centred ? ", centred caps" : ", fan caps"));
+      // The points on the bottom plane that no band reaches: inside a cap.
+      std::vector<std::uint8_t> in_band(m.positions.size(), 0);
+      for (const Triangle& t : m.triangles)
+        if (m.positions[t[0]].z != m.positions[t[1]].z || m.positions[t[1]].z != m.positions[t[2]].z)
+          for (auto v : t) in_band[v] = 1;
+      std::vector<std::uint32_t> inner;
+      for (std::uint32_t v = 0; v < m.positions.size(); ++v)
+        if (m.positions[v].z == 0 && !in_band[v]) inner.push_back(v);
+      REQUIRE(!inner.empty());
+      CHECK(sound(m));
+      CHECK(same_verdicts(m) == 0);
+      const LayeredProof proof = layered_proof(m, 1);
+      CHECK(proof.open.empty());
+      CHECK(proof.levels_swept == 0);
+      for (double scale : {1.0, 3.0}) {  // onto the ring, and beyond it
+        Mesh bent = m;
+        const Vec3 p = bent.positions[inner.front()];
+        const double r = std::hypot(p.x, p.y);
+        const double to = scale * 2 / (r > 0 ? r : 1);
+        bent.positions[inner.front()] = {p.x * to + (r > 0 ? 0 : 2 * scale), p.y * to, p.z};
+        INFO("scale " << scale);
+        sound(bent);
+        CHECK(same_verdicts(bent) > 0);
+        open_covers_every_crossing(bent);
+      }
+    }
 }
