@@ -120,21 +120,35 @@ Vec3 eight_point(const Topology& t, const std::vector<Vec3>& p, std::uint32_t h)
   return 0.5 * (p[a] + p[b]) + 0.125 * (p[c] + p[d]) - 0.0625 * wings;
 }
 
+// Zorin, Schröder & Sweldens' weight s_j of ring vertex j at valence k.
+double ring_weight(std::uint32_t k, std::uint32_t j) {
+  if (k == 3) return j == 0 ? 5.0 / 12 : -1.0 / 12;
+  if (k == 4) return j == 0 ? 3.0 / 8 : j == 2 ? -1.0 / 8 : 0;
+  const double a = 2 * std::numbers::pi * j / k;
+  return (0.25 + std::cos(a) + 0.5 * std::cos(2 * a)) / k;
+}
+
+// The weights for the valences a tiling makes, computed once: most vertices
+// of a tiled band are extraordinary, and two cosines per ring vertex were a
+// tenth of a level's time.
+constexpr std::uint32_t kTabulatedValence = 32;
+struct RingWeights {
+  double w[kTabulatedValence + 1][kTabulatedValence];
+  RingWeights() {
+    for (std::uint32_t k = 3; k <= kTabulatedValence; ++k)
+      for (std::uint32_t j = 0; j < k; ++j) w[k][j] = ring_weight(k, j);
+  }
+};
+
 // Zorin, Schröder & Sweldens' rule at an interior vertex v of valence k != 6,
 // its ring taken from the end of h (v -> v0) around v.
 Vec3 ring_mask(const Topology& t, const std::vector<Vec3>& p, std::uint32_t v, std::uint32_t h) {
+  static const RingWeights table;
   const std::uint32_t k = t.degree(v);
+  const double* w = k <= kTabulatedValence ? table.w[k] : nullptr;
   Vec3 sum = 0.75 * p[v];
-  for (std::uint32_t j = 0; j < k; ++j, h = t.twin[Topology::prev(h)]) {
-    double s;
-    if (k == 3) s = j == 0 ? 5.0 / 12 : -1.0 / 12;
-    else if (k == 4) s = j == 0 ? 3.0 / 8 : j == 2 ? -1.0 / 8 : 0;
-    else {
-      const double a = 2 * std::numbers::pi * j / k;
-      s = (0.25 + std::cos(a) + 0.5 * std::cos(2 * a)) / k;
-    }
-    sum += s * p[t.to(h)];
-  }
+  for (std::uint32_t j = 0; j < k; ++j, h = t.twin[Topology::prev(h)])
+    sum += (w ? w[j] : ring_weight(k, j)) * p[t.to(h)];
   return sum;
 }
 
