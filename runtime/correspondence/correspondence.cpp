@@ -314,18 +314,30 @@ void plausible_edges(const std::vector<ContourShape>& lo, const std::vector<Cont
 }
 
 // For each contour of `from`, its cheapest absurd edge to `to` (same
-// nesting depth), searched outward from its centre's x in `to` sorted by
-// centre x, and stopped where the x distance alone costs more.
+// nesting depth), searched outward from its centre along one axis in `to`
+// sorted by centre on that axis, and stopped where the distance along it
+// alone costs more (the weight is at least its square, so the cheapest is
+// found whichever axis). The axis is the one the centres of `to` spread
+// over more: contours in a row along the other (a vessel tree's, whose
+// centres share x after projection) would leave every search the whole
+// section, quadratic in its contours.
 void cheapest_absurd_edges(const std::vector<ContourShape>& from, const std::vector<ContourShape>& to,
                            std::uint32_t base_from, std::uint32_t base_to, bool from_is_lower,
                            std::vector<MstEdge>& out) {
-  std::vector<std::uint32_t> by_x(to.size());
-  std::iota(by_x.begin(), by_x.end(), 0u);
-  std::sort(by_x.begin(), by_x.end(), [&](auto a, auto b) {
-    return std::pair(to[a].fit.centre.x, to[a].rank) < std::pair(to[b].fit.centre.x, to[b].rank);
+  double Vec2::*axis = &Vec2::x;
+  if (!to.empty()) {
+    auto [x0, x1] = std::minmax_element(to.begin(), to.end(), [](const auto& a, const auto& b) { return a.fit.centre.x < b.fit.centre.x; });
+    auto [y0, y1] = std::minmax_element(to.begin(), to.end(), [](const auto& a, const auto& b) { return a.fit.centre.y < b.fit.centre.y; });
+    if (y1->fit.centre.y - y0->fit.centre.y > x1->fit.centre.x - x0->fit.centre.x) axis = &Vec2::y;
+  }
+  auto at = [&](const ContourShape& c) { return c.fit.centre.*axis; };
+  std::vector<std::uint32_t> by_axis(to.size());
+  std::iota(by_axis.begin(), by_axis.end(), 0u);
+  std::sort(by_axis.begin(), by_axis.end(), [&](auto a, auto b) {
+    return std::pair(at(to[a]), to[a].rank) < std::pair(at(to[b]), to[b].rank);
   });
   for (const auto& a : from) {
-    const double ax = a.fit.centre.x;
+    const double ax = at(a);
     double best = std::numeric_limits<double>::infinity();
     std::uint32_t best_rank = 0;
     auto consider = [&](const ContourShape& b) {
@@ -333,10 +345,10 @@ void cheapest_absurd_edges(const std::vector<ContourShape>& from, const std::vec
       const double w = mst_weight(a.fit, b.fit);
       if (w < best || (w == best && b.rank < best_rank)) best = w, best_rank = b.rank;
     };
-    const auto mid = std::lower_bound(by_x.begin(), by_x.end(), ax,
-                                      [&](std::uint32_t j, double x) { return to[j].fit.centre.x < x; });
-    for (auto it = mid; it != by_x.end() && sq(to[*it].fit.centre.x - ax) <= best; ++it) consider(to[*it]);
-    for (auto it = mid; it != by_x.begin() && sq(to[*(it - 1)].fit.centre.x - ax) <= best;) consider(to[*--it]);
+    const auto mid = std::lower_bound(by_axis.begin(), by_axis.end(), ax,
+                                      [&](std::uint32_t j, double x) { return at(to[j]) < x; });
+    for (auto it = mid; it != by_axis.end() && sq(at(to[*it]) - ax) <= best; ++it) consider(to[*it]);
+    for (auto it = mid; it != by_axis.begin() && sq(at(to[*(it - 1)]) - ax) <= best;) consider(to[*--it]);
     if (best == std::numeric_limits<double>::infinity()) continue;
     const std::uint32_t u = base_from + a.rank, v = base_to + best_rank;
     out.push_back(from_is_lower ? MstEdge{best, u, v} : MstEdge{best, v, u});
