@@ -31,8 +31,10 @@ void report_mesh_check(const Unit& unit, DiagnosticEngine& diags, std::string_vi
 }
 
 void run_verify_mesh(Unit& unit, const CompileOptions& options, DiagnosticEngine& diags) {
+  // No triangles is not a mesh the checker rejected but input that describes
+  // no solid: the user's to fix, under its own code.
   if (unit.stack.mesh.triangles.empty()) {
-    diags.report(DiagKind::MeshInvalid, SourceRange{},
+    diags.report(DiagKind::NothingToMesh, SourceRange{},
                  "nothing to mesh in {}: no contour is linked to a contour of a neighbouring section (a surface "
                  "needs at least two sections; --lone=slab extrudes such contours into slabs)",
                  unit.source ? unit.source->name() : std::string("the input"));

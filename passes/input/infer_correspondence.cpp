@@ -116,6 +116,9 @@ struct Inference {
 
   // The method (auto decides here) and its links.
   void run_method(InferMethod wanted);
+  // Hole-to-hole links where the contours around the holes are not linked
+  // across the same pair: left out, a warning each.
+  void drop_stranded_holes();
   // The links the method left out for being too long: one warning, at the nearest.
   void report_rejected();
   // Contours two sections apart that overlap with nothing linking them.
@@ -136,6 +139,7 @@ struct Inference {
   const CorrGeometry geometry;
   const std::vector<std::vector<ContourShape>>& shapes;
   CorrResult result;
+  std::vector<CorrLink> stranded;  // left out by drop_stranded_holes
   std::string_view mname;
   std::vector<Pair> pairs;
   std::vector<std::vector<std::string>> names;                 // per section and contour
@@ -197,6 +201,69 @@ void Inference::run_method(InferMethod wanted) {
   mname = infer_method_name(method);
 }
 
+// A hole is a tube of empty space inside the material of the contour around
+// it. Where a method links hole i of section k to hole j of k+1 but the
+// contours around them are not tiled to each other (one of them ends there:
+// its blob dies or merges into another), the band between the holes would
+// bound no material on either side, and link-contours refuses it. Both
+// holes end instead: each is closed by its section's cap (open where the
+// contour around it ends too, a cavity's lid where that goes on). Where both
+// contours around the holes go on through the pair, the link stays:
+// mend-bands rebuilds it with the bands around it (a hole moving from one
+// branch to another).
+void Inference::drop_stranded_holes() {
+  // Per section pair, the components of the links between contours that are
+  // not holes, and which of those contours go on through the pair.
+  struct Outer {
+    UnionFind uf;
+    std::vector<std::uint8_t> goes_on;  // lower contours, then upper
+  };
+  std::vector<Outer> outer;
+  for (std::uint32_t k = 0; k + 1 < nsec; ++k) {
+    const auto n = static_cast<std::uint32_t>(shapes[k].size() + shapes[k + 1].size());
+    outer.push_back({UnionFind(n), std::vector<std::uint8_t>(n, 0)});
+  }
+  for (const auto& l : result.links)
+    if (shapes[l.section][l.lower].depth % 2 == 0) {
+      auto& o = outer[l.section];
+      const auto hi = static_cast<std::uint32_t>(shapes[l.section].size()) + l.upper;
+      o.uf.unite(l.lower, hi);
+      o.goes_on[l.lower] = o.goes_on[hi] = 1;
+    }
+  auto keeps = [&](const CorrLink& l) {
+    if (shapes[l.section][l.lower].depth % 2 == 0) return true;
+    const int pa = shapes[l.section][l.lower].parent, pb = shapes[l.section + 1][l.upper].parent;
+    if (pa < 0 || pb < 0) return false;
+    auto& o = outer[l.section];
+    const auto a = static_cast<std::uint32_t>(pa);
+    const auto b = static_cast<std::uint32_t>(shapes[l.section].size()) + static_cast<std::uint32_t>(pb);
+    return o.uf.find(a) == o.uf.find(b) || (o.goes_on[a] && o.goes_on[b]);
+  };
+  std::vector<CorrLink> kept;
+  for (auto& l : result.links) {
+    if (keeps(l)) {
+      kept.push_back(std::move(l));
+      continue;
+    }
+    const auto& ls = file.sections[l.section];
+    const auto& hs = file.sections[l.section + 1];
+    const auto& a = ls.contours[l.lower];
+    const auto& b = hs.contours[l.upper];
+    const int pa = shapes[l.section][l.lower].parent, pb = shapes[l.section + 1][l.upper].parent;
+    auto around = [](const ast::Section& s, int p) {
+      return p < 0 ? std::string("nothing") : label(s, s.contours[static_cast<std::size_t>(p)].name.text);
+    };
+    diags
+        .report(DiagKind::InferHoleLink, {src, b.name.span},
+                "{} left out the link from hole {} to hole {}: the contours around them ({} and {}) are not linked "
+                "to each other, so the holes would meet outside the material; each hole ends in its own section",
+                mname, label(ls, a.name.text), label(hs, b.name.text), around(ls, pa), around(hs, pb))
+        .note({src, a.name.span}, "the hole below");
+    stranded.push_back(std::move(l));
+  }
+  result.links = std::move(kept);
+}
+
 void Inference::report_rejected() {
   if (!result.rejected.empty()) {
     auto rej = result.rejected;
@@ -222,6 +289,8 @@ void Inference::report_gaps() {
   std::vector<std::vector<std::uint8_t>> up(nsec), down(nsec);
   for (std::uint32_t k = 0; k < nsec; ++k) up[k].assign(shapes[k].size(), 0), down[k].assign(shapes[k].size(), 0);
   for (const auto& l : result.links) up[l.section][l.lower] = 1, down[l.section + 1][l.upper] = 1;
+  // A hole whose link drop_stranded_holes left out ends for a reason said there.
+  for (const auto& l : stranded) up[l.section][l.lower] = 1, down[l.section + 1][l.upper] = 1;
   for (std::uint32_t k = 0; k + 2 < nsec; ++k)
     for (auto [i, j] : overlapping_boxes(boxes_of(shapes[k]), boxes_of(shapes[k + 2]))) {
       if (up[k][i] && down[k + 2][j]) continue;
@@ -300,6 +369,10 @@ void Inference::explain_links() {
   for (const auto& l : result.links)
     why[l.section + 1][l.upper].push_back(
         fmt::format("from {} ({})", label(file.sections[l.section], names[l.section][l.lower]), l.why));
+  for (const auto& l : stranded)
+    why[l.section + 1][l.upper].push_back(
+        fmt::format("not from hole {} ({}): the contours around the two holes are not linked",
+                    label(file.sections[l.section], names[l.section][l.lower]), l.why));
 }
 
 // Bridges: within each component side of two or more contours, a
@@ -392,6 +465,7 @@ void run_infer_correspondence(Unit& unit, const CompileOptions& options, Diagnos
   if (options.infer == InferMethod::Auto && auto_keeps_names(unit.ast, unit.source, diags)) return;
   Inference inf(unit.ast, unit.source, diags, options.threads);
   inf.run_method(options.infer);
+  inf.drop_stranded_holes();
   inf.report_rejected();
   inf.report_gaps();
   inf.group_pairs();

@@ -113,7 +113,7 @@ def test_errors_raise_compile_error_with_structured_diagnostics():
 def test_lone_contour_fails_and_slab_warns_through_diagnostics():
     with pytest.raises(sdlc.CompileError) as e:
         sdlc.compile([[square(1, 0)]])
-    assert any(d["code"] == "mesh-invalid" for d in e.value.diagnostics)
+    assert any(d["code"] == "nothing-to-mesh" for d in e.value.diagnostics)
     mesh = sdlc.compile([[square(1, 0)]], lone="slab", slab_thickness=0.5)
     assert mesh.report["volume"] == pytest.approx(0.5)
     assert mesh.report["added_vertices"] == 4

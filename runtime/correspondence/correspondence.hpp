@@ -56,6 +56,7 @@ struct ContourShape {
   EllipseFit fit;
   Box2 box;
   int depth = 0;           // contours of its section enclosing it; odd = hole
+  int parent = -1;         // the innermost of them (smallest area), or -1
   std::uint32_t rank = 0;  // canonical position in its section
 };
 // `with_ellipticity`: also each fit's ellipticity (an overlay per contour;

@@ -284,7 +284,7 @@ TEST_CASE("--all with --diagnostics-format=json prints every object's diagnostic
   for (const auto& d : diags)
     if (d["severity"] == "error") {
       ++errors;
-      CHECK(d["code"] == "mesh-invalid");
+      CHECK(d["code"] == "nothing-to-mesh");
       CHECK_THAT(d["message"].get<std::string>(), Catch::Contains("t.jser#lone"));
     }
   CHECK(errors == 1);

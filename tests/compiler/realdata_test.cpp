@@ -108,7 +108,7 @@ TEST_CASE("every Reconstruct and PyReconstruct object compiles with --infer=auto
         // out, and then there is nothing to mesh.
         auto skip = run_sdlc({path, "--roi", s.name, "--infer=auto", "--lone=skip", "-o", out, "--stats"});
         CHECK(skip.code == 1);
-        CHECK_THAT(skip.err, Catch::Contains("nothing to mesh") && Catch::Contains("[mesh-invalid]"));
+        CHECK_THAT(skip.err, Catch::Contains("nothing to mesh") && Catch::Contains("[nothing-to-mesh]"));
         CHECK_THAT(r.err, Catch::Contains("[auto-slab]"));
         const auto& slab = r;
         CHECK(slab.code == 0);

@@ -43,7 +43,7 @@ TEST_CASE("without --lone=slab a one-section stack still has nothing to mesh", "
   auto r = run_sdlc({"-", "--emit=none"}, kSquare);
   CHECK(r.code == 1);
   CHECK_THAT(r.err, Catch::Contains("[isolated-contour]") && Catch::Contains("--lone=slab would extrude it"));
-  CHECK_THAT(r.err, Catch::Contains("nothing to mesh"));
+  CHECK_THAT(r.err, Catch::Contains("nothing to mesh") && Catch::Contains("[nothing-to-mesh]"));
 }
 
 TEST_CASE("one section and no thickness given: an error, and no output file", "[lone]") {

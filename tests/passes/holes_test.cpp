@@ -312,3 +312,61 @@ TEST_CASE("--infer keeps islands out of the material around their hole", "[holes
     CHECK(rep.genus == 0);
   }
 }
+
+namespace {
+
+// A block with a hole near its edge, beside a second block; in S2 the second
+// block has grown over the first block's edge (overlapping it under 10%, so
+// no method joins them) and the hole goes on inside it. Under inference the
+// first block ends in S1 and the second goes on: the holes are not tiled to
+// each other but end in their own sections.
+std::vector<std::vector<Ring>> hole_outlives_its_block(const char* upper_hole) {
+  auto rect = [](double x0, double y0, double x1, double y1) {
+    return std::vector<Vec2>{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+  };
+  const std::vector<Vec2> grown{{-30, 0}, {-1, 0}, {-1, 3.5}, {3, 3.5}, {3, 6.5}, {-1, 6.5}, {-1, 10}, {-30, 10}};
+  std::vector<std::vector<Ring>> s(4);
+  for (std::size_t k = 0; k < 2; ++k)
+    s[k] = {{"block", rect(0, 0, 10, 10), ""}, {"hole", rect(0.5, 4, 2.5, 6), ""}, {"other", rect(-30, 0, -1, 10), ""}};
+  for (std::size_t k = 2; k < 4; ++k) s[k] = {{"grown", grown, ""}, {upper_hole, rect(0.5, 4, 2.5, 6), ""}};
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("under --infer a hole whose contour ends there is not tiled on into another contour", "[holes][infer]") {
+  const std::string sdl = to_sdl(hole_outlives_its_block("hole2"), flat);
+  for (const char* method : {"--infer=overlap", "--infer=mst", "--infer=auto"}) {
+    INFO(method);
+    const RunResult r = run_sdlc({"-", "--emit=none", method}, sdl);
+    CHECK(r.code == 0);
+    CHECK_THAT(r.err, Catch::Contains("left out the link from hole S1/hole to hole S2/hole2: the contours around "
+                                      "them (S1/block and S2/grown) are not linked to each other") &&
+                          Catch::Contains("[infer-hole-link]"));
+    // The holes end where they are; no "missing trace" about them.
+    CHECK_THAT(r.err, !Catch::Contains("[infer-gap]"));
+    const auto rep = compile(sdl, {method});
+    REQUIRE(rep.component_stats.size() == 2);
+    // The block: a slab with the hole through it; the other block grows into
+    // the grown one, whose hole is a blind hole from its top down to S2.
+    CHECK(rep.component_stats[0].genus == 1);
+    CHECK(rep.component_stats[0].volume == Approx(100 - 4));
+    CHECK(rep.component_stats[1].genus == 0);
+  }
+  // sdlc infer writes the decision: the upper hole has a name of its own.
+  const RunResult annotated = run_sdlc({"infer", "-"}, sdl);
+  REQUIRE(annotated.code == 0);
+  CHECK_THAT(annotated.out, Catch::Contains("not from hole S1/"));
+  compile(annotated.out);
+}
+
+TEST_CASE("by name the hole that goes on into another contour is still refused", "[holes]") {
+  // The author named the link; the compiler does not drop it.
+  const RunResult r =
+      run_sdlc({"-", "--emit=none", "-Wno-nested-contour"}, to_sdl(hole_outlives_its_block("hole"), flat));
+  CHECK(r.code == 1);
+  CHECK_THAT(r.err, Catch::Contains("S1/hole and S2/hole are tiled to each other, but the contours around them are "
+                                    "not") &&
+                        Catch::Contains("[not-implemented]"));
+  CHECK_THAT(r.err, !Catch::Contains("[infer-hole-link]"));
+}
