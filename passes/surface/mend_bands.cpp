@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "passes/pass.hpp"
+#include "runtime/geometry/box_pairs.hpp"
 #include "runtime/geometry/tri_intersect.hpp"
 #include "runtime/tiling/mid_band.hpp"
 #include "runtime/union_find.hpp"
@@ -44,38 +45,37 @@ bool boxes_meet(const std::array<double, 4>& a, const std::array<double, 4>& b) 
 }
 
 // Two bands' triangles meet other than at shared vertices (a screen by 3D
-// boxes, then the exact test). O(s log s + k) for s triangles, k box pairs.
+// boxes: the x-y boxes' pairs from a grid, then z; then the exact test).
+// Near-linear in the two bands' triangles while they are of comparable size.
 bool bands_cross(const Mesh& mesh, const Band& a, const Band& b) {
-  struct Item {
-    std::size_t t;
-    Vec3 lo, hi;
-    int band;
-  };
-  std::vector<Item> items;
-  for (int k = 0; k < 2; ++k)
-    for (std::size_t t : (k ? b : a).triangles) {
+  auto boxes = [&](const Band& band, std::vector<Box2>& xy, std::vector<std::array<double, 2>>& z) {
+    for (std::size_t t : band.triangles) {
       const Triangle& tri = mesh.triangles[t];
-      Item it{t, mesh.positions[tri[0]], mesh.positions[tri[0]], k};
+      Vec3 lo = mesh.positions[tri[0]], hi = lo;
       for (auto v : tri) {
         const Vec3 p = mesh.positions[v];
-        it.lo = {std::min(it.lo.x, p.x), std::min(it.lo.y, p.y), std::min(it.lo.z, p.z)};
-        it.hi = {std::max(it.hi.x, p.x), std::max(it.hi.y, p.y), std::max(it.hi.z, p.z)};
+        lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+        hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
       }
-      items.push_back(it);
+      xy.push_back({{lo.x, lo.y}, {hi.x, hi.y}});
+      z.push_back({lo.z, hi.z});
     }
-  std::sort(items.begin(), items.end(), [](const Item& x, const Item& y) { return x.lo.x < y.lo.x; });
+  };
+  std::vector<Box2> xa, xb;
+  std::vector<std::array<double, 2>> za, zb;
+  boxes(a, xa, za);
+  boxes(b, xb, zb);
   auto points = [&](std::size_t t) {
     const Triangle& tri = mesh.triangles[t];
     return detail::TrianglePoints{mesh.positions[tri[0]], mesh.positions[tri[1]], mesh.positions[tri[2]]};
   };
-  for (std::size_t i = 0; i < items.size(); ++i)
-    for (std::size_t j = i + 1; j < items.size() && items[j].lo.x <= items[i].hi.x; ++j) {
-      const Item &x = items[i], &y = items[j];
-      if (x.band == y.band || x.hi.y < y.lo.y || y.hi.y < x.lo.y || x.hi.z < y.lo.z || y.hi.z < x.lo.z) continue;
-      const auto px = points(x.t), py = points(y.t);
-      if (detail::is_collinear(px) || detail::is_collinear(py)) continue;
-      if (detail::triangles_intersect_improperly(px, mesh.triangles[x.t], py, mesh.triangles[y.t])) return true;
-    }
+  for (auto [i, j] : overlapping_boxes(xa, xb)) {
+    if (za[i][1] < zb[j][0] || zb[j][1] < za[i][0]) continue;
+    const std::size_t ta = a.triangles[i], tb = b.triangles[j];
+    const auto pa = points(ta), pb = points(tb);
+    if (detail::is_collinear(pa) || detail::is_collinear(pb)) continue;
+    if (detail::triangles_intersect_improperly(pa, mesh.triangles[ta], pb, mesh.triangles[tb])) return true;
+  }
   return false;
 }
 
@@ -146,15 +146,15 @@ void run_mend_bands(Unit& unit, const CompileOptions& options, DiagnosticEngine&
   }
   std::map<std::uint32_t, std::vector<std::size_t>> by_pair;
   for (std::size_t bi = 0; bi < bands.size(); ++bi) by_pair[stack.links[bands[bi].link].lower_section].push_back(bi);
-  for (const auto& [k, in_pair] : by_pair)
-    for (std::size_t x = 0; x < in_pair.size(); ++x)
-      for (std::size_t y = x + 1; y < in_pair.size(); ++y) {
-        const Band &a = bands[in_pair[x]], &b = bands[in_pair[y]];
-        if (boxes_meet(a.box, b.box) && bands_cross(mesh, a, b)) {
-          bad[in_pair[x]] = bad[in_pair[y]] = 1;
-          groups.unite(in_pair[x], in_pair[y]);
-        }
+  for (const auto& [k, in_pair] : by_pair) {
+    std::vector<Box2> boxes;
+    for (auto bi : in_pair) boxes.push_back({{bands[bi].box[0], bands[bi].box[1]}, {bands[bi].box[2], bands[bi].box[3]}});
+    for (auto [x, y] : overlapping_boxes(boxes, boxes))
+      if (x < y && bands_cross(mesh, bands[in_pair[x]], bands[in_pair[y]])) {
+        bad[in_pair[x]] = bad[in_pair[y]] = 1;
+        groups.unite(in_pair[x], in_pair[y]);
       }
+  }
   if (std::find(bad.begin(), bad.end(), 1) == bad.end()) return;
 
   // Grow each group by the bands of its pair whose box meets the group's.

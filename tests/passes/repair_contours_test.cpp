@@ -86,7 +86,29 @@ TEST_CASE("generated stacks compile to checked meshes or are refused with an inp
     CHECK(c.outcome != test::Outcome::InternalError);
     CHECK(c.outcome != test::Outcome::MeshInvalid);
     if (c.outcome == test::Outcome::InputError) CHECK_FALSE(c.code.empty());
+    // Refusals are for input a user must fix, never a feature not built
+    // (seeds 2 and 80: a hole whose contour merges into another's).
+    CHECK(c.code != "not-implemented");
     mesh_invalid += c.outcome == test::Outcome::MeshInvalid;
   }
   CHECK(mesh_invalid == 0);
+}
+
+TEST_CASE("contours in one section only are refused as nothing to mesh, an input error, not a rejected mesh",
+          "[repair][random]") {
+  // As generated seed 1202: both blobs die after the first section.
+  const std::string sdl =
+      "{ SECTION S0 2\n"
+      "  { CONTOUR b0 3 { 0 0 0 } { 1 0 0 } { 0 1 0 } }\n"
+      "  { CONTOUR b1 3 { 3 0 0 } { 4 0 0 } { 3 1 0 } }\n"
+      "}\n"
+      "{ SECTION S1 0\n}\n"
+      "{ SECTION S2 0\n}\n";
+  for (auto infer : {InferMethod::Auto, InferMethod::Name}) {
+    auto c = test::classify(sdl, with_repair(RepairMode::Auto, infer));
+    INFO(c.diagnostics);
+    CHECK(c.outcome == test::Outcome::InputError);
+    CHECK(c.code == "nothing-to-mesh");
+    CHECK_THAT(c.diagnostics, Catch::Contains("nothing to mesh") && !Catch::Contains("[mesh-invalid]"));
+  }
 }
