@@ -148,7 +148,10 @@ void run_mend_bands(Unit& unit, const CompileOptions& options, DiagnosticEngine&
   for (std::size_t bi = 0; bi < bands.size(); ++bi) by_pair[stack.links[bands[bi].link].lower_section].push_back(bi);
   for (const auto& [k, in_pair] : by_pair) {
     std::vector<Box2> boxes;
-    for (auto bi : in_pair) boxes.push_back({{bands[bi].box[0], bands[bi].box[1]}, {bands[bi].box[2], bands[bi].box[3]}});
+    for (auto bi : in_pair) {
+      const auto& b = bands[bi].box;
+      boxes.push_back({{b[0], b[1]}, {b[2], b[3]}});
+    }
     for (auto [x, y] : overlapping_boxes(boxes, boxes))
       if (x < y && bands_cross(mesh, bands[in_pair[x]], bands[in_pair[y]])) {
         bad[in_pair[x]] = bad[in_pair[y]] = 1;

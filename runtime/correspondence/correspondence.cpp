@@ -223,8 +223,9 @@ std::vector<std::vector<ContourShape>> describe(const CorrStack& stack, bool wit
       if (i == j || shapes[j].fit.area <= shapes[i].fit.area) continue;
       if (!ring_inside(sec[i], sec[j])) continue;
       ++shapes[i].depth;
-      const int p = shapes[i].parent;
-      if (p < 0 || shapes[j].fit.area < shapes[static_cast<std::size_t>(p)].fit.area) shapes[i].parent = static_cast<int>(j);
+      auto& parent = shapes[i].parent;
+      if (parent < 0 || shapes[j].fit.area < shapes[static_cast<std::size_t>(parent)].fit.area)
+        parent = static_cast<int>(j);
     }
     std::vector<std::uint32_t> order(sec.size());
     std::iota(order.begin(), order.end(), 0u);
