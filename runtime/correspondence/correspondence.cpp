@@ -329,11 +329,13 @@ void cheapest_absurd_edges(const std::vector<ContourShape>& from, const std::vec
                            std::uint32_t base_from, std::uint32_t base_to, bool from_is_lower,
                            std::vector<MstEdge>& out) {
   double Vec2::*axis = &Vec2::x;
-  if (!to.empty()) {
-    auto [x0, x1] = std::minmax_element(to.begin(), to.end(), [](const auto& a, const auto& b) { return a.fit.centre.x < b.fit.centre.x; });
-    auto [y0, y1] = std::minmax_element(to.begin(), to.end(), [](const auto& a, const auto& b) { return a.fit.centre.y < b.fit.centre.y; });
-    if (y1->fit.centre.y - y0->fit.centre.y > x1->fit.centre.x - x0->fit.centre.x) axis = &Vec2::y;
-  }
+  auto spread = [&](double Vec2::*c) {
+    const auto [lo, hi] = std::minmax_element(to.begin(), to.end(), [&](const auto& a, const auto& b) {
+      return a.fit.centre.*c < b.fit.centre.*c;
+    });
+    return lo == to.end() ? 0.0 : hi->fit.centre.*c - lo->fit.centre.*c;
+  };
+  if (spread(&Vec2::y) > spread(&Vec2::x)) axis = &Vec2::y;
   auto at = [&](const ContourShape& c) { return c.fit.centre.*axis; };
   std::vector<std::uint32_t> by_axis(to.size());
   std::iota(by_axis.begin(), by_axis.end(), 0u);

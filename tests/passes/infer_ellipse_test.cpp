@@ -175,7 +175,8 @@ TEST_CASE("rings that cross properly take the edge-sum path and get the overlay'
     if (k % 7 == 0) b = a;
     if (k % 11 == 0) {  // a midpoint on every edge of a: collinear points
       std::vector<Vec2> mid;
-      for (std::size_t i = 0; i < a.size(); ++i) mid.push_back(a[i]), mid.push_back(0.5 * (a[i] + a[(i + 1) % a.size()]));
+      for (std::size_t i = 0; i < a.size(); ++i)
+        mid.push_back(a[i]), mid.push_back(0.5 * (a[i] + a[(i + 1) % a.size()]));
       a = mid;
     }
     std::rotate(a.begin(), a.begin() + k % a.size(), a.end());
