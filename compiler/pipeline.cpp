@@ -34,7 +34,8 @@ void dump_ir(std::ostream& out, const Unit& unit, const std::string& after) {
       std::string tube = c.tube == ir::kNoTube ? "none"
                          : c.tube < mesh.tube_names.size() ? mesh.tube_names[c.tube]
                                                           : std::to_string(c.tube);
-      out << fmt::format("  contour {} points={} first_vertex={} tube={} depth={}{}\n", c.name, c.points.size(),
+      out << fmt::format("  contour {} points={} first_vertex={} tube={} depth={}{}\n", c.name,
+                         st.contour_points_released ? std::string("released") : std::to_string(c.points.size()),
                          c.first_vertex, tube, c.depth, c.reversed ? " reversed" : "");
     }
     for (const auto& b : sec.bridges) {
@@ -98,6 +99,7 @@ std::string run_pipeline(Unit& unit, const CompileOptions& options, const Pipeli
   };
   for (const auto& pass : all_passes()) {
     const double w0 = pipeline.times ? wall_clock() : 0, c0 = pipeline.times ? process_cpu_clock() : 0;
+    if (pipeline.release_contour_points && pass.name == "verify-mesh") ir::release_contour_points(unit.stack);
     pass.run(unit, options, diags);
     if (pipeline.release_front_end && pass.name == "lower-to-ir" && !diags.has_errors()) {
       unit.ast = ast::File{};

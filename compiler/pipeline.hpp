@@ -34,6 +34,10 @@ struct PipelineOptions {
   // with them, the peak holds one copy of the input's points, not three.
   // Not for what reads the tree later (--emit=sdl, the HTML report).
   bool release_front_end = false;
+  // Before verify-mesh: free the contours' points (ir::release_contour_points),
+  // which the mesh then holds. Not for what reads them later (--emit=ir, the
+  // HTML report, --dump-after, --verify-each).
+  bool release_contour_points = false;
   std::vector<PhaseTime>* times = nullptr;  // when set, one entry per pass run is appended
 };
 

@@ -27,6 +27,7 @@ std::string verify_ir(const Unit& unit) {
     const auto& sec = st.sections[k];
     for (std::size_t i = 0; i < sec.contours.size(); ++i) {
       const auto& c = sec.contours[i];
+      if (st.contour_points_released) continue;  // the mesh alone holds them
       if (c.file_index.size() != c.points.size() || c.point_offsets.size() != c.points.size())
         return fmt::format("{}/{}: point arrays disagree", sec.name, c.name);
       if (nv == 0) continue;  // vertices are laid out by normalize
@@ -44,7 +45,7 @@ std::string verify_ir(const Unit& unit) {
     for (const auto& b : sec.bridges) {
       if (b.a >= sec.contours.size() || b.b >= sec.contours.size())
         return fmt::format("section {}: a bridge names a contour out of range", sec.name);
-      if (b.has_points &&
+      if (b.has_points && !st.contour_points_released &&
           (b.a_point >= sec.contours[b.a].points.size() || b.b_point >= sec.contours[b.b].points.size()))
         return fmt::format("section {}: a bridge point is out of range", sec.name);
     }

@@ -101,7 +101,24 @@ struct Stack {
   std::vector<Link> links;
   std::vector<Canyon> canyons;
   Mesh mesh;
+  // Set by release_contour_points: the contours' point arrays are empty.
+  bool contour_points_released = false;
 };
+
+// Frees every contour's points, file indices and source offsets once the
+// mesh holds them (vertex first_vertex + i is point i, its origin the file
+// index) and nothing after reads them: from verify-mesh on the passes and
+// back ends read the mesh alone. The points were a sixth to a fifth of the
+// peak, which is the checker's (bench/workload_driver's workloads).
+inline void release_contour_points(Stack& s) {
+  for (Section& sec : s.sections)
+    for (Contour& c : sec.contours) {
+      std::vector<Vec3>().swap(c.points);
+      std::vector<std::uint32_t>().swap(c.file_index);
+      std::vector<std::uint32_t>().swap(c.point_offsets);
+    }
+  s.contour_points_released = true;
+}
 
 // The mesh vertex ids of one side of a link, counter-clockwise: the contour's
 // own vertices, or the composite ring lower-branches built for a side of

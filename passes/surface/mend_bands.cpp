@@ -34,13 +34,31 @@ namespace {
 
 struct Band {
   std::size_t link = 0;
-  std::vector<std::uint32_t> lower, upper;  // ring vertex ids
-  std::vector<std::size_t> triangles;       // indices into mesh.triangles
+  std::vector<std::uint32_t> triangles;  // indices into mesh.triangles, ascending; only of bands gathered
   std::array<double, 4> box{INFINITY, INFINITY, -INFINITY, -INFINITY};  // rings, in the lower plane's (u, v)
 };
 
 bool boxes_meet(const std::array<double, 4>& a, const std::array<double, 4>& b) {
   return a[0] <= b[2] && b[0] <= a[2] && a[1] <= b[3] && b[1] <= a[3];
+}
+
+// The triangles of the bands marked in `wanted`: each tiled triangle through
+// a vertex of its pair's lower section belongs to the band on whose lower
+// ring that vertex lies (as check-tiling finds them). Only the bands a test
+// reads are gathered: every band's list was 4 bytes a triangle of the whole
+// mesh, a fifth of the bundle's peak with its allocation slack.
+void gather_triangles(const Mesh& mesh, const std::vector<std::uint32_t>& band_of_lower, const std::vector<char>& wanted,
+                      std::vector<Band>& bands) {
+  constexpr std::uint32_t kNone = 0xFFFFFFFFu;
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const TriangleOrigin& o = mesh.triangle_origins[t];
+    if (o.pass != TrianglePass::Tile) continue;
+    for (std::uint32_t v : mesh.triangles[t])
+      if (mesh.origins[v].section == o.section_pair && band_of_lower[v] != kNone) {
+        if (wanted[band_of_lower[v]]) bands[band_of_lower[v]].triangles.push_back(static_cast<std::uint32_t>(t));
+        break;
+      }
+  }
 }
 
 // Two bands' triangles meet other than at shared vertices (a screen by 3D
@@ -102,39 +120,46 @@ void run_mend_bands(Unit& unit, const CompileOptions& options, DiagnosticEngine&
     if (!any) return;
   }
 
-  // The bands, as check-tiling finds them: each tiled triangle through a
-  // vertex of its pair's lower section, on the lower ring of one link.
+  // The bands, one per link with both rings, and which lower ring each vertex is on.
   std::vector<Band> bands;
   std::vector<std::uint32_t> band_of_link(stack.links.size(), kNone), band_of_lower(mesh.positions.size(), kNone);
   for (std::size_t i = 0; i < stack.links.size(); ++i) {
     const ir::Link& link = stack.links[i];
-    Band b{i, ir::side_ring(stack, link, false), ir::side_ring(stack, link, true), {}};  // box: its default
-    if (b.lower.empty() || b.upper.empty()) continue;
+    const std::vector<std::uint32_t> lower = ir::side_ring(stack, link, false), upper = ir::side_ring(stack, link, true);
+    if (lower.empty() || upper.empty()) continue;
+    Band b;
+    b.link = i;
     const ir::Plane& plane = stack.sections[link.lower_section].plane;
-    for (const auto* ring : {&b.lower, &b.upper})
+    for (const auto* ring : {&lower, &upper})
       for (auto v : *ring) {
         const Vec2 p = plane.project(mesh.positions[v]);
         b.box = {std::min(b.box[0], p.x), std::min(b.box[1], p.y), std::max(b.box[2], p.x), std::max(b.box[3], p.y)};
       }
-    for (auto v : b.lower) band_of_lower[v] = static_cast<std::uint32_t>(bands.size());
+    for (auto v : lower) band_of_lower[v] = static_cast<std::uint32_t>(bands.size());
     band_of_link[i] = static_cast<std::uint32_t>(bands.size());
     bands.push_back(std::move(b));
   }
-  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
-    const TriangleOrigin& o = mesh.triangle_origins[t];
-    if (o.pass != TrianglePass::Tile) continue;
-    for (std::uint32_t v : mesh.triangles[t])
-      if (mesh.origins[v].section == o.section_pair && band_of_lower[v] != kNone) {
-        bands[band_of_lower[v]].triangles.push_back(t);
-        break;
-      }
+  std::map<std::uint32_t, std::vector<std::size_t>> by_pair;
+  for (std::size_t bi = 0; bi < bands.size(); ++bi) by_pair[stack.links[bands[bi].link].lower_section].push_back(bi);
+
+  // The triangles of the bands the tests below read: flagged by check-tiling,
+  // composite, or with a box that meets another band's of its pair.
+  std::vector<char> bad(bands.size(), 0), tested(bands.size(), 0);
+  for (auto li : unit.crossing_links)
+    if (li < band_of_link.size() && band_of_link[li] != kNone) bad[band_of_link[li]] = tested[band_of_link[li]] = 1;
+  for (std::size_t bi = 0; bi < bands.size(); ++bi) {
+    const ir::Link& link = stack.links[bands[bi].link];
+    if (link.lower.size() > 1 || link.upper.size() > 1) tested[bi] = 1;
   }
+  for (const auto& [k, in_pair] : by_pair)
+    for (std::size_t x = 0; x < in_pair.size(); ++x)
+      for (std::size_t y = x + 1; y < in_pair.size(); ++y)
+        if (boxes_meet(bands[in_pair[x]].box, bands[in_pair[y]].box)) tested[in_pair[x]] = tested[in_pair[y]] = 1;
+  if (std::find(tested.begin(), tested.end(), 1) == tested.end()) return;
+  gather_triangles(mesh, band_of_lower, tested, bands);
 
   // Which bands need rebuilding.
   UnionFind groups(bands.size());
-  std::vector<char> bad(bands.size(), 0);
-  for (auto li : unit.crossing_links)
-    if (li < band_of_link.size() && band_of_link[li] != kNone) bad[band_of_link[li]] = 1;
   for (std::size_t bi = 0; bi < bands.size(); ++bi) {
     const ir::Link& link = stack.links[bands[bi].link];
     if (link.lower.size() == 1 && link.upper.size() == 1) continue;
@@ -144,8 +169,6 @@ void run_mend_bands(Unit& unit, const CompileOptions& options, DiagnosticEngine&
       for (int e = 0; e < 3; ++e)
         if (!seen.emplace(mesh.triangles[t][e], mesh.triangles[t][(e + 1) % 3]).second) bad[bi] = 1;
   }
-  std::map<std::uint32_t, std::vector<std::size_t>> by_pair;
-  for (std::size_t bi = 0; bi < bands.size(); ++bi) by_pair[stack.links[bands[bi].link].lower_section].push_back(bi);
   for (const auto& [k, in_pair] : by_pair)
     for (std::size_t x = 0; x < in_pair.size(); ++x)
       for (std::size_t y = x + 1; y < in_pair.size(); ++y) {
@@ -179,10 +202,14 @@ void run_mend_bands(Unit& unit, const CompileOptions& options, DiagnosticEngine&
           }
     }
 
-  // Rebuild each group.
+  // Rebuild each group, with the triangles of the bands only grown into one.
   std::map<std::size_t, std::vector<std::size_t>> members;
-  for (std::size_t bi = 0; bi < bands.size(); ++bi)
+  std::vector<char> grown(bands.size(), 0);
+  for (std::size_t bi = 0; bi < bands.size(); ++bi) {
     if (in_group[bi]) members[groups.find(bi)].push_back(bi);
+    grown[bi] = in_group[bi] && !tested[bi];
+  }
+  if (std::find(grown.begin(), grown.end(), 1) != grown.end()) gather_triangles(mesh, band_of_lower, grown, bands);
   std::vector<char> drop_triangle(mesh.triangles.size(), 0);
   std::set<std::size_t> rebuilt_links;
   std::vector<Triangle> new_triangles;
@@ -238,7 +265,7 @@ void run_mend_bands(Unit& unit, const CompileOptions& options, DiagnosticEngine&
     for (std::size_t i = 0; i < built->positions.size(); ++i)
       mesh.add_vertex(built->positions[i], mesh.origins[built->copy_of[i]], true);
     for (auto bi : group) {
-      for (std::size_t t : bands[bi].triangles) drop_triangle[t] = 1;
+      for (std::uint32_t t : bands[bi].triangles) drop_triangle[t] = 1;
       rebuilt_links.insert(bands[bi].link);
     }
     const TriangleOrigin origin{TrianglePass::Tile, first.tube, k};
