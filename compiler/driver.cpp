@@ -696,6 +696,12 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
   // The HTML report is also written for an input with errors: it shows them.
   if (!diags.has_errors() || (a.emit == "html" && lf.source))
     timed("write", [&] { write_result(a, output, lf, command_line, diags, out); });
+  // The IR and mesh are written: free them before the diagnostics are
+  // printed, which reads a released source text back (a copy of the file).
+  if (pipe.release_front_end) {
+    lf.unit.stack = ir::Stack{};
+    give_back_freed_memory();
+  }
   if (!diags.has_errors() && a.stats && lf.source)
     (output == "-" ? err : out) << fit_summary(lf.unit) << format_report(lf.unit.mesh_report) << "ends: " << a.ends
                                 << '\n';

@@ -101,6 +101,9 @@ std::string run_pipeline(Unit& unit, const CompileOptions& options, const Pipeli
     const double w0 = pipeline.times ? wall_clock() : 0, c0 = pipeline.times ? process_cpu_clock() : 0;
     if (pipeline.release_contour_points && pass.name == "verify-mesh") ir::release_contour_points(unit.stack);
     pass.run(unit, options, diags);
+    // Inference's workspaces, freed on its worker threads, stay with their
+    // arenas (a third of the peak of lower-to-ir after it): give them back.
+    if (pass.name == "infer-correspondence" && options.infer != InferMethod::Name) give_back_freed_memory();
     if (pipeline.release_front_end && pass.name == "lower-to-ir" && !diags.has_errors()) {
       unit.ast = ast::File{};
       if (unit.source) unit.source->release_text();

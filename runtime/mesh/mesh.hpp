@@ -21,11 +21,21 @@ struct VertexOrigin {
 
 enum class TrianglePass : std::uint8_t { Tile, Cap, Canyon, Other };
 
+// Packed in 8 bytes, not 12: one is kept for every triangle from tiling to
+// the writer, and at the checker's peak 4 bytes a triangle are 5% of the
+// tube's. The pass takes two bits beside the section pair's 30: a file has
+// fewer than 2^30 sections (offsets are 32-bit and a section takes more than
+// 4 bytes of text); the tube keeps all 32 bits, as a mesh file read back may
+// give any.
 struct TriangleOrigin {
-  TrianglePass pass = TrianglePass::Other;
-  std::uint32_t tube = 0;          // index into Mesh::tube_names
-  std::uint32_t section_pair = 0;  // lower section of the pair (caps: the capped section)
+  TriangleOrigin() = default;
+  TriangleOrigin(TrianglePass p, std::uint32_t t, std::uint32_t s) : tube(t), pass(p), section_pair(s) {}
+
+  std::uint32_t tube = 0;                          // index into Mesh::tube_names
+  TrianglePass pass : 2 = TrianglePass::Other;
+  std::uint32_t section_pair : 30 = 0;             // lower section of the pair (caps: the capped section)
 };
+static_assert(sizeof(TriangleOrigin) == 8);
 
 using Triangle = std::array<std::uint32_t, 3>;
 
