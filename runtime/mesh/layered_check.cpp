@@ -724,9 +724,11 @@ LayeredProof layered_proof(const Mesh& mesh, unsigned threads) {
   if (!found) return {};
   const std::uint32_t nl = layers.levels;
   const auto& lev = layers.level;
-  std::unique_ptr<std::uint32_t[]> out(new std::uint32_t[nv]), start_a(new std::uint32_t[nv]),
-      start_b(new std::uint32_t[nv]);
-  Context c{mesh, layers, {}, {}, {}, {}, {}, {}, out.get(), start_a.get(), start_b.get(), {}};
+  // The per-vertex arrays out, start_a and start_b are made after the sort
+  // below has freed the keys and the vertex flags: never all at once (the
+  // keys are 4 bytes a triangle, a twentieth of the vessel tree's peak).
+  std::unique_ptr<std::uint32_t[]> out, start_a, start_b;
+  Context c{mesh, layers, {}, {}, {}, {}, {}, {}, nullptr, nullptr, nullptr, {}};
   c.in_edge = std::move(in_edge);
   c.p2 = {pos.data(), layers.axis};
   // Counting sort of the triangles into buckets, chunk by chunk (so mesh
@@ -759,6 +761,10 @@ LayeredProof layered_proof(const Mesh& mesh, unsigned threads) {
     for (std::size_t v = 0; v < nv; ++v)
       if (used[v]) c.verts[fill[lev[v]]++] = static_cast<std::uint32_t>(v);
   }
+  std::vector<std::uint32_t>().swap(key);
+  std::vector<std::uint8_t>().swap(used);
+  out.reset(new std::uint32_t[nv]), start_a.reset(new std::uint32_t[nv]), start_b.reset(new std::uint32_t[nv]);
+  c.out = out.get(), c.start_a = start_a.get(), c.start_b = start_b.get();
   // Slabs first (0..nl-2), then levels (0..nl-1), whose shortcut needs the
   // slabs' verdicts; in chunks sharing buffers.
   c.slab_verdict.assign(nl - 1, Verdict::Proven);

@@ -667,7 +667,7 @@ struct MeshCheck {
   void euler_and_genus();
   // Area and volume per component and per tube.
   void sum_by_component_and_tube();
-  // What only the phases before needed (incidence, sets, per-triangle sums):
+  // What only the phases before needed (kinds, incidence, sets, components):
   // freed before the self-intersection search allocates its own, so the two
   // never add up at the peak.
   void release_topology();
@@ -962,6 +962,9 @@ void MeshCheck::keep_first_incident() {
     for (std::size_t v = begin; v < end; ++v) first_incident[v] = start[v] == start[v + 1] ? kNone : incident[start[v]];
   });
   incident = {};
+  // The lists' pages go back: the per-chunk arrays of measure_triangles come
+  // from the worker threads' arenas, which could not reuse them.
+  give_back_freed_memory();
 }
 
 void MeshCheck::measure_triangles() {
@@ -1304,7 +1307,7 @@ void MeshCheck::sum_by_component_and_tube() {
 }
 
 void MeshCheck::release_topology() {
-  parent = {}, start = {}, incident = {}, first_incident = {}, comp = {};
+  kind = {}, parent = {}, start = {}, incident = {}, first_incident = {}, comp = {};
   std::vector<TriangleChunk>().swap(tc);
   std::vector<VertexChunk>().swap(vcs);
   // Give the freed pages back: the search's arrays are as large, and glibc
