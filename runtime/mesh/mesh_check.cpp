@@ -1332,8 +1332,12 @@ void MeshCheck::find_self_intersections() {
       r.self_intersections_proven_layered = true;
       return;
     }
-    // Every improper pair has both triangles open: search those alone.
-    if (!proof.everything_open) return search_pairs(&proof.open);
+    // Every improper pair has both triangles open: search those alone, on
+    // the pages the proof's arrays held (freed, many on worker threads).
+    if (!proof.everything_open) {
+      give_back_freed_memory();
+      return search_pairs(&proof.open);
+    }
   }
   search_pairs();
 }
