@@ -102,7 +102,7 @@ std::string run_pipeline(Unit& unit, const CompileOptions& options, const Pipeli
     if (pipeline.release_contour_points && pass.name == "verify-mesh") ir::release_contour_points(unit.stack);
     pass.run(unit, options, diags);
     // Inference's workspaces, freed on its worker threads, stay with their
-    // arenas (a third of the peak of lower-to-ir after it): give them back.
+    // arenas (86 MB resident on the anonymous bundle): give them back.
     if (pass.name == "infer-correspondence" && options.infer != InferMethod::Name) give_back_freed_memory();
     if (pipeline.release_front_end && pass.name == "lower-to-ir" && !diags.has_errors()) {
       unit.ast = ast::File{};
