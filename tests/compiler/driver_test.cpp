@@ -6,7 +6,9 @@
 #include <sstream>
 
 #include "compiler/driver.hpp"
+#include "runtime/mesh/mesh_check.hpp"
 #include "tests/support.hpp"
+#include "tests/support_pipeline.hpp"
 
 using namespace sdl;
 namespace fs = std::filesystem;
@@ -145,4 +147,33 @@ TEST_CASE("a warning of a pass after lowering still shows its source line, thoug
   // Standard input keeps its text: the same lines.
   auto piped = run_sdlc({"-", "-o", (dir.path / "u.ply").string()}, sdl);
   CHECK_THAT(piped.err, Catch::Contains("<stdin>:6:13: warning: ") && Catch::Contains("\n            ^~~~\n"));
+}
+
+// The driver frees the contours' points before verify-mesh (the mesh holds
+// them); what the checker and the back ends read must not change with it.
+TEST_CASE("releasing the contours' points before verify-mesh changes neither the mesh nor its report", "[driver]") {
+  std::ifstream f(test::example("bifurcation.sdl"));
+  std::stringstream text;
+  text << f.rdbuf();
+  PipelineOptions release;
+  release.release_contour_points = true;
+  const auto kept = test::compile_in_process(text.str());
+  const auto freed = test::compile_in_process(text.str(), {}, release);
+  REQUIRE(kept.ok);
+  REQUIRE(freed.ok);
+  const ir::Stack &a = kept.unit.stack, &b = freed.unit.stack;
+  CHECK_FALSE(a.contour_points_released);
+  CHECK(b.contour_points_released);
+  for (const auto& sec : b.sections)
+    for (const auto& c : sec.contours) CHECK(c.points.empty());
+  CHECK(a.mesh.positions == b.mesh.positions);
+  CHECK(a.mesh.triangles == b.mesh.triangles);
+  REQUIRE(a.mesh.triangle_origins.size() == b.mesh.triangle_origins.size());
+  for (std::size_t t = 0; t < a.mesh.triangle_origins.size(); ++t) {
+    const TriangleOrigin &x = a.mesh.triangle_origins[t], &y = b.mesh.triangle_origins[t];
+    CHECK((x.pass == y.pass && x.tube == y.tube && x.section_pair == y.section_pair));
+  }
+  CHECK(format_report(kept.unit.mesh_report) == format_report(freed.unit.mesh_report));
+  CHECK(kept.diagnostics == freed.diagnostics);
+  CHECK(verify_ir(freed.unit).empty());
 }
