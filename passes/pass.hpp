@@ -87,7 +87,6 @@ struct CompileOptions {
   FitOptions fit;
 };
 
-struct Unit;
 // Whether extrude-lone makes slabs of this unit's lone contours (after link-contours).
 bool slabs_lone(const ir::Stack& stack, const CompileOptions& options);
 

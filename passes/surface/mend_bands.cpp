@@ -36,11 +36,12 @@ namespace {
 struct Band {
   std::size_t link = 0;
   std::vector<std::uint32_t> triangles;  // indices into mesh.triangles, ascending; only of bands gathered
-  std::array<double, 4> box{INFINITY, INFINITY, -INFINITY, -INFINITY};  // rings, in the lower plane's (u, v)
+  Box2 box{{INFINITY, INFINITY}, {-INFINITY, -INFINITY}};  // rings, in the lower plane's (u, v)
 };
 
-bool boxes_meet(const std::array<double, 4>& a, const std::array<double, 4>& b) {
-  return a[0] <= b[2] && b[0] <= a[2] && a[1] <= b[3] && b[1] <= a[3];
+void add_to(Box2& box, const Box2& b) {
+  box = {{std::min(box.lo.x, b.lo.x), std::min(box.lo.y, b.lo.y)},
+         {std::max(box.hi.x, b.hi.x), std::max(box.hi.y, b.hi.y)}};
 }
 
 // The triangles of the bands marked in `wanted`: each tiled triangle through
@@ -133,7 +134,7 @@ void run_mend_bands(Unit& unit, const CompileOptions& options, DiagnosticEngine&
     for (const auto* ring : {&lower, &upper})
       for (auto v : *ring) {
         const Vec2 p = plane.project(mesh.positions[v]);
-        b.box = {std::min(b.box[0], p.x), std::min(b.box[1], p.y), std::max(b.box[2], p.x), std::max(b.box[3], p.y)};
+        add_to(b.box, {p, p});
       }
     for (auto v : lower) band_of_lower[v] = static_cast<std::uint32_t>(bands.size());
     band_of_link[i] = static_cast<std::uint32_t>(bands.size());
@@ -154,10 +155,7 @@ void run_mend_bands(Unit& unit, const CompileOptions& options, DiagnosticEngine&
   std::vector<std::pair<std::size_t, std::size_t>> near;  // bands of one pair whose boxes meet
   for (const auto& [k, in_pair] : by_pair) {
     std::vector<Box2> boxes;
-    for (auto bi : in_pair) {
-      const auto& b = bands[bi].box;
-      boxes.push_back({{b[0], b[1]}, {b[2], b[3]}});
-    }
+    for (auto bi : in_pair) boxes.push_back(bands[bi].box);
     for (auto [x, y] : overlapping_boxes(boxes, boxes))
       if (x < y) near.push_back({in_pair[x], in_pair[y]});
   }
@@ -188,16 +186,12 @@ void run_mend_bands(Unit& unit, const CompileOptions& options, DiagnosticEngine&
   for (const auto& [k, in_pair] : by_pair)
     for (bool grew = true; grew;) {
       grew = false;
-      std::map<std::size_t, std::array<double, 4>> box;
-      for (auto bi : in_pair) {
-        if (!in_group[bi]) continue;
-        auto& g = box.try_emplace(groups.find(bi), bands[bi].box).first->second;
-        const auto& b = bands[bi].box;
-        g = {std::min(g[0], b[0]), std::min(g[1], b[1]), std::max(g[2], b[2]), std::max(g[3], b[3])};
-      }
+      std::map<std::size_t, Box2> box;
+      for (auto bi : in_pair)
+        if (in_group[bi]) add_to(box.try_emplace(groups.find(bi), bands[bi].box).first->second, bands[bi].box);
       for (auto bi : in_pair)
         for (const auto& [root, g] : box)
-          if (groups.find(bi) != groups.find(root) && boxes_meet(bands[bi].box, g)) {
+          if (groups.find(bi) != groups.find(root) && bands[bi].box.overlaps(g)) {
             groups.unite(bi, root);
             in_group[bi] = 1;
             grew = true;

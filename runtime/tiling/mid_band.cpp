@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 
+#include "runtime/geometry/overlap.hpp"
 #include "runtime/geometry/polygon.hpp"
 #include "runtime/geometry/predicates.hpp"
 #include "runtime/geometry/triangulate.hpp"
@@ -38,11 +39,9 @@ int winding(Vec2 p, const std::vector<Edge>& edges, int side, const std::vector<
   return w;
 }
 
-struct Box2 {
-  double x0, y0, x1, y1;
-};
-Box2 box_of(Vec2 a, Vec2 b) { return {std::min(a.x, b.x), std::min(a.y, b.y), std::max(a.x, b.x), std::max(a.y, b.y)}; }
-bool meet(const Box2& a, const Box2& b) { return a.x0 <= b.x1 && b.x0 <= a.x1 && a.y0 <= b.y1 && b.y0 <= a.y1; }
+Box2 box_of(Vec2 a, Vec2 b) {
+  return {{std::min(a.x, b.x), std::min(a.y, b.y)}, {std::max(a.x, b.x), std::max(a.y, b.y)}};
+}
 
 // Pairs of a P edge and a Q edge whose boxes meet (sorted sweep on x).
 std::vector<std::pair<std::size_t, std::size_t>> candidate_pairs(const std::vector<Edge>& edges,
@@ -50,12 +49,12 @@ std::vector<std::pair<std::size_t, std::size_t>> candidate_pairs(const std::vect
   std::vector<Box2> box(edges.size());
   std::vector<std::size_t> order(edges.size());
   for (std::size_t i = 0; i < edges.size(); ++i) box[i] = box_of(at[edges[i].from], at[edges[i].to]), order[i] = i;
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return box[a].x0 < box[b].x0; });
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return box[a].lo.x < box[b].lo.x; });
   std::vector<std::pair<std::size_t, std::size_t>> out;
   for (std::size_t i = 0; i < order.size(); ++i)
-    for (std::size_t j = i + 1; j < order.size() && box[order[j]].x0 <= box[order[i]].x1; ++j) {
+    for (std::size_t j = i + 1; j < order.size() && box[order[j]].lo.x <= box[order[i]].hi.x; ++j) {
       std::size_t a = order[i], b = order[j];
-      if (edges[a].side == edges[b].side || !meet(box[a], box[b])) continue;
+      if (edges[a].side == edges[b].side || !box[a].overlaps(box[b])) continue;
       if (edges[a].side == 1) std::swap(a, b);
       out.emplace_back(a, b);
     }
