@@ -104,26 +104,59 @@ std::string side_name(const ir::Section& s, const std::vector<std::uint32_t>& gr
   return s.name + "/" + names;
 }
 
-}  // namespace
+// The pass's phases and what they hand on, in the order they run.
+struct Mending {
+  Mending(Unit& u, const CompileOptions& o, DiagnosticEngine& d)
+      : unit(u), options(o), diags(d), stack(u.stack), mesh(u.stack.mesh) {}
 
-void run_mend_bands(Unit& unit, const CompileOptions& options, DiagnosticEngine& diags) {
-  ir::Stack& stack = unit.stack;
-  Mesh& mesh = stack.mesh;
-  constexpr std::uint32_t kNone = 0xFFFFFFFFu;
-
-  // Nothing to look at (one band per section pair, none composite, none
-  // flagged, as for any single tube): no pass over the mesh at all.
-  {
-    bool any = !unit.crossing_links.empty();
-    std::map<std::uint32_t, int> per_pair;
-    for (const ir::Link& l : stack.links)
-      any = any || l.lower.size() > 1 || l.upper.size() > 1 || ++per_pair[l.lower_section] > 1;
-    if (!any) return;
-  }
-
+  // One band per section pair, none composite, none flagged (any single
+  // tube): nothing to look at, and no pass over the mesh at all.
+  bool nothing_to_look_at() const;
   // The bands, one per link with both rings, and which lower ring each vertex is on.
+  void make_bands();
+  // The bands the tests read, with their triangles: flagged by check-tiling,
+  // composite, or with a box that meets another band's of its pair. False
+  // when there are none.
+  bool gather_tested();
+  // Which bands need rebuilding; false when none does.
+  bool find_bad();
+  // Each group grown by the bands of its pair whose box meets the group's.
+  void grow_groups();
+  // Each group rebuilt, its new triangles and points set aside.
+  void rebuild_groups();
+  void rebuild_group(const std::vector<std::size_t>& group);
+  // The rebuilt bands' triangles replaced by the new ones, their canyons dropped.
+  void replace_triangles();
+
+  static constexpr std::uint32_t kNone = 0xFFFFFFFFu;
+  Unit& unit;
+  const CompileOptions& options;
+  DiagnosticEngine& diags;
+  ir::Stack& stack;
+  Mesh& mesh;
   std::vector<Band> bands;
-  std::vector<std::uint32_t> band_of_link(stack.links.size(), kNone), band_of_lower(mesh.positions.size(), kNone);
+  std::vector<std::uint32_t> band_of_link, band_of_lower;
+  std::map<std::uint32_t, std::vector<std::size_t>> by_pair;  // bands per lower section
+  std::vector<char> bad, tested, in_group;
+  std::vector<std::pair<std::size_t, std::size_t>> near;  // bands of one pair whose boxes meet
+  UnionFind groups{0};
+  std::vector<char> drop_triangle;
+  std::set<std::size_t> rebuilt_links;
+  std::vector<Triangle> new_triangles;
+  std::vector<TriangleOrigin> new_origins;
+};
+
+bool Mending::nothing_to_look_at() const {
+  bool any = !unit.crossing_links.empty();
+  std::map<std::uint32_t, int> per_pair;
+  for (const ir::Link& l : stack.links)
+    any = any || l.lower.size() > 1 || l.upper.size() > 1 || ++per_pair[l.lower_section] > 1;
+  return !any;
+}
+
+void Mending::make_bands() {
+  band_of_link.assign(stack.links.size(), kNone);
+  band_of_lower.assign(mesh.positions.size(), kNone);
   for (std::size_t i = 0; i < stack.links.size(); ++i) {
     const ir::Link& link = stack.links[i];
     const std::vector<std::uint32_t> lower = ir::side_ring(stack, link, false), upper = ir::side_ring(stack, link, true);
@@ -140,19 +173,18 @@ void run_mend_bands(Unit& unit, const CompileOptions& options, DiagnosticEngine&
     band_of_link[i] = static_cast<std::uint32_t>(bands.size());
     bands.push_back(std::move(b));
   }
-  std::map<std::uint32_t, std::vector<std::size_t>> by_pair;
   for (std::size_t bi = 0; bi < bands.size(); ++bi) by_pair[stack.links[bands[bi].link].lower_section].push_back(bi);
+}
 
-  // The triangles of the bands the tests below read: flagged by check-tiling,
-  // composite, or with a box that meets another band's of its pair.
-  std::vector<char> bad(bands.size(), 0), tested(bands.size(), 0);
+bool Mending::gather_tested() {
+  bad.assign(bands.size(), 0);
+  tested.assign(bands.size(), 0);
   for (auto li : unit.crossing_links)
     if (li < band_of_link.size() && band_of_link[li] != kNone) bad[band_of_link[li]] = tested[band_of_link[li]] = 1;
   for (std::size_t bi = 0; bi < bands.size(); ++bi) {
     const ir::Link& link = stack.links[bands[bi].link];
     if (link.lower.size() > 1 || link.upper.size() > 1) tested[bi] = 1;
   }
-  std::vector<std::pair<std::size_t, std::size_t>> near;  // bands of one pair whose boxes meet
   for (const auto& [k, in_pair] : by_pair) {
     std::vector<Box2> boxes;
     for (auto bi : in_pair) boxes.push_back(bands[bi].box);
@@ -160,11 +192,13 @@ void run_mend_bands(Unit& unit, const CompileOptions& options, DiagnosticEngine&
       if (x < y) near.push_back({in_pair[x], in_pair[y]});
   }
   for (auto [x, y] : near) tested[x] = tested[y] = 1;
-  if (std::find(tested.begin(), tested.end(), 1) == tested.end()) return;
+  if (std::find(tested.begin(), tested.end(), 1) == tested.end()) return false;
   gather_triangles(mesh, band_of_lower, tested, bands);
+  return true;
+}
 
-  // Which bands need rebuilding.
-  UnionFind groups(bands.size());
+bool Mending::find_bad() {
+  groups = UnionFind(bands.size());
   for (std::size_t bi = 0; bi < bands.size(); ++bi) {
     const ir::Link& link = stack.links[bands[bi].link];
     if (link.lower.size() == 1 && link.upper.size() == 1) continue;
@@ -179,10 +213,11 @@ void run_mend_bands(Unit& unit, const CompileOptions& options, DiagnosticEngine&
       bad[x] = bad[y] = 1;
       groups.unite(x, y);
     }
-  if (std::find(bad.begin(), bad.end(), 1) == bad.end()) return;
+  return std::find(bad.begin(), bad.end(), 1) != bad.end();
+}
 
-  // Grow each group by the bands of its pair whose box meets the group's.
-  std::vector<char> in_group = bad;
+void Mending::grow_groups() {
+  in_group = bad;
   for (const auto& [k, in_pair] : by_pair)
     for (bool grew = true; grew;) {
       grew = false;
@@ -198,8 +233,10 @@ void run_mend_bands(Unit& unit, const CompileOptions& options, DiagnosticEngine&
             break;
           }
     }
+}
 
-  // Rebuild each group, with the triangles of the bands only grown into one.
+void Mending::rebuild_groups() {
+  // The triangles of the bands only grown into a group are gathered now.
   std::map<std::size_t, std::vector<std::size_t>> members;
   std::vector<char> grown(bands.size(), 0);
   for (std::size_t bi = 0; bi < bands.size(); ++bi) {
@@ -207,74 +244,75 @@ void run_mend_bands(Unit& unit, const CompileOptions& options, DiagnosticEngine&
     grown[bi] = in_group[bi] && !tested[bi];
   }
   if (std::find(grown.begin(), grown.end(), 1) != grown.end()) gather_triangles(mesh, band_of_lower, grown, bands);
-  std::vector<char> drop_triangle(mesh.triangles.size(), 0);
-  std::set<std::size_t> rebuilt_links;
-  std::vector<Triangle> new_triangles;
-  std::vector<TriangleOrigin> new_origins;
-  for (const auto& [root, group] : members) {
-    const ir::Link& first = stack.links[bands[group.front()].link];
-    const std::uint32_t k = first.lower_section;
-    const ir::Section& lo = stack.sections[k];
-    const ir::Section& hi = stack.sections[k + 1];
-    // The bands that failed by name; those rebuilt only beside them by count.
-    std::string names;
-    std::size_t beside = 0;
-    const ir::Link* named = nullptr;
-    for (auto bi : group) {
-      if (!bad[bi]) {
-        ++beside;
-        continue;
-      }
-      const ir::Link& l = stack.links[bands[bi].link];
-      if (!named) named = &l;
-      names += (names.empty() ? "" : ", ") + side_name(lo, l.lower) + " to " + side_name(hi, l.upper);
-    }
-    const std::string also =
-        beside == 0 ? "" : fmt::format(" (with the {} band{} beside it)", beside, beside == 1 ? "" : "s");
-    const ir::Contour& at = hi.contours[named->upper.front()];
-    if (options.no_added_points) {
-      diags.report(DiagKind::BandNeedsPoints, at.name_range,
-                   "no tiling makes a valid band of {} (it would cross itself or a neighbour, put an edge in three "
-                   "triangles, or join holes of contours not tiled to each other); rebuilding it{} needs added "
-                   "points, which --no-added-points forbids",
-                   names, also);
+  drop_triangle.assign(mesh.triangles.size(), 0);
+  for (const auto& [root, group] : members) rebuild_group(group);
+}
+
+void Mending::rebuild_group(const std::vector<std::size_t>& group) {
+  const ir::Link& first = stack.links[bands[group.front()].link];
+  const std::uint32_t k = first.lower_section;
+  const ir::Section& lo = stack.sections[k];
+  const ir::Section& hi = stack.sections[k + 1];
+  // The bands that failed by name; those rebuilt only beside them by count.
+  std::string names;
+  std::size_t beside = 0;
+  const ir::Link* named = nullptr;
+  for (auto bi : group) {
+    if (!bad[bi]) {
+      ++beside;
       continue;
     }
-    MidBandInput in;
-    in.origin = lo.plane.origin, in.u = lo.plane.u, in.v = lo.plane.v, in.normal = lo.plane.normal;
-    if (dot(lo.plane.normal, hi.plane.normal) < 1 - 1e-9) continue;  // not parallel: left to the checker's verdict
-    in.lower_height = 0;
-    in.upper_height = dot(hi.plane.origin - lo.plane.origin, lo.plane.normal);
-    for (auto bi : group) {
-      const ir::Link& l = stack.links[bands[bi].link];
-      for (int side = 0; side < 2; ++side) {
-        const ir::Section& s = side ? hi : lo;
-        for (auto c : side ? l.upper : l.lower) {
-          MidRing r;
-          for (std::uint32_t i = 0; i < s.contours[c].points.size(); ++i) r.ids.push_back(s.contours[c].first_vertex + i);
-          (side ? in.upper : in.lower).push_back(std::move(r));
-        }
+    const ir::Link& l = stack.links[bands[bi].link];
+    if (!named) named = &l;
+    names += (names.empty() ? "" : ", ") + side_name(lo, l.lower) + " to " + side_name(hi, l.upper);
+  }
+  const std::string also =
+      beside == 0 ? "" : fmt::format(" (with the {} band{} beside it)", beside, beside == 1 ? "" : "s");
+  const ir::Contour& at = hi.contours[named->upper.front()];
+  if (options.no_added_points) {
+    diags.report(DiagKind::BandNeedsPoints, at.name_range,
+                 "no tiling makes a valid band of {} (it would cross itself or a neighbour, put an edge in three "
+                 "triangles, or join holes of contours not tiled to each other); rebuilding it{} needs added "
+                 "points, which --no-added-points forbids",
+                 names, also);
+    return;
+  }
+  MidBandInput in;
+  in.origin = lo.plane.origin, in.u = lo.plane.u, in.v = lo.plane.v, in.normal = lo.plane.normal;
+  if (dot(lo.plane.normal, hi.plane.normal) < 1 - 1e-9) return;  // not parallel: left to the checker's verdict
+  in.lower_height = 0;
+  in.upper_height = dot(hi.plane.origin - lo.plane.origin, lo.plane.normal);
+  for (auto bi : group) {
+    const ir::Link& l = stack.links[bands[bi].link];
+    for (int side = 0; side < 2; ++side) {
+      const ir::Section& s = side ? hi : lo;
+      for (auto c : side ? l.upper : l.lower) {
+        MidRing r;
+        for (std::uint32_t i = 0; i < s.contours[c].points.size(); ++i) r.ids.push_back(s.contours[c].first_vertex + i);
+        (side ? in.upper : in.lower).push_back(std::move(r));
       }
     }
-    const auto first_new = static_cast<std::uint32_t>(mesh.positions.size());
-    auto built = build_mid_band(in, mesh.positions, first_new);
-    if (!built) continue;  // not expected; the checker then says what is wrong
-    for (std::size_t i = 0; i < built->positions.size(); ++i)
-      mesh.add_vertex(built->positions[i], mesh.origins[built->copy_of[i]], true);
-    for (auto bi : group) {
-      for (std::uint32_t t : bands[bi].triangles) drop_triangle[t] = 1;
-      rebuilt_links.insert(bands[bi].link);
-    }
-    const TriangleOrigin origin{TrianglePass::Tile, first.tube, k};
-    for (const Triangle& t : built->triangles) new_triangles.push_back(t), new_origins.push_back(origin);
-    unit.band_points += built->positions.size();
-    diags.report(DiagKind::BandAddedPoints, at.name_range,
-                 "no tiling makes a valid band of {} (it would cross itself or a neighbour, put an edge in three "
-                 "triangles, or join holes of contours not tiled to each other): rebuilt{} as walls to mid-height "
-                 "and flat faces there, adding {} points ({} where the two sides cross)",
-                 names, also, built->positions.size(), built->crossings);
   }
-  if (rebuilt_links.empty()) return;
+  const auto first_new = static_cast<std::uint32_t>(mesh.positions.size());
+  auto built = build_mid_band(in, mesh.positions, first_new);
+  if (!built) return;  // not expected; the checker then says what is wrong
+  for (std::size_t i = 0; i < built->positions.size(); ++i)
+    mesh.add_vertex(built->positions[i], mesh.origins[built->copy_of[i]], true);
+  for (auto bi : group) {
+    for (std::uint32_t t : bands[bi].triangles) drop_triangle[t] = 1;
+    rebuilt_links.insert(bands[bi].link);
+  }
+  const TriangleOrigin origin{TrianglePass::Tile, first.tube, k};
+  for (const Triangle& t : built->triangles) new_triangles.push_back(t), new_origins.push_back(origin);
+  unit.band_points += built->positions.size();
+  diags.report(DiagKind::BandAddedPoints, at.name_range,
+               "no tiling makes a valid band of {} (it would cross itself or a neighbour, put an edge in three "
+               "triangles, or join holes of contours not tiled to each other): rebuilt{} as walls to mid-height "
+               "and flat faces there, adding {} points ({} where the two sides cross)",
+               names, also, built->positions.size(), built->crossings);
+}
+
+void Mending::replace_triangles() {
   std::size_t out = 0;
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
     if (!drop_triangle[t]) {
@@ -286,6 +324,18 @@ void run_mend_bands(Unit& unit, const CompileOptions& options, DiagnosticEngine&
   mesh.triangles.insert(mesh.triangles.end(), new_triangles.begin(), new_triangles.end());
   mesh.triangle_origins.insert(mesh.triangle_origins.end(), new_origins.begin(), new_origins.end());
   std::erase_if(stack.canyons, [&](const ir::Canyon& c) { return rebuilt_links.count(c.link) > 0; });
+}
+
+}  // namespace
+
+void run_mend_bands(Unit& unit, const CompileOptions& options, DiagnosticEngine& diags) {
+  Mending m(unit, options, diags);
+  if (m.nothing_to_look_at()) return;
+  m.make_bands();
+  if (!m.gather_tested() || !m.find_bad()) return;
+  m.grow_groups();
+  m.rebuild_groups();
+  if (!m.rebuilt_links.empty()) m.replace_triangles();
 }
 
 }  // namespace sdl
