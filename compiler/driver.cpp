@@ -135,19 +135,26 @@ constexpr std::size_t kMaxInput = 0xFFFFFFFEull;  // offsets are 32-bit
 
 bool load(const std::string& path, std::istream& in, DiagnosticEngine& diags, LoadedFile& lf,
           std::size_t max_bytes = kMaxInput, unsigned threads = 1) {
-  std::string error;
   auto stamp = path == "-" ? std::nullopt : SourceFile::stamp(path);  // before reading: see release_text
-  auto text = read_input(path, in, error);
-  if (!text) {
-    diags.report(DiagKind::IoError, SourceRange{}, "{}", error);
-    return false;
+  const std::size_t limit = std::min(max_bytes, kMaxInput);
+  // A large regular file is mapped, not read (runtime/mapped_text.hpp).
+  if (stamp && stamp->size <= limit)
+    if (std::shared_ptr<const MappedText> mapped = MappedText::map(path, stamp->size))
+      lf.source = std::make_unique<SourceFile>(path, std::move(mapped));
+  if (!lf.source) {
+    std::string error;
+    auto text = read_input(path, in, error);
+    if (!text) {
+      diags.report(DiagKind::IoError, SourceRange{}, "{}", error);
+      return false;
+    }
+    if (text->size() > limit) {
+      diags.report(DiagKind::InputTooLarge, SourceRange{}, "'{}' is {} bytes; the limit is {} bytes", path,
+                   text->size(), limit);
+      return false;
+    }
+    lf.source = std::make_unique<SourceFile>(path == "-" ? "<stdin>" : path, std::move(*text));
   }
-  if (text->size() > std::min(max_bytes, kMaxInput)) {
-    diags.report(DiagKind::InputTooLarge, SourceRange{}, "'{}' is {} bytes; the limit is {} bytes", path,
-                 text->size(), std::min(max_bytes, kMaxInput));
-    return false;
-  }
-  lf.source = std::make_unique<SourceFile>(path == "-" ? "<stdin>" : path, std::move(*text));
   if (stamp) lf.source->read_from(std::move(*stamp));
   lf.unit.source = lf.source.get();
   lf.unit.ast = parse_sdl(*lf.source, diags, threads);

@@ -9,6 +9,8 @@
 #include <string_view>
 #include <vector>
 
+#include "runtime/mapped_text.hpp"
+
 namespace sdl {
 
 // Half-open byte range [begin, end) in one source file.
@@ -26,6 +28,8 @@ struct LineCol {
 class SourceFile {
  public:
   SourceFile(std::string name, std::string text);
+  // The text of a mapped file (runtime/mapped_text.hpp); copies share it.
+  SourceFile(std::string name, std::shared_ptr<const MappedText> text);
 
   const std::string& name() const { return name_; }
   std::string_view text() const;
@@ -75,8 +79,12 @@ class SourceFile {
   // Reads a released text back, under lines_.mutex; false when the file changed.
   bool restore_text() const;
 
+  // The text: the mapping's while there is one, else the string's.
+  std::string_view content() const { return mapped_ ? mapped_->view() : std::string_view(text_); }
+
   std::string name_;
   mutable std::string text_;
+  mutable std::shared_ptr<const MappedText> mapped_;
   std::optional<FileStamp> file_;
   mutable bool released_ = false;
   mutable bool lost_ = false;  // released, and the file changed since: no text to show

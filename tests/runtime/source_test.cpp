@@ -1,6 +1,10 @@
 #include "runtime/source.hpp"
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <catch2/catch.hpp>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -87,4 +91,82 @@ TEST_CASE("a released text whose file changed gives no line, column or source li
   std::ofstream(file.path, std::ios::binary) << "a\nB\nc\nd";
   CHECK(f.line_col(2).line == 0);
   CHECK(f.line_text(2).empty());
+}
+
+namespace {
+// Lines of `lines` numbered rows: a file of a few MiB whose size is not a
+// whole number of pages unless padded to one.
+std::string numbered_text(std::size_t lines) {
+  std::string t;
+  for (std::size_t i = 0; i < lines; ++i) t += "{ " + std::to_string(i) + " 0.5 -2 }\n";
+  return t;
+}
+}  // namespace
+
+TEST_CASE("a large file is mapped, reads as written, and is released and read back like a read one", "[source]") {
+  std::string text = numbered_text(150000);
+  const auto page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
+  if (text.size() % page == 0) text += "\n";
+  REQUIRE(text.size() >= sdl::MappedText::kMinSize);
+  TempFile file(text);
+  auto stamp = SourceFile::stamp(file.path.string());
+  REQUIRE(stamp);
+  std::shared_ptr<const sdl::MappedText> mapped = sdl::MappedText::map(file.path.string(), stamp->size);
+  REQUIRE(mapped);
+  CHECK(mapped->view() == text);
+  CHECK(mapped->view().data()[text.size()] == '\0');  // the NUL a std::string has
+  SourceFile f("t.sdl", mapped);
+  f.read_from(*stamp);
+  SourceFile copy = f;  // shares the mapping
+  mapped.reset();
+  CHECK(f.line_text(100001) == "{ 100000 0.5 -2 }");
+  CHECK(f.line_col(static_cast<std::uint32_t>(text.find("{ 7 "))).line == 8);
+  f.release_text();
+  CHECK(f.text_released());
+  CHECK(copy.text() == text);
+  CHECK(f.text() == text);  // read back from the file
+  CHECK(!f.text_released());
+}
+
+TEST_CASE("small files, and files a whole number of pages long, are read, not mapped", "[source]") {
+  TempFile small("{ 1 2 3 }\n");
+  CHECK(!sdl::MappedText::map(small.path.string(), 10));
+  const auto page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
+  const std::size_t whole = (sdl::MappedText::kMinSize / page + 1) * page;
+  TempFile paged(std::string(whole, ' '));
+  CHECK(!sdl::MappedText::map(paged.path.string(), whole));  // no byte after the end to be the NUL
+  TempFile grown(std::string(whole + 1, ' '));
+  CHECK(!sdl::MappedText::map(grown.path.string(), whole - 1));  // not the size stat() said
+  CHECK(sdl::MappedText::map(grown.path.string(), whole + 1));
+}
+
+TEST_CASE("a mapped file cut short while it is read ends the process with a diagnostic, not a crash", "[source]") {
+  std::string text = numbered_text(150000);
+  const auto page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
+  if (text.size() % page == 0) text += "\n";
+  TempFile file(text);
+  int err[2];
+  REQUIRE(::pipe(err) == 0);
+  const pid_t child = ::fork();
+  REQUIRE(child >= 0);
+  if (child == 0) {
+    ::dup2(err[1], STDERR_FILENO);
+    auto mapped = sdl::MappedText::map(file.path.string(), text.size());
+    if (!mapped) ::_exit(3);
+    std::filesystem::resize_file(file.path, 100);
+    std::size_t sum = 0;
+    for (char c : mapped->view()) sum += static_cast<unsigned char>(c);  // SIGBUS past the first page
+    ::_exit(sum > 0 ? 4 : 5);
+  }
+  ::close(err[1]);
+  std::string said;
+  char buf[512];
+  for (ssize_t got; (got = ::read(err[0], buf, sizeof buf)) > 0;) said.append(buf, static_cast<std::size_t>(got));
+  ::close(err[0]);
+  int status = 0;
+  REQUIRE(::waitpid(child, &status, 0) == child);
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 1);
+  CHECK(said.find("sdlc: error: '" + file.path.string() + "' was cut short") == 0);
+  CHECK(said.find("[io-error]") != std::string::npos);
 }
