@@ -103,6 +103,10 @@ struct Unit {
   // mend-bands; and the points mend-bands added (the checker allows them).
   std::vector<std::uint32_t> crossing_links;
   std::size_t band_points = 0;
+  // Nothing reads the syntax tree after lower-to-ir (the driver frees it
+  // then): that pass frees each contour's points once lowered, so that the
+  // IR's arrays reuse their pages instead of faulting in fresh ones.
+  bool consume_ast_points = false;
 };
 
 // The mesh checker on unit.stack.mesh, as verify-mesh runs it: the report

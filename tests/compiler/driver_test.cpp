@@ -149,6 +149,38 @@ TEST_CASE("a warning of a pass after lowering still shows its source line, thoug
   CHECK_THAT(piped.err, Catch::Contains("<stdin>:6:13: warning: ") && Catch::Contains("\n            ^~~~\n"));
 }
 
+// With nothing reading the syntax tree after lower-to-ir, that pass frees
+// the tree's points as it lowers them: the IR, the mesh and the diagnostics
+// are what they are with the tree kept.
+TEST_CASE("lowering that consumes the tree's points builds the same IR and mesh", "[driver]") {
+  std::ifstream f(test::example("bifurcation.sdl"));
+  std::stringstream text;
+  text << f.rdbuf();
+  PipelineOptions consume;
+  consume.release_front_end = true;
+  const auto kept = test::compile_in_process(text.str());
+  const auto freed = test::compile_in_process(text.str(), {}, consume);
+  REQUIRE(kept.ok);
+  REQUIRE(freed.ok);
+  CHECK(freed.unit.ast.sections.empty());  // the pipeline dropped the tree after lowering
+  bool any_points = false;
+  for (const auto& sec : kept.unit.ast.sections)
+    for (const auto& c : sec.contours) any_points = any_points || !c.points.empty();
+  CHECK(any_points);
+  const ir::Stack &a = kept.unit.stack, &b = freed.unit.stack;
+  REQUIRE(a.sections.size() == b.sections.size());
+  for (std::size_t k = 0; k < a.sections.size(); ++k) {
+    REQUIRE(a.sections[k].contours.size() == b.sections[k].contours.size());
+    for (std::size_t i = 0; i < a.sections[k].contours.size(); ++i) {
+      CHECK(a.sections[k].contours[i].points == b.sections[k].contours[i].points);
+      CHECK(a.sections[k].contours[i].file_index == b.sections[k].contours[i].file_index);
+    }
+  }
+  CHECK(a.mesh.positions == b.mesh.positions);
+  CHECK(a.mesh.triangles == b.mesh.triangles);
+  CHECK(kept.diagnostics == freed.diagnostics);
+}
+
 // The driver frees the contours' points before verify-mesh (the mesh holds
 // them); what the checker and the back ends read must not change with it.
 TEST_CASE("releasing the contours' points before verify-mesh changes neither the mesh nor its report", "[driver]") {
