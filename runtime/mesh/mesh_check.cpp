@@ -1310,11 +1310,9 @@ void MeshCheck::release_topology() {
   kind = {}, parent = {}, start = {}, incident = {}, first_incident = {}, comp = {};
   std::vector<TriangleChunk>().swap(tc);
   std::vector<VertexChunk>().swap(vcs);
-  // Give the freed pages back: the search's arrays are as large, and glibc
-  // would map most of them afresh rather than reuse these (its threshold for
-  // mapping large blocks rises with the first one freed), so the two would
-  // add up at the peak.
-  give_back_freed_memory();
+  // Kept, not given back: the layered proof's arrays, smaller, reuse these
+  // pages (given back, the bundle faulted 47 MB in afresh for them, with the
+  // same peak). The pair search's, as large, trims first (below).
 }
 
 void MeshCheck::find_self_intersections() {
@@ -1339,6 +1337,11 @@ void MeshCheck::find_self_intersections() {
       return search_pairs(&proof.open);
     }
   }
+  // The search's arrays are as large as the topology's: glibc would map most
+  // of them afresh rather than reuse the freed ones (its threshold for
+  // mapping large blocks rises with the first one freed), so the two would
+  // add up at the peak unless those go back first.
+  give_back_freed_memory();
   search_pairs();
 }
 
