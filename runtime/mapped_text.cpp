@@ -73,13 +73,15 @@ void give_slot(int i) {
 
 }  // namespace
 
-std::unique_ptr<MappedText> MappedText::map(const std::string& path, std::size_t size) {
+std::unique_ptr<MappedText> MappedText::map(const std::string& path, std::size_t size,
+                                            const std::function<bool(int fd)>& accept) {
   const auto page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
   if (size < kMinSize || page == 0 || size % page == 0) return nullptr;
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) return nullptr;
   struct stat st {};
-  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode) || static_cast<std::size_t>(st.st_size) != size) {
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode) || static_cast<std::size_t>(st.st_size) != size ||
+      (accept && !accept(fd))) {
     ::close(fd);  // changed since stat(): read it instead
     return nullptr;
   }

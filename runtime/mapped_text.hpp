@@ -14,6 +14,7 @@
 // crash; a SIGBUS anywhere else keeps its default action.
 #pragma once
 #include <cstddef>
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -23,8 +24,11 @@ namespace sdl {
 class MappedText {
  public:
   // The file's `size` bytes (stat() said so just before), or nothing when
-  // it is not worth mapping or cannot be mapped: the caller reads it instead.
-  static std::unique_ptr<MappedText> map(const std::string& path, std::size_t size);
+  // it is not worth mapping, cannot be mapped, is no longer that size, or
+  // `accept` refuses the open descriptor (say, a file replaced meanwhile):
+  // the caller reads it instead.
+  static std::unique_ptr<MappedText> map(const std::string& path, std::size_t size,
+                                         const std::function<bool(int fd)>& accept = nullptr);
   ~MappedText();
   MappedText(const MappedText&) = delete;
   MappedText& operator=(const MappedText&) = delete;
