@@ -3,7 +3,10 @@
 // of any SDL file with --sdl, each timed with process CPU and wall time, the
 // checker per thread count; with how much the layered proof leaves open.
 //
-//   mesh_driver [--sections N] [--points N] [--runs N] [--sdl FILE]
+//   mesh_driver [--sections N] [--points N] [--runs N] [--sdl FILE] [--infer MODE]
+//
+// --infer passes --infer=MODE to sdlc (anonymous input: what --infer=auto
+// makes of it, not the by-name links of its local contour names).
 #include <time.h>
 #include <unistd.h>
 
@@ -49,14 +52,15 @@ void time(const char* what, int runs, const std::function<void()>& f) {
 
 int main(int argc, char** argv) {
   int sections = 2000, points = 400, runs = 3;
-  std::string sdl_file;
+  std::string sdl_file, infer;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--sections")) sections = std::atoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--points")) points = std::atoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--runs")) runs = std::atoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--sdl")) sdl_file = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--infer")) infer = argv[i + 1];
     else {
-      std::fprintf(stderr, "usage: mesh_driver [--sections N] [--points N] [--runs N] [--sdl FILE]\n");
+      std::fprintf(stderr, "usage: mesh_driver [--sections N] [--points N] [--runs N] [--sdl FILE] [--infer MODE]\n");
       return 2;
     }
   }
@@ -67,9 +71,9 @@ int main(int argc, char** argv) {
   {
     std::istringstream cin;
     std::ostringstream cout, cerr;
-    const std::vector<std::string> args = sdl_file.empty()
-                                              ? std::vector<std::string>{in, "-o", ply, "--search=fixed-start"}
-                                              : std::vector<std::string>{sdl_file, "-o", ply};
+    std::vector<std::string> args = sdl_file.empty() ? std::vector<std::string>{in, "-o", ply, "--search=fixed-start"}
+                                                     : std::vector<std::string>{sdl_file, "-o", ply};
+    if (!infer.empty()) args.push_back("--infer=" + infer);
     if (sdl::run_driver(args, cin, cout, cerr) != 0) {
       std::fprintf(stderr, "sdlc failed:\n%s", cerr.str().c_str());
       return 1;
@@ -86,7 +90,7 @@ int main(int argc, char** argv) {
   if (sdl_file.empty())
     std::printf("tube mesh: %d sections x %d points, ", sections, points);
   else
-    std::printf("mesh of %s: ", sdl_file.c_str());
+    std::printf("mesh of %s%s: ", sdl_file.c_str(), infer.empty() ? "" : (" --infer=" + infer).c_str());
   std::printf("%zu vertices, %zu triangles; best of %d runs; wall s (process CPU s)\n", mesh->positions.size(),
               mesh->triangles.size(), runs);
   for (unsigned threads : {1u, 2u}) {
@@ -109,10 +113,11 @@ int main(int argc, char** argv) {
     if (proof.everything_open)
       std::printf("    (not layered: everything left to the pair search)\n");
     else if (proof.open.empty())
-      std::printf("    (proven; %zu levels swept)\n", proof.levels_swept);
+      std::printf("    (proven; %zu levels swept, %zu bands by the exact test)\n", proof.levels_swept,
+                  proof.bands_tested);
     else
-      std::printf("    (%zu of %zu triangles left open to the pair search; %zu levels swept)\n", proof.open.size(),
-                  mesh->triangles.size(), proof.levels_swept);
+      std::printf("    (%zu of %zu triangles left open to the pair search; %zu levels swept, %zu bands by the exact test)\n",
+                  proof.open.size(), mesh->triangles.size(), proof.levels_swept, proof.bands_tested);
   }
   std::size_t sink = 0;
   time("compact_mesh", runs, [&] { sink += sdl::compact_mesh(*mesh).triangles.size(); });

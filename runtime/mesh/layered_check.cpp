@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <span>
 #include <unordered_map>
@@ -179,10 +180,23 @@ struct BandBox {
   std::uint32_t band;
 };
 
+// The box of a slab triangle or band on each of its two levels (0: z_L,
+// 1: z_L+1): at fraction t between them, every point of it lies in the box
+// (1-t) box0 + t box1 (a point is (1-t) p + t q, p and q in the hulls of its
+// vertices on each level).
+struct Moving {
+  double lo[2][2], hi[2][2];  // [level][u or v]
+};
+
 struct Buffers {
   std::vector<Form> form;
   std::vector<std::uint32_t> chain;
   std::vector<BandBox> boxes, sorted_boxes;
+  std::vector<Moving> moving;
+  std::vector<std::uint64_t> keys_above, keys_below;
+  std::vector<std::uint32_t> walk, band_start, members;
+  std::size_t bands_tested = 0;  // by band_proven_exactly, over the chunk's slabs
+  std::vector<detail::PreparedTriangle> prepared;
   std::vector<std::uint8_t> certified, is_open;
   std::vector<std::array<std::uint32_t, 2>> pairs;
   std::vector<std::uint32_t> ring_start, ring_verts, on_boundary;
@@ -372,6 +386,29 @@ bool caps_proven(const Context& c, std::uint32_t L, Buffers& buf) {
   return true;
 }
 
+// Step 2' of the header where out[] cannot say it (a composite ring passes
+// a vertex twice): level L's in-plane edges of one slab beside it, as
+// undirected edges, are all edges of the other, and that other is proven.
+bool edges_of_one_proven_slab(const Context& c, std::uint32_t L, Buffers& buf) {
+  auto keys = [&](std::size_t b, std::vector<std::uint64_t>& out) {
+    out.clear();
+    each_level_edge(c, b, L, [&](std::uint32_t x, std::uint32_t y) {
+      out.push_back((std::uint64_t{std::min(x, y)} << 32) | std::max(x, y));
+      return true;
+    });
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+  };
+  auto& above = buf.keys_above;
+  auto& below = buf.keys_below;
+  keys(std::size_t{2} * L + 1, above);
+  keys(std::size_t{2} * L - 1, below);
+  if (c.slab_verdict[L] == Verdict::Proven && std::includes(above.begin(), above.end(), below.begin(), below.end()))
+    return true;
+  return c.slab_verdict[L - 1] == Verdict::Proven &&
+         std::includes(below.begin(), below.end(), above.begin(), above.end());
+}
+
 // Step 2 of the header for level L.
 enum class LevelVerdict : std::uint8_t { Unproven, Swept, Shortcut };  // Shortcut: 2' or 2'', no sweep
 LevelVerdict check_level(const Context& c, std::uint32_t L, Buffers& buf) {
@@ -412,6 +449,7 @@ LevelVerdict check_level(const Context& c, std::uint32_t L, Buffers& buf) {
     const bool proven = lower > 0 ? c.slab_verdict[L] == Verdict::Proven
                                   : L > 0 && c.slab_verdict[L - 1] == Verdict::Proven;
     if (extra == 0 && proven && (!flat || (twice == 0 && caps_proven(c, L, buf)))) return LevelVerdict::Shortcut;
+    if (!flat && L > 0 && lower > 0 && edges_of_one_proven_slab(c, L, buf)) return LevelVerdict::Shortcut;
   }
   for (std::uint32_t v : level_verts(c, L)) c.out[v] = kNone;  // marks from below would skip edges
   auto& items = buf.items;
@@ -454,38 +492,112 @@ LevelVerdict check_level(const Context& c, std::uint32_t L, Buffers& buf) {
              : LevelVerdict::Unproven;
 }
 
-// Exact pairwise test between bands whose boxes are not apart.
-bool bands_apart_exactly(const Context& c, std::span<const std::uint32_t> slab, const std::vector<std::uint32_t>& band_of,
-                         const std::vector<std::array<std::uint32_t, 2>>& pairs, Buffers& buf) {
+Moving empty_moving() {
+  Moving m;
+  for (int l = 0; l < 2; ++l)
+    for (int k = 0; k < 2; ++k) m.lo[l][k] = INFINITY, m.hi[l][k] = -INFINITY;
+  return m;
+}
+void add_point(Moving& m, int level, Vec2 p) {
+  m.lo[level][0] = std::min(m.lo[level][0], p.x), m.hi[level][0] = std::max(m.hi[level][0], p.x);
+  m.lo[level][1] = std::min(m.lo[level][1], p.y), m.hi[level][1] = std::max(m.hi[level][1], p.y);
+}
+
+// g(t) = (1-t) d0 + t d1 > 0, proven in floating point at the double t:
+// d0 and d1 are differences of doubles (relative error eps each), the rest
+// adds a few roundings of the same size.
+bool gap_positive(double d0, double d1, double t) {
+  const double a = (1 - t) * d0, b = t * d1, mag = std::fabs(a) + std::fabs(b);
+  constexpr double kEps = std::numeric_limits<double>::epsilon();
+  return mag > 1e-280 && mag < 1e280 && a + b > 32 * kEps * mag;
+}
+
+// The moving boxes of a and b are apart at every t in [0, 1]. Each of the
+// four gaps (b right of a in u, a right of b, the same in v) is linear in t;
+// the boxes are apart at t when one is positive. So: one gap positive at
+// both ends, or one positive on [0, t*] and another on [t*, 1] (a linear
+// function positive at both ends of an interval is positive on it).
+bool moving_apart(const Moving& a, const Moving& b) {
+  double left_root = -1, right_root = 2;  // the best gap positive from 0, and to 1
+  std::array<double, 2> left{}, right{};
+  for (int k = 0; k < 2; ++k)
+    for (const auto& [x, y] : {std::pair{&a, &b}, std::pair{&b, &a}}) {
+      const double d0 = y->lo[0][k] - x->hi[0][k], d1 = y->lo[1][k] - x->hi[1][k];
+      if (d0 > 0 && d1 > 0) return true;  // signs of differences of doubles are exact
+      if ((d0 > 0) == (d1 > 0)) continue;
+      const double root = d0 / (d0 - d1);  // where it changes sign, roughly
+      if (d0 > 0 && root > left_root) left_root = root, left = {d0, d1};
+      if (d1 > 0 && root < right_root) right_root = root, right = {d0, d1};
+    }
+  if (left_root < 0 || right_root > 1 || !(right_root < left_root)) return false;
+  const double t = (left_root + right_root) / 2;
+  return gap_positive(left[0], left[1], t) && gap_positive(right[0], right[1], t);
+}
+
+// The slab triangle's moving box; `L` its lower level.
+Moving moving_of(const Context& c, const Triangle& tri, std::uint32_t L) {
+  Moving m = empty_moving();
+  for (std::uint32_t v : tri) add_point(m, c.layers.level[v] == L ? 0 : 1, c.p2[v]);
+  return m;
+}
+
+// Slab triangles (local indices into `slab`) as sweep items, with their
+// prepared planes for the exact test; false when one is degenerate.
+bool prepare_items(const Context& c, std::span<const std::uint32_t> slab, std::span<const std::uint32_t> members,
+                   Buffers& buf) {
   const auto& pos = c.mesh.positions;
   const auto& tris = c.mesh.triangles;
-  std::vector<std::uint8_t> involved(band_of.empty() ? 0 : *std::max_element(band_of.begin(), band_of.end()) + 1);
-  for (auto [a, b] : pairs) involved[a] = involved[b] = 1;
   auto& items = buf.items;
-  items.clear();
-  for (std::uint32_t t = 0; t < slab.size(); ++t) {
-    if (!involved[band_of[t]]) continue;
+  auto& prepared = buf.prepared;
+  items.clear(), prepared.clear();
+  for (std::uint32_t t : members) {
     const Triangle& tri = tris[slab[t]];
     const detail::TrianglePoints p{pos[tri[0]], pos[tri[1]], pos[tri[2]]};
     if (detail::is_collinear(p)) return false;
     Item it = item_of(Flat, tri.data(), 3, c.p2);
-    it.i[0] = t;  // local triangle index
+    it.i[0] = t;                                              // local triangle index
+    it.i[1] = static_cast<std::uint32_t>(prepared.size());    // its prepared plane
     items.push_back(it);
+    prepared.push_back(detail::prepare(p, tri));
   }
-  auto paired = [&](std::uint32_t a, std::uint32_t b) {
-    if (a > b) std::swap(a, b);
-    for (auto pr : pairs)
-      if (pr[0] == a && pr[1] == b) return true;
-    return false;
-  };
-  const std::size_t budget = 16 * items.size() + 100000;
-  return sweep(items, buf, budget, [&](const Item& a, const Item& b) {
+  return true;
+}
+
+// Step 3's exact test of one band that the star certificate refused (a
+// composite ring): no two of its triangles meet improperly, by the
+// checker's own test over the pairs whose (u, v) boxes meet.
+bool band_proven_exactly(const Context& c, std::span<const std::uint32_t> slab, std::span<const std::uint32_t> members,
+                         Buffers& buf) {
+  if (!prepare_items(c, slab, members, buf)) return false;
+  const std::size_t budget = 32 * members.size() + 1000;
+  const auto& prepared = buf.prepared;
+  return sweep(buf.items, buf, budget, [&](const Item& a, const Item& b) {
+    return detail::triangles_intersect_improperly(prepared[a.i[1]], prepared[b.i[1]]);
+  });
+}
+
+// Exact pairwise test between bands whose moving boxes are not apart: the
+// pairs of their triangles whose moving boxes are not apart either.
+bool bands_apart_exactly(const Context& c, std::uint32_t L, std::span<const std::uint32_t> slab,
+                         const std::vector<std::uint32_t>& band_of, std::vector<std::array<std::uint32_t, 2>>& pairs,
+                         Buffers& buf) {
+  std::sort(pairs.begin(), pairs.end());
+  std::vector<std::uint8_t> involved(band_of.empty() ? 0 : *std::max_element(band_of.begin(), band_of.end()) + 1);
+  for (auto [a, b] : pairs) involved[a] = involved[b] = 1;
+  auto& members = buf.members;
+  members.clear();
+  for (std::uint32_t t = 0; t < slab.size(); ++t)
+    if (involved[band_of[t]]) members.push_back(t);
+  if (!prepare_items(c, slab, members, buf)) return false;
+  const auto& tris = c.mesh.triangles;
+  const auto& prepared = buf.prepared;
+  const std::size_t budget = 16 * buf.items.size() + 100000;
+  return sweep(buf.items, buf, budget, [&](const Item& a, const Item& b) {
     const std::uint32_t ba = band_of[a.i[0]], bb = band_of[b.i[0]];
-    if (ba == bb || !paired(ba, bb)) return false;
-    const Triangle& ta = tris[slab[a.i[0]]];
-    const Triangle& tb = tris[slab[b.i[0]]];
-    return detail::triangles_intersect_improperly({pos[ta[0]], pos[ta[1]], pos[ta[2]]}, ta,
-                                                  {pos[tb[0]], pos[tb[1]], pos[tb[2]]}, tb);
+    if (ba == bb || !std::binary_search(pairs.begin(), pairs.end(), std::array{std::min(ba, bb), std::max(ba, bb)}))
+      return false;
+    if (moving_apart(moving_of(c, tris[slab[a.i[0]]], L), moving_of(c, tris[slab[b.i[0]]], L))) return false;
+    return detail::triangles_intersect_improperly(prepared[a.i[1]], prepared[b.i[1]]);
   });
 }
 
@@ -525,10 +637,11 @@ bool certify_band(const Context& c, const std::vector<Form>& form, const std::ve
 
 // Step 3 of the header for slab L; the triangles of bands left open are
 // appended to `open` (mesh indices).
-Verdict check_slab(const Context& c, std::uint32_t L, Buffers& buf, std::vector<std::uint32_t>& open) {
-  const auto slab = bucket(c, std::size_t{2} * L + 1);
+
+// Step 3, phase 1: each slab triangle in its form, and next[t] the one
+// starting on the span where t ends; false when that is not unique.
+bool link_spans(const Context& c, std::uint32_t L, std::span<const std::uint32_t> slab, Buffers& buf) {
   const std::size_t nt = slab.size();
-  if (nt == 0) return Verdict::Proven;
   const auto& lev = c.layers.level;
   const auto& tris = c.mesh.triangles;
   for (std::uint32_t v : level_verts(c, L)) c.start_a[v] = kNone;
@@ -564,27 +677,42 @@ Verdict check_slab(const Context& c, std::uint32_t L, Buffers& buf, std::vector<
     // A chain is as long as the ring's visits to its vertex: past a few, junk.
     std::uint32_t found = kNone, steps = 0;
     for (std::uint32_t s = c.start_a[x]; s != kNone; s = chain[s]) {
-      if (++steps > 16) return Verdict::Open;
+      if (++steps > 16) return false;
       if (form[s].q == y) {
-        if (found != kNone) return Verdict::Open;  // a span in 3 or more triangles
+        if (found != kNone) return false;  // a span in 3 or more triangles
         found = s;
       }
     }
     for (std::uint32_t s = c.start_b[y]; s != kNone; s = chain[s]) {
-      if (++steps > 32) return Verdict::Open;
+      if (++steps > 32) return false;
       if (form[s].a == x) {
-        if (found != kNone) return Verdict::Open;
+        if (found != kNone) return false;
         found = s;
       }
     }
-    if (found == kNone) return Verdict::Open;
+    if (found == kNone) return false;
     next[t] = found;
   }
+  return true;
+}
+
+// Step 3, phase 2: the cycles of next[] as bands (band_of, their triangles
+// in walk order in members from band_start), each with its moving box and
+// whether it is proven uncrossed (the star certificate, else the exact
+// test); false when next[] is not a permutation.
+bool walk_bands(const Context& c, std::span<const std::uint32_t> slab, Buffers& buf) {
+  const std::size_t nt = slab.size();
+  const auto& form = buf.form;
+  const auto& next = buf.next;
   auto& visited = buf.visited;
   visited.assign(nt, 0);
   auto& band_of = buf.band_of;
   band_of.assign(nt, kNone);
-  auto& boxes = buf.boxes;
+  auto& walk = buf.walk;
+  walk.clear();
+  auto& band_start = buf.band_start;
+  band_start.assign(1, 0);
+  auto& boxes = buf.moving;
   boxes.clear();
   auto& certified = buf.certified;
   certified.clear();
@@ -599,27 +727,40 @@ Verdict check_slab(const Context& c, std::uint32_t L, Buffers& buf, std::vector<
     Pid.push_back(form[t0].a);
     Qid.push_back(form[t0].q);
     do {
-      if (visited[t]) return Verdict::Open;  // "next" is not a permutation
+      if (visited[t]) return false;  // "next" is not a permutation
       visited[t] = 1;
       band_of[t] = band;
+      walk.push_back(t);
       const Form& f = form[t];
       if (f.lower) Pid.push_back(f.b);
       else Qid.push_back(f.b);
       t = next[t];
     } while (t != t0);
-    BandBox box{INFINITY, -INFINITY, INFINITY, -INFINITY, band};
-    for (auto* ring : {&Pid, &Qid})
-      for (std::uint32_t v : *ring) {
-        const Vec2 p = c.p2[v];
-        box.lu = std::min(box.lu, p.x), box.hu = std::max(box.hu, p.x);
-        box.lv = std::min(box.lv, p.y), box.hv = std::max(box.hv, p.y);
-      }
+    band_start.push_back(static_cast<std::uint32_t>(walk.size()));
+    Moving box = empty_moving();
+    for (std::uint32_t v : Pid) add_point(box, 0, c.p2[v]);
+    for (std::uint32_t v : Qid) add_point(box, 1, c.p2[v]);
     boxes.push_back(box);
-    certified.push_back(certify_band(c, form, next, t0, buf));
+    const std::span<const std::uint32_t> members{walk.data() + band_start[band], walk.data() + band_start[band + 1]};
+    bool proven = certify_band(c, form, next, t0, buf);
+    if (!proven && band_proven_exactly(c, slab, members, buf)) proven = true, ++buf.bands_tested;
+    certified.push_back(proven);
   }
-  // Bands whose boxes meet: both open when one is, else tested exactly.
+  return true;
+}
+
+// Step 3, phase 3: bands whose moving boxes are not apart are both open
+// when one is, else tested exactly; which bands stay open, in is_open.
+bool settle_band_pairs(const Context& c, std::uint32_t L, std::span<const std::uint32_t> slab, Buffers& buf) {
+  const auto& boxes = buf.moving;
+  const auto& certified = buf.certified;
   auto& sorted = buf.sorted_boxes;
-  sorted = boxes;
+  sorted.clear();
+  for (std::uint32_t b = 0; b < boxes.size(); ++b) {
+    const Moving& m = boxes[b];  // the static box: both levels' boxes
+    sorted.push_back({std::min(m.lo[0][0], m.lo[1][0]), std::max(m.hi[0][0], m.hi[1][0]),
+                      std::min(m.lo[0][1], m.lo[1][1]), std::max(m.hi[0][1], m.hi[1][1]), b});
+  }
   std::sort(sorted.begin(), sorted.end(), [](const BandBox& a, const BandBox& b) { return a.lu < b.lu; });
   auto& pairs = buf.pairs;
   pairs.clear();
@@ -630,18 +771,30 @@ Verdict check_slab(const Context& c, std::uint32_t L, Buffers& buf, std::vector<
     for (std::size_t b = a + 1; b < sorted.size() && sorted[b].lu <= sorted[a].hu; ++b) {
       if (sorted[b].lv > sorted[a].hv || sorted[a].lv > sorted[b].hv) continue;
       const std::uint32_t x = std::min(sorted[a].band, sorted[b].band), y = std::max(sorted[a].band, sorted[b].band);
+      if (moving_apart(boxes[x], boxes[y])) continue;
       if (!certified[x] || !certified[y]) {
         is_open[x] = is_open[y] = 1;
         continue;
       }
-      if (pairs.size() > 64) return Verdict::Open;
+      if (pairs.size() > 64 + 4 * boxes.size()) return false;
       pairs.push_back({x, y});
     }
-  if (!pairs.empty() && !bands_apart_exactly(c, slab, band_of, pairs, buf))
+  if (!pairs.empty() && !bands_apart_exactly(c, L, slab, buf.band_of, pairs, buf))
     for (auto [x, y] : pairs) is_open[x] = is_open[y] = 1;
+  return true;
+}
+
+// Step 3 of the header for slab L; the triangles of bands left open are
+// appended to `open` (mesh indices).
+Verdict check_slab(const Context& c, std::uint32_t L, Buffers& buf, std::vector<std::uint32_t>& open) {
+  const auto slab = bucket(c, std::size_t{2} * L + 1);
+  if (slab.empty()) return Verdict::Proven;
+  if (!link_spans(c, L, slab, buf) || !walk_bands(c, slab, buf) || !settle_band_pairs(c, L, slab, buf))
+    return Verdict::Open;
+  const auto& is_open = buf.is_open;
   if (std::find(is_open.begin(), is_open.end(), 1) == is_open.end()) return Verdict::Proven;
-  for (std::uint32_t t = 0; t < nt; ++t)
-    if (is_open[band_of[t]]) open.push_back(slab[t]);
+  for (std::uint32_t t = 0; t < slab.size(); ++t)
+    if (is_open[buf.band_of[t]]) open.push_back(slab[t]);
   return Verdict::Partial;
 }
 
@@ -780,7 +933,12 @@ LayeredProof layered_proof(const Mesh& mesh, unsigned threads) {
       for (std::size_t k = ch * chunk; k < std::min(tasks, (ch + 1) * chunk); ++k) task(static_cast<std::uint32_t>(k), buf);
     });
   };
-  run(nl - 1, [&](std::uint32_t L, Buffers& buf) { c.slab_verdict[L] = check_slab(c, L, buf, slab_open[L]); });
+  std::vector<std::size_t> slab_tested(nl - 1, 0);
+  run(nl - 1, [&](std::uint32_t L, Buffers& buf) {
+    const std::size_t before = buf.bands_tested;
+    c.slab_verdict[L] = check_slab(c, L, buf, slab_open[L]);
+    slab_tested[L] = buf.bands_tested - before;
+  });
   run(nl, [&](std::uint32_t L, Buffers& buf) { level[L] = check_level(c, L, buf); });
   // Open: slabs beside a level not proven, and that level's flat triangles;
   // the open bands of the other slabs.
@@ -788,6 +946,7 @@ LayeredProof layered_proof(const Mesh& mesh, unsigned threads) {
   proof.everything_open = false;
   auto level_ok = [&](std::uint32_t L) { return level[L] != LevelVerdict::Unproven; };
   for (LevelVerdict v : level) proof.levels_swept += v == LevelVerdict::Swept;
+  for (std::size_t n : slab_tested) proof.bands_tested += n;
   for (std::uint32_t L = 0; L < nl; ++L) {
     const bool slab = L + 1 < nl;
     if (slab && (!level_ok(L) || !level_ok(L + 1) || c.slab_verdict[L] == Verdict::Open)) {

@@ -33,11 +33,15 @@
 //    every feature or flat triangle meets another only in the hull of shared
 //    indices, which with 1. settles every pair except slab-L with slab-L.
 // 2'. A level without flat triangles or isolated vertices whose in-plane
-//    edges are all edges of the lower rings of slab L's bands (or, with no
-//    in-plane edge from slab L, of the upper rings of slab L-1's) needs no
-//    sweep: the certificate of 3. makes each ring simple (star-shaped), and
-//    rings of distinct bands are apart (boxes) or their triangles, hence
-//    their edges as faces of those simplices, meet only in shared indices.
+//    edges from one slab beside it (as index pairs) are all edges of the
+//    other slab's triangles, that other slab proven whole by 3., needs no
+//    sweep: every feature of the level is then a face of a triangle of that
+//    slab, and two triangles that meet properly (non-degenerate: faces of a
+//    simplex meet in the face of their common indices) have faces that meet
+//    only in the hull of the faces' shared indices. (The usual case, each
+//    ring edge once in each slab, is seen by marking; a composite ring's
+//    bridge, an edge of two triangles of its own slab only, by sorted index
+//    pairs.)
 // 2''. A level whose edges are as in 2' and whose flat triangles are caps
 //    needs no sweep either. Its vertices are ring vertices (on the rings of
 //    that slab: the cycles of its in-plane edges, each vertex on one) and
@@ -69,23 +73,38 @@
 //    for the first form, Q_j for the second; a chain of them where a
 //    composite ring passes a vertex twice), and "next = the one starting
 //    where this ends" must be unique and a permutation (checked), so the
-//    slab falls into cycles, each triangle in one: bands. Each band's rings are rebuilt in walk order, with local-id
-//    triangles that are the mesh's own point for point, and
-//    band_certified_uncrossed must certify it (the rings lie exactly in the
-//    two level planes; it proves them simple, so distinct local ids are
-//    distinct vertices and its shared ids are the mesh's). Two bands of a
-//    slab lie in the convex hulls of their vertices: when their (u, v) boxes
-//    are strictly apart they are disjoint; otherwise (a hole inside a
-//    contour) their triangles are tested pairwise with the checker's exact
-//    test (detail::triangles_intersect_improperly) over overlapping boxes.
+//    slab falls into cycles, each triangle in one: bands. A band is proven
+//    (no two of its triangles meet improperly) in one of two ways. The star
+//    certificate: its rings rebuilt in walk order, with local-id triangles
+//    that are the mesh's own point for point, band_certified_uncrossed must
+//    certify it (the rings lie exactly in the two level planes; it proves
+//    them simple, so distinct local ids are distinct vertices and its
+//    shared ids are the mesh's). Or, when that refuses (a composite ring
+//    passes a bridge point twice, so no slice is star-shaped about one
+//    centre), the exact test on the band alone: no triangle degenerate, and
+//    detail::triangles_intersect_improperly false on every pair of its
+//    triangles whose (u, v) boxes meet (slab triangles whose boxes are apart
+//    are disjoint), found by a sort and sweep within its budget.
+//    Two bands of a slab: at fraction t between the planes every point of a
+//    slab triangle is (1-t) p + t q with p, q in the hulls of its vertices
+//    on each level, so a band (a triangle) lies in the moving box (1-t) B0 +
+//    t B1 of its vertices' boxes on the two levels. When two bands' moving
+//    boxes are apart at every t they are disjoint; each of the four gaps
+//    (one box right of, or above, the other) is linear in t, so that holds
+//    when one gap is positive at t = 0 and 1, or one on [0, t*] and another
+//    on [t*, 1] (checked at the ends, the gaps at t* in floating point with
+//    an error bound). Otherwise their triangles are tested pairwise with the
+//    exact test, over pairs whose boxes meet and moving boxes are not apart.
 // What is not proven is left open rather than given up (LayeredProof): a
-// band that is not certified (a composite ring: bridges, canyons), with
-// every band whose box meets its own, or a pair of bands not apart; a whole
-// slab that does not split into bands, or beside a level not proven, with
-// that level's flat triangles. Every other pair is settled above: a pair in
-// one slab lies in one certified band or in two apart; a pair across a
-// plane meets there in the level's arrangement, proven by its sweep (2.)
-// or by 2'/2'' only when the slab whose rings they use was proven whole.
+// band proven neither way (a crossing, a degenerate triangle, a budget),
+// with every band whose moving box meets its own, or a pair of bands whose
+// exact test finds a crossing; a whole slab that does not split into bands
+// (or has too many pairs of bands not apart), or beside a level not proven,
+// with that level's flat triangles. Every other pair is settled above: a
+// pair in one slab lies in one proven band or in two apart or tested; a
+// pair across a plane meets there in the level's arrangement, proven by its
+// sweep (2.) or by 2'/2'' only when the slab whose triangles they use was
+// proven whole.
 // So every improper pair has both triangles open, and the pair search over
 // the open triangles finds exactly the pairs it finds over the mesh.
 // Any doubt, or a sweep over its budget (about 256 pairs per item plus 1e6
@@ -109,13 +128,14 @@ namespace sdl {
 // is proven (not layered, bad indices, non-finite coordinates). Otherwise
 // every pair of triangles that meet improperly has both triangles in `open`
 // (ascending mesh indices), so the pair search over `open` alone finds every
-// such pair of the mesh: a slab's open bands (and the bands whose boxes
-// meet theirs), the whole slabs beside a level not proven and that level's
-// flat triangles.
+// such pair of the mesh: a slab's open bands (and the bands whose moving
+// boxes meet theirs), the whole slabs beside a level not proven and that
+// level's flat triangles.
 struct LayeredProof {
   bool everything_open = true;
   std::vector<std::uint32_t> open;
   std::size_t levels_swept = 0;  // levels proven by the sweep of 2. (the rest by 2'/2'' or not at all)
+  std::size_t bands_tested = 0;  // bands proven by the exact test of 3. (composite rings), not the star
 };
 
 // The proof above. Unused vertices are ignored. O(V + F) plus, per level

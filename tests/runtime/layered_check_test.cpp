@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <fmt/format.h>
 #include <random>
 #include <string>
@@ -532,6 +533,7 @@ TEST_CASE("layered proof: branching meshes get the pair search's verdicts", "[la
   // search's, on the meshes as built and on mutated ones that cross.
   std::mt19937 rng(2024);
   std::size_t meshes = 0, proven = 0, partly = 0, crossing = 0, open_sum = 0, tri_sum = 0;
+  std::size_t built_meshes = 0, built_proven = 0, bands_tested = 0;
   for (const auto& [name, make] : kScenes)
     for (std::uint32_t seed = 1; seed <= 40; ++seed) {
       test::SceneDice dice(seed);
@@ -540,6 +542,13 @@ TEST_CASE("layered proof: branching meshes get the pair search's verdicts", "[la
       const Mesh built = compile_mesh(text, ok);
       if (!ok) continue;
       INFO(name << ", seed " << seed);
+      if (crossings(built) == 0) {
+        // As built (composite rings and canyons, no crossing): proven whole.
+        const LayeredProof p = layered_proof(built, 1);
+        ++built_meshes;
+        built_proven += !p.everything_open && p.open.empty();
+        bands_tested += p.bands_tested;
+      }
       for (int variant = 0; variant < 6; ++variant) {
         Mesh m = built;
         for (int k = 0; k < variant; ++k) nudge_in_plane(m, rng, variant < 3 ? 0.02 : 0.3);
@@ -557,9 +566,94 @@ TEST_CASE("layered proof: branching meshes get the pair search's verdicts", "[la
   WARN(fmt::format("branching meshes: {} checked, {} proven, {} partly proven ({} of {} triangles left open "
                    "in all), {} self-intersecting",
                    meshes, proven, partly, open_sum, tri_sum, crossing));
+  WARN(fmt::format("as built: {} of {} proven, {} composite bands by the exact test", built_proven, built_meshes,
+                   bands_tested));
   CHECK(meshes > 1500);
   CHECK(crossing > meshes / 10);
-  CHECK(open_sum < tri_sum / 2);  // the proof does most of the work
+  CHECK(open_sum < tri_sum / 4);  // the proof does most of the work
+  CHECK(built_meshes > 250);
+  CHECK(built_proven >= built_meshes * 19 / 20);
+  CHECK(bands_tested > built_meshes / 2);
+}
+
+namespace {
+// In-plane edges of the mesh both of whose triangles lie on the same side of
+// the plane: the bridges of composite rings.
+std::vector<std::array<std::uint32_t, 2>> bridges(const Mesh& m) {
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::vector<double>> sides;
+  for (const Triangle& t : m.triangles)
+    for (int e = 0; e < 3; ++e) {
+      const std::uint32_t a = t[e], b = t[(e + 1) % 3], o = t[(e + 2) % 3];
+      if (m.positions[a].z != m.positions[b].z || m.positions[o].z == m.positions[a].z) continue;
+      sides[{std::min(a, b), std::max(a, b)}].push_back(m.positions[o].z - m.positions[a].z);
+    }
+  std::vector<std::array<std::uint32_t, 2>> out;
+  for (const auto& [e, s] : sides)
+    if (s.size() == 2 && (s[0] > 0) == (s[1] > 0)) out.push_back({e.first, e.second});
+  return out;
+}
+}  // namespace
+
+TEST_CASE("layered proof: a crossing composite band is still caught", "[layered_check][branching]") {
+  // A bridge point pushed along its bridge, past the other end: the
+  // composite band crosses itself or its neighbours; the proof must leave
+  // the crossing open, the checker's report stay the pair search's.
+  std::size_t moved = 0, crossing = 0, caught_open = 0;
+  for (const auto& [name, make] : kScenes)
+    for (std::uint32_t seed = 1; seed <= 12; ++seed) {
+      test::SceneDice dice(seed);
+      bool ok = false;
+      const Mesh built = compile_mesh(test::to_sdl(make(dice)), ok);
+      if (!ok) continue;
+      for (const auto& [a, b] : bridges(built)) {
+        for (double past : {0.5, 1.5}) {
+          Mesh m = built;
+          Vec3& p = m.positions[a];
+          const Vec3 q = m.positions[b];
+          p = {q.x + past * (q.x - p.x), q.y + past * (q.y - p.y), p.z};
+          INFO(name << ", seed " << seed << ", bridge " << a << "-" << b << " pushed " << past);
+          ++moved;
+          const bool crosses = crossings(m) > 0;
+          crossing += crosses;
+          const std::size_t open = same_verdicts(m);
+          if (crosses) {
+            CHECK(open > 0);
+            caught_open += open > 0;
+          }
+          if (m.triangles.size() < 400) open_covers_every_crossing(m);
+        }
+      }
+    }
+  WARN(fmt::format("pushed bridges: {} meshes, {} crossing, all of them left open ({})", moved, crossing,
+                   caught_open));
+  CHECK(moved > 50);
+  CHECK(crossing > moved / 4);
+}
+
+TEST_CASE("layered proof: sheared bands apart by their moving boxes", "[layered_check]") {
+  // Tubes that move across each other's boxes between two planes: apart at
+  // every height (proven, no pairwise test needed), apart only by the exact
+  // test (moving boxes meet in the middle), and crossing.
+  auto pair_of = [](Vec2 a0, Vec2 a1, Vec2 b0, Vec2 b1) {
+    Mesh m;
+    add_tube(m, spec({circle(12, 0.5, a0), circle(12, 0.5, a1)}));
+    add_tube(m, spec({circle(12, 0.5, b0), circle(12, 0.5, b1)}));
+    return m;
+  };
+  const Mesh side_by_side = pair_of({0, 0}, {10, 10}, {10, 0}, {20, 10});
+  CHECK(crossings(side_by_side) == 0);
+  CHECK(sound(side_by_side));
+  CHECK(same_verdicts(side_by_side) == 0);
+  // Closest at the middle, 1.13 apart diagonally (radii 0.5), where the
+  // boxes overlap.
+  const Mesh near_miss = pair_of({0, 0}, {20, 0}, {10.8, 9.2}, {10.8, -10.8});
+  CHECK(crossings(near_miss) == 0);
+  CHECK(sound(near_miss));
+  const Mesh crossing = pair_of({0, 0}, {10, 10}, {10, 0}, {0, 10});
+  CHECK(crossings(crossing) > 0);
+  CHECK_FALSE(sound(crossing));
+  CHECK(same_verdicts(crossing) > 0);
+  open_covers_every_crossing(crossing);
 }
 
 TEST_CASE("layered proof: random stacks get the pair search's verdicts", "[layered_check][branching]") {
