@@ -139,8 +139,10 @@ struct LayeredProof {
 };
 
 // The proof above. Unused vertices are ignored. O(V + F) plus, per level
-// that is not just rings (caps, canyon floors, composites), a sort and box
-// sweep of its items; on `threads` threads (0 = all cores), the answer the
+// that is not just rings and caps (canyon floors), a sort and box sweep of
+// its items, and per composite band one of its triangles (on the vessel
+// tree with --infer=auto: 207 bands, 8 levels); on `threads` threads
+// (0 = all cores), the answer the
 // same for any thread count. For the 1.6e6-triangle tube of
 // bench/mesh_driver: 0.10 s CPU, 0.06 s wall on 2 cores.
 LayeredProof layered_proof(const Mesh& mesh, unsigned threads = 0);
