@@ -605,14 +605,16 @@ void write_result(const CompileArgs& a, std::string output, LoadedFile& lf, cons
 
 void print_times(const std::vector<PhaseTime>& times, std::ostream& err) {
   double wall = 0, cpu = 0;
-  err << "sdlc: time per phase: wall s (process CPU s, all threads), resident MB at its end (peak so far)\n";
+  long faults = 0;
+  err << "sdlc: time per phase: wall s (process CPU s, all threads), resident MB at its end (peak so far), "
+         "minor page faults\n";
   for (const auto& t : times) {
-    err << fmt::format("  {:<22} {:8.4f} ({:.4f}) {:7.1f} ({:.1f})\n", t.name, t.wall, t.cpu, t.resident_mb,
-                       t.peak_mb);
-    wall += t.wall, cpu += t.cpu;
+    err << fmt::format("  {:<22} {:8.4f} ({:.4f}) {:7.1f} ({:.1f}) {:8}\n", t.name, t.wall, t.cpu, t.resident_mb,
+                       t.peak_mb, t.minor_faults);
+    wall += t.wall, cpu += t.cpu, faults += t.minor_faults;
   }
-  err << fmt::format("  {:<22} {:8.4f} ({:.4f}) {:7.1f} ({:.1f})\n", "total", wall, cpu, resident_mb(),
-                     peak_resident_mb());
+  err << fmt::format("  {:<22} {:8.4f} ({:.4f}) {:7.1f} ({:.1f}) {:8}\n", "total", wall, cpu, resident_mb(),
+                     peak_resident_mb(), faults);
 }
 
 // For --fit: large arrays from the heap, and freed memory kept. By default
@@ -671,9 +673,11 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
   if (a.time_passes) pipe.times = &times;
   auto timed = [&](const char* name, auto&& f) {
     const double w0 = wall_clock(), c0 = process_cpu_clock();
+    const long f0 = minor_faults();
     f();
     if (a.time_passes)
-      times.push_back({name, wall_clock() - w0, process_cpu_clock() - c0, peak_resident_mb(), resident_mb()});
+      times.push_back({name, wall_clock() - w0, process_cpu_clock() - c0, peak_resident_mb(), resident_mb(),
+                       minor_faults() - f0});
   };
 
   LoadedFile lf;
@@ -689,6 +693,7 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
     if (a.emit == "sdl" && a.stop_after.empty()) pipe.stop_after = "lower-branches";
     copt.import_thickness = lf.section_thickness;
     pipe.release_front_end = a.emit != "sdl" && a.emit != "html";
+    copt.infer_notes = !pipe.release_front_end;  // nothing reads the tree's comments once it is freed
     pipe.release_contour_points = pipe.release_front_end && a.emit != "ir" && pipe.dump_after.empty() &&
                                   !pipe.verify_each && !copt.verify_each;
     run_pipeline(lf.unit, copt, pipe, diags, err);

@@ -84,6 +84,12 @@ double resident_mb() {
   return static_cast<double>(resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
 }
 
+long minor_faults() {
+  rusage use{};
+  getrusage(RUSAGE_SELF, &use);
+  return use.ru_minflt;
+}
+
 double peak_resident_mb() {
   rusage use{};
   getrusage(RUSAGE_SELF, &use);
@@ -99,6 +105,7 @@ std::string run_pipeline(Unit& unit, const CompileOptions& options, const Pipeli
   };
   for (const auto& pass : all_passes()) {
     const double w0 = pipeline.times ? wall_clock() : 0, c0 = pipeline.times ? process_cpu_clock() : 0;
+    const long f0 = pipeline.times ? minor_faults() : 0;
     if (pipeline.release_contour_points && pass.name == "verify-mesh") ir::release_contour_points(unit.stack);
     pass.run(unit, options, diags);
     // Inference's workspaces, freed on its worker threads, stay with their
@@ -114,7 +121,8 @@ std::string run_pipeline(Unit& unit, const CompileOptions& options, const Pipeli
     }
     if (pipeline.times)
       pipeline.times->push_back(
-          {std::string(pass.name), wall_clock() - w0, process_cpu_clock() - c0, peak_resident_mb(), resident_mb()});
+          {std::string(pass.name), wall_clock() - w0, process_cpu_clock() - c0, peak_resident_mb(), resident_mb(),
+           minor_faults() - f0});
     last = std::string(pass.name);
     if (pipeline.verify_each || options.verify_each) {
       std::string broken = verify_ir(unit);

@@ -9,11 +9,13 @@
 
 namespace sdl {
 
-// Wall-clock and process CPU seconds of one phase, and the process's peak
-// and current resident memory at its end (--time-passes).
+// Wall-clock and process CPU seconds of one phase, the process's peak
+// and current resident memory at its end, and the minor page faults it
+// took (fresh pages touched: microseconds each on a VM) (--time-passes).
 struct PhaseTime {
   std::string name;
   double wall = 0, cpu = 0, peak_mb = 0, resident_mb = 0;
+  long minor_faults = 0;
 };
 
 // Seconds since an arbitrary start: steady wall clock, and CPU time of the
@@ -24,6 +26,8 @@ double process_cpu_clock();
 // and its resident set now (/proc/self/statm; 0 where there is none).
 double peak_resident_mb();
 double resident_mb();
+// The process's minor page faults so far (getrusage's ru_minflt).
+long minor_faults();
 
 struct PipelineOptions {
   std::string stop_after;               // empty: run every pass

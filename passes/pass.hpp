@@ -70,6 +70,11 @@ struct CompileOptions {
   EndsMode ends = EndsMode::Contour;
   CanyonScore canyon_score = CanyonScore::Delaunay;
   InferMethod infer = InferMethod::Name;
+  // With --infer: each contour's comment saying why it was linked, in the
+  // tree (what `sdlc infer` prints). A compile that frees the tree after
+  // lowering reads none of them: a string per contour, and the method's
+  // reason per link, saved. Diagnostics are the same either way.
+  bool infer_notes = true;
   // --auto-bridges: where the linking rule is ambiguous, link-contours adds
   // the missing bridge (points chosen by lower-branches) with a remark.
   bool auto_bridges = false;

@@ -14,13 +14,14 @@
 #include <numeric>
 #include <optional>
 #include <set>
+#include <thread>
 
-#include "passes/input/contour_points.hpp"
 #include "passes/pass.hpp"
 #include "runtime/union_find.hpp"
 #include "runtime/correspondence/correspondence.hpp"
 #include "runtime/geometry/box_pairs.hpp"
 #include "runtime/geometry/polygon.hpp"
+#include "runtime/parallel.hpp"
 
 namespace sdl {
 
@@ -47,22 +48,52 @@ std::string_view infer_method_name(InferMethod m) {
 namespace {
 
 
-// Every contour projected into one plane perpendicular to the mean section
-// normal, heights along that normal.
-CorrStack project_stack(const ast::File& file) {
-  std::vector<std::vector<std::vector<Vec3>>> pts(file.sections.size());
-  std::vector<Vec3> normals, centres;
-  for (std::size_t k = 0; k < file.sections.size(); ++k) {
-    std::vector<Vec3> all;
-    for (const auto& c : file.sections[k].contours) {
-      pts[k].push_back(effective_points(c));
-      all.insert(all.end(), pts[k].back().begin(), pts[k].back().end());
+// The points of a section's contours as effective_points() gives them, one
+// contour after another, into `all` (cleared first); contour c ends at
+// ends[c]. One buffer for the section, not a vector per contour.
+void section_points(const ast::Section& sec, std::vector<Vec3>& all, std::vector<std::size_t>& ends) {
+  all.clear(), ends.clear();
+  for (const auto& c : sec.contours) {
+    const std::size_t first = all.size();
+    for (const auto& p : c.points) {
+      const Vec3 v{p.x, p.y, p.z};
+      if (all.size() == first || !(all.back() == v)) all.push_back(v);
     }
-    if (all.size() < 3) continue;
-    auto fit = fit_plane(all).plane;
-    normals.push_back(fit.normal);
-    centres.push_back(fit.origin);
+    while (all.size() - first > 1 && all[first] == all.back()) all.pop_back();
+    ends.push_back(all.size());
   }
+}
+
+// Every contour projected into one plane perpendicular to the mean section
+// normal, heights along that normal. Sections on up to `threads` workers,
+// each with its own buffer of points.
+CorrStack project_stack(const ast::File& file, unsigned threads) {
+  const std::size_t nsec = file.sections.size();
+  unsigned workers = threads_for(nsec, 32, threads);
+  if (workers == 0) workers = std::max(1u, std::thread::hardware_concurrency());
+  // Worker w takes sections w, w + workers, ... (sections up a tree hold
+  // more contours than those below), with one buffer for all of them.
+  struct Buffer {
+    std::vector<Vec3> all;
+    std::vector<std::size_t> ends;
+  };
+  auto per_section = [&](auto&& f) {
+    parallel_for(workers, workers, [&](std::size_t w) {
+      Buffer b;
+      for (std::size_t k = w; k < nsec; k += workers) {
+        section_points(file.sections[k], b.all, b.ends);
+        f(k, b);
+      }
+    });
+  };
+  // Each section's plane, where it has three points or more.
+  std::vector<std::optional<ir::Plane>> planes(nsec);
+  per_section([&](std::size_t k, const Buffer& b) {
+    if (b.all.size() >= 3) planes[k] = fit_plane(b.all).plane;
+  });
+  std::vector<Vec3> normals, centres;
+  for (const auto& p : planes)
+    if (p) normals.push_back(p->normal), centres.push_back(p->origin);
   Vec3 n{0, 0, 0};
   for (auto v : normals) n += dot(v, normals.front()) < 0 ? -v : v;
   n = norm(n) > 0 ? normalized(n) : Vec3{0, 0, 1};
@@ -70,18 +101,25 @@ CorrStack project_stack(const ast::File& file) {
   const Vec3 e = std::abs(n.x) < 0.6 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
   const Vec3 u = normalized(cross(n, e)), v = cross(n, u);
   CorrStack s;
-  s.rings.resize(pts.size());
-  s.heights.resize(pts.size(), 0);
-  for (std::size_t k = 0; k < pts.size(); ++k) {
+  s.rings.resize(nsec);
+  // A section's mean height along n; one without points takes its lower neighbour's.
+  std::vector<double> mean(nsec, 0);
+  std::vector<char> has_points(nsec, 0);
+  per_section([&](std::size_t k, const Buffer& b) {
     double h = 0;
-    std::size_t count = 0;
-    for (const auto& c : pts[k]) {
-      std::vector<Vec2> ring;
-      for (auto p : c) ring.push_back({dot(p, u), dot(p, v)}), h += dot(p, n), ++count;
-      s.rings[k].push_back(std::move(ring));
+    auto& rings = s.rings[k];
+    rings.resize(b.ends.size());
+    for (std::size_t c = 0, first = 0; c < b.ends.size(); first = b.ends[c++]) {
+      rings[c].reserve(b.ends[c] - first);
+      for (std::size_t i = first; i < b.ends[c]; ++i) {
+        const Vec3 p = b.all[i];
+        rings[c].push_back({dot(p, u), dot(p, v)}), h += dot(p, n);
+      }
     }
-    s.heights[k] = count ? h / static_cast<double>(count) : (k ? s.heights[k - 1] : 0);
-  }
+    if (!b.all.empty()) mean[k] = h / static_cast<double>(b.all.size()), has_points[k] = 1;
+  });
+  s.heights.resize(nsec, 0);
+  for (std::size_t k = 0; k < nsec; ++k) s.heights[k] = has_points[k] ? mean[k] : (k ? s.heights[k - 1] : 0);
   return s;
 }
 
@@ -105,12 +143,13 @@ struct Pair {
 // each section pair's links into components, name the contours, say why,
 // choose the bridges, and write it all back into the tree.
 struct Inference {
-  Inference(ast::File& f, const SourceFile* s, DiagnosticEngine& d, unsigned threads)
+  Inference(ast::File& f, const SourceFile* s, DiagnosticEngine& d, unsigned threads, bool with_notes)
       : file(f),
         src(s),
         diags(d),
+        notes(with_notes),
         nsec(f.sections.size()),
-        stack(project_stack(f)),
+        stack(project_stack(f, threads)),
         geometry(analyse(stack, threads)),
         shapes(geometry.shapes) {}
 
@@ -134,6 +173,7 @@ struct Inference {
   ast::File& file;
   const SourceFile* src;
   DiagnosticEngine& diags;
+  const bool notes;  // the comments saying why, and the links' reasons they quote
   const std::size_t nsec;
   const CorrStack stack;
   const CorrGeometry geometry;
@@ -186,7 +226,7 @@ void Inference::run_method(InferMethod wanted) {
   InferMethod method = wanted;
   std::optional<CorrResult> mst;
   if (method == InferMethod::Auto) {
-    auto choice = choose_method(stack, geometry);
+    auto choice = choose_method(stack, geometry, notes);
     method = choice.overlap ? InferMethod::Overlap : InferMethod::Mst;
     if (!choice.overlap) mst = std::move(choice.mst);
     diags.report(DiagKind::InferMethodChosen, nsec ? SourceRange{src, file.sections[0].name.span} : SourceRange{},
@@ -195,9 +235,9 @@ void Inference::run_method(InferMethod wanted) {
                  infer_method_name(method), 100 * choice.share, choice.mst_links, 100 * kAutoOverlapShare);
   }
   result = mst                               ? std::move(*mst)
-           : method == InferMethod::Mst       ? infer_mst(stack, geometry)
+           : method == InferMethod::Mst       ? infer_mst(stack, geometry, notes)
            : method == InferMethod::Cylinders ? infer_cylinders(stack)
-                                              : infer_overlap(stack, geometry);
+                                              : infer_overlap(stack, geometry, notes);
   mname = infer_method_name(method);
 }
 
@@ -409,6 +449,7 @@ void Inference::bridge_side(std::uint32_t k, const std::vector<std::uint32_t>& g
     if (uf.find(e.a) == uf.find(e.b)) continue;
     uf.unite(e.a, e.b);
     bridges[k][e.a].push_back({kind, names[k][e.b]});
+    if (!notes) continue;
     const bool next = kind == ast::AdjacencyKind::Next;
     why[k][e.a].push_back(fmt::format("{} bridge to {}: {} contours here meet {} {}", next ? "ADJNEXT" : "ADJPREV",
                                       names[k][e.b], group.size(), other_count, next ? "above" : "below"));
@@ -418,6 +459,8 @@ void Inference::bridge_side(std::uint32_t k, const std::vector<std::uint32_t>& g
 // Names, bridges and why into the tree; the notes as one comment before the first section.
 void Inference::write_back() {
   std::vector<ast::Comment> comments;
+  if (notes) comments.reserve(std::accumulate(shapes.begin(), shapes.end(), std::size_t{1},
+                                              [](std::size_t n, const auto& sec) { return n + sec.size(); }));
   for (std::uint32_t k = 0; k < nsec; ++k) {
     auto& sec = file.sections[k];
     for (std::uint32_t i = 0; i < sec.contours.size(); ++i) {
@@ -439,12 +482,14 @@ void Inference::write_back() {
           }
         if (!adj.bridges.empty()) c.adjacencies.push_back(std::move(adj));
       }
+      if (!notes) continue;
       std::string text = fmt::format(" infer {}: ", mname);
       if (why[k][i].empty()) text += "starts here, nothing below links to it";
       for (std::size_t w = 0; w < why[k][i].size(); ++w) text += (w ? "; " : "") + why[k][i][w];
       comments.push_back({std::move(text), {c.span.begin + 1, c.span.begin + 1}, true});
     }
   }
+  if (!notes) return;
   if (!result.notes.empty() && nsec) {
     std::string text = fmt::format(" infer {}:", mname);
     for (const auto& n : result.notes) text += " " + n + ";";
@@ -463,14 +508,14 @@ void run_infer_correspondence(Unit& unit, const CompileOptions& options, Diagnos
   if (options.infer == InferMethod::Name) return;
   report_written_bridges(unit.ast, unit.source, options.infer, diags);
   if (options.infer == InferMethod::Auto && auto_keeps_names(unit.ast, unit.source, diags)) return;
-  Inference inf(unit.ast, unit.source, diags, options.threads);
+  Inference inf(unit.ast, unit.source, diags, options.threads, options.infer_notes);
   inf.run_method(options.infer);
   inf.drop_stranded_holes();
   inf.report_rejected();
   inf.report_gaps();
   inf.group_pairs();
   inf.name_contours();
-  inf.explain_links();
+  if (options.infer_notes) inf.explain_links();
   inf.choose_bridges();
   inf.write_back();
 }

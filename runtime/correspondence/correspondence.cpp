@@ -117,7 +117,7 @@ std::size_t split_many_to_many(std::vector<CorrLink>& links, const std::vector<s
 // with nothing below them, grown the same way; in section order, the best
 // overlap (ties to the lower rank) wins.
 void link_grown(const CorrStack& stack, const std::vector<std::vector<ContourShape>>& shapes, std::uint32_t k,
-                std::vector<char>& up, std::vector<char>& down, std::vector<CorrLink>& links) {
+                std::vector<char>& up, std::vector<char>& down, std::vector<CorrLink>& links, bool explain) {
   const auto &ra = stack.rings[k], &rb = stack.rings[k + 1];
   // The grown rings; their areas stay the originals (overlap relative to the true size).
   auto grow = [](const std::vector<Vec2>& ring, const ContourShape& s, std::vector<Vec2>& g, ContourShape& gs) {
@@ -150,7 +150,8 @@ void link_grown(const CorrStack& stack, const std::vector<std::vector<ContourSha
     if (best < kMinOverlap) continue;
     up[lo[x]] = down[best_j] = 1;
     links.push_back({k, lo[x], best_j, 1 - best, best,
-                     fmt::format("overlap {:.2f} after growing both by {:.0f}%", best, 100 * kOverlapSlack)});
+                     explain ? fmt::format("overlap {:.2f} after growing both by {:.0f}%", best, 100 * kOverlapSlack)
+                             : std::string()});
   }
 }
 
@@ -361,10 +362,9 @@ void cheapest_absurd_edges(const std::vector<ContourShape>& from, const std::vec
   }
 }
 
-// Kruskal over edges in (weight, u, v) order, so ties break the same way
-// whatever order the file lists contours in.
-std::vector<MstEdge> spanning_forest(std::vector<MstEdge> edges, std::size_t vertices) {
-  std::sort(edges.begin(), edges.end());
+// Kruskal over edges in (weight, u, v) order (the caller sorts them), so
+// ties break the same way whatever order the file lists contours in.
+std::vector<MstEdge> spanning_forest(const std::vector<MstEdge>& edges, std::size_t vertices) {
   UnionFind uf(vertices);
   std::vector<MstEdge> tree;
   for (const auto& e : edges)
@@ -372,9 +372,35 @@ std::vector<MstEdge> spanning_forest(std::vector<MstEdge> edges, std::size_t ver
   return tree;
 }
 
+// What an mst link's comment says.
+std::string mst_why(const CorrLink& l, const std::vector<std::vector<ContourShape>>& shapes) {
+  const auto &a = shapes[l.section][l.lower].fit, &b = shapes[l.section + 1][l.upper].fit;
+  const double span = centre_distance(a, b) / std::max(a.size(), b.size());
+  return fmt::format("mst cost {:.4g}, centres {:.2f} diameters apart", l.cost, span);
+}
+
+// Sorted runs into one sorted vector, merged two by two: each section
+// pair's edges sort on its worker, and the merges cost less than sorting
+// them all at once on one thread.
+std::vector<MstEdge> merge_runs(std::vector<std::vector<MstEdge>> runs) {
+  while (runs.size() > 1) {
+    std::vector<std::vector<MstEdge>> next((runs.size() + 1) / 2);
+    for (std::size_t i = 0; i < runs.size(); i += 2) {
+      if (i + 1 == runs.size()) {
+        next[i / 2] = std::move(runs[i]);
+        continue;
+      }
+      next[i / 2].resize(runs[i].size() + runs[i + 1].size());
+      std::merge(runs[i].begin(), runs[i].end(), runs[i + 1].begin(), runs[i + 1].end(), next[i / 2].begin());
+    }
+    runs = std::move(next);
+  }
+  return runs.empty() ? std::vector<MstEdge>{} : std::move(runs.front());
+}
+
 }  // namespace
 
-CorrResult infer_mst(const CorrStack& stack, const CorrGeometry& g) {
+CorrResult infer_mst(const CorrStack& stack, const CorrGeometry& g, bool explain) {
   const auto& shapes = g.shapes;
   const std::size_t nsec = shapes.size();
   // Vertices numbered in canonical order (section, rank).
@@ -385,16 +411,16 @@ CorrResult infer_mst(const CorrStack& stack, const CorrGeometry& g) {
     plausible_edges(shapes[k], shapes[k + 1], base[k], base[k + 1], plausible[k]);
     cheapest_absurd_edges(shapes[k], shapes[k + 1], base[k], base[k + 1], true, absurd_edges[k]);
     cheapest_absurd_edges(shapes[k + 1], shapes[k], base[k + 1], base[k], false, absurd_edges[k]);
+    std::sort(plausible[k].begin(), plausible[k].end());
   });
-  std::vector<MstEdge> all_plausible, candidates;
-  for (auto& v : plausible) all_plausible.insert(all_plausible.end(), v.begin(), v.end());
-  const auto links = spanning_forest(std::move(all_plausible), base[nsec]);
+  const auto links = spanning_forest(merge_runs(std::move(plausible)), base[nsec]);
+  std::vector<MstEdge> candidates;
   // The absurd edges a tree over the links and the cheapest absurd edges takes.
   candidates = links;
   for (auto& v : absurd_edges) candidates.insert(candidates.end(), v.begin(), v.end());
   std::sort(candidates.begin(), candidates.end());
   candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
-  const auto wider = spanning_forest(std::move(candidates), base[nsec]);
+  const auto wider = spanning_forest(candidates, base[nsec]);
 
   // Back from canonical vertex numbers to (section, contour).
   std::vector<std::pair<std::uint32_t, std::uint32_t>> where(base[nsec]);
@@ -413,8 +439,8 @@ CorrResult infer_mst(const CorrStack& stack, const CorrGeometry& g) {
       l.cost = e.w;
       l.overlap = only_absurd ? overlap_ratio(stack.rings[u.first][u.second], a, stack.rings[v.first][v.second], b)
                               : g.overlap(u.first, u.second, v.second);
-      const double span = centre_distance(a.fit, b.fit) / std::max(a.fit.size(), b.fit.size());
-      l.why = fmt::format("mst cost {:.4g}, centres {:.2f} diameters apart", l.cost, span);
+      // A diagnostic quotes the rejected links' reasons; the links' only a comment.
+      if (only_absurd || explain) l.why = mst_why(l, shapes);
       out.push_back(std::move(l));
     }
   };
@@ -434,9 +460,13 @@ CorrResult infer_mst(const CorrStack& stack, const CorrGeometry& g) {
 
 CorrResult infer_mst(const CorrStack& stack) { return infer_mst(stack, analyse(stack)); }
 
+void explain_mst(CorrResult& r, const CorrGeometry& geometry) {
+  for (auto& l : r.links) l.why = mst_why(l, geometry.shapes);
+}
+
 // ---------------------------------------------------------------- overlap
 
-CorrResult infer_overlap(const CorrStack& stack, const CorrGeometry& g) {
+CorrResult infer_overlap(const CorrStack& stack, const CorrGeometry& g, bool explain) {
   const auto& shapes = g.shapes;
   CorrResult r;
   for (std::uint32_t k = 0; k + 1 < shapes.size(); ++k) {
@@ -445,9 +475,10 @@ CorrResult infer_overlap(const CorrStack& stack, const CorrGeometry& g) {
     for (const auto& o : g.overlaps[k]) {
       if (o.ratio < kMinOverlap) continue;
       up[o.lower] = down[o.upper] = 1;
-      r.links.push_back({k, o.lower, o.upper, 1 - o.ratio, o.ratio, fmt::format("overlap {:.2f}", o.ratio)});
+      r.links.push_back(
+          {k, o.lower, o.upper, 1 - o.ratio, o.ratio, explain ? fmt::format("overlap {:.2f}", o.ratio) : std::string()});
     }
-    link_grown(stack, shapes, k, up, down, r.links);
+    link_grown(stack, shapes, k, up, down, r.links, explain);
   }
   finish(r);
   return r;
@@ -455,14 +486,15 @@ CorrResult infer_overlap(const CorrStack& stack, const CorrGeometry& g) {
 
 CorrResult infer_overlap(const CorrStack& stack) { return infer_overlap(stack, analyse(stack)); }
 
-AutoChoice choose_method(const CorrStack& stack, const CorrGeometry& g) {
+AutoChoice choose_method(const CorrStack& stack, const CorrGeometry& g, bool explain) {
   AutoChoice c;
-  c.mst = infer_mst(stack, g);
+  c.mst = infer_mst(stack, g, false);
   std::size_t overlapping = 0;
   for (const auto& l : c.mst.links) overlapping += l.overlap >= kMinOverlap;
   c.mst_links = c.mst.links.size();
   c.share = c.mst.links.empty() ? 0.0 : static_cast<double>(overlapping) / static_cast<double>(c.mst.links.size());
   c.overlap = c.share >= kAutoOverlapShare;
+  if (!c.overlap && explain) explain_mst(c.mst, g);
   return c;
 }
 

@@ -98,8 +98,11 @@ inline constexpr double kOverlapSlack = 0.3;
 // kMaxLinkSpan diameters), found through boxes; its rejected links are the
 // absurd edges a spanning tree over its links and each contour's cheapest
 // absurd edge to either neighbouring section would take.
-CorrResult infer_mst(const CorrStack& stack, const CorrGeometry& geometry);
-CorrResult infer_overlap(const CorrStack& stack, const CorrGeometry& geometry);
+// `explain`: each link says why in `why`, for the annotated SDL; without,
+// the links' `why` stay empty (the rejected links' never: a diagnostic
+// quotes them).
+CorrResult infer_mst(const CorrStack& stack, const CorrGeometry& geometry, bool explain = true);
+CorrResult infer_overlap(const CorrStack& stack, const CorrGeometry& geometry, bool explain = true);
 CorrResult infer_mst(const CorrStack& stack);
 CorrResult infer_overlap(const CorrStack& stack);
 CorrResult infer_cylinders(const CorrStack& stack);
@@ -111,10 +114,12 @@ struct AutoChoice {
   bool overlap = false;
   double share = 0;  // fraction of mst's links whose contours overlap
   std::size_t mst_links = 0;
-  CorrResult mst;  // what mst gave, for the caller that then uses it
+  CorrResult mst;  // what mst gave, for the caller that then uses it (explained when chosen, if asked)
 };
-AutoChoice choose_method(const CorrStack& stack, const CorrGeometry& geometry);
+AutoChoice choose_method(const CorrStack& stack, const CorrGeometry& geometry, bool explain = true);
 AutoChoice choose_method(const CorrStack& stack);
+// The links' `why` of an mst result computed with explain = false.
+void explain_mst(CorrResult& r, const CorrGeometry& geometry);
 
 // Intersection area over the smaller area, 0 for contours of different
 // nesting depth (a hole never links to an outer contour, nor an island in a

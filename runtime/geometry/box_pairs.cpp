@@ -9,11 +9,75 @@ namespace {
 
 // Boxes of `b` covering more cells than this go to the list of big boxes.
 constexpr double kMaxCellsPerBox = 64;
-// Below this many pairs a plain double loop is faster than any grid.
-constexpr std::size_t kDirectPairs = 4096;
+// Up to this many pairs a sweep along x beats any grid.
+constexpr std::size_t kSweepPairs = 4096;
 
 bool finite(const Box2& x) {
   return std::isfinite(x.lo.x) && std::isfinite(x.lo.y) && std::isfinite(x.hi.x) && std::isfinite(x.hi.y);
+}
+
+// A box's left side and its index, sorted by the first: the sweep reads
+// boxes in this order, and keys beside the indices sort without a lookup.
+struct Left {
+  double x;
+  std::uint32_t i;
+};
+
+// The sweep's buffers, kept per thread: overlap areas run it on every pair
+// of contours, and a fresh allocation each time cost more than the sweep.
+struct SweepScratch {
+  std::vector<Left> order_a, order_b;
+  std::vector<std::uint32_t> open_a, open_b;
+};
+
+// The pairs by a sweep along x over both sets sorted by their left sides:
+// a box meets the few boxes of the other set beside it, not all of them.
+// A box closes once the sweep has passed its right side; a pair meets by
+// Box2::overlaps, so boxes of any shape give what a double loop gives.
+void sweep(std::span<const Box2> a, std::span<const Box2> b, std::vector<std::pair<std::uint32_t, std::uint32_t>>& out) {
+  thread_local SweepScratch scratch;
+  SweepScratch& s = scratch;
+  auto by_left = [](std::span<const Box2> boxes, std::vector<Left>& order) {
+    order.clear();
+    for (std::uint32_t i = 0; i < boxes.size(); ++i)
+      if (finite(boxes[i])) order.push_back({boxes[i].lo.x, i});
+    std::sort(order.begin(), order.end(), [](const Left& x, const Left& y) { return x.x < y.x; });
+  };
+  by_left(a, s.order_a);
+  by_left(b, s.order_b);
+  // Boxes begun and not yet known to end left of the sweep, as plain arrays:
+  // with vectors every pair written would reload their ends.
+  s.open_a.resize(s.order_a.size());
+  s.open_b.resize(s.order_b.size());
+  std::uint32_t* const open_a = s.open_a.data();
+  std::uint32_t* const open_b = s.open_b.data();
+  std::size_t na = 0, nb = 0;
+  // The box `x` meets the open boxes of the other set; those ending before it close.
+  auto meet = [](const Box2& x, std::span<const Box2> other, std::uint32_t* open, std::size_t& count, auto&& hit) {
+    for (std::size_t k = 0; k < count;) {
+      const Box2& y = other[open[k]];
+      if (y.hi.x < x.lo.x) {
+        open[k] = open[--count];
+        continue;
+      }
+      if (x.overlaps(y)) hit(open[k]);
+      ++k;
+    }
+  };
+  const Left *pa = s.order_a.data(), *const ea = pa + s.order_a.size();
+  const Left *pb = s.order_b.data(), *const eb = pb + s.order_b.size();
+  while (pa != ea || pb != eb) {
+    if (pb == eb || (pa != ea && pa->x <= pb->x)) {
+      const std::uint32_t i = (pa++)->i;
+      meet(a[i], b, open_b, nb, [&](std::uint32_t j) { out.emplace_back(i, j); });
+      open_a[na++] = i;
+    } else {
+      const std::uint32_t j = (pb++)->i;
+      meet(b[j], a, open_a, na, [&](std::uint32_t i) { out.emplace_back(i, j); });
+      open_b[nb++] = j;
+    }
+  }
+  std::sort(out.begin(), out.end());
 }
 
 std::vector<std::pair<std::uint32_t, std::uint32_t>> direct(std::span<const Box2> a, std::span<const Box2> b) {
@@ -26,9 +90,20 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> direct(std::span<const Box2
 
 }  // namespace
 
+void overlapping_boxes(std::span<const Box2> a, std::span<const Box2> b,
+                       std::vector<std::pair<std::uint32_t, std::uint32_t>>& out) {
+  out.clear();
+  if (a.size() * b.size() <= kSweepPairs) return sweep(a, b, out);
+  out = overlapping_boxes(a, b);
+}
+
 std::vector<std::pair<std::uint32_t, std::uint32_t>> overlapping_boxes(std::span<const Box2> a,
                                                                        std::span<const Box2> b) {
-  if (a.size() * b.size() <= kDirectPairs) return direct(a, b);
+  if (a.size() * b.size() <= kSweepPairs) {
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
+    sweep(a, b, out);
+    return out;
+  }
   // The grid over b's bounding box: cells the median extent of the boxes of
   // both sets (b may be all points), and never many more cells than boxes.
   Box2 all{{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()},

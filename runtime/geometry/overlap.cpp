@@ -13,6 +13,7 @@
 #include <limits>
 #include <optional>
 
+#include "runtime/geometry/box_pairs.hpp"
 #include "runtime/geometry/polygon.hpp"
 #include "runtime/geometry/predicates.hpp"
 
@@ -121,53 +122,26 @@ bool inside_moved(Vec2 p, std::span<const Vec2> ring, int lift) {
   return inside;
 }
 
-// The boxes of each ring's edges.
-std::vector<Box2> edge_boxes(std::span<const Vec2> r) {
-  std::vector<Box2> boxes(r.size());
+// The boxes of a ring's edges, into `boxes`.
+void edge_boxes(std::span<const Vec2> r, std::vector<Box2>& boxes) {
+  boxes.resize(r.size());
   for (std::size_t i = 0; i < r.size(); ++i) {
     const Vec2 p = r[i], q = r[(i + 1) % r.size()];
     boxes[i] = {{std::min(p.x, q.x), std::min(p.y, q.y)}, {std::max(p.x, q.x), std::max(p.y, q.y)}};
   }
-  return boxes;
 }
 
-// f(i, j) for every pair of boxes a[i], b[j] that overlap (touching counts),
-// by a sweep along x over both sets sorted by their left sides: an edge
-// meets the few edges of the other ring beside it, not all m of them
-// (overlapping_boxes tests all n x m pairs of rings this small).
-template <typename F>
-void for_overlapping_boxes(const std::vector<Box2>& a, const std::vector<Box2>& b, F&& f) {
-  auto by_left = [](const std::vector<Box2>& boxes) {
-    std::vector<std::uint32_t> order(boxes.size());
-    for (std::uint32_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::sort(order.begin(), order.end(), [&](auto x, auto y) { return boxes[x].lo.x < boxes[y].lo.x; });
-    return order;
-  };
-  const std::vector<std::uint32_t> oa = by_left(a), ob = by_left(b);
-  std::vector<std::uint32_t> open_a, open_b;  // boxes begun, not yet known to end left of the sweep
-  // The box `x` meets the open boxes of the other set; those ending before it close.
-  auto meet = [](const Box2& x, const std::vector<Box2>& other, std::vector<std::uint32_t>& open, auto&& hit) {
-    for (std::size_t k = 0; k < open.size();) {
-      const Box2& y = other[open[k]];
-      if (y.hi.x < x.lo.x) {
-        open[k] = open.back(), open.pop_back();
-        continue;
-      }
-      if (x.lo.y <= y.hi.y && y.lo.y <= x.hi.y) hit(open[k]);
-      ++k;
-    }
-  };
-  for (std::size_t ia = 0, ib = 0; ia < oa.size() || ib < ob.size();) {
-    if (ib == ob.size() || (ia < oa.size() && a[oa[ia]].lo.x <= b[ob[ib]].lo.x)) {
-      const std::uint32_t i = oa[ia++];
-      meet(a[i], b, open_b, [&](std::uint32_t j) { f(i, j); });
-      open_a.push_back(i);
-    } else {
-      const std::uint32_t j = ob[ib++];
-      meet(b[j], a, open_a, [&](std::uint32_t i) { f(i, j); });
-      open_b.push_back(j);
-    }
-  }
+// What one overlap area needs besides its rings, kept per thread: inference
+// asks for thousands of them, and their allocations cost more than the sums.
+struct AreaScratch {
+  std::vector<Box2> boxes_a, boxes_b;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+  std::vector<Crossing> on_a, on_b;
+  std::vector<Vec2> ccw_a, ccw_b;
+};
+AreaScratch& area_scratch() {
+  thread_local AreaScratch s;
+  return s;
 }
 
 // Fast path for the overlap of two simple rings, which inference asks for
@@ -185,27 +159,31 @@ void for_overlapping_boxes(const std::vector<Box2>& a, const std::vector<Box2>& 
 // Nothing for a ring with an edge of zero length.
 std::optional<double> crossing_intersection_area(std::span<const Vec2> a, std::span<const Vec2> b, Vec2 origin) {
   const std::size_t n = a.size(), m = b.size();
-  std::vector<Crossing> on_a, on_b;
+  AreaScratch& s = area_scratch();
+  auto &on_a = s.on_a, &on_b = s.on_b;
+  on_a.clear(), on_b.clear();
+  edge_boxes(a, s.boxes_a);
+  edge_boxes(b, s.boxes_b);
+  overlapping_boxes(s.boxes_a, s.boxes_b, s.pairs);
   bool settled = true;  // false: an edge of zero length, or a crossing rounding leaves undefined
-  for_overlapping_boxes(edge_boxes(a), edge_boxes(b), [&](std::uint32_t i, std::uint32_t j) {
-    if (!settled) return;
+  for (const auto& [i, j] : s.pairs) {
     const Vec2 a0 = a[i], a1 = a[(i + 1) % n], b0 = b[j], b1 = b[(j + 1) % m];
     const int det[4] = {orient2d(a0, a1, b0), orient2d(a0, a1, b1), orient2d(b0, b1, a0), orient2d(b0, b1, a1)};
     const int o1 = orient_moved_point(det[0], a0, a1), o2 = orient_moved_point(det[1], a0, a1);
     const int o3 = orient_moved_edge(det[2], b0, b1), o4 = orient_moved_edge(det[3], b0, b1);
     if (o1 == 0 || o3 == 0) {  // an edge of zero length
       settled = false;
-      return;
+      break;
     }
-    if (o1 == o2 || o3 == o4) return;
+    if (o1 == o2 || o3 == o4) continue;
     const auto where = meeting(a0, a1, b0, b1, det);
     if (!where) {
       settled = false;
-      return;
+      break;
     }
     on_a.push_back({i, where->t, where->at - origin});
     on_b.push_back({j, where->u, where->at - origin});
-  });
+  }
   if (!settled) return std::nullopt;
   const double twice = inside_boundary_sum(a, origin, on_a, inside_moved(a[0], b, -1)) +
                        inside_boundary_sum(b, origin, on_b, inside_moved(b[0], a, +1));
@@ -226,12 +204,14 @@ Box2 bounding_box(std::span<const Vec2> ring) {
 
 double intersection_area(std::span<const Vec2> a, std::span<const Vec2> b) {
   if (a.size() < 3 || b.size() < 3 || !bounding_box(a).overlaps(bounding_box(b))) return 0;
-  auto ccw = [](std::span<const Vec2> ring) {
-    std::vector<Vec2> r(ring.begin(), ring.end());
-    if (signed_area(ring) < 0) std::reverse(r.begin(), r.end());
-    return r;
+  // Counter-clockwise: the ring itself, or a reversed copy in `copy`.
+  auto ccw = [](std::span<const Vec2> ring, std::vector<Vec2>& copy) {
+    if (signed_area(ring) >= 0) return ring;
+    copy.assign(ring.rbegin(), ring.rend());
+    return std::span<const Vec2>(copy);
   };
-  if (auto area = crossing_intersection_area(ccw(a), ccw(b), a[0])) return *area;
+  AreaScratch& s = area_scratch();
+  if (auto area = crossing_intersection_area(ccw(a, s.ccw_a), ccw(b, s.ccw_b), a[0])) return *area;
   return overlay_intersection_area(a, b);
 }
 

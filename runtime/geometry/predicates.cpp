@@ -28,17 +28,7 @@ bool any_tiny(double limit, D... d) {
 
 }  // namespace
 
-int orient2d(Vec2 a, Vec2 b, Vec2 c) {
-  double l = (a.x - c.x) * (b.y - c.y);
-  double r = (a.y - c.y) * (b.x - c.x);
-  double det = l - r;
-  double permanent = std::fabs(l) + std::fabs(r);
-  if (!any_tiny(1e-150, a.x - c.x, b.y - c.y, a.y - c.y, b.x - c.x) && filter_usable(permanent)) {
-    double bound = (3.0 + 17.0 * kEps) * kEps * permanent;
-    if (det > bound) return 1;
-    if (-det > bound) return -1;
-    if (permanent == 0) return 0;
-  }
+int detail::orient2d_exact(Vec2 a, Vec2 b, Vec2 c) {
   Rational ax(a.x), ay(a.y), bx(b.x), by(b.y), cx(c.x), cy(c.y);
   return sign_of((ax - cx) * (by - cy) - (ay - cy) * (bx - cx));
 }
