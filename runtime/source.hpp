@@ -32,7 +32,7 @@ class SourceFile {
   LineCol line_col(std::uint32_t offset) const;
   // The text of the line holding offset, without its line terminator.
   std::string_view line_text(std::uint32_t line) const;
-  std::uint32_t line_count() const { return static_cast<std::uint32_t>(line_starts().size()); }
+  std::uint32_t line_count() const { return line_index().count; }
 
   // What stat() says of a regular file (nothing for a pipe, a terminal, or
   // no file), taken before reading it so that a change while reading shows.
@@ -57,26 +57,41 @@ class SourceFile {
  private:
   // Built on first use, under a lock (workers may report at once): only a
   // diagnostic needs lines, and on a large file the index costs as much as a
-  // fifth of parsing it. A copy builds its own.
+  // fifth of parsing it. A copy builds its own. Sparse: the start of every
+  // kLineStride-th line (1, 1 + kLineStride, ...), the lines between found
+  // by a scan, so a file of a million lines indexes in 16 KB, not 4 MB of
+  // fresh pages.
+  static constexpr std::uint32_t kLineStride = 256;
   struct LineIndex {
     std::mutex mutex;
     bool built = false;
     std::vector<std::uint32_t> starts;
+    std::uint32_t count = 0;  // lines
     LineIndex() = default;
     LineIndex(const LineIndex&) {}
     LineIndex& operator=(const LineIndex&) {
       std::lock_guard<std::mutex> lock(mutex);
       built = false;
       starts.clear();
+      count = 0;
       return *this;
     }
   };
-  const std::vector<std::uint32_t>& line_starts() const;
+  const LineIndex& line_index() const;
+  // Where `line` (1 .. count) begins.
+  std::uint32_t line_start(const LineIndex& index, std::uint32_t line) const;
   // Reads a released text back, under lines_.mutex; false when the file changed.
   bool restore_text() const;
+  // The text: text_, or the file mapped where a released text was read back.
+  std::string_view view() const { return mapping_ ? mapped_ : std::string_view(text_); }
 
   std::string name_;
   mutable std::string text_;
+  // A released text read back maps the file (its pages shared with the page
+  // cache): reading it into a string touched a fresh page per 4 KB, which
+  // cost more than printing the diagnostics. Copies share the mapping.
+  mutable std::shared_ptr<const void> mapping_;
+  mutable std::string_view mapped_;
   std::optional<FileStamp> file_;
   mutable bool released_ = false;
   mutable bool lost_ = false;  // released, and the file changed since: no text to show

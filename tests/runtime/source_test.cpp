@@ -88,3 +88,48 @@ TEST_CASE("a released text whose file changed gives no line, column or source li
   CHECK(f.line_col(2).line == 0);
   CHECK(f.line_text(2).empty());
 }
+
+TEST_CASE("lines far past the index's stride, in the text and read back, are those a scan finds", "[source]") {
+  // Lines of 0 to 40 characters, some CRLF, some with a two-byte character,
+  // over several strides of the sparse index, and no newline at the end.
+  std::mt19937 rng(11);
+  std::string text;
+  std::vector<std::uint32_t> starts{0};
+  for (int line = 0; line < 1000; ++line) {
+    const int length = static_cast<int>(rng() % 41);
+    for (int c = 0; c < length; ++c) text += rng() % 9 == 0 ? std::string("\xC3\xA9") : std::string(1, 'a' + c % 26);
+    if (line == 999) break;
+    text += rng() % 4 == 0 ? "\r\n" : "\n";
+    starts.push_back(static_cast<std::uint32_t>(text.size()));
+  }
+  TempFile file(text);
+  SourceFile f("t.sdl", text);
+  f.read_from(*SourceFile::stamp(file.path.string()));
+  auto check_all = [&] {
+    REQUIRE(f.line_count() == starts.size());
+    for (std::uint32_t l = 0; l < starts.size(); ++l) {
+      const std::uint32_t end = l + 1 < starts.size() ? starts[l + 1] - 1 : static_cast<std::uint32_t>(text.size());
+      std::string expected = text.substr(starts[l], end - starts[l]);
+      if (!expected.empty() && expected.back() == '\r') expected.pop_back();
+      CHECK(f.line_text(l + 1) == expected);
+      for (std::uint32_t at = starts[l]; at <= end; at += 7) {
+        const auto lc = f.line_col(at);
+        CHECK(lc.line == l + 1);
+        std::uint32_t column = 1;
+        for (std::uint32_t i = starts[l]; i < at; ++i) column += (static_cast<unsigned char>(text[i]) & 0xC0) != 0x80;
+        CHECK(lc.column == column);
+      }
+    }
+    CHECK(f.line_text(static_cast<std::uint32_t>(starts.size()) + 1).empty());
+  };
+  check_all();
+  f.release_text();
+  REQUIRE(f.text_released());
+  check_all();  // read back (mapped from the file)
+  CHECK(f.text() == text);
+  SourceFile copy = f;  // shares the mapping
+  f = SourceFile("x.sdl", "x");
+  CHECK(copy.text() == text);
+  CHECK(copy.line_text(1000) == text.substr(starts.back()));
+  CHECK(f.line_text(1) == "x");
+}
