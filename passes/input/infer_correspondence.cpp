@@ -10,7 +10,7 @@
 // leaves the tree alone.
 #include <algorithm>
 #include <cmath>
-#include <map>
+#include <limits>
 #include <numeric>
 #include <optional>
 #include <set>
@@ -331,11 +331,21 @@ void Inference::report_gaps() {
   for (const auto& l : result.links) up[l.section][l.lower] = 1, down[l.section + 1][l.upper] = 1;
   // A hole whose link drop_stranded_holes left out ends for a reason said there.
   for (const auto& l : stranded) up[l.section][l.lower] = 1, down[l.section + 1][l.upper] = 1;
-  for (std::uint32_t k = 0; k + 2 < nsec; ++k)
+  // The overlaps on the workers, the reports in order.
+  struct Gap {
+    std::uint32_t i, j;
+    double r;
+  };
+  std::vector<std::vector<Gap>> gaps(nsec > 2 ? nsec - 2 : 0);
+  parallel_for(gaps.size(), threads_for(gaps.size(), 16, geometry.threads), [&](std::size_t k) {
     for (auto [i, j] : overlapping_boxes(boxes_of(shapes[k]), boxes_of(shapes[k + 2]))) {
       if (up[k][i] && down[k + 2][j]) continue;
       const double r = overlap_ratio(stack.rings[k][i], shapes[k][i], stack.rings[k + 2][j], shapes[k + 2][j]);
-      if (r < kMinOverlap) continue;
+      if (!(r < kMinOverlap)) gaps[k].push_back({i, j, r});
+    }
+  });
+  for (std::uint32_t k = 0; k < gaps.size(); ++k)
+    for (const auto& [i, j, r] : gaps[k]) {
       const auto& lo = file.sections[k].contours[i];
       const auto& hi = file.sections[k + 2].contours[j];
       diags
@@ -359,21 +369,23 @@ void Inference::group_pairs() {
     UnionFind uf(nlo + nhi);
     const auto& links = links_of[k];
     for (const auto* l : links) uf.unite(l->lower, nlo + l->upper);
-    std::map<std::uint32_t, std::size_t> comp;
+    // Each root's component, numbered in the order the links first reach them.
+    constexpr std::size_t none = std::numeric_limits<std::size_t>::max();
+    std::vector<std::size_t> comp(nlo + nhi, none);
     auto& p = pairs[k];
     for (const auto* l : links) {
-      auto [it, fresh] = comp.emplace(uf.find(l->lower), p.best.size());
-      if (fresh) p.lower.emplace_back(), p.upper.emplace_back(), p.best.push_back(l);
-      auto& b = p.best[it->second];
+      auto& c = comp[uf.find(l->lower)];
+      if (c == none) c = p.best.size(), p.lower.emplace_back(), p.upper.emplace_back(), p.best.push_back(l);
+      auto& b = p.best[c];
       auto key = [&](const CorrLink* x) {
         return std::tuple(x->cost, shapes[k][x->lower].rank, shapes[k + 1][x->upper].rank);
       };
       if (key(l) < key(b)) b = l;
     }
     for (std::uint32_t i = 0; i < nlo + nhi; ++i) {
-      auto it = comp.find(uf.find(i));
-      if (it == comp.end()) continue;
-      (i < nlo ? p.lower : p.upper)[it->second].push_back(i < nlo ? i : i - nlo);
+      const std::size_t c = comp[uf.find(i)];
+      if (c == none) continue;
+      (i < nlo ? p.lower : p.upper)[c].push_back(i < nlo ? i : i - nlo);
     }
   }
 }
