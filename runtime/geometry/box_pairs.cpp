@@ -26,58 +26,39 @@ struct Left {
 // The sweep's buffers, kept per thread: overlap areas run it on every pair
 // of contours, and a fresh allocation each time cost more than the sweep.
 struct SweepScratch {
-  std::vector<Left> order_a, order_b;
-  std::vector<std::uint32_t> open_a, open_b;
+  std::vector<Left> order;
+  std::vector<std::uint32_t> hits;
 };
 
-// The pairs by a sweep along x over both sets sorted by their left sides:
-// a box meets the few boxes of the other set beside it, not all of them.
-// A box closes once the sweep has passed its right side; a pair meets by
+// The pairs by a sweep along x: b's boxes sorted by their left sides; a box
+// of a meets those that start between its left side less the widest box of
+// b and its right side, a few beside it, not all of them. In order of a,
+// each box's hits sorted, so the pairs come out sorted; a pair meets by
 // Box2::overlaps, so boxes of any shape give what a double loop gives.
 void sweep(std::span<const Box2> a, std::span<const Box2> b, std::vector<std::pair<std::uint32_t, std::uint32_t>>& out) {
   thread_local SweepScratch scratch;
-  SweepScratch& s = scratch;
-  auto by_left = [](std::span<const Box2> boxes, std::vector<Left>& order) {
-    order.clear();
-    for (std::uint32_t i = 0; i < boxes.size(); ++i)
-      if (finite(boxes[i])) order.push_back({boxes[i].lo.x, i});
-    std::sort(order.begin(), order.end(), [](const Left& x, const Left& y) { return x.x < y.x; });
-  };
-  by_left(a, s.order_a);
-  by_left(b, s.order_b);
-  // Boxes begun and not yet known to end left of the sweep, as plain arrays:
-  // with vectors every pair written would reload their ends.
-  s.open_a.resize(s.order_a.size());
-  s.open_b.resize(s.order_b.size());
-  std::uint32_t* const open_a = s.open_a.data();
-  std::uint32_t* const open_b = s.open_b.data();
-  std::size_t na = 0, nb = 0;
-  // The box `x` meets the open boxes of the other set; those ending before it close.
-  auto meet = [](const Box2& x, std::span<const Box2> other, std::uint32_t* open, std::size_t& count, auto&& hit) {
-    for (std::size_t k = 0; k < count;) {
-      const Box2& y = other[open[k]];
-      if (y.hi.x < x.lo.x) {
-        open[k] = open[--count];
-        continue;
-      }
-      if (x.overlaps(y)) hit(open[k]);
-      ++k;
-    }
-  };
-  const Left *pa = s.order_a.data(), *const ea = pa + s.order_a.size();
-  const Left *pb = s.order_b.data(), *const eb = pb + s.order_b.size();
-  while (pa != ea || pb != eb) {
-    if (pb == eb || (pa != ea && pa->x <= pb->x)) {
-      const std::uint32_t i = (pa++)->i;
-      meet(a[i], b, open_b, nb, [&](std::uint32_t j) { out.emplace_back(i, j); });
-      open_a[na++] = i;
-    } else {
-      const std::uint32_t j = (pb++)->i;
-      meet(b[j], a, open_a, na, [&](std::uint32_t i) { out.emplace_back(i, j); });
-      open_b[nb++] = j;
-    }
+  auto& order = scratch.order;
+  auto& hits = scratch.hits;
+  order.clear();
+  double widest = 0;
+  for (std::uint32_t j = 0; j < b.size(); ++j)
+    if (finite(b[j])) order.push_back({b[j].lo.x, j}), widest = std::max(widest, b[j].hi.x - b[j].lo.x);
+  std::sort(order.begin(), order.end(), [](const Left& x, const Left& y) { return x.x < y.x; });
+  constexpr double eps = std::numeric_limits<double>::epsilon();
+  for (std::uint32_t i = 0; i < a.size(); ++i) {
+    const Box2& x = a[i];
+    if (!finite(x)) continue;
+    // Every box reaching x.lo.x starts at or after this (a margin over the roundings of both widths).
+    const double from = x.lo.x - widest - 4 * eps * (std::abs(x.lo.x) + widest);
+    auto p = std::lower_bound(order.begin(), order.end(), from, [](const Left& l, double v) { return l.x < v; });
+    hits.clear();
+    for (; p != order.end() && p->x <= x.hi.x; ++p)
+      if (x.overlaps(b[p->i])) hits.push_back(p->i);
+    // Usually a handful: by insertion.
+    for (std::size_t h = 1; h < hits.size(); ++h)
+      for (std::size_t g = h; g > 0 && hits[g] < hits[g - 1]; --g) std::swap(hits[g], hits[g - 1]);
+    for (auto j : hits) out.emplace_back(i, j);
   }
-  std::sort(out.begin(), out.end());
 }
 
 std::vector<std::pair<std::uint32_t, std::uint32_t>> direct(std::span<const Box2> a, std::span<const Box2> b) {

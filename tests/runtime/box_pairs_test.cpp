@@ -54,6 +54,26 @@ TEST_CASE("overlapping_boxes finds the pairs a double loop finds, sorted", "[box
   }
 }
 
+TEST_CASE("overlapping_boxes on small sets (the sweep), into a reused vector, as a double loop", "[box_pairs]") {
+  // Sets of a few dozen boxes, as a ring's edges are; some huge, some with
+  // their corners swapped (Box2::overlaps decides those too).
+  std::mt19937 rng(5);
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
+  for (int round = 0; round < 300; ++round) {
+    const std::size_t na = rng() % 64, nb = rng() % 64;
+    const double world = round % 2 ? 1 : 1e7;
+    auto a = random_boxes(rng, na, world, world / 8, round % 5 == 0 ? 0.1 : 0.0);
+    auto b = random_boxes(rng, nb, world, world / 8, round % 7 == 0 ? 0.1 : 0.0);
+    for (auto* set : {&a, &b})
+      for (auto& x : *set)
+        if (rng() % 10 == 0) std::swap(x.lo.x, x.hi.x);
+    INFO("round " << round << ": " << na << " x " << nb);
+    overlapping_boxes(a, b, out);
+    CHECK(out == all_pairs(a, b));
+    CHECK(overlapping_boxes(a, b) == out);
+  }
+}
+
 TEST_CASE("overlapping_boxes within one set pairs every box with itself", "[box_pairs]") {
   std::mt19937 rng(11);
   auto a = random_boxes(rng, 300, 50, 3, 0.01);
