@@ -108,9 +108,10 @@ std::string run_pipeline(Unit& unit, const CompileOptions& options, const Pipeli
     const long f0 = pipeline.times ? minor_faults() : 0;
     if (pipeline.release_contour_points && pass.name == "verify-mesh") ir::release_contour_points(unit.stack);
     pass.run(unit, options, diags);
-    // Inference's workspaces, freed on its worker threads, stay with their
-    // arenas (86 MB resident on the anonymous bundle): give them back.
-    if (pass.name == "infer-correspondence" && options.infer != InferMethod::Name) give_back_freed_memory();
+    // No trim after inference: its overlap buffers live per worker thread,
+    // and what it frees lower-to-ir reuses. Trimming there only made
+    // lowering fault the pages in again (1.8k faults on the anonymous
+    // tree); the peaks of the three workloads are the same without it.
     if (pipeline.release_front_end && pass.name == "lower-to-ir" && !diags.has_errors()) {
       unit.ast = ast::File{};
       if (unit.source) unit.source->release_text();
