@@ -65,8 +65,13 @@ std::size_t drop_per_section(std::vector<CorrLink>& links, Decide&& decide) {
     decide(first, last, drop);
   }
   std::size_t out = 0;
+  // Not onto itself: a string moved onto itself comes out empty (the kept
+  // links before the first dropped one lost their reasons that way).
   for (std::size_t i = 0; i < links.size(); ++i)
-    if (!drop[i]) links[out++] = std::move(links[i]);
+    if (!drop[i]) {
+      if (out != i) links[out] = std::move(links[i]);
+      ++out;
+    }
   const std::size_t dropped = links.size() - out;
   links.resize(out);
   return dropped;

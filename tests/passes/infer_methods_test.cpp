@@ -157,3 +157,23 @@ TEST_CASE("a branch that overlaps its parent substantially is kept beside a far 
     CHECK(links_of(r) == g.truth);
   }
 }
+
+TEST_CASE("every link says why, also after links were dropped, and without explain none does", "[infer]") {
+  for (const auto& g : test::all_shapes())
+    for (const std::string method : {"mst", "overlap", "cylinders", "auto"}) {
+      INFO(g.name << " by " << method);
+      const auto r = run(method, g.stack);
+      for (const auto& l : r.links) CHECK(!l.why.empty());
+      for (const auto& l : r.rejected) CHECK(!l.why.empty());
+    }
+  for (const auto& g : test::all_shapes()) {
+    INFO(g.name);
+    const auto geometry = analyse(g.stack);
+    auto quiet = infer_mst(g.stack, geometry, false), told = infer_mst(g.stack, geometry);
+    CHECK(links_of(quiet) == links_of(told));
+    for (const auto& l : quiet.links) CHECK(l.why.empty());
+    explain_mst(quiet, geometry);
+    for (std::size_t i = 0; i < quiet.links.size(); ++i) CHECK(quiet.links[i].why == told.links[i].why);
+    CHECK(links_of(infer_overlap(g.stack, geometry, false)) == links_of(infer_overlap(g.stack, geometry)));
+  }
+}
