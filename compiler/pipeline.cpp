@@ -84,6 +84,12 @@ double resident_mb() {
   return static_cast<double>(resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
 }
 
+long minor_faults() {
+  rusage use{};
+  getrusage(RUSAGE_SELF, &use);
+  return use.ru_minflt;
+}
+
 double peak_resident_mb() {
   rusage use{};
   getrusage(RUSAGE_SELF, &use);
@@ -100,11 +106,13 @@ std::string run_pipeline(Unit& unit, const CompileOptions& options, const Pipeli
   unit.consume_ast_points = pipeline.release_front_end;
   for (const auto& pass : all_passes()) {
     const double w0 = pipeline.times ? wall_clock() : 0, c0 = pipeline.times ? process_cpu_clock() : 0;
+    const long f0 = pipeline.times ? minor_faults() : 0;
     if (pipeline.release_contour_points && pass.name == "verify-mesh") ir::release_contour_points(unit.stack);
     pass.run(unit, options, diags);
-    // Inference's workspaces, freed on its worker threads, stay with their
-    // arenas (86 MB resident on the anonymous bundle): give them back.
-    if (pass.name == "infer-correspondence" && options.infer != InferMethod::Name) give_back_freed_memory();
+    // No trim after inference: its overlap buffers live per worker thread,
+    // and what it frees lower-to-ir reuses. Trimming there only made
+    // lowering fault the pages in again (1.8k faults on the anonymous
+    // tree); the peaks of the three workloads are the same without it.
     if (pipeline.release_front_end && pass.name == "lower-to-ir" && !diags.has_errors()) {
       unit.ast = ast::File{};
       if (unit.source) unit.source->release_text();
@@ -115,7 +123,8 @@ std::string run_pipeline(Unit& unit, const CompileOptions& options, const Pipeli
     }
     if (pipeline.times)
       pipeline.times->push_back(
-          {std::string(pass.name), wall_clock() - w0, process_cpu_clock() - c0, peak_resident_mb(), resident_mb()});
+          {std::string(pass.name), wall_clock() - w0, process_cpu_clock() - c0, peak_resident_mb(), resident_mb(),
+           minor_faults() - f0});
     last = std::string(pass.name);
     if (pipeline.verify_each || options.verify_each) {
       std::string broken = verify_ir(unit);

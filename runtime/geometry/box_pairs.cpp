@@ -9,11 +9,56 @@ namespace {
 
 // Boxes of `b` covering more cells than this go to the list of big boxes.
 constexpr double kMaxCellsPerBox = 64;
-// Below this many pairs a plain double loop is faster than any grid.
-constexpr std::size_t kDirectPairs = 4096;
+// Up to this many pairs a sweep along x beats any grid.
+constexpr std::size_t kSweepPairs = 4096;
 
 bool finite(const Box2& x) {
   return std::isfinite(x.lo.x) && std::isfinite(x.lo.y) && std::isfinite(x.hi.x) && std::isfinite(x.hi.y);
+}
+
+// A box's left side and its index, sorted by the first: the sweep reads
+// boxes in this order, and keys beside the indices sort without a lookup.
+struct Left {
+  double x;
+  std::uint32_t i;
+};
+
+// The sweep's buffers, kept per thread: overlap areas run it on every pair
+// of contours, and a fresh allocation each time cost more than the sweep.
+struct SweepScratch {
+  std::vector<Left> order;
+  std::vector<std::uint32_t> hits;
+};
+
+// The pairs by a sweep along x: b's boxes sorted by their left sides; a box
+// of a meets those that start between its left side less the widest box of
+// b and its right side, a few beside it, not all of them. In order of a,
+// each box's hits sorted, so the pairs come out sorted; a pair meets by
+// Box2::overlaps, so boxes of any shape give what a double loop gives.
+void sweep(std::span<const Box2> a, std::span<const Box2> b, std::vector<std::pair<std::uint32_t, std::uint32_t>>& out) {
+  thread_local SweepScratch scratch;
+  auto& order = scratch.order;
+  auto& hits = scratch.hits;
+  order.clear();
+  double widest = 0;
+  for (std::uint32_t j = 0; j < b.size(); ++j)
+    if (finite(b[j])) order.push_back({b[j].lo.x, j}), widest = std::max(widest, b[j].hi.x - b[j].lo.x);
+  std::sort(order.begin(), order.end(), [](const Left& x, const Left& y) { return x.x < y.x; });
+  constexpr double eps = std::numeric_limits<double>::epsilon();
+  for (std::uint32_t i = 0; i < a.size(); ++i) {
+    const Box2& x = a[i];
+    if (!finite(x)) continue;
+    // Every box reaching x.lo.x starts at or after this (a margin over the roundings of both widths).
+    const double from = x.lo.x - widest - 4 * eps * (std::abs(x.lo.x) + widest);
+    auto p = std::lower_bound(order.begin(), order.end(), from, [](const Left& l, double v) { return l.x < v; });
+    hits.clear();
+    for (; p != order.end() && p->x <= x.hi.x; ++p)
+      if (x.overlaps(b[p->i])) hits.push_back(p->i);
+    // Usually a handful: by insertion.
+    for (std::size_t h = 1; h < hits.size(); ++h)
+      for (std::size_t g = h; g > 0 && hits[g] < hits[g - 1]; --g) std::swap(hits[g], hits[g - 1]);
+    for (auto j : hits) out.emplace_back(i, j);
+  }
 }
 
 std::vector<std::pair<std::uint32_t, std::uint32_t>> direct(std::span<const Box2> a, std::span<const Box2> b) {
@@ -26,9 +71,20 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> direct(std::span<const Box2
 
 }  // namespace
 
+void overlapping_boxes(std::span<const Box2> a, std::span<const Box2> b,
+                       std::vector<std::pair<std::uint32_t, std::uint32_t>>& out) {
+  out.clear();
+  if (a.size() * b.size() <= kSweepPairs) return sweep(a, b, out);
+  out = overlapping_boxes(a, b);
+}
+
 std::vector<std::pair<std::uint32_t, std::uint32_t>> overlapping_boxes(std::span<const Box2> a,
                                                                        std::span<const Box2> b) {
-  if (a.size() * b.size() <= kDirectPairs) return direct(a, b);
+  if (a.size() * b.size() <= kSweepPairs) {
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
+    sweep(a, b, out);
+    return out;
+  }
   // The grid over b's bounding box: cells the median extent of the boxes of
   // both sets (b may be all points), and never many more cells than boxes.
   Box2 all{{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()},
