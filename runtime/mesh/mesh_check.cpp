@@ -16,6 +16,7 @@
 #include <memory>
 #include <mutex>
 #include <numeric>
+#include <thread>
 
 #include "runtime/heap.hpp"
 #include "runtime/mesh/layered_check.hpp"
@@ -1265,23 +1266,33 @@ void MeshCheck::sum_by_component_and_tube() {
     tube_det.resize(r.tubes.size());
   }
   const bool per_component = r.components > 1, per_tube = with_tubes && one_tube == kMixed;
-  parallel_for(2, nt < 16384 || !per_component || !per_tube ? 1 : threads, [&](std::size_t family) {
-    if ((family == 0 && !per_component) || (family == 1 && !per_tube)) return;
+  // Each triangle's measure computed once for the families asked for.
+  auto sum_families = [&](bool by_component, bool by_tube) {
     for (std::size_t t = 0; t < nt; ++t) {
       if (role[t] == kSkip) continue;
       const detail::TrianglePoints p{pos[tris[t][0]], pos[tris[t][1]], pos[tris[t][2]]};
       const Measure m = measure(p, cross(p[1] - p[0], p[2] - p[0]), ref);
-      if (family == 0) {
+      if (by_component) {
         work[comp[t]].area.add(m.area);
         work[comp[t]].det.add(m.det);
-      } else {
+      }
+      if (by_tube) {
         const std::uint32_t tube = tube_of(t);
         ++r.tubes[tube].triangles;
         tube_area[tube].add(m.area);
         tube_det[tube].add(m.det);
       }
     }
-  });
+  };
+  // Both families on one thread share the measures; on two, each family
+  // recomputes them, in parallel (half the time, a third more instructions).
+  const unsigned family_threads = nt < 16384 || !per_component || !per_tube
+                                      ? 1u
+                                      : std::min(2u, threads == 0 ? std::thread::hardware_concurrency() : threads);
+  if (family_threads <= 1)
+    sum_families(per_component, per_tube);
+  else
+    parallel_for(2, family_threads, [&](std::size_t family) { sum_families(family == 0, family == 1); });
   if (r.components == 1) {
     work[0].area = total_area;
     work[0].det = total_det;
