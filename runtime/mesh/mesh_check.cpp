@@ -1265,7 +1265,28 @@ void MeshCheck::sum_by_component_and_tube() {
     tube_area.resize(r.tubes.size());
     tube_det.resize(r.tubes.size());
   }
-  const bool per_component = r.components > 1, per_tube = with_tubes && one_tube == kMixed;
+  const bool per_component = r.components > 1;
+  // With each component in one tube and each tube one component's (a tree's
+  // branches, a bundle's tubes), a tube's sums are its component's: the same
+  // triangles in the same order. A pass without measures tells.
+  std::vector<std::uint32_t> comp_of_tube;
+  std::vector<std::size_t> tube_triangles;
+  bool tubes_are_components = false;
+  if (per_component && with_tubes && one_tube == kMixed) {
+    std::vector<std::uint32_t> tube_of_comp(r.components, kNone);
+    comp_of_tube.assign(r.tubes.size(), kNone);
+    tube_triangles.assign(r.tubes.size(), 0);
+    tubes_are_components = true;
+    for (std::size_t t = 0; t < nt && tubes_are_components; ++t) {
+      if (role[t] == kSkip) continue;
+      const std::uint32_t c = comp[t], tube = tube_of(t);
+      if (tube_of_comp[c] == kNone) tube_of_comp[c] = tube;
+      if (comp_of_tube[tube] == kNone) comp_of_tube[tube] = c;
+      tubes_are_components = tube_of_comp[c] == tube && comp_of_tube[tube] == c;
+      ++tube_triangles[tube];
+    }
+  }
+  const bool per_tube = with_tubes && one_tube == kMixed && !tubes_are_components;
   // Each triangle's measure computed once for the families asked for.
   auto sum_families = [&](bool by_component, bool by_tube) {
     for (std::size_t t = 0; t < nt; ++t) {
@@ -1297,6 +1318,13 @@ void MeshCheck::sum_by_component_and_tube() {
     work[0].area = total_area;
     work[0].det = total_det;
   }
+  if (tubes_are_components)
+    for (std::size_t i = 0; i < comp_of_tube.size(); ++i)
+      if (comp_of_tube[i] != kNone) {
+        r.tubes[i].triangles = tube_triangles[i];
+        tube_area[i] = work[comp_of_tube[i]].area;
+        tube_det[i] = work[comp_of_tube[i]].det;
+      }
   if (with_tubes && one_tube != kMixed && one_tube != kNone) {
     r.tubes[one_tube].triangles = summed;
     tube_area[one_tube] = total_area;
