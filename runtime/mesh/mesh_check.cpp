@@ -1310,10 +1310,10 @@ void MeshCheck::sum_by_component_and_tube() {
   const unsigned family_threads = nt < 16384 || !per_component || !per_tube
                                       ? 1u
                                       : std::min(2u, threads == 0 ? std::thread::hardware_concurrency() : threads);
-  if (family_threads <= 1)
-    sum_families(per_component, per_tube);
-  else
+  if (family_threads > 1)
     parallel_for(2, family_threads, [&](std::size_t family) { sum_families(family == 0, family == 1); });
+  else if (per_component || per_tube)  // else the totals are every family's sums (below)
+    sum_families(per_component, per_tube);
   if (r.components == 1) {
     work[0].area = total_area;
     work[0].det = total_det;
