@@ -1306,7 +1306,7 @@ void MeshCheck::sum_by_component_and_tube() {
     }
   };
   // Both families on one thread share the measures; on two, each family
-  // recomputes them, in parallel (half the time, a third more instructions).
+  // recomputes them, in parallel (192M instructions against 127M on the tree).
   const unsigned family_threads = nt < 16384 || !per_component || !per_tube
                                       ? 1u
                                       : std::min(2u, threads == 0 ? std::thread::hardware_concurrency() : threads);
