@@ -16,6 +16,7 @@
 #include <memory>
 #include <mutex>
 #include <numeric>
+#include <thread>
 
 #include "runtime/heap.hpp"
 #include "runtime/mesh/layered_check.hpp"
@@ -1264,28 +1265,66 @@ void MeshCheck::sum_by_component_and_tube() {
     tube_area.resize(r.tubes.size());
     tube_det.resize(r.tubes.size());
   }
-  const bool per_component = r.components > 1, per_tube = with_tubes && one_tube == kMixed;
-  parallel_for(2, nt < 16384 || !per_component || !per_tube ? 1 : threads, [&](std::size_t family) {
-    if ((family == 0 && !per_component) || (family == 1 && !per_tube)) return;
+  const bool per_component = r.components > 1;
+  // With each component in one tube and each tube one component's (a tree's
+  // branches, a bundle's tubes), a tube's sums are its component's: the same
+  // triangles in the same order. A pass without measures tells.
+  std::vector<std::uint32_t> comp_of_tube;
+  std::vector<std::size_t> tube_triangles;
+  bool tubes_are_components = false;
+  if (per_component && with_tubes && one_tube == kMixed) {
+    std::vector<std::uint32_t> tube_of_comp(r.components, kNone);
+    comp_of_tube.assign(r.tubes.size(), kNone);
+    tube_triangles.assign(r.tubes.size(), 0);
+    tubes_are_components = true;
+    for (std::size_t t = 0; t < nt && tubes_are_components; ++t) {
+      if (role[t] == kSkip) continue;
+      const std::uint32_t c = comp[t], tube = tube_of(t);
+      if (tube_of_comp[c] == kNone) tube_of_comp[c] = tube;
+      if (comp_of_tube[tube] == kNone) comp_of_tube[tube] = c;
+      tubes_are_components = tube_of_comp[c] == tube && comp_of_tube[tube] == c;
+      ++tube_triangles[tube];
+    }
+  }
+  const bool per_tube = with_tubes && one_tube == kMixed && !tubes_are_components;
+  // Each triangle's measure computed once for the families asked for.
+  auto sum_families = [&](bool by_component, bool by_tube) {
     for (std::size_t t = 0; t < nt; ++t) {
       if (role[t] == kSkip) continue;
       const detail::TrianglePoints p{pos[tris[t][0]], pos[tris[t][1]], pos[tris[t][2]]};
       const Measure m = measure(p, cross(p[1] - p[0], p[2] - p[0]), ref);
-      if (family == 0) {
+      if (by_component) {
         work[comp[t]].area.add(m.area);
         work[comp[t]].det.add(m.det);
-      } else {
+      }
+      if (by_tube) {
         const std::uint32_t tube = tube_of(t);
         ++r.tubes[tube].triangles;
         tube_area[tube].add(m.area);
         tube_det[tube].add(m.det);
       }
     }
-  });
+  };
+  // Both families on one thread share the measures; on two, each family
+  // recomputes them, in parallel (192M instructions against 127M on the tree).
+  const unsigned family_threads = nt < 16384 || !per_component || !per_tube
+                                      ? 1u
+                                      : std::min(2u, threads == 0 ? std::thread::hardware_concurrency() : threads);
+  if (family_threads > 1)
+    parallel_for(2, family_threads, [&](std::size_t family) { sum_families(family == 0, family == 1); });
+  else if (per_component || per_tube)  // else the totals are every family's sums (below)
+    sum_families(per_component, per_tube);
   if (r.components == 1) {
     work[0].area = total_area;
     work[0].det = total_det;
   }
+  if (tubes_are_components)
+    for (std::size_t i = 0; i < comp_of_tube.size(); ++i)
+      if (comp_of_tube[i] != kNone) {
+        r.tubes[i].triangles = tube_triangles[i];
+        tube_area[i] = work[comp_of_tube[i]].area;
+        tube_det[i] = work[comp_of_tube[i]].det;
+      }
   if (with_tubes && one_tube != kMixed && one_tube != kNone) {
     r.tubes[one_tube].triangles = summed;
     tube_area[one_tube] = total_area;
