@@ -117,7 +117,9 @@ std::vector<Tri> open_curve_tiling(const std::vector<Vec2>& ring, std::size_t m)
 
 // A canyon traced on both sides of its section (both directions share its
 // bridges, lower-branches) has material above and below: neither face is
-// surface. Marks both of each such pair.
+// surface. Marks both of each such pair. Found here from the rings, not
+// flagged where lower-branches chose the bridges: mend-bands may drop one
+// canyon of a pair with its band, and the other is then surface.
 std::vector<char> shared_canyons(const std::vector<ir::Canyon>& canyons) {
   std::map<std::pair<std::uint32_t, std::vector<std::uint32_t>>, std::vector<std::size_t>> by_ring;
   for (std::size_t i = 0; i < canyons.size(); ++i) {
