@@ -700,7 +700,6 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
     if (a.emit == "sdl" && a.stop_after.empty()) pipe.stop_after = "lower-branches";
     copt.import_thickness = lf.section_thickness;
     pipe.release_front_end = a.emit != "sdl" && a.emit != "html";
-    copt.infer_notes = !pipe.release_front_end;  // nothing reads the tree's comments once it is freed
     pipe.release_contour_points = pipe.release_front_end && a.emit != "ir" && pipe.dump_after.empty() &&
                                   !pipe.verify_each && !copt.verify_each;
     run_pipeline(lf.unit, copt, pipe, diags, err);

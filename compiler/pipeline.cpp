@@ -103,7 +103,7 @@ std::string run_pipeline(Unit& unit, const CompileOptions& options, const Pipeli
     return std::any_of(pipeline.dump_after.begin(), pipeline.dump_after.end(),
                        [&](const std::string& d) { return d == name || d == "all"; });
   };
-  unit.consume_ast_points = pipeline.release_front_end;
+  unit.tree_dropped_after_lowering = pipeline.release_front_end;
   for (const auto& pass : all_passes()) {
     const double w0 = pipeline.times ? wall_clock() : 0, c0 = pipeline.times ? process_cpu_clock() : 0;
     const long f0 = pipeline.times ? minor_faults() : 0;

@@ -70,11 +70,6 @@ struct CompileOptions {
   EndsMode ends = EndsMode::Contour;
   CanyonScore canyon_score = CanyonScore::Delaunay;
   InferMethod infer = InferMethod::Name;
-  // With --infer: each contour's comment saying why it was linked, in the
-  // tree (what `sdlc infer` prints). A compile that frees the tree after
-  // lowering reads none of them: a string per contour, and the method's
-  // reason per link, saved. Diagnostics are the same either way.
-  bool infer_notes = true;
   // --auto-bridges: where the linking rule is ambiguous, link-contours adds
   // the missing bridge (points chosen by lower-branches) with a remark.
   bool auto_bridges = false;
@@ -108,10 +103,14 @@ struct Unit {
   // mend-bands; and the points mend-bands added (the checker allows them).
   std::vector<std::uint32_t> crossing_links;
   std::size_t band_points = 0;
-  // Nothing reads the syntax tree after lower-to-ir (the driver frees it
-  // then): that pass frees each contour's points once lowered, so that the
-  // IR's arrays reuse their pages instead of faulting in fresh ones.
-  bool consume_ast_points = false;
+  // Nothing reads the syntax tree after lower-to-ir (the pipeline frees it
+  // then, PipelineOptions::release_front_end). So lower-to-ir frees each
+  // contour's points once lowered, and the IR's arrays reuse their pages
+  // instead of faulting in fresh ones; and infer-correspondence writes no
+  // comment saying why each contour was linked (what `sdlc infer` prints):
+  // a string per contour and the method's reason per link saved, the
+  // diagnostics the same either way.
+  bool tree_dropped_after_lowering = false;
 };
 
 // The mesh checker on unit.stack.mesh, as verify-mesh runs it: the report

@@ -520,14 +520,15 @@ void run_infer_correspondence(Unit& unit, const CompileOptions& options, Diagnos
   if (options.infer == InferMethod::Name) return;
   report_written_bridges(unit.ast, unit.source, options.infer, diags);
   if (options.infer == InferMethod::Auto && auto_keeps_names(unit.ast, unit.source, diags)) return;
-  Inference inf(unit.ast, unit.source, diags, options.threads, options.infer_notes);
+  const bool notes = !unit.tree_dropped_after_lowering;
+  Inference inf(unit.ast, unit.source, diags, options.threads, notes);
   inf.run_method(options.infer);
   inf.drop_stranded_holes();
   inf.report_rejected();
   inf.report_gaps();
   inf.group_pairs();
   inf.name_contours();
-  if (options.infer_notes) inf.explain_links();
+  if (notes) inf.explain_links();
   inf.choose_bridges();
   inf.write_back();
 }

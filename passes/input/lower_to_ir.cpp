@@ -3,7 +3,7 @@
 // repeated points and a repeated closing point are dropped here (the checker
 // warned about them), and bridges become index pairs between contours.
 // Runs only on a tree that passed `check` without errors. With
-// Unit::consume_ast_points the tree's points are freed as they are lowered.
+// Unit::tree_dropped_after_lowering the tree's points are freed as they are lowered.
 #include <algorithm>
 #include <unordered_map>
 
@@ -65,7 +65,7 @@ void run_lower_to_ir(Unit& unit, const CompileOptions& options, DiagnosticEngine
       ic.range = {unit.source, c.span};
       ic.name_range = {unit.source, c.name.span};
       maps.push_back(lower_points(c, ic));
-      if (unit.consume_ast_points) std::vector<ast::Point>().swap(c.points);
+      if (unit.tree_dropped_after_lowering) std::vector<ast::Point>().swap(c.points);
       index.emplace(c.name.text, static_cast<std::uint32_t>(sec.contours.size()));
       sec.contours.push_back(std::move(ic));
     }
