@@ -153,13 +153,11 @@ TEST_CASE("a warning of a pass after lowering still shows its source line, thoug
 // the tree's points as it lowers them: the IR, the mesh and the diagnostics
 // are what they are with the tree kept.
 TEST_CASE("lowering that consumes the tree's points builds the same IR and mesh", "[driver]") {
-  std::ifstream f(test::example("bifurcation.sdl"));
-  std::stringstream text;
-  text << f.rdbuf();
+  const std::string text = test::read_file(test::example("bifurcation.sdl"));
   PipelineOptions consume;
   consume.release_front_end = true;
-  const auto kept = test::compile_in_process(text.str());
-  const auto freed = test::compile_in_process(text.str(), {}, consume);
+  const auto kept = test::compile_in_process(text);
+  const auto freed = test::compile_in_process(text, {}, consume);
   REQUIRE(kept.ok);
   REQUIRE(freed.ok);
   CHECK(freed.unit.ast.sections.empty());  // the pipeline dropped the tree after lowering
@@ -184,13 +182,11 @@ TEST_CASE("lowering that consumes the tree's points builds the same IR and mesh"
 // The driver frees the contours' points before verify-mesh (the mesh holds
 // them); what the checker and the back ends read must not change with it.
 TEST_CASE("releasing the contours' points before verify-mesh changes neither the mesh nor its report", "[driver]") {
-  std::ifstream f(test::example("bifurcation.sdl"));
-  std::stringstream text;
-  text << f.rdbuf();
+  const std::string text = test::read_file(test::example("bifurcation.sdl"));
   PipelineOptions release;
   release.release_contour_points = true;
-  const auto kept = test::compile_in_process(text.str());
-  const auto freed = test::compile_in_process(text.str(), {}, release);
+  const auto kept = test::compile_in_process(text);
+  const auto freed = test::compile_in_process(text, {}, release);
   REQUIRE(kept.ok);
   REQUIRE(freed.ok);
   const ir::Stack &a = kept.unit.stack, &b = freed.unit.stack;
