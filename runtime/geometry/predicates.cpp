@@ -10,20 +10,13 @@ namespace {
 using Rational = boost::multiprecision::cpp_rational;
 constexpr double kEps = std::numeric_limits<double>::epsilon() / 2;  // unit roundoff
 
-// The filter's bounds (Shewchuk's stage-A bounds, rounded up) only hold
-// without underflow and overflow; outside a safe range go straight to exact.
-bool filter_usable(double permanent) {
-  return std::isfinite(permanent) && (permanent == 0 || permanent > 1e-250) && permanent < 1e250;
-}
+using detail::filter_usable;
 
 int sign_of(const Rational& r) { return r.sign(); }
 
-// A nonzero difference this small could make its products underflow, and the
-// filter would read an underflowed product as an exact zero.
-bool tiny(double d, double limit) { return d != 0 && std::fabs(d) < limit; }
 template <typename... D>
 bool any_tiny(double limit, D... d) {
-  return (tiny(d, limit) || ...);
+  return (detail::tiny(d, limit) || ...);
 }
 
 }  // namespace
