@@ -13,7 +13,6 @@
 #include <ostream>
 #include <set>
 #include <sstream>
-#include <thread>
 
 #include "compiler/files.hpp"
 #include "compiler/import/import.hpp"
@@ -281,7 +280,7 @@ int run_batch(const BatchOptions& o, std::ostream& out, std::ostream& err) {
   }
   // Threads over objects; an object gets the rest when there are fewer
   // objects than threads.
-  const unsigned all = o.compile.threads ? o.compile.threads : std::max(1u, std::thread::hardware_concurrency());
+  const unsigned all = resolve_threads(o.compile.threads);
   const unsigned pool = static_cast<unsigned>(std::clamp<std::size_t>(share.size(), 1, all));
   const unsigned per_object = std::max(1u, all / pool);
 

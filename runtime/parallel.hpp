@@ -18,9 +18,14 @@ inline unsigned threads_for(std::size_t work, std::size_t min_work, unsigned thr
   return work < 2 * min_work ? 1u : threads;
 }
 
+// A thread count as options give it (0 = all cores) as a number of threads.
+inline unsigned resolve_threads(unsigned threads) {
+  return threads ? threads : std::max(1u, std::thread::hardware_concurrency());
+}
+
 template <typename F>
 void parallel_for(std::size_t n, unsigned threads, F&& f) {
-  if (threads == 0) threads = std::thread::hardware_concurrency();
+  threads = resolve_threads(threads);
   threads = static_cast<unsigned>(std::clamp<std::size_t>(threads, 1, std::max<std::size_t>(n, 1)));
   if (threads == 1) {
     for (std::size_t i = 0; i < n; ++i) f(i);

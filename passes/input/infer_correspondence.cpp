@@ -14,7 +14,6 @@
 #include <numeric>
 #include <optional>
 #include <set>
-#include <thread>
 
 #include "passes/pass.hpp"
 #include "runtime/union_find.hpp"
@@ -69,8 +68,7 @@ void section_points(const ast::Section& sec, std::vector<Vec3>& all, std::vector
 // each with its own buffer of points.
 CorrStack project_stack(const ast::File& file, unsigned threads) {
   const std::size_t nsec = file.sections.size();
-  unsigned workers = threads_for(nsec, 32, threads);
-  if (workers == 0) workers = std::max(1u, std::thread::hardware_concurrency());
+  const unsigned workers = resolve_threads(threads_for(nsec, 32, threads));
   // Worker w takes sections w, w + workers, ... (sections up a tree hold
   // more contours than those below), with one buffer for all of them.
   struct Buffer {

@@ -16,7 +16,6 @@
 #include <memory>
 #include <mutex>
 #include <numeric>
-#include <thread>
 
 #include "runtime/heap.hpp"
 #include "runtime/mesh/layered_check.hpp"
@@ -1309,7 +1308,7 @@ void MeshCheck::sum_by_component_and_tube() {
   // recomputes them, in parallel (192M instructions against 127M on the tree).
   const unsigned family_threads = nt < 16384 || !per_component || !per_tube
                                       ? 1u
-                                      : std::min(2u, threads == 0 ? std::thread::hardware_concurrency() : threads);
+                                      : std::min(2u, resolve_threads(threads));
   if (family_threads > 1)
     parallel_for(2, family_threads, [&](std::size_t family) { sum_families(family == 0, family == 1); });
   else if (per_component || per_tube)  // else the totals are every family's sums (below)
