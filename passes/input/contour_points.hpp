@@ -9,14 +9,20 @@
 
 namespace sdl {
 
+// Appended to `out` (one buffer for many contours, as inference keeps them).
+inline void append_effective_points(const ast::Contour& c, std::vector<Vec3>& out) {
+  const std::size_t first = out.size();
+  for (const auto& p : c.points) {
+    Vec3 v{p.x, p.y, p.z};
+    if (out.size() == first || !(out.back() == v)) out.push_back(v);
+  }
+  while (out.size() - first > 1 && out[first] == out.back()) out.pop_back();
+}
+
 inline std::vector<Vec3> effective_points(const ast::Contour& c) {
   std::vector<Vec3> pts;
   pts.reserve(c.points.size());
-  for (const auto& p : c.points) {
-    Vec3 v{p.x, p.y, p.z};
-    if (pts.empty() || !(pts.back() == v)) pts.push_back(v);
-  }
-  while (pts.size() > 1 && pts.front() == pts.back()) pts.pop_back();
+  append_effective_points(c, pts);
   return pts;
 }
 

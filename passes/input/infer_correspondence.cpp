@@ -15,6 +15,7 @@
 #include <optional>
 #include <set>
 
+#include "passes/input/contour_points.hpp"
 #include "passes/pass.hpp"
 #include "runtime/union_find.hpp"
 #include "runtime/correspondence/correspondence.hpp"
@@ -53,12 +54,7 @@ namespace {
 void section_points(const ast::Section& sec, std::vector<Vec3>& all, std::vector<std::size_t>& ends) {
   all.clear(), ends.clear();
   for (const auto& c : sec.contours) {
-    const std::size_t first = all.size();
-    for (const auto& p : c.points) {
-      const Vec3 v{p.x, p.y, p.z};
-      if (all.size() == first || !(all.back() == v)) all.push_back(v);
-    }
-    while (all.size() - first > 1 && all[first] == all.back()) all.pop_back();
+    append_effective_points(c, all);
     ends.push_back(all.size());
   }
 }
