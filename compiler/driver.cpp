@@ -17,6 +17,7 @@
 #include "compiler/annotate.hpp"
 #include "compiler/batch.hpp"
 #include "compiler/files.hpp"
+#include "compiler/huge_pages.hpp"
 #include "compiler/import/import.hpp"
 #include "compiler/pipeline.hpp"
 #include "compiler/report.hpp"
@@ -614,7 +615,7 @@ void print_times(const std::vector<PhaseTime>& times, std::ostream& err) {
   double wall = 0, cpu = 0;
   long faults = 0;
   err << "sdlc: time per phase: wall s (process CPU s, all threads), resident MB at its end (peak so far), "
-         "minor page faults\n";
+         "minor page faults; heap on " << heap_page_note() << "\n";
   for (const auto& t : times) {
     err << fmt::format("  {:<22} {:8.4f} ({:.4f}) {:7.1f} ({:.1f}) {:8}\n", t.name, t.wall, t.cpu, t.resident_mb,
                        t.peak_mb, t.minor_faults);

@@ -1,5 +1,9 @@
 #include <iostream>
 
 #include "compiler/driver.hpp"
+#include "compiler/huge_pages.hpp"
 
-int main(int argc, char** argv) { return sdl::run_driver({argv + 1, argv + argc}, std::cin, std::cout, std::cerr); }
+int main(int argc, char** argv) {
+  sdl::reexec_with_huge_pages(argc, argv);
+  return sdl::run_driver({argv + 1, argv + argc}, std::cin, std::cout, std::cerr);
+}

@@ -1,0 +1,89 @@
+// When sdlc executes itself again with glibc's huge-page heap: only for a
+// large input, under glibc's allocator with THP on request, and never when
+// the user or another tool has chosen the heap. The end-to-end check (the
+// same bytes either way) is tests/tools/huge_pages_test.py.
+#include "compiler/huge_pages.hpp"
+
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace {
+
+std::string file_of(std::size_t bytes, const char* name) {
+  const auto path = (std::filesystem::temp_directory_path() / name).string();
+  std::ofstream(path, std::ios::binary) << std::string(bytes, ' ');
+  return path;
+}
+
+}  // namespace
+
+TEST_CASE("a large input under glibc with THP on request gets glibc.malloc.hugetlb=1", "[huge-pages]") {
+  const std::string big = file_of(1 << 20, "sdlc_huge_pages_big.sdl");
+  sdl::HugePagesContext c;
+  c.thp_mode = "madvise";
+  c.free_huge_bytes = 16ull << 20;  // 16x the input
+  c.args = {big, "-o", "out.ply"};
+  CHECK(sdl::huge_page_tunables(c) == "glibc.malloc.hugetlb=1");
+
+  SECTION("the user's other tunables are kept") {
+    c.glibc_tunables = "glibc.malloc.arena_max=2";
+    CHECK(sdl::huge_page_tunables(c) == "glibc.malloc.arena_max=2:glibc.malloc.hugetlb=1");
+  }
+  SECTION("once: a process that has the tunable, the user's or ours, runs as it is") {
+    c.glibc_tunables = "glibc.malloc.hugetlb=0";
+    CHECK_FALSE(sdl::huge_page_tunables(c));
+    c.glibc_tunables = "glibc.malloc.hugetlb=1";
+    CHECK_FALSE(sdl::huge_page_tunables(c));
+  }
+  SECTION("SDLC_HUGE_PAGES=0 turns it off; other values do not") {
+    c.sdlc_huge_pages = "0";
+    CHECK_FALSE(sdl::huge_page_tunables(c));
+    c.sdlc_huge_pages = "1";
+    CHECK(sdl::huge_page_tunables(c));
+  }
+  SECTION("another allocator or valgrind (LD_PRELOAD), or a sanitizer's heap") {
+    c.ld_preload = "/usr/lib/x86_64-linux-gnu/valgrind/vgpreload_core-amd64-linux.so";
+    CHECK_FALSE(sdl::huge_page_tunables(c));
+    c.ld_preload = "";
+    CHECK(sdl::huge_page_tunables(c));
+    c.glibc_heap = false;
+    CHECK_FALSE(sdl::huge_page_tunables(c));
+  }
+  SECTION("memory too fragmented for huge pages without compaction") {
+    c.free_huge_bytes = (16ull << 20) - 1;
+    CHECK_FALSE(sdl::huge_page_tunables(c));
+  }
+  SECTION("THP always (nothing to gain) or never (nothing to have)") {
+    for (const char* mode : {"always", "never", ""}) {
+      c.thp_mode = mode;
+      CHECK_FALSE(sdl::huge_page_tunables(c));
+    }
+  }
+}
+
+TEST_CASE("small inputs, standard input and missing files run as started", "[huge-pages]") {
+  sdl::HugePagesContext c;
+  c.thp_mode = "madvise";
+  c.free_huge_bytes = 1ull << 40;
+  c.args = {file_of((1 << 20) - 1, "sdlc_huge_pages_small.sdl")};
+  CHECK_FALSE(sdl::huge_page_tunables(c));
+  c.args = {"-", "--emit=ply"};
+  CHECK_FALSE(sdl::huge_page_tunables(c));
+  c.args = {"/nonexistent/sdlc/input.sdl"};
+  CHECK_FALSE(sdl::huge_page_tunables(c));
+  c.args = {std::filesystem::temp_directory_path().string()};  // a folder (sdlc DIR --all)
+  CHECK_FALSE(sdl::huge_page_tunables(c));
+}
+
+TEST_CASE("free memory in 2 MB blocks is read from /proc/buddyinfo's orders 9 and 10", "[huge-pages]") {
+  const std::string buddy =
+      "Node 0, zone      DMA      0      0      0      0      0      0      0      0      1      1      3 \n"
+      "Node 0, zone    DMA32      3      3      4      3      5      3      2      1      1      2    753 \n"
+      "Node 0, zone   Normal    112    385   2037   2499   7517   3416   1704    905    374     38    372 \n";
+  const unsigned long long mb2 = 2ull << 20, mb4 = 4ull << 20;
+  CHECK(sdl::free_huge_bytes(buddy) == (1 + 2 + 38) * mb2 + (3 + 753 + 372) * mb4);
+  CHECK(sdl::free_huge_bytes("") == 0);
+  CHECK(sdl::free_huge_bytes("Node 0, zone Normal 5 5 5\n") == 0);
+}

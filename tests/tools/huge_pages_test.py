@@ -1,0 +1,102 @@
+#!/usr/bin/env python3
+"""sdlc on a large input executes itself again with glibc's huge-page heap
+(compiler/huge_pages.hpp); the mesh and the diagnostics are the same bytes as
+with SDLC_HUGE_PAGES=0, and --time-passes says which heap ran.
+
+    huge_pages_test.py --sdlc build/sdlc
+
+Where the machine's THP mode is not `madvise`, its free memory is too
+fragmented, or the binary has a sanitizer's heap (--sanitizer-heap), the
+default run must keep 4 KiB pages.
+"""
+
+import argparse
+import math
+import os
+import subprocess
+import sys
+import tempfile
+
+HUGE = "heap on huge pages (glibc.malloc.hugetlb=1)"
+SMALL = "heap on 4 KiB pages"
+
+
+def wavy_tube(sections=400, points=120):
+    lines = []
+    for s in range(sections):
+        lines.append(f"{{ SECTION S{s} 1")
+        lines.append(f"  {{ CONTOUR t {points}")
+        for i in range(points):
+            a = 2 * math.pi * i / points
+            r = 10 + 2 * math.sin(3 * a + s * 0.05)
+            lines.append(f"    {{ {r * math.cos(a) + math.sin(s * 0.02):.4f} {r * math.sin(a):.4f} {s * 0.5} }}")
+        lines.append("  }")
+        lines.append("}")
+    return "\n".join(lines) + "\n"
+
+
+def thp_mode():
+    try:
+        with open("/sys/kernel/mm/transparent_hugepage/enabled") as f:
+            line = f.read()
+        return line[line.index("[") + 1:line.index("]")]
+    except (OSError, ValueError):
+        return ""
+
+
+def free_huge_bytes():
+    """Free memory in blocks of 2 MB or more, as compiler/huge_pages.cpp reads it."""
+    total = 0
+    try:
+        with open("/proc/buddyinfo") as f:
+            for line in f:
+                counts = line.split("zone", 1)[1].split()[1:] if "zone" in line else []
+                total += sum(int(n) * (4096 << k) for k, n in enumerate(counts) if k >= 9)
+    except OSError:
+        pass
+    return total
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--sdlc", required=True)
+    ap.add_argument("--sanitizer-heap", action="store_true", help="the binary was built with a sanitizer")
+    args = ap.parse_args()
+    sdlc = os.path.abspath(args.sdlc)
+    ok = True
+    with tempfile.TemporaryDirectory(prefix="sdlc-huge-") as tmp:
+        src = os.path.join(tmp, "tube.sdl")
+        with open(src, "w") as f:
+            f.write(wavy_tube())
+        assert os.path.getsize(src) >= 1 << 20, "the input must be large enough to be worth huge pages"
+        runs = {}
+        for name, extra in (("default", {}), ("off", {"SDLC_HUGE_PAGES": "0"})):
+            env = {k: v for k, v in os.environ.items() if k not in ("GLIBC_TUNABLES", "LD_PRELOAD",
+                                                                   "SDLC_HUGE_PAGES")}
+            env.update(extra)
+            out = os.path.join(tmp, name + ".ply")
+            r = subprocess.run([sdlc, src, "-o", out, "--time-passes"], env=env, capture_output=True, text=True)
+            with open(out, "rb") as f:
+                ply = f.read()
+            diags = "\n".join(l for l in r.stderr.splitlines() if "time per phase" not in l and not l.startswith("  "))
+            runs[name] = (r.returncode, ply, diags, r.stderr)
+        if runs["default"][:3] != runs["off"][:3]:
+            print("huge_pages_test: the outputs differ with and without huge pages")
+            ok = False
+        if SMALL not in runs["off"][3]:
+            print("huge_pages_test: SDLC_HUGE_PAGES=0 did not keep 4 KiB pages:\n" + runs["off"][3][:400])
+            ok = False
+        expect_huge = thp_mode() == "madvise" and not args.sanitizer_heap and \
+            free_huge_bytes() >= 16 * os.path.getsize(src)
+        got_huge = HUGE in runs["default"][3]
+        if expect_huge != got_huge:
+            print(f"huge_pages_test: THP mode {thp_mode()!r}, sanitizer heap {args.sanitizer_heap}; "
+                  "the default run said:\n" + runs["default"][3][:400])
+            ok = False
+    if ok:
+        print("huge_pages_test: ok: same mesh and diagnostics; default heap: " + (HUGE if got_huge else SMALL))
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
