@@ -10,7 +10,10 @@ namespace sdl {
 namespace {
 
 constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
-constexpr std::int64_t kMaxCells = 64;  // a box over more goes to the short list
+constexpr std::int64_t kMaxCells = 64;  // a box over more goes up a level
+constexpr int kLevels = 16;             // cells up to 2^15 times level 0's
+constexpr int kAxisBits = 20;           // per axis in a key; wrapping only adds candidates
+constexpr std::uint64_t kAxisMask = (1u << kAxisBits) - 1;
 
 struct Box3 {
   Vec3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
@@ -43,13 +46,15 @@ Box3 box(const Triangle& t, const std::vector<Vec3>& p) {
 
 bool degenerate(const Triangle& t) { return t[0] == t[1] || t[1] == t[2] || t[0] == t[2]; }
 
-}  // namespace
-
-std::uint64_t MovingCheck::key(std::int64_t x, std::int64_t y, std::int64_t z) const {
-  constexpr std::uint64_t m = (1u << 21) - 1;  // wrapping only adds candidates
-  return (static_cast<std::uint64_t>(x) & m) << 42 | (static_cast<std::uint64_t>(y) & m) << 21 |
-         (static_cast<std::uint64_t>(z) & m);
+std::uint64_t key(int level, std::int64_t x, std::int64_t y, std::int64_t z) {
+  return static_cast<std::uint64_t>(level) << (3 * kAxisBits) |
+         (static_cast<std::uint64_t>(x) & kAxisMask) << (2 * kAxisBits) |
+         (static_cast<std::uint64_t>(y) & kAxisMask) << kAxisBits | (static_cast<std::uint64_t>(z) & kAxisMask);
 }
+
+double level_cell(double cell, int level) { return std::ldexp(cell, level); }
+
+}  // namespace
 
 MovingCheck::MovingCheck(const std::vector<Triangle>& triangles, const std::vector<Vec3>& a,
                          const std::vector<Vec3>& b)
@@ -71,20 +76,27 @@ MovingCheck::MovingCheck(const std::vector<Triangle>& triangles, const std::vect
   std::nth_element(sorted.begin(), sorted.begin() + nt / 2, sorted.end());
   cell_ = sorted[nt / 2] > 0 && std::isfinite(sorted[nt / 2]) ? sorted[nt / 2] : 1.0;
   const double pad = 1e-6 * cell_;  // a blended point may round an ulp outside its segment
+  levels_.resize(kLevels);
   for (std::size_t t = 0; t < nt; ++t) {
     Box3 bx = boxes[t];
-    if (!std::isfinite(extent[t])) continue;
-    bx.add(bx.lo - Vec3{pad, pad, pad});
-    bx.add(bx.hi + Vec3{pad, pad, pad});
-    const CellRange range = cells_of(bx, origin_, cell_);
-    const auto [x0, x1, y0, y1, z0, z1] = range;
-    if (range.count() > kMaxCells) {
+    if (!std::isfinite(extent[t])) {
       large_.push_back(static_cast<std::uint32_t>(t));
       continue;
     }
+    bx.add(bx.lo - Vec3{pad, pad, pad});
+    bx.add(bx.hi + Vec3{pad, pad, pad});
+    int level = 0;
+    CellRange range = cells_of(bx, origin_, cell_);
+    while (range.count() > kMaxCells && ++level < kLevels) range = cells_of(bx, origin_, level_cell(cell_, level));
+    if (level == kLevels) {
+      large_.push_back(static_cast<std::uint32_t>(t));
+      continue;
+    }
+    levels_[level].push_back(static_cast<std::uint32_t>(t));
+    const auto [x0, x1, y0, y1, z0, z1] = range;
     for (auto x = x0; x <= x1; ++x)
       for (auto y = y0; y <= y1; ++y)
-        for (auto z = z0; z <= z1; ++z) cells_.push_back({key(x, y, z), static_cast<std::uint32_t>(t)});
+        for (auto z = z0; z <= z1; ++z) cells_.push_back({key(level, x, y, z), static_cast<std::uint32_t>(t)});
   }
   std::sort(cells_.begin(), cells_.end(),
             [](const Cell& l, const Cell& r) { return l.key < r.key || (l.key == r.key && l.triangle < r.triangle); });
@@ -111,19 +123,26 @@ std::vector<std::array<std::uint32_t, 2>> MovingCheck::crossings(const std::vect
       pairs.push_back({std::min(m, u), std::max(m, u)});
     };
     for (auto u : large_) test(u);
-    const CellRange range = cells_of(bm, origin_, cell_);
-    const auto [x0, x1, y0, y1, z0, z1] = range;
-    if (range.count() > kMaxCells) {  // a large one: against everything
-      for (std::uint32_t u = 0; u < tris_.size(); ++u) test(u);
-      continue;
-    }
-    for (auto x = x0; x <= x1; ++x)
-      for (auto y = y0; y <= y1; ++y)
-        for (auto z = z0; z <= z1; ++z) {
-          const std::uint64_t k = key(x, y, z);
-          auto it = std::lower_bound(cells_.begin(), cells_.end(), k, [](const Cell& c, std::uint64_t v) { return c.key < v; });
-          for (; it != cells_.end() && it->key == k; ++it) test(it->triangle);
+    for (int level = 0; level < kLevels; ++level) {
+      const auto& members = levels_[level];
+      if (members.empty()) continue;
+      const auto [x0, x1, y0, y1, z0, z1] = cells_of(bm, origin_, level_cell(cell_, level));
+      // One search per column of cells (z is the key's lowest field, so a
+      // column's cells are one run), unless the level has fewer triangles.
+      const double columns = double(x1 - x0 + 1) * double(y1 - y0 + 1);
+      const bool wraps = z1 - z0 >= static_cast<std::int64_t>(kAxisMask) || (z0 & kAxisMask) > (z1 & kAxisMask);
+      if (wraps || columns * 32 >= double(members.size())) {
+        for (auto u : members) test(u);
+        continue;
+      }
+      for (auto x = x0; x <= x1; ++x)
+        for (auto y = y0; y <= y1; ++y) {
+          const std::uint64_t first = key(level, x, y, z0), last = key(level, x, y, z1);
+          auto it = std::lower_bound(cells_.begin(), cells_.end(), first,
+                                     [](const Cell& c, std::uint64_t v) { return c.key < v; });
+          for (; it != cells_.end() && it->key <= last; ++it) test(it->triangle);
         }
+    }
   }
   std::sort(pairs.begin(), pairs.end());
   pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());

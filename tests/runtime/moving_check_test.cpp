@@ -4,7 +4,9 @@
 #include "runtime/mesh/moving_check.hpp"
 
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <random>
+#include <set>
 
 #include "runtime/mesh/mesh_check.hpp"
 
@@ -66,5 +68,49 @@ TEST_CASE("a moving check finds the crossings of moved triangles as the checker 
     CHECK(found == full.intersecting_pairs);
     // Only the moved triangles are tested: naming none finds nothing.
     CHECK(moving.crossings(p, {}).empty());
+  }
+}
+
+TEST_CASE("a moving check finds crossings among triangles of every size, small and long", "[moving_check]") {
+  // Separate random triangles whose sizes span four orders of magnitude, as
+  // a fitted mesh's are where sections are far apart: the long ones sit on
+  // the grid's upper levels, and some of them and of the small ones move.
+  std::mt19937 rng(11);
+  auto uniform = [&](double lo, double hi) { return lo + (hi - lo) * (rng() % 100000) / 100000.0; };
+  for (int trial = 0; trial < 12; ++trial) {
+    Mesh m;
+    for (int t = 0; t < 300; ++t) {
+      const double size = std::pow(10.0, uniform(-1.5, 2.5));
+      const Vec3 c{uniform(0, 100), uniform(0, 100), uniform(0, 100)};
+      for (int k = 0; k < 3; ++k)
+        m.add_vertex({c.x + size * uniform(-1, 1), c.y + size * uniform(-1, 1), c.z + size * uniform(-0.2, 0.2)}, {});
+      const auto v = static_cast<std::uint32_t>(3 * t);
+      m.add_triangle({v, v + 1, v + 2}, {});
+    }
+    std::vector<Vec3> other = m.positions;
+    for (auto& p : other) p = p + Vec3{uniform(-3, 3), uniform(-3, 3), uniform(-3, 3)};
+    const MovingCheck moving(m.triangles, m.positions, other);
+    std::vector<Vec3> p = m.positions;
+    std::vector<std::uint32_t> moved;
+    for (std::uint32_t t = 0; t < m.triangles.size(); ++t) {
+      if (rng() % 3 != 0) continue;
+      moved.push_back(t);
+      const double s = uniform(0, 1);
+      for (auto v : m.triangles[t]) p[v] = m.positions[v] + s * (other[v] - m.positions[v]);
+    }
+    Mesh now = m;
+    now.positions = p;
+    MeshCheckOptions o;
+    o.require_closed = false;
+    o.layered_proof = false;
+    o.pairs_kept = std::numeric_limits<std::size_t>::max();
+    const MeshReport full = check_mesh(now, o);
+    // Pairs of two unmoved triangles are not the moving check's to find.
+    std::vector<std::array<std::uint32_t, 2>> expected;
+    const std::set<std::uint32_t> is_moved(moved.begin(), moved.end());
+    for (const auto& pair : full.intersecting_pairs)
+      if (is_moved.count(pair[0]) || is_moved.count(pair[1])) expected.push_back(pair);
+    CHECK(full.self_intersections > 0);
+    CHECK(moving.crossings(p, moved) == expected);
   }
 }
