@@ -12,6 +12,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "runtime/geometry/box_pairs.hpp"
 #include "runtime/mesh/band_certificate.hpp"
 #include "runtime/parallel.hpp"
 #include "runtime/geometry/predicates.hpp"
@@ -809,7 +810,13 @@ void chunked(std::size_t n, unsigned threads, F&& f) {
                [&](std::size_t ch) { f(ch, n * ch / kChunks, n * (ch + 1) / kChunks); });
 }
 
-LayeredProof layered_proof(const Mesh& mesh, unsigned threads) {
+namespace {
+
+LayeredProof partly_layered_proof(const Mesh& mesh, const std::vector<std::uint8_t>& used, unsigned threads);
+
+// The proof of the header on `mesh`; when no axis layers every triangle and
+// `partly` holds, the one on the layered part (partly_layered_proof).
+LayeredProof prove(const Mesh& mesh, unsigned threads, bool partly) {
   const auto& pos = mesh.positions;
   const auto& tris = mesh.triangles;
   const std::size_t nv = pos.size(), nt = tris.size();
@@ -876,7 +883,7 @@ LayeredProof layered_proof(const Mesh& mesh, unsigned threads) {
       break;
     }
   }
-  if (!found) return {};
+  if (!found) return partly ? partly_layered_proof(mesh, used, threads) : LayeredProof{};
   const std::uint32_t nl = layers.levels;
   const auto& lev = layers.level;
   // The per-vertex arrays out, start_a and start_b are made after the sort
@@ -963,6 +970,153 @@ LayeredProof layered_proof(const Mesh& mesh, unsigned threads) {
   std::sort(proof.open.begin(), proof.open.end());
   return proof;
 }
+
+// Levels for a mesh that is layered only in part: the values of axis k held
+// by at least three vertices (a ring or a flat triangle needs three), each
+// vertex's level or kNone. A fitted saddle's points, off the sections, hold
+// values of their own.
+std::vector<double> shared_levels(const Mesh& mesh, const std::vector<std::uint8_t>& used, int k,
+                                  std::vector<std::uint32_t>& level) {
+  std::unordered_map<std::uint64_t, std::uint32_t> count;
+  for (std::size_t v = 0; v < used.size(); ++v)
+    if (used[v]) ++count[bits_of(coord(mesh.positions[v], k) + 0.0)];
+  std::vector<double> values;
+  for (const auto& [bits, n] : count)
+    if (n >= 3) {
+      double d;
+      std::memcpy(&d, &bits, sizeof d);
+      values.push_back(d);
+    }
+  std::sort(values.begin(), values.end());
+  level.assign(used.size(), kNone);
+  for (std::size_t v = 0; v < used.size(); ++v) {
+    if (!used[v]) continue;
+    const double c = coord(mesh.positions[v], k) + 0.0;
+    const auto it = std::lower_bound(values.begin(), values.end(), c);
+    if (it != values.end() && *it == c) level[v] = static_cast<std::uint32_t>(it - values.begin());
+  }
+  return values;
+}
+
+struct Box3 {
+  Vec3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
+  void add(Vec3 p) {
+    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+  }
+  bool overlaps(const Box3& o) const {
+    return lo.x <= o.hi.x && o.lo.x <= hi.x && lo.y <= o.hi.y && o.lo.y <= hi.y && lo.z <= o.hi.z && o.lo.z <= hi.z;
+  }
+};
+
+Box3 box_of(const Mesh& mesh, const Triangle& t) {
+  Box3 b;
+  for (std::uint32_t v : t) b.add(mesh.positions[v]);
+  return b;
+}
+
+// A mesh layered except for some triangles (--fit's saddles between
+// branches, which leave the section planes): the proof on the layered
+// triangles alone, with the others open and every layered triangle whose box
+// meets one of theirs. Sound for the same reason as the whole proof: that
+// every improper pair of the layered triangles has both in the inner proof's
+// open set depends on those two triangles only, and a pair with a free
+// triangle meets only where their boxes do. Nothing proven (everything open)
+// when fewer than half the triangles are layered on every axis.
+LayeredProof partly_layered_proof(const Mesh& mesh, const std::vector<std::uint8_t>& used, unsigned threads) {
+  const auto& tris = mesh.triangles;
+  const std::size_t nt = tris.size();
+  std::vector<std::uint32_t> level;
+  std::vector<double> values;
+  std::vector<std::uint32_t> layered, free, bucket;  // bucket per layered triangle: 2L flat at L, 2L+1 slab L
+  int axis = -1;
+  for (int k : {2, 0, 1}) {
+    values = shared_levels(mesh, used, k, level);
+    layered.clear(), free.clear(), bucket.clear();
+    for (std::uint32_t t = 0; t < nt; ++t) {
+      const std::uint32_t l0 = level[tris[t][0]], l1 = level[tris[t][1]], l2 = level[tris[t][2]];
+      const std::uint32_t lo = std::min({l0, l1, l2}), hi = std::max({l0, l1, l2});
+      if (hi == kNone || hi - lo > 1) {
+        free.push_back(t);
+        continue;
+      }
+      layered.push_back(t);
+      bucket.push_back(2 * lo + (hi != lo));
+    }
+    if (2 * layered.size() >= nt) {
+      axis = k;
+      break;
+    }
+  }
+  if (axis < 0 || free.empty()) return {};
+  Mesh part;
+  part.positions = mesh.positions;
+  part.triangles.reserve(layered.size());
+  for (std::uint32_t t : layered) part.triangles.push_back(tris[t]);
+  const LayeredProof inner = prove(part, threads, false);
+  if (inner.everything_open) return {};
+
+  // The layered triangles near a free one: per bucket, a sweep over the
+  // boxes in the other two axes of its triangles and of the free triangles
+  // whose range along the axis reaches it, each pair then checked in 3D.
+  const std::size_t nb = 2 * values.size();
+  std::vector<std::uint32_t> start(nb + 1, 0), members(layered.size());
+  for (std::uint32_t b : bucket) ++start[b + 1];
+  for (std::size_t b = 0; b < nb; ++b) start[b + 1] += start[b];
+  {
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (std::uint32_t i = 0; i < layered.size(); ++i) members[fill[bucket[i]]++] = i;
+  }
+  std::vector<std::vector<std::uint32_t>> reaching(nb);  // free triangles per bucket
+  for (std::uint32_t f : free) {
+    const Box3 b = box_of(mesh, tris[f]);
+    const double lo = coord(b.lo, axis), hi = coord(b.hi, axis);
+    // Levels first..last: from the last below lo (its slab reaches lo) to
+    // the first at or above hi.
+    const auto at = std::lower_bound(values.begin(), values.end(), lo);
+    const std::size_t first = at == values.begin() ? 0 : static_cast<std::size_t>(at - values.begin()) - 1;
+    const std::size_t last = std::min<std::size_t>(
+        static_cast<std::size_t>(std::lower_bound(values.begin(), values.end(), hi) - values.begin()),
+        values.size() - 1);
+    for (std::size_t L = first; L <= last; ++L) {
+      reaching[2 * L].push_back(f);
+      if (L + 1 < values.size()) reaching[2 * L + 1].push_back(f);
+    }
+  }
+  const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;  // the other two axes
+  auto flat_box = [&](const Box3& b) {
+    return Box2{{coord(b.lo, a1), coord(b.lo, a2)}, {coord(b.hi, a1), coord(b.hi, a2)}};
+  };
+  std::vector<std::uint8_t> near(layered.size(), 0);
+  std::vector<Box2> fb, lb;
+  std::vector<Box3> f3, l3;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+  for (std::size_t b = 0; b < nb; ++b) {
+    if (reaching[b].empty() || start[b] == start[b + 1]) continue;
+    fb.clear(), lb.clear(), f3.clear(), l3.clear();
+    for (std::uint32_t f : reaching[b]) f3.push_back(box_of(mesh, tris[f])), fb.push_back(flat_box(f3.back()));
+    for (std::uint32_t i = start[b]; i < start[b + 1]; ++i)
+      l3.push_back(box_of(mesh, tris[layered[members[i]]])), lb.push_back(flat_box(l3.back()));
+    overlapping_boxes(fb, lb, pairs);
+    for (const auto& [fi, li] : pairs)
+      if (f3[fi].overlaps(l3[li])) near[members[start[b] + li]] = 1;
+  }
+
+  LayeredProof proof;
+  proof.everything_open = false;
+  proof.levels_swept = inner.levels_swept;
+  proof.bands_tested = inner.bands_tested;
+  proof.open = free;
+  for (std::uint32_t i : inner.open) near[i] = 1;
+  for (std::uint32_t i = 0; i < layered.size(); ++i)
+    if (near[i]) proof.open.push_back(layered[i]);
+  std::sort(proof.open.begin(), proof.open.end());
+  return proof;
+}
+
+}  // namespace
+
+LayeredProof layered_proof(const Mesh& mesh, unsigned threads) { return prove(mesh, threads, true); }
 
 bool proven_free_of_self_intersections(const Mesh& mesh, unsigned threads) {
   const LayeredProof proof = layered_proof(mesh, threads);

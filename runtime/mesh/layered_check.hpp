@@ -107,6 +107,15 @@
 // proven whole.
 // So every improper pair has both triangles open, and the pair search over
 // the open triangles finds exactly the pairs it finds over the mesh.
+// A mesh layered only in part (no axis layers every triangle: --fit's
+// saddles between branches leave the section planes): the levels are then
+// the values held by three vertices or more, the triangles off them or
+// across non-adjacent ones are open, with every other triangle whose box
+// meets one of theirs, and the proof runs on the rest alone. Sound because
+// whether a pair meets properly depends on the pair only: the proof on the
+// rest leaves open both triangles of each of its improper pairs, and a pair
+// with an off-level triangle meets only where their boxes do. When fewer
+// than half the triangles are layered on every axis: nothing is proven.
 // Any doubt, or a sweep over its budget (about 256 pairs per item plus 1e6
 // per level; a 2000-triangle fan of slivers exceeds it): not proven.
 //

@@ -791,3 +791,79 @@ TEST_CASE("layered proof: subdivided caps, with points inside them, are proven w
       }
     }
 }
+
+namespace {
+// Some vertices moved along the layer axis off their level (by a fraction of
+// a section spacing or more), as fitted saddles between branches are: the
+// mesh is then layered only in part.
+void lift_off_levels(Mesh& m, std::mt19937& rng, int count, double amount) {
+  std::uniform_real_distribution<double> unit(-1, 1);
+  for (int k = 0; k < count; ++k) m.positions[rng() % m.positions.size()].z += amount * unit(rng);
+}
+}  // namespace
+
+TEST_CASE("layered proof: meshes layered in part get the pair search's verdicts", "[layered_check][branching]") {
+  // The triangles at a point off every level are open, with the layered
+  // ones whose boxes meet theirs; the rest is proven. The checker's report
+  // stays the pair search's, and on small meshes no pair outside the open
+  // set meets improperly (brute force).
+  std::mt19937 rng(515);
+  std::size_t meshes = 0, partly = 0, crossing = 0, open_one = 0, tri_one = 0;
+  for (const auto& [name, make] : kScenes)
+    for (std::uint32_t seed = 1; seed <= 15; ++seed) {
+      test::SceneDice dice(seed);
+      bool ok = false;
+      const Mesh built = compile_mesh(test::to_sdl(make(dice)), ok);
+      if (!ok) continue;
+      INFO(name << ", seed " << seed);
+      for (int variant = 0; variant < 6; ++variant) {
+        Mesh m = built;
+        lift_off_levels(m, rng, 1 + variant * 2, variant < 3 ? 0.3 : 2.0);
+        INFO("variant " << variant);
+        const std::size_t open = same_verdicts(m, 1 + variant % 2);
+        const LayeredProof p = layered_proof(m, 1);
+        ++meshes;
+        partly += !p.everything_open && open < m.triangles.size();
+        if (variant == 0) open_one += open, tri_one += m.triangles.size();
+        crossing += crossings(m) > 0;
+        if (m.triangles.size() < 400) open_covers_every_crossing(m, 1 + variant % 2);
+      }
+    }
+  WARN(fmt::format("meshes layered in part: {} checked, {} partly proven, {} crossing; one point lifted: {} of {} "
+                   "triangles open",
+                   meshes, partly, crossing, open_one, tri_one));
+  CHECK(meshes > 400);
+  CHECK(partly > meshes * 9 / 10);
+  CHECK(crossing > meshes / 10);
+  CHECK(open_one < tri_one / 2);  // one point off its level: most of the mesh still proven
+}
+
+TEST_CASE("layered proof: fitted branching meshes are proven where they keep their layers", "[layered_check][branching]") {
+  // --fit frees the bands where a tube branches (their saddles leave the
+  // section planes) and keeps the others layered: those are proven, and the
+  // report is the pair search's.
+  std::size_t meshes = 0, partly = 0, open_sum = 0, tri_sum = 0;
+  for (const auto& [name, make] : kScenes)
+    for (std::uint32_t seed = 1; seed <= 6; ++seed) {
+      test::SceneDice dice(seed);
+      CompileOptions options;
+      options.threads = 1;
+      options.fit.mode = FitMode::Interpolating;  // Loop's (approximating) moves the data points: not layered
+      options.fit.levels = 1 + seed % 2;
+      auto c = test::compile_in_process(test::to_sdl(make(dice)), options);
+      if (!c.ok || c.unit.stack.mesh.triangles.empty()) continue;
+      INFO(name << ", seed " << seed);
+      const Mesh m = compact_mesh(c.unit.stack.mesh);
+      const std::size_t open = same_verdicts(m, 1 + seed % 2);
+      ++meshes;
+      partly += open < m.triangles.size();
+      open_sum += open, tri_sum += m.triangles.size();
+    }
+  WARN(fmt::format("fitted branching meshes: {} of {} proven at least in part ({} of {} triangles open)", partly,
+                   meshes, open_sum, tri_sum));
+  CHECK(meshes > 30);
+  // Small scenes branch in much of their height and their caps dome (free
+  // too), so a third is what is left to prove here; the vessel tree's
+  // fitted mesh (README) leaves a tenth open.
+  CHECK(partly >= meshes / 4);
+}
