@@ -8,6 +8,7 @@
 #include <cstring>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <span>
 #include <unordered_map>
 #include <vector>
@@ -1015,6 +1016,95 @@ Box3 box_of(const Mesh& mesh, const Triangle& t) {
   return b;
 }
 
+// The triangles of a mesh layered only in part, on the first axis where at
+// least half of them are layered against its shared levels.
+struct Partition {
+  int axis = -1;
+  std::vector<double> values;                  // the levels
+  std::vector<std::uint32_t> layered, bucket;  // bucket per layered triangle: 2L flat at L, 2L+1 slab L
+  std::vector<std::uint32_t> free;             // at a point off every level, or across non-adjacent levels
+};
+
+Partition partition_by_shared_levels(const Mesh& mesh, const std::vector<std::uint8_t>& used) {
+  const auto& tris = mesh.triangles;
+  Partition p;
+  std::vector<std::uint32_t> level;
+  for (int k : {2, 0, 1}) {
+    p.values = shared_levels(mesh, used, k, level);
+    p.layered.clear(), p.free.clear(), p.bucket.clear();
+    for (std::uint32_t t = 0; t < tris.size(); ++t) {
+      const std::uint32_t l0 = level[tris[t][0]], l1 = level[tris[t][1]], l2 = level[tris[t][2]];
+      const std::uint32_t lo = std::min({l0, l1, l2}), hi = std::max({l0, l1, l2});
+      if (hi == kNone || hi - lo > 1) {
+        p.free.push_back(t);
+        continue;
+      }
+      p.layered.push_back(t);
+      p.bucket.push_back(2 * lo + (hi != lo));
+    }
+    if (2 * p.layered.size() >= tris.size()) {
+      p.axis = k;
+      return p;
+    }
+  }
+  return {};
+}
+
+// Per layered triangle (in p.layered's order), whether its box meets a free
+// triangle's: per bucket, a sweep over the boxes in the other two axes of
+// its triangles and of the free triangles whose range along the axis
+// reaches it, each pair found then compared in 3D. Nothing when the free
+// triangles reach too many buckets (tall ones over many thin levels).
+std::optional<std::vector<std::uint8_t>> near_free(const Mesh& mesh, const Partition& p) {
+  const auto& tris = mesh.triangles;
+  const std::size_t nb = 2 * p.values.size();
+  std::vector<std::uint32_t> start(nb + 1, 0), members(p.layered.size());
+  for (std::uint32_t b : p.bucket) ++start[b + 1];
+  for (std::size_t b = 0; b < nb; ++b) start[b + 1] += start[b];
+  {
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (std::uint32_t i = 0; i < p.layered.size(); ++i) members[fill[p.bucket[i]]++] = i;
+  }
+  std::vector<std::vector<std::uint32_t>> reaching(nb);  // free triangles per bucket
+  std::size_t budget = 8 * tris.size() + (1u << 20);
+  for (std::uint32_t f : p.free) {
+    const Box3 b = box_of(mesh, tris[f]);
+    const double lo = coord(b.lo, p.axis), hi = coord(b.hi, p.axis);
+    // Levels first..last: from the last below lo (its slab reaches lo) to
+    // the first at or above hi.
+    const auto at = std::lower_bound(p.values.begin(), p.values.end(), lo);
+    const std::size_t first = at == p.values.begin() ? 0 : static_cast<std::size_t>(at - p.values.begin()) - 1;
+    const std::size_t last = std::min<std::size_t>(
+        static_cast<std::size_t>(std::lower_bound(p.values.begin(), p.values.end(), hi) - p.values.begin()),
+        p.values.size() - 1);
+    if (last - first + 1 > budget) return std::nullopt;
+    budget -= last - first + 1;
+    for (std::size_t L = first; L <= last; ++L) {
+      reaching[2 * L].push_back(f);
+      if (L + 1 < p.values.size()) reaching[2 * L + 1].push_back(f);
+    }
+  }
+  const int a1 = (p.axis + 1) % 3, a2 = (p.axis + 2) % 3;  // the other two axes
+  auto flat_box = [&](const Box3& b) {
+    return Box2{{coord(b.lo, a1), coord(b.lo, a2)}, {coord(b.hi, a1), coord(b.hi, a2)}};
+  };
+  std::vector<std::uint8_t> near(p.layered.size(), 0);
+  std::vector<Box2> fb, lb;
+  std::vector<Box3> f3, l3;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+  for (std::size_t b = 0; b < nb; ++b) {
+    if (reaching[b].empty() || start[b] == start[b + 1]) continue;
+    fb.clear(), lb.clear(), f3.clear(), l3.clear();
+    for (std::uint32_t f : reaching[b]) f3.push_back(box_of(mesh, tris[f])), fb.push_back(flat_box(f3.back()));
+    for (std::uint32_t i = start[b]; i < start[b + 1]; ++i)
+      l3.push_back(box_of(mesh, tris[p.layered[members[i]]])), lb.push_back(flat_box(l3.back()));
+    overlapping_boxes(fb, lb, pairs);
+    for (const auto& [fi, li] : pairs)
+      if (f3[fi].overlaps(l3[li])) near[members[start[b] + li]] = 1;
+  }
+  return near;
+}
+
 // A mesh layered except for some triangles (--fit's saddles between
 // branches, which leave the section planes): the proof on the layered
 // triangles alone, with the others open and every layered triangle whose box
@@ -1024,92 +1114,24 @@ Box3 box_of(const Mesh& mesh, const Triangle& t) {
 // triangle meets only where their boxes do. Nothing proven (everything open)
 // when fewer than half the triangles are layered on every axis.
 LayeredProof partly_layered_proof(const Mesh& mesh, const std::vector<std::uint8_t>& used, unsigned threads) {
-  const auto& tris = mesh.triangles;
-  const std::size_t nt = tris.size();
-  std::vector<std::uint32_t> level;
-  std::vector<double> values;
-  std::vector<std::uint32_t> layered, free, bucket;  // bucket per layered triangle: 2L flat at L, 2L+1 slab L
-  int axis = -1;
-  for (int k : {2, 0, 1}) {
-    values = shared_levels(mesh, used, k, level);
-    layered.clear(), free.clear(), bucket.clear();
-    for (std::uint32_t t = 0; t < nt; ++t) {
-      const std::uint32_t l0 = level[tris[t][0]], l1 = level[tris[t][1]], l2 = level[tris[t][2]];
-      const std::uint32_t lo = std::min({l0, l1, l2}), hi = std::max({l0, l1, l2});
-      if (hi == kNone || hi - lo > 1) {
-        free.push_back(t);
-        continue;
-      }
-      layered.push_back(t);
-      bucket.push_back(2 * lo + (hi != lo));
-    }
-    if (2 * layered.size() >= nt) {
-      axis = k;
-      break;
-    }
-  }
-  if (axis < 0 || free.empty()) return {};
+  const Partition p = partition_by_shared_levels(mesh, used);
+  if (p.axis < 0 || p.free.empty()) return {};
   Mesh part;
   part.positions = mesh.positions;
-  part.triangles.reserve(layered.size());
-  for (std::uint32_t t : layered) part.triangles.push_back(tris[t]);
+  part.triangles.reserve(p.layered.size());
+  for (std::uint32_t t : p.layered) part.triangles.push_back(mesh.triangles[t]);
   const LayeredProof inner = prove(part, threads, false);
   if (inner.everything_open) return {};
-
-  // The layered triangles near a free one: per bucket, a sweep over the
-  // boxes in the other two axes of its triangles and of the free triangles
-  // whose range along the axis reaches it, each pair then checked in 3D.
-  const std::size_t nb = 2 * values.size();
-  std::vector<std::uint32_t> start(nb + 1, 0), members(layered.size());
-  for (std::uint32_t b : bucket) ++start[b + 1];
-  for (std::size_t b = 0; b < nb; ++b) start[b + 1] += start[b];
-  {
-    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-    for (std::uint32_t i = 0; i < layered.size(); ++i) members[fill[bucket[i]]++] = i;
-  }
-  std::vector<std::vector<std::uint32_t>> reaching(nb);  // free triangles per bucket
-  for (std::uint32_t f : free) {
-    const Box3 b = box_of(mesh, tris[f]);
-    const double lo = coord(b.lo, axis), hi = coord(b.hi, axis);
-    // Levels first..last: from the last below lo (its slab reaches lo) to
-    // the first at or above hi.
-    const auto at = std::lower_bound(values.begin(), values.end(), lo);
-    const std::size_t first = at == values.begin() ? 0 : static_cast<std::size_t>(at - values.begin()) - 1;
-    const std::size_t last = std::min<std::size_t>(
-        static_cast<std::size_t>(std::lower_bound(values.begin(), values.end(), hi) - values.begin()),
-        values.size() - 1);
-    for (std::size_t L = first; L <= last; ++L) {
-      reaching[2 * L].push_back(f);
-      if (L + 1 < values.size()) reaching[2 * L + 1].push_back(f);
-    }
-  }
-  const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;  // the other two axes
-  auto flat_box = [&](const Box3& b) {
-    return Box2{{coord(b.lo, a1), coord(b.lo, a2)}, {coord(b.hi, a1), coord(b.hi, a2)}};
-  };
-  std::vector<std::uint8_t> near(layered.size(), 0);
-  std::vector<Box2> fb, lb;
-  std::vector<Box3> f3, l3;
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
-  for (std::size_t b = 0; b < nb; ++b) {
-    if (reaching[b].empty() || start[b] == start[b + 1]) continue;
-    fb.clear(), lb.clear(), f3.clear(), l3.clear();
-    for (std::uint32_t f : reaching[b]) f3.push_back(box_of(mesh, tris[f])), fb.push_back(flat_box(f3.back()));
-    for (std::uint32_t i = start[b]; i < start[b + 1]; ++i)
-      l3.push_back(box_of(mesh, tris[layered[members[i]]])), lb.push_back(flat_box(l3.back()));
-    overlapping_boxes(fb, lb, pairs);
-    for (const auto& [fi, li] : pairs)
-      if (f3[fi].overlaps(l3[li])) near[members[start[b] + li]] = 1;
-  }
-
+  auto near = near_free(mesh, p);
+  if (!near) return {};
   LayeredProof proof;
   proof.everything_open = false;
   proof.levels_swept = inner.levels_swept;
   proof.bands_tested = inner.bands_tested;
-  proof.open = free;
-  for (std::uint32_t i : inner.open) near[i] = 1;
-  for (std::uint32_t i = 0; i < layered.size(); ++i)
-    if (near[i]) proof.open.push_back(layered[i]);
+  proof.open = p.free;
+  for (std::uint32_t i : inner.open) (*near)[i] = 1;
+  for (std::uint32_t i = 0; i < p.layered.size(); ++i)
+    if ((*near)[i]) proof.open.push_back(p.layered[i]);
   std::sort(proof.open.begin(), proof.open.end());
   return proof;
 }
