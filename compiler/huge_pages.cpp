@@ -99,6 +99,9 @@ std::string heap_page_note() {
   const char* t = std::getenv("GLIBC_TUNABLES");
   if (SDLC_TRIM_HEAP && t && std::string_view(t).find(std::string(kTunable) + "=1") != std::string_view::npos)
     return "huge pages (glibc.malloc.hugetlb=1)";
+  std::ifstream enabled("/sys/kernel/mm/transparent_hugepage/enabled");
+  std::string line;
+  if (std::getline(enabled, line) && bracketed_word(line) == "always") return "the kernel's pages (THP always)";
   return "4 KiB pages";
 }
 

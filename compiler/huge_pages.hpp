@@ -50,7 +50,8 @@ HugePagesContext current_huge_pages_context(int argc, char** argv);
 // not or the execution fails.
 void reexec_with_huge_pages(int argc, char** argv);
 
-// For --time-passes: "huge pages (glibc.malloc.hugetlb=1)" or "4 KiB pages".
+// For --time-passes: "huge pages (glibc.malloc.hugetlb=1)", "the kernel's
+// pages (THP always)" or "4 KiB pages".
 std::string heap_page_note();
 
 }  // namespace sdl

@@ -7,7 +7,7 @@ with SDLC_HUGE_PAGES=0, and --time-passes says which heap ran.
 
 Where the machine's THP mode is not `madvise`, its free memory is too
 fragmented, or the binary has a sanitizer's heap (--sanitizer-heap), the
-default run must keep 4 KiB pages.
+default run must run as started (no glibc.malloc.hugetlb).
 """
 
 import argparse
@@ -18,7 +18,6 @@ import sys
 import tempfile
 
 HUGE = "heap on huge pages (glibc.malloc.hugetlb=1)"
-SMALL = "heap on 4 KiB pages"
 
 
 def wavy_tube(sections=400, points=120):
@@ -83,8 +82,8 @@ def main():
         if runs["default"][:3] != runs["off"][:3]:
             print("huge_pages_test: the outputs differ with and without huge pages")
             ok = False
-        if SMALL not in runs["off"][3]:
-            print("huge_pages_test: SDLC_HUGE_PAGES=0 did not keep 4 KiB pages:\n" + runs["off"][3][:400])
+        if HUGE in runs["off"][3]:
+            print("huge_pages_test: SDLC_HUGE_PAGES=0 still ran on huge pages:\n" + runs["off"][3][:400])
             ok = False
         expect_huge = thp_mode() == "madvise" and not args.sanitizer_heap and \
             free_huge_bytes() >= 16 * os.path.getsize(src)
@@ -94,7 +93,8 @@ def main():
                   "the default run said:\n" + runs["default"][3][:400])
             ok = False
     if ok:
-        print("huge_pages_test: ok: same mesh and diagnostics; default heap: " + (HUGE if got_huge else SMALL))
+        print("huge_pages_test: ok: same mesh and diagnostics; default heap " + ("on huge pages" if got_huge else
+                                                                                "as started"))
     return 0 if ok else 1
 
 
