@@ -23,6 +23,7 @@
 #include <algorithm>
 #include <limits>
 #include <set>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -101,6 +102,27 @@ struct Blend {
 
 bool settled(const MeshReport& r) { return r.self_intersections == 0 || r.intersecting_pairs.empty(); }
 
+// The triangles at each vertex, in two flat arrays: a vector per vertex
+// cost the fitted vessel tree's 5.4 M vertices an allocation each.
+class VertexFans {
+ public:
+  explicit VertexFans(const Mesh& mesh) : start_(mesh.positions.size() + 1, 0) {
+    for (const Triangle& t : mesh.triangles)
+      for (auto v : t) ++start_[v + 1];
+    for (std::size_t v = 0; v + 1 < start_.size(); ++v) start_[v + 1] += start_[v];
+    tris_.resize(start_.back());
+    std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
+    for (std::uint32_t t = 0; t < mesh.triangles.size(); ++t)
+      for (auto v : mesh.triangles[t]) tris_[fill[v]++] = t;
+  }
+  std::span<const std::uint32_t> operator[](std::uint32_t v) const {
+    return {tris_.data() + start_[v], tris_.data() + start_[v + 1]};
+  }
+
+ private:
+  std::vector<std::uint32_t> start_, tris_;
+};
+
 template <typename Linear>
 Blend settle(Mesh& mesh, MeshCheckOptions check, MeshReport& report, Linear&& linear_positions) {
   check.pairs_kept = std::numeric_limits<std::size_t>::max();
@@ -113,9 +135,7 @@ Blend settle(Mesh& mesh, MeshCheckOptions check, MeshReport& report, Linear&& li
   const std::vector<Vec3> fitted = mesh.positions;
   std::vector<Vec3> linear = linear_positions();
   std::vector<float> weight(fitted.size(), 1.0f);
-  std::vector<std::vector<std::uint32_t>> fans(mesh.positions.size());  // vertex -> triangles
-  for (std::uint32_t t = 0; t < mesh.triangles.size(); ++t)
-    for (auto v : mesh.triangles[t]) fans[v].push_back(t);
+  const VertexFans fans(mesh);
   const MovingCheck moving(mesh.triangles, fitted, linear);
   std::vector<std::array<std::uint32_t, 2>> pairs = std::move(report.intersecting_pairs);
   b.crossings = report.self_intersections;

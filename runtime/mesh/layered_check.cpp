@@ -8,13 +8,12 @@
 #include <cstring>
 #include <limits>
 #include <memory>
-#include <optional>
 #include <span>
 #include <unordered_map>
 #include <vector>
 
-#include "runtime/geometry/box_pairs.hpp"
 #include "runtime/mesh/band_certificate.hpp"
+#include "runtime/mesh/box_grid.hpp"
 #include "runtime/parallel.hpp"
 #include "runtime/geometry/predicates.hpp"
 #include "runtime/geometry/tri_intersect.hpp"
@@ -973,11 +972,10 @@ LayeredProof prove(const Mesh& mesh, unsigned threads, bool partly) {
 }
 
 // Levels for a mesh that is layered only in part: the values of axis k held
-// by at least three vertices (a ring or a flat triangle needs three), each
-// vertex's level or kNone. A fitted saddle's points, off the sections, hold
-// values of their own.
-std::vector<double> shared_levels(const Mesh& mesh, const std::vector<std::uint8_t>& used, int k,
-                                  std::vector<std::uint32_t>& level) {
+// by at least three vertices (a ring or a flat triangle needs three); into
+// `level`, each vertex's level or kNone. A fitted saddle's points, off the
+// sections, mostly hold values of their own.
+void shared_levels(const Mesh& mesh, const std::vector<std::uint8_t>& used, int k, std::vector<std::uint32_t>& level) {
   std::unordered_map<std::uint64_t, std::uint32_t> count;
   for (std::size_t v = 0; v < used.size(); ++v)
     if (used[v]) ++count[bits_of(coord(mesh.positions[v], k) + 0.0)];
@@ -996,19 +994,7 @@ std::vector<double> shared_levels(const Mesh& mesh, const std::vector<std::uint8
     const auto it = std::lower_bound(values.begin(), values.end(), c);
     if (it != values.end() && *it == c) level[v] = static_cast<std::uint32_t>(it - values.begin());
   }
-  return values;
 }
-
-struct Box3 {
-  Vec3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
-  void add(Vec3 p) {
-    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
-    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
-  }
-  bool overlaps(const Box3& o) const {
-    return lo.x <= o.hi.x && o.lo.x <= hi.x && lo.y <= o.hi.y && o.lo.y <= hi.y && lo.z <= o.hi.z && o.lo.z <= hi.z;
-  }
-};
 
 Box3 box_of(const Mesh& mesh, const Triangle& t) {
   Box3 b;
@@ -1020,9 +1006,8 @@ Box3 box_of(const Mesh& mesh, const Triangle& t) {
 // least half of them are layered against its shared levels.
 struct Partition {
   int axis = -1;
-  std::vector<double> values;                  // the levels
-  std::vector<std::uint32_t> layered, bucket;  // bucket per layered triangle: 2L flat at L, 2L+1 slab L
-  std::vector<std::uint32_t> free;             // at a point off every level, or across non-adjacent levels
+  std::vector<std::uint32_t> layered;  // flat on a level or between two adjacent ones
+  std::vector<std::uint32_t> free;     // at a point off every level, or across non-adjacent levels
 };
 
 Partition partition_by_shared_levels(const Mesh& mesh, const std::vector<std::uint8_t>& used) {
@@ -1030,8 +1015,8 @@ Partition partition_by_shared_levels(const Mesh& mesh, const std::vector<std::ui
   Partition p;
   std::vector<std::uint32_t> level;
   for (int k : {2, 0, 1}) {
-    p.values = shared_levels(mesh, used, k, level);
-    p.layered.clear(), p.free.clear(), p.bucket.clear();
+    shared_levels(mesh, used, k, level);
+    p.layered.clear(), p.free.clear();
     for (std::uint32_t t = 0; t < tris.size(); ++t) {
       const std::uint32_t l0 = level[tris[t][0]], l1 = level[tris[t][1]], l2 = level[tris[t][2]];
       const std::uint32_t lo = std::min({l0, l1, l2}), hi = std::max({l0, l1, l2});
@@ -1040,7 +1025,6 @@ Partition partition_by_shared_levels(const Mesh& mesh, const std::vector<std::ui
         continue;
       }
       p.layered.push_back(t);
-      p.bucket.push_back(2 * lo + (hi != lo));
     }
     if (2 * p.layered.size() >= tris.size()) {
       p.axis = k;
@@ -1051,57 +1035,42 @@ Partition partition_by_shared_levels(const Mesh& mesh, const std::vector<std::ui
 }
 
 // Per layered triangle (in p.layered's order), whether its box meets a free
-// triangle's: per bucket, a sweep over the boxes in the other two axes of
-// its triangles and of the free triangles whose range along the axis
-// reaches it, each pair found then compared in 3D. Nothing when the free
-// triangles reach too many buckets (tall ones over many thin levels).
-std::optional<std::vector<std::uint8_t>> near_free(const Mesh& mesh, const Partition& p) {
+// triangle's: the free triangles' boxes in a grid of levels, asked by each
+// layered triangle whose range along the axis meets a free one's (only
+// those near the free bands, where a fit frees some).
+std::vector<std::uint8_t> near_free(const Mesh& mesh, const Partition& p, unsigned threads) {
   const auto& tris = mesh.triangles;
-  const std::size_t nb = 2 * p.values.size();
-  std::vector<std::uint32_t> start(nb + 1, 0), members(p.layered.size());
-  for (std::uint32_t b : p.bucket) ++start[b + 1];
-  for (std::size_t b = 0; b < nb; ++b) start[b + 1] += start[b];
-  {
-    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-    for (std::uint32_t i = 0; i < p.layered.size(); ++i) members[fill[p.bucket[i]]++] = i;
-  }
-  std::vector<std::vector<std::uint32_t>> reaching(nb);  // free triangles per bucket
-  std::size_t budget = 8 * tris.size() + (1u << 20);
+  std::vector<Box3> free_boxes;
+  free_boxes.reserve(p.free.size());
+  std::vector<std::pair<double, double>> ranges;  // along the axis, merged
   for (std::uint32_t f : p.free) {
-    const Box3 b = box_of(mesh, tris[f]);
-    const double lo = coord(b.lo, p.axis), hi = coord(b.hi, p.axis);
-    // Levels first..last: from the last below lo (its slab reaches lo) to
-    // the first at or above hi.
-    const auto at = std::lower_bound(p.values.begin(), p.values.end(), lo);
-    const std::size_t first = at == p.values.begin() ? 0 : static_cast<std::size_t>(at - p.values.begin()) - 1;
-    const std::size_t last = std::min<std::size_t>(
-        static_cast<std::size_t>(std::lower_bound(p.values.begin(), p.values.end(), hi) - p.values.begin()),
-        p.values.size() - 1);
-    if (last - first + 1 > budget) return std::nullopt;
-    budget -= last - first + 1;
-    for (std::size_t L = first; L <= last; ++L) {
-      reaching[2 * L].push_back(f);
-      if (L + 1 < p.values.size()) reaching[2 * L + 1].push_back(f);
-    }
+    free_boxes.push_back(box_of(mesh, tris[f]));
+    ranges.push_back({coord(free_boxes.back().lo, p.axis), coord(free_boxes.back().hi, p.axis)});
   }
-  const int a1 = (p.axis + 1) % 3, a2 = (p.axis + 2) % 3;  // the other two axes
-  auto flat_box = [&](const Box3& b) {
-    return Box2{{coord(b.lo, a1), coord(b.lo, a2)}, {coord(b.hi, a1), coord(b.hi, a2)}};
-  };
+  std::sort(ranges.begin(), ranges.end());
+  std::vector<std::pair<double, double>> merged;
+  for (const auto& r : ranges)
+    if (!merged.empty() && r.first <= merged.back().second)
+      merged.back().second = std::max(merged.back().second, r.second);
+    else
+      merged.push_back(r);
+  const BoxGrid grid(free_boxes);
   std::vector<std::uint8_t> near(p.layered.size(), 0);
-  std::vector<Box2> fb, lb;
-  std::vector<Box3> f3, l3;
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
-  for (std::size_t b = 0; b < nb; ++b) {
-    if (reaching[b].empty() || start[b] == start[b + 1]) continue;
-    fb.clear(), lb.clear(), f3.clear(), l3.clear();
-    for (std::uint32_t f : reaching[b]) f3.push_back(box_of(mesh, tris[f])), fb.push_back(flat_box(f3.back()));
-    for (std::uint32_t i = start[b]; i < start[b + 1]; ++i)
-      l3.push_back(box_of(mesh, tris[p.layered[members[i]]])), lb.push_back(flat_box(l3.back()));
-    overlapping_boxes(fb, lb, pairs);
-    for (const auto& [fi, li] : pairs)
-      if (f3[fi].overlaps(l3[li])) near[members[start[b] + li]] = 1;
-  }
+  chunked(p.layered.size(), threads, [&](std::size_t, std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const Box3 b = box_of(mesh, tris[p.layered[i]]);
+      const double lo = coord(b.lo, p.axis), hi = coord(b.hi, p.axis);
+      // The first merged range ending at or after lo: does it start by hi?
+      const auto r = std::lower_bound(merged.begin(), merged.end(), lo,
+                                      [](const std::pair<double, double>& x, double v) { return x.second < v; });
+      if (r == merged.end() || r->first > hi) continue;
+      grid.candidates(b, [&](std::uint32_t f) {
+        if (!free_boxes[f].overlaps(b)) return true;
+        near[i] = 1;
+        return false;
+      });
+    }
+  });
   return near;
 }
 
@@ -1122,16 +1091,15 @@ LayeredProof partly_layered_proof(const Mesh& mesh, const std::vector<std::uint8
   for (std::uint32_t t : p.layered) part.triangles.push_back(mesh.triangles[t]);
   const LayeredProof inner = prove(part, threads, false);
   if (inner.everything_open) return {};
-  auto near = near_free(mesh, p);
-  if (!near) return {};
+  std::vector<std::uint8_t> near = near_free(mesh, p, threads);
   LayeredProof proof;
   proof.everything_open = false;
   proof.levels_swept = inner.levels_swept;
   proof.bands_tested = inner.bands_tested;
   proof.open = p.free;
-  for (std::uint32_t i : inner.open) (*near)[i] = 1;
+  for (std::uint32_t i : inner.open) near[i] = 1;
   for (std::uint32_t i = 0; i < p.layered.size(); ++i)
-    if ((*near)[i]) proof.open.push_back(p.layered[i]);
+    if (near[i]) proof.open.push_back(p.layered[i]);
   std::sort(proof.open.begin(), proof.open.end());
   return proof;
 }

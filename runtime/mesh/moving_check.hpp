@@ -7,19 +7,13 @@
 // only pairs with a moved triangle need the exact test, and a round costs
 // the moved triangles' neighbourhoods, not the mesh. The last word stays
 // with check_mesh on the result.
-//
-// The grid has levels, each of cells twice the size of the one below: a
-// triangle goes to the first level where its box covers at most 64 cells.
-// One level only (as before) sent every larger box to a list tested
-// against each moved triangle: on the vessel tree's fitted mesh (10.8 M
-// triangles, 114 k long ones where sections are far apart) a round took
-// hours. A moved triangle looks through each level's cells under its box,
-// or through the level's triangles when there are fewer of those.
+// The boxes are found in a BoxGrid (runtime/mesh/box_grid.hpp).
 #pragma once
 #include <array>
 #include <cstdint>
 #include <vector>
 
+#include "runtime/mesh/box_grid.hpp"
 #include "runtime/mesh/mesh.hpp"
 
 namespace sdl {
@@ -35,16 +29,8 @@ class MovingCheck {
                                                       const std::vector<std::uint32_t>& moved) const;
 
  private:
-  struct Cell {
-    std::uint64_t key;
-    std::uint32_t triangle;
-  };
   const std::vector<Triangle>& tris_;
-  double cell_ = 1;  // at level 0
-  Vec3 origin_;
-  std::vector<Cell> cells_;  // sorted by key, whose top bits are the level
-  std::vector<std::vector<std::uint32_t>> levels_;  // each level's triangles
-  std::vector<std::uint32_t> large_;  // boxes too large (or not finite) for any level: tested with every moved one
+  BoxGrid grid_;  // the triangles' boxes over both positions
 };
 
 }  // namespace sdl
