@@ -1,6 +1,6 @@
 // Boxes in space, found by the box they may meet: a grid of levels, each of
 // cells twice the size of the one below (level 0's: the median box's
-// extent). A box goes to the first level where it covers at most 64 cells;
+// extent). A box goes to the first level where it covers at most 8 cells;
 // a box too large for every level, or not finite, to a list that every
 // query reports. One level alone sent every large box to that list: on the
 // fitted vessel tree (114 k long triangles where sections lie far apart)
@@ -49,7 +49,7 @@ class BoxGrid {
     std::int64_t x0, x1, y0, y1, z0, z1;
     std::int64_t count() const { return (x1 - x0 + 1) * (y1 - y0 + 1) * (z1 - z0 + 1); }
   };
-  static constexpr std::int64_t kMaxCells = 64;  // a box over more goes up a level
+  static constexpr std::int64_t kMaxCells = 8;  // a box over more goes up a level
   static constexpr int kLevels = 16;             // cells up to 2^15 times level 0's
   static constexpr int kAxisBits = 20;           // per axis in a key; wrapping only adds candidates
   static constexpr std::uint64_t kAxisMask = (1u << kAxisBits) - 1;
