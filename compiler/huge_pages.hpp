@@ -36,7 +36,8 @@ struct HugePagesContext {
 };
 
 // The value GLIBC_TUNABLES should have for the re-executed process, or none
-// when sdlc should run as it was started. Pure: tests call it directly.
+// when sdlc should run as it was started. Reads nothing but the sizes of the
+// files the arguments name: tests call it directly.
 std::optional<std::string> huge_page_tunables(const HugePagesContext& context);
 
 // Free memory in blocks of at least 2 MB, from /proc/buddyinfo's text.
