@@ -3,9 +3,8 @@
 // obey both printing laws, print(parse(print(f))) == print(f) and
 // equivalent(parse(print(f)), f); then the checker and (for small inputs)
 // every pass up to the mesh checker must run without crashing (one in 16
-// fitted as well). An exception
-// out of any of it is what the driver reports as an internal error (exit
-// 70): a failure, reported here as one.
+// fitted as well). An exception out of any of it is what the driver
+// reports as an internal error (exit 70): a failure, reported here as one.
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
