@@ -26,7 +26,12 @@ long long file_size(const std::string& arg) {
   return ::stat(arg.c_str(), &st) == 0 && S_ISREG(st.st_mode) ? st.st_size : 0;
 }
 
-std::string bracketed_word(const std::string& line) {
+// The kernel's THP mode: the bracketed word of its `enabled` file
+// ("always [madvise] never"), or nothing.
+std::string thp_mode() {
+  std::ifstream enabled("/sys/kernel/mm/transparent_hugepage/enabled");
+  std::string line;
+  if (!std::getline(enabled, line)) return {};
   const auto open = line.find('['), close = line.find(']');
   if (open == std::string::npos || close == std::string::npos || close < open) return {};
   return line.substr(open + 1, close - open - 1);
@@ -72,9 +77,7 @@ HugePagesContext current_huge_pages_context(int argc, char** argv) {
   c.ld_preload = std::getenv("LD_PRELOAD");
   c.sdlc_huge_pages = std::getenv("SDLC_HUGE_PAGES");
   c.glibc_heap = SDLC_TRIM_HEAP != 0;  // glibc's heap, not a sanitizer's
-  std::ifstream enabled("/sys/kernel/mm/transparent_hugepage/enabled");
-  std::string line;
-  if (std::getline(enabled, line)) c.thp_mode = bracketed_word(line);
+  c.thp_mode = thp_mode();
   std::ifstream buddy("/proc/buddyinfo");
   c.free_huge_bytes = free_huge_bytes({std::istreambuf_iterator<char>(buddy), std::istreambuf_iterator<char>()});
   for (int i = 1; i < argc; ++i) c.args.emplace_back(argv[i]);
@@ -82,9 +85,10 @@ HugePagesContext current_huge_pages_context(int argc, char** argv) {
 }
 
 void reexec_with_huge_pages(int argc, char** argv) {
-  const auto tunables = huge_page_tunables(current_huge_pages_context(argc, argv));
+  const HugePagesContext context = current_huge_pages_context(argc, argv);
+  const auto tunables = huge_page_tunables(context);
   if (!tunables) return;
-  const char* before = std::getenv("GLIBC_TUNABLES");
+  const char* before = context.glibc_tunables;
   const std::string saved = before ? before : "";
   if (::setenv("GLIBC_TUNABLES", tunables->c_str(), 1) != 0) return;
   ::execv("/proc/self/exe", argv);
@@ -99,9 +103,7 @@ std::string heap_page_note() {
   const char* t = std::getenv("GLIBC_TUNABLES");
   if (SDLC_TRIM_HEAP && t && std::string_view(t).find(std::string(kTunable) + "=1") != std::string_view::npos)
     return "huge pages (glibc.malloc.hugetlb=1)";
-  std::ifstream enabled("/sys/kernel/mm/transparent_hugepage/enabled");
-  std::string line;
-  if (std::getline(enabled, line) && bracketed_word(line) == "always") return "the kernel's pages (THP always)";
+  if (thp_mode() == "always") return "the kernel's pages (THP always)";
   return "4 KiB pages";
 }
 
