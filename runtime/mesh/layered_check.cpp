@@ -24,6 +24,14 @@ namespace {
 constexpr std::uint32_t kNone = 0xffffffffu;
 constexpr std::uint32_t kInner = kNone - 1;  // caps_proven: a level vertex on no ring
 
+// What the proof reads of a mesh: its positions and some of its triangles
+// (a mesh layered in part is proven on its layered triangles, over the
+// same positions, without a copy of them).
+struct MeshView {
+  std::span<const Vec3> positions;
+  std::span<const Triangle> triangles;
+};
+
 double coord(const Vec3& p, int k) { return k == 0 ? p.x : k == 1 ? p.y : p.z; }
 
 // The in-plane coordinates when axis k is constant.
@@ -45,7 +53,7 @@ struct Layers {
 };
 
 // Levels along axis k, or false when they are too many to be tiled rings.
-bool layer(const Mesh& mesh, const std::vector<std::uint8_t>& used, std::size_t used_count, int k, Layers& out) {
+bool layer(const MeshView& mesh, const std::vector<std::uint8_t>& used, std::size_t used_count, int k, Layers& out) {
   const auto& pos = mesh.positions;
   std::unordered_map<std::uint64_t, std::uint32_t> ids;
   std::vector<double> values;
@@ -243,7 +251,7 @@ bool sweep(std::vector<Item>& items, Buffers& buf, std::size_t budget, Test&& te
 enum class Verdict : std::uint8_t { Proven, Partial, Open };
 
 struct Context {
-  const Mesh& mesh;
+  MeshView mesh;
   const Layers& layers;
   Plane p2;                                // in-plane coordinates per vertex
   std::vector<std::uint32_t> tri_start;    // bucket 2L: flat at L, 2L+1: slab L
@@ -812,11 +820,11 @@ void chunked(std::size_t n, unsigned threads, F&& f) {
 
 namespace {
 
-LayeredProof partly_layered_proof(const Mesh& mesh, const std::vector<std::uint8_t>& used, unsigned threads);
+LayeredProof partly_layered_proof(const MeshView& mesh, const std::vector<std::uint8_t>& used, unsigned threads);
 
 // The proof of the header on `mesh`; when no axis layers every triangle and
 // `partly` holds, the one on the layered part (partly_layered_proof).
-LayeredProof prove(const Mesh& mesh, unsigned threads, bool partly) {
+LayeredProof prove(const MeshView& mesh, unsigned threads, bool partly) {
   const auto& pos = mesh.positions;
   const auto& tris = mesh.triangles;
   const std::size_t nv = pos.size(), nt = tris.size();
@@ -975,10 +983,10 @@ LayeredProof prove(const Mesh& mesh, unsigned threads, bool partly) {
 // by at least three vertices (a ring or a flat triangle needs three); into
 // `level`, each vertex's level or kNone. A fitted saddle's points, off the
 // sections, mostly hold values of their own.
-void shared_levels(const Mesh& mesh, const std::vector<std::uint8_t>& used, int k, std::vector<std::uint32_t>& level) {
+void shared_levels(const MeshView& mesh, const std::vector<std::uint8_t>& used, int k, std::vector<std::uint32_t>& level) {
   std::unordered_map<std::uint64_t, std::uint32_t> count;
   for (std::size_t v = 0; v < used.size(); ++v)
-    if (used[v]) ++count[bits_of(coord(mesh.positions[v], k) + 0.0)];
+    if (used[v]) ++count[bits_of(coord(mesh.positions[v], k))];
   std::vector<double> values;
   for (const auto& [bits, n] : count)
     if (n >= 3) {
@@ -996,7 +1004,7 @@ void shared_levels(const Mesh& mesh, const std::vector<std::uint8_t>& used, int 
   }
 }
 
-Box3 box_of(const Mesh& mesh, const Triangle& t) {
+Box3 box_of(const MeshView& mesh, const Triangle& t) {
   Box3 b;
   for (std::uint32_t v : t) b.add(mesh.positions[v]);
   return b;
@@ -1010,7 +1018,7 @@ struct Partition {
   std::vector<std::uint32_t> free;     // at a point off every level, or across non-adjacent levels
 };
 
-Partition partition_by_shared_levels(const Mesh& mesh, const std::vector<std::uint8_t>& used) {
+Partition partition_by_shared_levels(const MeshView& mesh, const std::vector<std::uint8_t>& used) {
   const auto& tris = mesh.triangles;
   Partition p;
   std::vector<std::uint32_t> level;
@@ -1038,7 +1046,7 @@ Partition partition_by_shared_levels(const Mesh& mesh, const std::vector<std::ui
 // triangle's: the free triangles' boxes in a grid of levels, asked by each
 // layered triangle whose range along the axis meets a free one's (only
 // those near the free bands, where a fit frees some).
-std::vector<std::uint8_t> near_free(const Mesh& mesh, const Partition& p, unsigned threads) {
+std::vector<std::uint8_t> near_free(const MeshView& mesh, const Partition& p, unsigned threads) {
   const auto& tris = mesh.triangles;
   std::vector<Box3> free_boxes;
   free_boxes.reserve(p.free.size());
@@ -1082,14 +1090,13 @@ std::vector<std::uint8_t> near_free(const Mesh& mesh, const Partition& p, unsign
 // open set depends on those two triangles only, and a pair with a free
 // triangle meets only where their boxes do. Nothing proven (everything open)
 // when fewer than half the triangles are layered on every axis.
-LayeredProof partly_layered_proof(const Mesh& mesh, const std::vector<std::uint8_t>& used, unsigned threads) {
+LayeredProof partly_layered_proof(const MeshView& mesh, const std::vector<std::uint8_t>& used, unsigned threads) {
   const Partition p = partition_by_shared_levels(mesh, used);
   if (p.axis < 0 || p.free.empty()) return {};
-  Mesh part;
-  part.positions = mesh.positions;
-  part.triangles.reserve(p.layered.size());
-  for (std::uint32_t t : p.layered) part.triangles.push_back(mesh.triangles[t]);
-  const LayeredProof inner = prove(part, threads, false);
+  std::vector<Triangle> layered;
+  layered.reserve(p.layered.size());
+  for (std::uint32_t t : p.layered) layered.push_back(mesh.triangles[t]);
+  const LayeredProof inner = prove({mesh.positions, layered}, threads, false);
   if (inner.everything_open) return {};
   std::vector<std::uint8_t> near = near_free(mesh, p, threads);
   LayeredProof proof;
@@ -1106,7 +1113,9 @@ LayeredProof partly_layered_proof(const Mesh& mesh, const std::vector<std::uint8
 
 }  // namespace
 
-LayeredProof layered_proof(const Mesh& mesh, unsigned threads) { return prove(mesh, threads, true); }
+LayeredProof layered_proof(const Mesh& mesh, unsigned threads) {
+  return prove({mesh.positions, mesh.triangles}, threads, true);
+}
 
 bool proven_free_of_self_intersections(const Mesh& mesh, unsigned threads) {
   const LayeredProof proof = layered_proof(mesh, threads);
