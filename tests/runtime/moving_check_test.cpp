@@ -28,6 +28,18 @@ Mesh sheet(int n, double z) {
   return m;
 }
 
+// The checker's exact pair search on m's triangles at positions p, every
+// crossing pair kept.
+MeshReport pair_search(const Mesh& m, const std::vector<Vec3>& p) {
+  Mesh now = m;
+  now.positions = p;
+  MeshCheckOptions o;
+  o.require_closed = false;
+  o.layered_proof = false;
+  o.pairs_kept = std::numeric_limits<std::size_t>::max();
+  return check_mesh(now, o);
+}
+
 }  // namespace
 
 TEST_CASE("a moving check finds the crossings of moved triangles as the checker does", "[moving_check]") {
@@ -56,13 +68,7 @@ TEST_CASE("a moving check finds the crossings of moved triangles as the checker 
           moved.push_back(t);
           break;
         }
-    Mesh now = m;
-    now.positions = p;
-    MeshCheckOptions o;
-    o.require_closed = false;
-    o.layered_proof = false;
-    o.pairs_kept = std::numeric_limits<std::size_t>::max();
-    const MeshReport full = check_mesh(now, o);
+    const MeshReport full = pair_search(m, p);
     const auto found = moving.crossings(p, moved);
     CHECK(found.size() == full.self_intersections);
     CHECK(found == full.intersecting_pairs);
@@ -98,13 +104,7 @@ TEST_CASE("a moving check finds crossings among triangles of every size, small a
       const double s = uniform(0, 1);
       for (auto v : m.triangles[t]) p[v] = m.positions[v] + s * (other[v] - m.positions[v]);
     }
-    Mesh now = m;
-    now.positions = p;
-    MeshCheckOptions o;
-    o.require_closed = false;
-    o.layered_proof = false;
-    o.pairs_kept = std::numeric_limits<std::size_t>::max();
-    const MeshReport full = check_mesh(now, o);
+    const MeshReport full = pair_search(m, p);
     // Pairs of two unmoved triangles are not the moving check's to find.
     std::vector<std::array<std::uint32_t, 2>> expected;
     const std::set<std::uint32_t> is_moved(moved.begin(), moved.end());
