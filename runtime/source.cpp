@@ -45,8 +45,7 @@ void SourceFile::release_text() const {
   if (!file_ || released_ || view().size() != file_->size) return;
   std::string().swap(text_);
   mapped_.reset();
-  lines_.built = false;
-  std::vector<std::uint32_t>().swap(lines_.starts);
+  lines_.reset();
   released_ = true;
 }
 
@@ -86,29 +85,50 @@ namespace {
 std::string_view indexed(std::string_view text) {
   return text.substr(0, std::min<std::size_t>(text.size(), 0xFFFFFFFFu));
 }
+
+// Counts the newlines of text[begin, end), given `lines` begun before
+// `begin`, and appends the start of every kLineStride-th line to `starts`;
+// returns the lines begun before `end`. Fast because most 64-byte chunks
+// hold no stride's line start: those are only counted, by a loop the
+// word at a time, and only the rest are walked byte by byte.
+// Counts the newlines of text[begin, end), given `lines` begun before
+// `begin`, and appends the start of every kLineStride-th line to `starts`;
+// returns the lines begun before `end`.
+std::uint32_t scan_lines(const char* text, std::uint32_t begin, std::uint32_t end, std::uint32_t lines,
+                         std::vector<std::uint32_t>& starts, std::uint32_t stride) {
+  for (const char* p = text + begin; (p = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(text + end - p)))); ++p)
+    if (lines++ % stride == 0) starts.push_back(static_cast<std::uint32_t>(p - text + 1));
+  return lines;
+}
 }  // namespace
 
-const SourceFile::LineIndex& SourceFile::line_index() const {
-  std::lock_guard<std::mutex> lock(lines_.mutex);
+void SourceFile::index_through(std::uint32_t offset, std::uint32_t line) const {
   restore_text();
-  if (!lines_.built) {
-    auto& starts = lines_.starts;
-    starts.push_back(0);
-    const std::string_view text = indexed(view());
-    const char* const begin = text.data();
-    std::uint32_t count = 1;
-    for (const char* p = begin;
-         (p = static_cast<const char*>(std::memchr(p, '\n', text.size() - static_cast<std::size_t>(p - begin)))); ++p)
-      if (count++ % kLineStride == 0) starts.push_back(static_cast<std::uint32_t>(p - begin + 1));
-    lines_.count = count;
-    lines_.built = true;
+  auto& ix = lines_;
+  if (ix.starts.empty()) ix.starts.push_back(0);
+  if (ix.complete || (ix.scanned > offset && ix.lines >= line)) return;
+  const std::string_view text = indexed(view());
+  // In blocks well past what was asked, so that diagnostics printed in file
+  // order do not rescan from each one.
+  constexpr std::uint32_t kBlock = 1u << 18;
+  const std::uint32_t size = static_cast<std::uint32_t>(text.size());
+  while (!ix.complete && (ix.scanned <= offset || ix.lines < line)) {
+    const std::uint32_t end = size - ix.scanned > kBlock ? ix.scanned + kBlock : size;
+    ix.lines = scan_lines(text.data(), ix.scanned, end, ix.lines, ix.starts, kLineStride);
+    ix.scanned = end;
+    ix.complete = end == size;
   }
-  return lines_;
 }
 
-std::uint32_t SourceFile::line_start(const LineIndex& index, std::uint32_t line) const {
+std::uint32_t SourceFile::line_count() const {
+  std::lock_guard<std::mutex> lock(lines_.mutex);
+  index_through(0xFFFFFFFFu, 0xFFFFFFFFu);
+  return lines_.lines;
+}
+
+std::uint32_t SourceFile::line_start(std::uint32_t line) const {
   const std::string_view text = indexed(view());
-  std::uint32_t start = index.starts[(line - 1) / kLineStride];
+  std::uint32_t start = lines_.starts[(line - 1) / kLineStride];
   for (std::uint32_t skip = (line - 1) % kLineStride; skip > 0; --skip)
     start = static_cast<std::uint32_t>(static_cast<const char*>(std::memchr(text.data() + start, '\n', text.size() - start)) -
                                        text.data()) + 1;
@@ -116,14 +136,16 @@ std::uint32_t SourceFile::line_start(const LineIndex& index, std::uint32_t line)
 }
 
 LineCol SourceFile::line_col(std::uint32_t offset) const {
-  const auto& index = line_index();  // first: it reads a released text back
+  std::lock_guard<std::mutex> lock(lines_.mutex);
+  index_through(offset, 1);  // first: it reads a released text back
   if (lost_) return {0, 0};
   const std::string_view text = view();
   offset = std::min<std::uint32_t>(offset, static_cast<std::uint32_t>(text.size()));
   // The last indexed line starting at or before offset, then the newlines before it.
-  const auto block = static_cast<std::uint32_t>(std::upper_bound(index.starts.begin(), index.starts.end(), offset) -
-                                                index.starts.begin()) - 1;
-  std::uint32_t line = block * kLineStride + 1, start = index.starts[block];
+  const auto& starts = lines_.starts;
+  const auto block =
+      static_cast<std::uint32_t>(std::upper_bound(starts.begin(), starts.end(), offset) - starts.begin()) - 1;
+  std::uint32_t line = block * kLineStride + 1, start = starts[block];
   for (const char* p = text.data() + start;
        (p = static_cast<const char*>(std::memchr(p, '\n', offset - static_cast<std::size_t>(p - text.data())))); ++p)
     ++line, start = static_cast<std::uint32_t>(p - text.data()) + 1;
@@ -134,9 +156,10 @@ LineCol SourceFile::line_col(std::uint32_t offset) const {
 }
 
 std::string_view SourceFile::line_text(std::uint32_t line) const {
-  const auto& index = line_index();
-  if (lost_ || line == 0 || line > index.count) return {};
-  const std::uint32_t start = line_start(index, line);
+  std::lock_guard<std::mutex> lock(lines_.mutex);
+  index_through(0, line);
+  if (lost_ || line == 0 || line > lines_.lines) return {};
+  const std::uint32_t start = line_start(line);
   const std::string_view text = indexed(view());
   const void* nl = std::memchr(text.data() + start, '\n', text.size() - start);
   const std::uint32_t end = nl ? static_cast<std::uint32_t>(static_cast<const char*>(nl) - text.data())

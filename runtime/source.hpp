@@ -36,7 +36,7 @@ class SourceFile {
   LineCol line_col(std::uint32_t offset) const;
   // The text of the line holding offset, without its line terminator.
   std::string_view line_text(std::uint32_t line) const;
-  std::uint32_t line_count() const { return line_index().count; }
+  std::uint32_t line_count() const;
 
   // What stat() says of a regular file (nothing for a pipe, a terminal, or
   // no file), taken before reading it so that a change while reading shows.
@@ -59,31 +59,37 @@ class SourceFile {
   bool text_released() const { return released_; }
 
  private:
-  // Built on first use, under a lock (workers may report at once): only a
-  // diagnostic needs lines, and on a large file the index costs as much as a
-  // fifth of parsing it. A copy builds its own. Sparse: the start of every
+  // Built as far as a location asks, under a lock (workers may report at
+  // once): only a diagnostic needs lines, and on a large file indexing all
+  // of it costs as much as a fifth of parsing it, while the usual remark
+  // points at line 1. A copy builds its own. Sparse: the start of every
   // kLineStride-th line (1, 1 + kLineStride, ...), the lines between found
   // by a scan, so a file of a million lines indexes in 16 KB, not 4 MB of
   // fresh pages.
   static constexpr std::uint32_t kLineStride = 256;
   struct LineIndex {
     std::mutex mutex;
-    bool built = false;
-    std::vector<std::uint32_t> starts;
-    std::uint32_t count = 0;  // lines
+    std::vector<std::uint32_t> starts;  // empty until first asked
+    std::uint32_t scanned = 0;          // the newlines before this offset are counted
+    std::uint32_t lines = 1;            // lines begun before `scanned`: its newlines + 1
+    bool complete = false;              // scanned to the end of the text
     LineIndex() = default;
     LineIndex(const LineIndex&) {}
     LineIndex& operator=(const LineIndex&) {
       std::lock_guard<std::mutex> lock(mutex);
-      built = false;
-      starts.clear();
-      count = 0;
+      reset();
       return *this;
     }
+    void reset() {
+      std::vector<std::uint32_t>().swap(starts);
+      scanned = 0, lines = 1, complete = false;
+    }
   };
-  const LineIndex& line_index() const;
-  // Where `line` (1 .. count) begins.
-  std::uint32_t line_start(const LineIndex& index, std::uint32_t line) const;
+  // Under lines_.mutex: reads a released text back, then scans until every
+  // line starting at or before `offset` is indexed, and line `line` too.
+  void index_through(std::uint32_t offset, std::uint32_t line) const;
+  // Where `line` (1 .. lines indexed) begins.
+  std::uint32_t line_start(std::uint32_t line) const;
   // Reads a released text back, under lines_.mutex; false when the file changed.
   bool restore_text() const;
   // The text: the mapping's while there is one, else text_.

@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <cstdio>
@@ -170,6 +171,36 @@ TEST_CASE("a mapped file cut short while it is read ends the process with a diag
   CHECK(WEXITSTATUS(status) == 1);
   CHECK(said.find("sdlc: error: '" + file.path.string() + "' was cut short") == 0);
   CHECK(said.find("[io-error]") != std::string::npos);
+}
+
+TEST_CASE("locations asked for in any order, before the whole text is indexed, are those a scan finds", "[source]") {
+  // Over 1 MB, so that the index is built in several steps; each step
+  // scans only as far as the location asked for.
+  std::mt19937 rng(5);
+  std::string text;
+  std::vector<std::uint32_t> line_of;        // per byte
+  std::vector<std::uint32_t> starts{0, 0};  // per line, from 1
+  std::uint32_t line = 1;
+  while (text.size() < (1u << 20) + 12345) {
+    const int length = static_cast<int>(rng() % 60);
+    for (int c = 0; c < length; ++c) text += static_cast<char>('a' + c % 26), line_of.push_back(line);
+    text += '\n', line_of.push_back(line++);
+    starts.push_back(static_cast<std::uint32_t>(text.size()));
+  }
+  const SourceFile f("t.sdl", text);
+  std::vector<std::uint32_t> asked;
+  for (int k = 0; k < 2000; ++k) asked.push_back(static_cast<std::uint32_t>(rng() % text.size()));
+  std::sort(asked.begin(), asked.begin() + 1000);  // in file order, then at random
+  for (std::uint32_t at : asked) {
+    INFO("offset " << at);
+    const std::uint32_t l = line_of[at];
+    REQUIRE(f.line_col(at).line == l);
+    CHECK(f.line_col(at).column == at - starts[l] + 1);
+    CHECK(f.line_text(l) == text.substr(starts[l], starts[l + 1] - 1 - starts[l]));
+  }
+  CHECK(f.line_count() == line);  // the text ends in a newline: an empty last line
+  CHECK(f.line_text(line).empty());
+  CHECK(f.line_text(line + 1).empty());
 }
 
 TEST_CASE("lines far past the index's stride, in the text and read back, are those a scan finds", "[source]") {
