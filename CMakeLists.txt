@@ -40,9 +40,8 @@ if(SDLC_PYTHON STREQUAL "AUTO")
 else()
   set(_sdlc_python ${SDLC_PYTHON})
 endif()
-if(_sdlc_python)
-  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
-endif()
+# The libraries go into the DICOM module and the Python module as well as sdlc.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 find_package(fmt REQUIRED)
 find_package(Threads REQUIRED)
 
@@ -88,7 +87,7 @@ sdlc_library(sdl_passes passes)
 target_link_libraries(sdl_passes PUBLIC sdl_grammar sdl_runtime)
 
 file(GLOB_RECURSE _compiler_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/compiler/*.cpp)
-list(FILTER _compiler_srcs EXCLUDE REGEX "/compiler/main\\.cpp$")
+list(FILTER _compiler_srcs EXCLUDE REGEX "/compiler/main\\.cpp$|/compiler/import/dicom/")
 add_library(sdl_compiler STATIC ${_compiler_srcs})
 target_include_directories(sdl_compiler PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sdl_compiler PUBLIC sdl_passes PRIVATE sdlc_warnings)
@@ -109,10 +108,21 @@ target_sources(sdl_compiler PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated/report
 # PyReconstruct and plain JSON; Reconstruct's XML goes through Boost.PropertyTree.
 find_package(DCMTK CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-target_link_libraries(sdl_compiler PRIVATE DCMTK::dcmdata DCMTK::oflog DCMTK::ofstd nlohmann_json::nlohmann_json)
+target_link_libraries(sdl_compiler PRIVATE nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 
 add_executable(sdlc compiler/main.cpp)
 target_link_libraries(sdlc PRIVATE sdl_compiler sdlc_warnings)
+
+# The RTSTRUCT reader is a module beside sdlc, opened on the first DICOM file:
+# DCMTK and the libraries it loads took 4 ms of every start
+# (compiler/import/dicom/plugin.hpp). Only its entry point is exported; the
+# project code it links in stays its own.
+add_library(sdlc_dicom MODULE compiler/import/dicom/rtstruct.cpp)
+set_target_properties(sdlc_dicom PROPERTIES PREFIX "" OUTPUT_NAME sdlc-dicom
+                      LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+target_link_libraries(sdlc_dicom PRIVATE sdl_compiler DCMTK::dcmdata DCMTK::oflog DCMTK::ofstd sdlc_warnings)
+target_link_options(sdlc_dicom PRIVATE -Wl,--exclude-libs,ALL)
+add_dependencies(sdlc sdlc_dicom)
 
 if(SDLC_TESTS)
   enable_testing()

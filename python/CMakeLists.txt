@@ -4,6 +4,7 @@
 pybind11_add_module(sdlc_python MODULE NO_EXTRAS sdlc_module.cpp)
 set_target_properties(sdlc_python PROPERTIES OUTPUT_NAME sdlc LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
 target_link_libraries(sdlc_python PRIVATE sdl_compiler sdlc_warnings)
+add_dependencies(sdlc_python sdlc_dicom)  # opened from build/ for DICOM input
 
 execute_process(
   COMMAND ${PYTHON_EXECUTABLE} -c
@@ -11,6 +12,8 @@ execute_process(
   OUTPUT_VARIABLE _site OUTPUT_STRIP_TRAILING_WHITESPACE)
 set(SDLC_PYTHON_INSTALL_DIR ${_site} CACHE PATH "where cmake --install puts the module, under the prefix")
 install(TARGETS sdlc_python LIBRARY DESTINATION ${SDLC_PYTHON_INSTALL_DIR})
+# The DICOM module beside it, where the module looks for it (compiler/import/dicom_loader.cpp).
+install(TARGETS sdlc_dicom LIBRARY DESTINATION ${SDLC_PYTHON_INSTALL_DIR})
 
 if(SDLC_TESTS)
   execute_process(COMMAND ${PYTHON_EXECUTABLE} -c "import pytest" RESULT_VARIABLE _no_pytest OUTPUT_QUIET ERROR_QUIET)

@@ -43,6 +43,10 @@ set(SDLC_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH
 foreach(folder runtime grammar passes compiler)
   sdlc_test_suite(${folder})
 endforeach()
+# The RTSTRUCT tests write their DICOM files with DCMTK, and read them
+# through the module sdlc opens (beside build/, found from build/tests/).
+target_link_libraries(sdlc_compiler_tests PRIVATE DCMTK::dcmdata DCMTK::oflog DCMTK::ofstd)
+add_dependencies(sdlc_compiler_tests sdlc_dicom)
 
 # Golden files: every tests/golden/**/*.sdl runs through sdlc and is compared byte for byte.
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
@@ -69,6 +73,10 @@ endif()
 add_test(NAME huge_pages
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/huge_pages_test.py --sdlc $<TARGET_FILE:sdlc> ${_heap_args})
 set_tests_properties(huge_pages PROPERTIES TIMEOUT 120)
+add_test(NAME dicom_module
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/dicom_module_test.py --sdlc $<TARGET_FILE:sdlc>
+          --module $<TARGET_FILE:sdlc_dicom>)
+set_tests_properties(dicom_module PROPERTIES TIMEOUT 120)
 add_test(NAME batch_progress
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/batch_progress_test.py --sdlc $<TARGET_FILE:sdlc>)
 set_tests_properties(batch_progress PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)

@@ -213,3 +213,9 @@ def test_cmake_install_puts_an_importable_module_under_the_prefix(tmp_path):
     run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, cwd=tmp_path)
     assert run.returncode == 0, run.stderr
     assert run.stdout.startswith(str(site)) and run.stdout.endswith("True\n")
+    # DICOM goes through the module installed beside it: this file reaches
+    # DICOM's reader, which refuses it.
+    (tmp_path / "junk.dcm").write_text("not DICOM\n")
+    code = "import sdlc\ntry:\n    sdlc.read('junk.dcm')\nexcept Exception as e:\n    print(e)"
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, cwd=tmp_path)
+    assert "cannot read as DICOM" in run.stdout + run.stderr and "DICOM module" not in run.stdout + run.stderr

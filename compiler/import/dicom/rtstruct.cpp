@@ -2,7 +2,7 @@
 // StructureSetROISequence, polygons from ROIContourSequence; a section is a
 // plane of constant z (patient coordinates, mm). Keyhole contours, which some
 // planning systems use to draw a hole, are split so that the hole is a nested
-// contour as SDL expects.
+// contour as SDL expects. Built as the module sdlc-dicom.so (plugin.hpp).
 #include <dcmtk/config/osconfig.h>
 #include <dcmtk/dcmdata/dctk.h>
 #include <dcmtk/oflog/oflog.h>
@@ -11,7 +11,7 @@
 #include <cmath>
 #include <map>
 
-#include "compiler/import/detail.hpp"
+#include "compiler/import/dicom/plugin.hpp"
 
 namespace sdl::import_detail {
 namespace {
@@ -237,9 +237,7 @@ void describe_origin(std::vector<ImportedStructure>& out, std::map<std::string, 
   }
 }
 
-}  // namespace
-
-Result import_rtstruct(const std::string& path, const ImportOptions& options, DiagnosticEngine& diags) {
+Result read_rtstruct(const std::string& path, const ImportOptions& options, DiagnosticEngine& diags) {
   Reporter rep(diags, path);
   // DCMTK would otherwise log its own warnings to stderr.
   OFLog::configure(OFLogger::OFF_LOG_LEVEL);
@@ -266,4 +264,9 @@ Result import_rtstruct(const std::string& path, const ImportOptions& options, Di
   return out;
 }
 
+}  // namespace
+
 }  // namespace sdl::import_detail
+
+extern "C" __attribute__((visibility("default"))) const sdl::import_detail::DicomPlugin sdlc_dicom_plugin{
+    {}, &sdl::import_detail::read_rtstruct};
