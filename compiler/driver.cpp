@@ -625,6 +625,18 @@ void print_times(const std::vector<PhaseTime>& times, std::ostream& err) {
                      peak_resident_mb(), faults);
 }
 
+// How far into the source text printing the diagnostics reads: their
+// locations' and notes' ends (the line index scans up to there).
+std::uint32_t text_read_back(const DiagnosticEngine& diags) {
+  std::uint32_t end = 0;
+  for (const auto& d : diags.diagnostics()) {
+    if (d.range.file) end = std::max(end, d.range.span.end);
+    for (const auto& n : d.notes)
+      if (n.range.file) end = std::max(end, n.range.span.end);
+  }
+  return end;
+}
+
 // For --fit: large arrays from the heap, and freed memory kept. By default
 // glibc maps every block over 32 MB afresh and unmaps it on free, and
 // touching those fresh pages cost more than subdivision's work on them (half
@@ -709,10 +721,12 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
   if (!diags.has_errors() || (a.emit == "html" && lf.source))
     timed("write", [&] { write_result(a, output, lf, command_line, diags, out); });
   // The IR and mesh are written: free them before the diagnostics are
-  // printed, which reads a released source text back (a copy of the file).
+  // printed, which reads a released source text back, and give their pages
+  // back when that reads far into it (those pages add to what is resident).
+  // Not for a remark at line 1: the trim cost 3 ms of the vessel tree's 0.3 s.
   if (pipe.release_front_end) {
     lf.unit.stack = ir::Stack{};
-    give_back_freed_memory();
+    if (text_read_back(diags) > (1u << 20)) give_back_freed_memory();
   }
   if (!diags.has_errors() && a.stats && lf.source)
     (output == "-" ? err : out) << fit_summary(lf.unit) << format_report(lf.unit.mesh_report) << "ends: " << a.ends
