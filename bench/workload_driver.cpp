@@ -2,7 +2,8 @@
 // by name and anonymous under --infer=auto, compiled to a checked binary PLY
 // by the sdlc binary as a child process: whole-process wall time, CPU time
 // (user + system) and peak resident memory (wait4's ru_maxrss), median of
-// --runs, and the median run's --time-passes table with --phases.
+// --runs, and the median run's --time-passes table with --phases. MB are
+// 10^6 bytes, for the peak as for the file, so that the ratio is of bytes.
 //
 //   workload_driver [--sdlc PATH] [--runs N] [--only tube|tree|bundle] [--phases]
 //                   [--write DIR]   (only write the six SDL files)
@@ -57,7 +58,7 @@ Run run_child(const std::vector<std::string>& argv, const fs::path& err_file) {
   ::wait4(pid, &status, 0, &use);
   r.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.cpu = seconds(use.ru_utime) + seconds(use.ru_stime);
-  r.peak_mb = static_cast<double>(use.ru_maxrss) / 1024.0;  // KiB on Linux
+  r.peak_mb = static_cast<double>(use.ru_maxrss) * 1024.0 / 1e6;  // ru_maxrss is in KiB on Linux
   r.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   std::ifstream in(err_file);
   r.err.assign(std::istreambuf_iterator<char>(in), {});
