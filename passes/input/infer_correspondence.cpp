@@ -149,6 +149,8 @@ struct Inference {
 
   // The method (auto decides here) and its links.
   void run_method(InferMethod wanted);
+  // Runs of open ends that move too far for the method (link_moving): linked, one remark.
+  void link_moving_contours();
   // Hole-to-hole links where the contours around the holes are not linked
   // across the same pair: left out, a warning each.
   void drop_stranded_holes();
@@ -233,6 +235,28 @@ void Inference::run_method(InferMethod wanted) {
            : method == InferMethod::Cylinders ? infer_cylinders(stack)
                                               : infer_overlap(stack, geometry, notes);
   mname = infer_method_name(method);
+}
+
+void Inference::link_moving_contours() {
+  const auto runs = link_moving(geometry, result, notes);
+  if (runs.empty()) return;
+  std::size_t links = 0;
+  for (const auto& run : runs) links += run.contours.size() - 1;
+  auto where = [&](const MotionRun& run, std::size_t m) {
+    const auto& sec = file.sections[run.section + m];
+    return label(sec, sec.contours[run.contours[m]].name.text);
+  };
+  const auto& first = runs.front();
+  auto d = diags.report(DiagKind::InferMotion, {src, file.sections[first.section].contours[first.contours[0]].name.span},
+                        "{} link{} between contours moving clear of themselves from section to section, made by "
+                        "their motion: {} run{} of alike steps, the first from {} to {} ({:.3g} a section)",
+                        links, links == 1 ? "" : "s", runs.size(), runs.size() == 1 ? "" : "s",
+                        where(first, 0), where(first, first.contours.size() - 1), first.step);
+  constexpr std::size_t kShown = 8;
+  for (std::size_t i = 1; i < runs.size() && i < kShown; ++i)
+    d.note({src, file.sections[runs[i].section].contours[runs[i].contours[0]].name.span}, "from {} to {} ({:.3g} a section)",
+           where(runs[i], 0), where(runs[i], runs[i].contours.size() - 1), runs[i].step);
+  if (runs.size() > kShown) d.note(SourceRange{}, "and {} more runs", runs.size() - kShown);
 }
 
 // A hole is a tube of empty space inside the material of the contour around
@@ -517,6 +541,7 @@ void run_infer_correspondence(Unit& unit, const CompileOptions& options, Diagnos
   const bool notes = !unit.tree_dropped_after_lowering;
   Inference inf(unit.ast, unit.source, diags, options.threads, notes);
   inf.run_method(options.infer);
+  inf.link_moving_contours();
   inf.drop_stranded_holes();
   inf.report_rejected();
   inf.report_gaps();

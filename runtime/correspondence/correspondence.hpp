@@ -121,6 +121,29 @@ AutoChoice choose_method(const CorrStack& stack);
 // The links' `why` of an mst result computed with explain = false.
 void explain_mst(CorrResult& r, const CorrGeometry& geometry);
 
+// Motion, after any method: a contour that moves more than kMaxLinkSpan
+// diameters a section (a branch swinging out between coarse sections) is
+// linked by no method, and one that moves a diameter or two clear of itself
+// by overlap alone neither; each such section makes no surface. Where the
+// method left contours open (nothing above, nothing below), an open end and
+// the next section's open end are linked when each is the other's nearest of
+// the same depth and a similar size (kMotionSize) and their centres lie more
+// than kMotionStep diameters apart (contours that overlap are the methods'
+// to link or to leave); and only in runs of at least kMotionRun such links
+// in consecutive sections whose steps agree (each within half its length of
+// the one before): one far pair is as likely two objects, one ending and
+// one starting, as one object moving. The links are added to r.links (with
+// a reason when `explain`) and taken out of r.rejected; each run is returned.
+inline constexpr std::size_t kMotionRun = 3;
+inline constexpr double kMotionSize = 1.5;  // largest ratio of mean diameters
+inline constexpr double kMotionStep = 1.0;  // least centre distance, in the larger's mean diameters
+struct MotionRun {
+  std::uint32_t section = 0;            // of the first contour
+  std::vector<std::uint32_t> contours;  // one per section from there, kMotionRun + 1 or more
+  double step = 0;                      // mean distance between consecutive centres
+};
+std::vector<MotionRun> link_moving(const CorrGeometry& geometry, CorrResult& r, bool explain = true);
+
 // Intersection area over the smaller area, 0 for contours of different
 // nesting depth (a hole never links to an outer contour, nor an island in a
 // hole to the contour around that hole).

@@ -42,12 +42,25 @@ std::map<std::string, std::string> decisions(const std::string& sdl) {
 TEST_CASE("every method's inferred stack compiles to a mesh that passes the checker", "[infer][compile]") {
   for (const auto& g : test::all_shapes())
     for (std::string method : {"mst", "overlap", "cylinders", "auto"}) {
-      if (method == "overlap" && g.name == "oblique") continue;  // links nothing: no surface
       auto r = run_sdlc({"-", "--infer=" + method, "--emit=none", "--stats"}, test::to_sdl(g));
       INFO(g.name << " by " << method << "\n" << r.err);
       CHECK(r.code == 0);
       CHECK(r.err.find("error") == std::string::npos);
     }
+}
+
+TEST_CASE("branches that swing out between sections make one closed surface by their motion, and say so",
+          "[infer][compile][motion]") {
+  for (std::string method : {"mst", "overlap", "auto"}) {
+    auto r = run_sdlc({"-", "--infer=" + method, "--emit=none", "--stats"}, test::to_sdl(test::swing_shape()));
+    INFO(method << "\n" << r.err);
+    REQUIRE(r.code == 0);
+    CHECK(r.err.find("remark: 12 links between contours moving clear of themselves") != std::string::npos);
+    CHECK(r.err.find("[infer-motion]") != std::string::npos);
+    CHECK(r.err.find("[isolated-contour]") == std::string::npos);
+    CHECK(r.out.find("topology: 1 component") != std::string::npos);
+    CHECK(genus_line(r.out) == "genus 0");
+  }
 }
 
 TEST_CASE("the torus on its side has genus 1 with overlap, 0 with mst", "[infer][compile]") {

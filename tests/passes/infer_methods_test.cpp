@@ -177,3 +177,73 @@ TEST_CASE("every link says why, also after links were dropped, and without expla
     CHECK(links_of(infer_overlap(g.stack, geometry, false)) == links_of(infer_overlap(g.stack, geometry)));
   }
 }
+
+TEST_CASE("motion links the open ends of branches that swing out faster than any method links", "[infer][motion]") {
+  const auto g = test::swing_shape();
+  const CorrGeometry geo = analyse(g.stack);
+  for (const std::string method : {"mst", "overlap"}) {
+    INFO(method);
+    CorrResult r = method == "mst" ? infer_mst(g.stack, geo) : infer_overlap(g.stack, geo);
+    const auto before = links_of(r);
+    CHECK(before.size() < g.truth.size());  // the swinging steps are missing
+    const auto runs = link_moving(geo, r);
+    CHECK(links_of(r) == g.truth);
+    // Both branches, from the trunk's top through the swing to the first straight section.
+    REQUIRE(runs.size() == 2);
+    for (const auto& run : runs) {
+      CHECK(run.contours.size() == 7);
+      CHECK(run.step == Approx(4.0).margin(0.4));
+    }
+    for (const auto& l : r.links)
+      if (!before.count({l.section, l.lower, l.upper})) CHECK(l.why.find("moving") == 0);
+    if (method == "mst") CHECK(r.rejected.empty());  // the far links it refused are made
+  }
+}
+
+TEST_CASE("motion leaves one far pair, a zig-zag and a run of two alone", "[infer][motion]") {
+  auto open_ends_linked = [](const GenStack& g) {
+    const CorrGeometry geo = analyse(g.stack);
+    CorrResult r = infer_overlap(g.stack, geo);
+    const std::size_t before = r.links.size();
+    link_moving(geo, r);
+    return r.links.size() - before;
+  };
+  SECTION("a blob ends and another starts three diameters away") {
+    GenStack g;
+    test::tube(g, 0, 4, {0, 0}, {0, 0}, 1, 1);
+    test::tube(g, 5, 9, {6, 0}, {0, 0}, 1, 1);
+    CHECK(open_ends_linked(g) == 0);
+  }
+  SECTION("steps that turn back each section") {
+    GenStack g;
+    for (std::uint32_t k = 0; k < 8; ++k) g.add(k, test::blob({k % 2 ? 5.0 : 0.0, 0.5 * k}, 1, 1));
+    CHECK(open_ends_linked(g) == 0);
+  }
+  SECTION("two far steps alike, then the contour ends") {
+    GenStack g;
+    test::tube(g, 0, 3, {0, 0}, {0, 0}, 1, 1);
+    for (std::uint32_t k = 4; k <= 5; ++k) g.add(k, test::blob({5.0 * (k - 3), 0}, 1, 1));
+    CHECK(open_ends_linked(g) == 0);
+  }
+  SECTION("the same, one section longer, is a run") {
+    GenStack g;
+    test::tube(g, 0, 3, {0, 0}, {0, 0}, 1, 1);
+    for (std::uint32_t k = 4; k <= 6; ++k) g.add(k, test::blob({5.0 * (k - 3), 0}, 1, 1));
+    CHECK(open_ends_linked(g) == 3);
+  }
+  SECTION("a contour twice the size is not the same object") {
+    GenStack g;
+    test::tube(g, 0, 3, {0, 0}, {0, 0}, 1, 1);
+    for (std::uint32_t k = 4; k <= 7; ++k) g.add(k, test::blob({5.0 * (k - 3), 0}, k == 5 ? 2.2 : 1, k == 5 ? 2.2 : 1));
+    CHECK(open_ends_linked(g) == 0);
+  }
+}
+
+TEST_CASE("motion recovers the oblique thin tube that overlap alone cannot", "[infer][motion]") {
+  const auto g = test::oblique_shape();
+  const CorrGeometry geo = analyse(g.stack);
+  CorrResult r = infer_overlap(g.stack, geo);
+  REQUIRE(r.links.empty());
+  link_moving(geo, r);
+  CHECK(links_of(r) == g.truth);
+}

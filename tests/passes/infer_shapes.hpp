@@ -141,6 +141,22 @@ inline GenStack x_shape() {
   return g;
 }
 
+// A trunk whose two branches swing out 4 diameters a section for five
+// sections (no method links those: mst's span is 2 diameters, and they do
+// not overlap), then run straight up. What link_moving is for.
+inline GenStack swing_shape() {
+  GenStack g;
+  g.name = "swing";
+  auto trunk = tube(g, 0, 3, {0, 0}, {0, 0}, 2.6, 2.4, 24);
+  for (double side : {-1.0, 1.0}) {
+    auto out = tube(g, 4, 9, {side * 1.4, 0}, {side * 4.0, 0}, 1, 0.95, 16);
+    auto up = tube(g, 10, 13, {side * 1.4 + side * 4.0 * 6, 0}, {0, 0}, 1, 0.95, 16);
+    g.link(3, trunk.back(), out.front());
+    g.link(9, out.back(), up.front());
+  }
+  return g;
+}
+
 inline std::vector<GenStack> all_shapes() {
   return {tree_shape(), forest_shape(), oblique_shape(), torus_shape(), y_shape(), x_shape()};
 }
