@@ -1,6 +1,7 @@
 // link_moving (correspondence.hpp): runs of far links between open ends.
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 
 #include <fmt/format.h>
@@ -102,6 +103,9 @@ std::vector<MotionRun> link_moving(const CorrGeometry& geometry, CorrResult& r, 
       }
       close(chain.size() - 1);
     }
+  // The new links apart, then merged in: sorting all of them again moved
+  // every link's reason string (10 k links on the vessel tree, 3 ms).
+  std::vector<CorrLink> added;
   for (const auto& run : runs)
     for (std::size_t m = 0; m + 1 < run.contours.size(); ++m) {
       const auto k = run.section + static_cast<std::uint32_t>(m);
@@ -117,9 +121,12 @@ std::vector<MotionRun> link_moving(const CorrGeometry& geometry, CorrResult& r, 
                                         return x.section == l.section && x.lower == l.lower && x.upper == l.upper;
                                       }),
                        r.rejected.end());
-      r.links.push_back(std::move(l));
+      added.push_back(std::move(l));
     }
-  std::sort(r.links.begin(), r.links.end());
+  std::sort(added.begin(), added.end());
+  const auto middle = static_cast<std::ptrdiff_t>(r.links.size());
+  r.links.insert(r.links.end(), std::make_move_iterator(added.begin()), std::make_move_iterator(added.end()));
+  std::inplace_merge(r.links.begin(), r.links.begin() + middle, r.links.end());
   return runs;
 }
 
