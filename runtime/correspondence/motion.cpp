@@ -92,7 +92,8 @@ std::vector<MotionRun> link_moving(const CorrGeometry& geometry, CorrResult& r, 
       auto close = [&](std::size_t end) {  // contours start..end
         if (end - start < kMotionRun) return;
         MotionRun run{k0 + static_cast<std::uint32_t>(start), {chain.begin() + start, chain.begin() + end + 1}, 0};
-        for (std::size_t m = start; m < end; ++m) run.step += norm(centre(k0 + m + 1, chain[m + 1]) - centre(k0 + m, chain[m]));
+        for (std::size_t m = start; m < end; ++m)
+          run.step += norm(centre(k0 + m + 1, chain[m + 1]) - centre(k0 + m, chain[m]));
         run.step /= static_cast<double>(end - start);
         runs.push_back(std::move(run));
       };
@@ -103,6 +104,11 @@ std::vector<MotionRun> link_moving(const CorrGeometry& geometry, CorrResult& r, 
       }
       close(chain.size() - 1);
     }
+  // In canonical order (section, then rank), whatever order the file lists contours in.
+  std::sort(runs.begin(), runs.end(), [&](const MotionRun& a, const MotionRun& b) {
+    return std::pair(a.section, shapes[a.section][a.contours[0]].rank) <
+           std::pair(b.section, shapes[b.section][b.contours[0]].rank);
+  });
   // The new links apart, then merged in: sorting all of them again moved
   // every link's reason string (10 k links on the vessel tree, 3 ms).
   std::vector<CorrLink> added;
@@ -116,14 +122,13 @@ std::vector<MotionRun> link_moving(const CorrGeometry& geometry, CorrResult& r, 
       if (explain)
         l.why = fmt::format("moving: centres {:.2f} diameters apart, in a run of {} links that step alike", l.cost,
                             run.contours.size() - 1);
-      r.rejected.erase(std::remove_if(r.rejected.begin(), r.rejected.end(),
-                                      [&](const CorrLink& x) {
-                                        return x.section == l.section && x.lower == l.lower && x.upper == l.upper;
-                                      }),
-                       r.rejected.end());
       added.push_back(std::move(l));
     }
   std::sort(added.begin(), added.end());
+  // A refused far link that a run makes is no longer refused.
+  r.rejected.erase(std::remove_if(r.rejected.begin(), r.rejected.end(),
+                                  [&](const CorrLink& x) { return std::binary_search(added.begin(), added.end(), x); }),
+                   r.rejected.end());
   const auto middle = static_cast<std::ptrdiff_t>(r.links.size());
   r.links.insert(r.links.end(), std::make_move_iterator(added.begin()), std::make_move_iterator(added.end()));
   std::inplace_merge(r.links.begin(), r.links.begin() + middle, r.links.end());

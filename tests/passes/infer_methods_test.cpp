@@ -239,6 +239,24 @@ TEST_CASE("motion leaves one far pair, a zig-zag and a run of two alone", "[infe
   }
 }
 
+TEST_CASE("motion does not depend on the order contours are written in", "[infer][motion][shuffle]") {
+  const auto g = test::swing_shape();
+  for (std::uint32_t seed = 1; seed <= 5; ++seed) {
+    std::vector<std::vector<std::uint32_t>> perm;
+    const auto s = test::shuffled(g, seed, perm);
+    const CorrGeometry geo = analyse(s.stack);
+    CorrResult r = infer_overlap(s.stack, geo);
+    const auto runs = link_moving(geo, r);
+    std::set<test::TrueLink> back;
+    for (const auto& l : r.links) back.insert({l.section, perm[l.section][l.lower], perm[l.section + 1][l.upper]});
+    INFO("seed " << seed);
+    CHECK(back == g.truth);
+    // The runs in canonical order: the branch at negative x first (the lower rank).
+    REQUIRE(runs.size() == 2);
+    CHECK(s.stack.rings[runs[0].section][runs[0].contours[0]][0].x < 0);
+  }
+}
+
 TEST_CASE("motion recovers the oblique thin tube that overlap alone cannot", "[infer][motion]") {
   const auto g = test::oblique_shape();
   const CorrGeometry geo = analyse(g.stack);
