@@ -261,6 +261,7 @@ struct Context {
   std::vector<std::uint8_t> in_edge;       // vertex is an end of an in-plane edge
   // Per vertex; set to kNone and then written only by the task of the
   // vertex's level (out) or of the slab above (start_a) or below it (start_b).
+  // out is start_b's memory: the slabs all run before the levels.
   std::uint32_t* out;                      // level: the ring edge a -> out[a] seen
   std::uint32_t* start_a;                  // slab: the (P_i, P_i+1, Q_j) triangle with P_i here
   std::uint32_t* start_b;                  // slab: the (P_i, Q_j+1, Q_j) triangle with Q_j here
@@ -894,10 +895,11 @@ LayeredProof prove(const MeshView& mesh, unsigned threads, bool partly) {
   if (!found) return partly ? partly_layered_proof(mesh, used, threads) : LayeredProof{};
   const std::uint32_t nl = layers.levels;
   const auto& lev = layers.level;
-  // The per-vertex arrays out, start_a and start_b are made after the sort
-  // below has freed the keys and the vertex flags: never all at once (the
-  // keys are 4 bytes a triangle, a twentieth of the vessel tree's peak).
-  std::unique_ptr<std::uint32_t[]> out, start_a, start_b;
+  // The per-vertex arrays start_a and start_b (and out, on start_b's
+  // memory) are made after the sort below has freed the keys and the vertex
+  // flags: never all at once (the keys are 4 bytes a triangle, a twentieth
+  // of the vessel tree's peak).
+  std::unique_ptr<std::uint32_t[]> start_a, start_b;
   Context c{mesh, layers, {}, {}, {}, {}, {}, {}, nullptr, nullptr, nullptr, {}};
   c.in_edge = std::move(in_edge);
   c.p2 = {pos.data(), layers.axis};
@@ -933,8 +935,8 @@ LayeredProof prove(const MeshView& mesh, unsigned threads, bool partly) {
   }
   std::vector<std::uint32_t>().swap(key);
   std::vector<std::uint8_t>().swap(used);
-  out.reset(new std::uint32_t[nv]), start_a.reset(new std::uint32_t[nv]), start_b.reset(new std::uint32_t[nv]);
-  c.out = out.get(), c.start_a = start_a.get(), c.start_b = start_b.get();
+  start_a.reset(new std::uint32_t[nv]), start_b.reset(new std::uint32_t[nv]);
+  c.out = start_b.get(), c.start_a = start_a.get(), c.start_b = start_b.get();
   // Slabs first (0..nl-2), then levels (0..nl-1), whose shortcut needs the
   // slabs' verdicts; in chunks sharing buffers.
   c.slab_verdict.assign(nl - 1, Verdict::Proven);
