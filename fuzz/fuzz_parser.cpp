@@ -2,8 +2,8 @@
 // input: parse must not crash, hang or throw. An input without errors must
 // obey both printing laws, print(parse(print(f))) == print(f) and
 // equivalent(parse(print(f)), f); then the checker and (for small inputs)
-// every pass up to the mesh checker must run without crashing (one in 16
-// fitted as well). An exception out of any of it is what the driver
+// every pass up to the mesh checker must run without crashing (one in 3
+// inferring correspondence, one in 16 fitted as well). An exception out of any of it is what the driver
 // reports as an internal error (exit 70): a failure, reported here as one.
 #include <cstddef>
 #include <cstdint>
@@ -52,6 +52,9 @@ int test_one_input(const std::uint8_t* data, std::size_t size) {
   options.verify_each = true;
   // Half the inputs go through repair-contours as well (its own geometry).
   if (size % 2) options.repair = sdl::RepairMode::Auto;
+  // A third have their correspondence inferred, names ignored: the methods,
+  // the choice between them and the links by motion.
+  if (size % 3 == 0) options.infer = sdl::InferMethod::Auto;
   // One in 16 is fitted too (subdivision, blending, the moving check): more
   // would slow the whole run down, fitting costing 20-50x a compile here.
   if (size % 16 == 0) {
