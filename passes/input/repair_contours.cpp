@@ -23,6 +23,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <map>
 #include <string>
 #include <unordered_map>
@@ -40,6 +41,7 @@
 
 #include "passes/input/contour_points.hpp"
 #include "passes/pass.hpp"
+#include "runtime/geometry/overlap.hpp"
 #include "runtime/geometry/polygon.hpp"
 #include "runtime/geometry/predicates.hpp"
 #include "runtime/union_find.hpp"
@@ -220,12 +222,27 @@ bool rings_cross_properly(const std::vector<Vec2>& a, const std::vector<Vec2>& b
   return false;
 }
 
-BgPolygon to_bg(const Ring& r) {
+// Times `scale` (overlay_scale of the rings' spread: a power of two, so
+// from_bg's division gives the written points back exactly).
+BgPolygon to_bg(const Ring& r, double scale) {
   BgPolygon poly;
-  for (const auto& n : r) poly.outer().push_back({n.q.x, n.q.y});
-  poly.outer().push_back({r.front().q.x, r.front().q.y});
+  for (const auto& n : r) poly.outer().push_back({n.q.x * scale, n.q.y * scale});
+  poly.outer().push_back({r.front().q.x * scale, r.front().q.y * scale});
   bg::correct(poly);
   return poly;
+}
+
+// overlay_scale for the spread of these rings' points.
+template <class Rings, class Pick>
+double scale_for(const Rings& rings, Pick&& pick) {
+  const double inf = std::numeric_limits<double>::infinity();
+  Vec2 lo{inf, inf}, hi{-inf, -inf};
+  for (const auto& x : rings)
+    for (const auto& n : pick(x)) {
+      lo = {std::min(lo.x, n.q.x), std::min(lo.y, n.q.y)};
+      hi = {std::max(hi.x, n.q.x), std::max(hi.y, n.q.y)};
+    }
+  return overlay_scale(std::max(hi.x - lo.x, hi.y - lo.y));
 }
 
 struct PointIndex {
@@ -248,12 +265,12 @@ struct PointIndex {
 };
 
 // Boost.Geometry's result back into rings of nodes: outers and holes.
-void from_bg(const BgMulti& m, const PointIndex& index, const Projection& pr, Span span, std::vector<Ring>& outers,
-             std::vector<Ring>& holes) {
+void from_bg(const BgMulti& m, double scale, const PointIndex& index, const Projection& pr, Span span,
+             std::vector<Ring>& outers, std::vector<Ring>& holes) {
   auto ring = [&](const auto& bgring) {
     Ring r;
     for (std::size_t i = 0; i + 1 < bgring.size(); ++i)
-      r.push_back(index.find({bgring[i].x(), bgring[i].y()}, pr, span));
+      r.push_back(index.find({bgring[i].x() / scale, bgring[i].y() / scale}, pr, span));
     return r;
   };
   for (const auto& poly : m) {
@@ -307,17 +324,18 @@ Resolved resolve_kept(std::vector<Ring> pieces, const Projection& pr, Span span,
   if (crossing) {  // chords of different cuts cross: take the union of every loop
     BgMulti acc;
     PointIndex index;
+    const double scale = scale_for(kept, [](const Ring& r) -> const Ring& { return r; });
     try {
       for (auto& k : kept) {
         index.add(k);
         BgMulti next;
-        bg::union_(acc, to_bg(k), next);
+        bg::union_(acc, to_bg(k, scale), next);
         acc = std::move(next);
       }
     } catch (const std::exception&) {
       return {};  // Boost.Geometry gave up: see the note at BgMulti
     }
-    from_bg(acc, index, pr, span, res.outers, res.holes);
+    from_bg(acc, scale, index, pr, span, res.outers, res.holes);
     drop_tiny_holes(res);
   } else {
     // Containers of each piece, and the winding number just inside it.
@@ -499,18 +517,19 @@ struct SectionRepair {
       BgMulti acc;
       PointIndex index;
       Resolved res;
+      const double scale = scale_for(members, [&](std::size_t i) -> const Ring& { return rings[i]; });
       try {
         for (auto i : members) {
           index.add(rings[i]);
           res.before += std::fabs(signed_area(q[i]));
           BgMulti next;
-          bg::union_(acc, to_bg(rings[i]), next);
+          bg::union_(acc, to_bg(rings[i], scale), next);
           acc = std::move(next);
         }
       } catch (const std::exception&) {
         continue;  // Boost.Geometry gave up: see the note at BgMulti
       }
-      from_bg(acc, index, pr, s.contours[members.front()].span, res.outers, res.holes);
+      from_bg(acc, scale, index, pr, s.contours[members.front()].span, res.outers, res.holes);
       drop_tiny_holes(res);
       finish(res);
       // Contours that only touch stay as they are (and check says so).

@@ -25,12 +25,13 @@ using BgPoint = bg::model::d2::point_xy<double>;
 using BgPolygon = bg::model::polygon<BgPoint, /*clockwise=*/false, /*closed=*/false>;
 using BgMulti = bg::model::multi_polygon<BgPolygon>;
 
-// Coordinates relative to `origin`: the overlay's robustness depends on
-// magnitudes, and contours often sit far from the origin (DICOM millimetres).
-BgPolygon to_bg(std::span<const Vec2> ring, Vec2 origin) {
+// Coordinates relative to `origin` and times `scale` (overlay_scale): the
+// overlay's robustness depends on magnitudes, and contours often sit far
+// from the origin (DICOM millimetres).
+BgPolygon to_bg(std::span<const Vec2> ring, Vec2 origin, double scale) {
   BgPolygon p;
   p.outer().reserve(ring.size());
-  for (const auto& v : ring) p.outer().emplace_back(v.x - origin.x, v.y - origin.y);
+  for (const auto& v : ring) p.outer().emplace_back((v.x - origin.x) * scale, (v.y - origin.y) * scale);
   if (signed_area(ring) < 0) std::reverse(p.outer().begin(), p.outer().end());
   return p;
 }
@@ -215,13 +216,24 @@ double intersection_area(std::span<const Vec2> a, std::span<const Vec2> b) {
   return overlay_intersection_area(a, b);
 }
 
+double overlay_scale(double extent) {
+  constexpr double kMaxSpread = 1073741824.0;  // 2^30
+  if (!(extent > kMaxSpread) || !std::isfinite(extent)) return 1;
+  int e = 0;
+  std::frexp(extent / kMaxSpread, &e);  // extent / 2^30 < 2^e
+  return std::ldexp(1.0, -e);
+}
+
 double overlay_intersection_area(std::span<const Vec2> a, std::span<const Vec2> b) {
-  if (a.size() < 3 || b.size() < 3 || !bounding_box(a).overlaps(bounding_box(b))) return 0;
+  const Box2 ba = bounding_box(a), bb = bounding_box(b);
+  if (a.size() < 3 || b.size() < 3 || !ba.overlaps(bb)) return 0;
   const Vec2 o = a[0];
+  const double s = overlay_scale(std::max(std::max(ba.hi.x, bb.hi.x) - std::min(ba.lo.x, bb.lo.x),
+                                          std::max(ba.hi.y, bb.hi.y) - std::min(ba.lo.y, bb.lo.y)));
   try {
     BgMulti out;
-    bg::intersection(to_bg(a, o), to_bg(b, o), out);
-    return std::abs(bg::area(out));
+    bg::intersection(to_bg(a, o, s), to_bg(b, o, s), out);
+    return std::abs(bg::area(out)) / (s * s);
   } catch (const std::exception&) {
     return 0;
   }
@@ -236,12 +248,15 @@ std::vector<std::vector<Vec2>> clip_left(std::span<const Vec2> ring, Vec2 p, Vec
   const Vec2 n{-d.y, d.x};  // left normal
   const Vec2 half[4] = {p - big * d, p + big * d, p + big * d + big * n, p - big * d + big * n};
   const Vec2 o = ring[0];
+  Box2 all = bounding_box(std::span<const Vec2>(half, 4));
+  all = {{std::min(all.lo.x, box.lo.x), std::min(all.lo.y, box.lo.y)}, {std::max(all.hi.x, box.hi.x), std::max(all.hi.y, box.hi.y)}};
+  const double s = overlay_scale(std::max(all.hi.x - all.lo.x, all.hi.y - all.lo.y));
   try {
     BgMulti out;
-    bg::intersection(to_bg(ring, o), to_bg(std::span<const Vec2>(half, 4), o), out);
+    bg::intersection(to_bg(ring, o, s), to_bg(std::span<const Vec2>(half, 4), o, s), out);
     for (const auto& poly : out) {
       std::vector<Vec2> r;
-      for (const auto& q : poly.outer()) r.push_back({q.x() + o.x, q.y() + o.y});
+      for (const auto& q : poly.outer()) r.push_back({q.x() / s + o.x, q.y() / s + o.y});
       if (r.size() > 1 && r.front() == r.back()) r.pop_back();
       if (r.size() >= 3) pieces.push_back(std::move(r));
     }

@@ -22,6 +22,14 @@ double overlay_intersection_area(std::span<const Vec2> a, std::span<const Vec2> 
 // `p` along `dir` (counter-clockwise rings, largest first).
 std::vector<std::vector<Vec2>> clip_left(std::span<const Vec2> ring, Vec2 p, Vec2 dir);
 
+// The power of two to scale points by (relative to a point of theirs)
+// before a Boost.Geometry overlay, for points spanning `extent`: 1 up to
+// 2^30, less beyond, so that the spread is at most 2^30. Boost.Geometry
+// 1.74 rounds points that spread 10^7 or more to integers as they are and
+// multiplies those in 64 bits, which overflows past about 3e9. A power of
+// two scales both ways exactly.
+double overlay_scale(double extent);
+
 struct Box2 {
   Vec2 lo, hi;
   bool overlaps(const Box2& o) const {

@@ -192,6 +192,22 @@ TEST_CASE("rings that cross properly take the edge-sum path and get the overlay'
   CHECK(met > compared / 2);  // most pairs do overlap
 }
 
+TEST_CASE("the overlay's area of rings spread far beyond 32-bit integers", "[overlap]") {
+  // A repeated point sends the pair to the overlay; at 4e12 Boost.Geometry
+  // would round the points to integers as they are and overflow 64 bits in
+  // its determinants, unless they are scaled into its range first.
+  for (double size : {4.0, 4e9, 4e12, 4e17}) {
+    const std::vector<Vec2> a{{0, 0}, {size, 0}, {size, 0}, {size, size}, {0, size}};
+    const std::vector<Vec2> b{{size / 2, size / 2}, {1.5 * size, size / 2}, {1.5 * size, 1.5 * size}, {size / 2, 1.5 * size}};
+    INFO("size " << size);
+    CHECK(intersection_area(a, b) == Approx(size * size / 4).epsilon(1e-6));
+    CHECK(overlay_intersection_area(a, b) == Approx(size * size / 4).epsilon(1e-6));
+    const auto left = clip_left(a, {size / 4, 0}, {0, 1});  // keeps x < size / 4
+    REQUIRE(left.size() == 1);
+    CHECK(std::abs(signed_area(left[0])) == Approx(size * size / 4).epsilon(1e-6));
+  }
+}
+
 TEST_CASE("rings that touch: points on the other ring, shared edges, the same ring", "[overlap]") {
   // An L and squares in its notch, over its corner, on its edges and with a
   // corner on one: the edge sums settle the contacts as if one ring had moved

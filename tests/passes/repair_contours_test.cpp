@@ -59,6 +59,21 @@ TEST_CASE("--repair=none keeps the self-intersection error", "[repair]") {
   CHECK_THAT(r.diagnostics, !Catch::Contains("[repaired-contour]"));
 }
 
+TEST_CASE("a trace with a point 1e17 away is repaired without overflowing the overlay's integers", "[repair]") {
+  // Found by the fuzzer: Boost.Geometry rounds points that spread 1e7 or
+  // more to integers as they are, and its determinants of those overflowed
+  // 64 bits (undefined behaviour; the sanitizer build stops on it).
+  const char* trace = R"({ SECTION S0 1
+  { CONTOUR C0 { 6.2285 5.7654 0 } { 284 5.7654 0 } { 2 5 7 } { 2.2284 402.63 4 } { 2.8787 3.585 3 }
+    { 9.0123 5.65 3 } { 28.5 -.2516 3 } { 7.8 6.3 1 } { 7.8 111111111111111111 3 } { 9.0123 5.611111 3 }
+    { 9.0124 4.35 3 } } })";
+  auto r = test::compile_in_process(trace, with_repair(RepairMode::Auto));
+  INFO(r.diagnostics);
+  CHECK_THAT(r.diagnostics, Catch::Contains("[repaired-contour]"));
+  CHECK_THAT(r.diagnostics, Catch::Contains("[nothing-to-mesh]"));  // one section: repaired, then refused
+  CHECK_THAT(r.diagnostics, !Catch::Contains("internal error"));
+}
+
 TEST_CASE("a figure-eight with many points becomes its two lobes, with no point added", "[repair]") {
   // Two diamonds joined where the trace crosses itself between them.
   std::string sdl;
