@@ -217,10 +217,10 @@ double intersection_area(std::span<const Vec2> a, std::span<const Vec2> b) {
 }
 
 double overlay_scale(double extent) {
-  constexpr double kMaxSpread = 1073741824.0;  // 2^30
+  constexpr double kMaxSpread = 8388608.0;  // 2^23, under Boost.Geometry's 10^7
   if (!(extent > kMaxSpread) || !std::isfinite(extent)) return 1;
   int e = 0;
-  std::frexp(extent / kMaxSpread, &e);  // extent / 2^30 < 2^e
+  std::frexp(extent / kMaxSpread, &e);  // extent / 2^23 < 2^e
   return std::ldexp(1.0, -e);
 }
 

@@ -24,10 +24,11 @@ std::vector<std::vector<Vec2>> clip_left(std::span<const Vec2> ring, Vec2 p, Vec
 
 // The power of two to scale points by (relative to a point of theirs)
 // before a Boost.Geometry overlay, for points spanning `extent`: 1 up to
-// 2^30, less beyond, so that the spread is at most 2^30. Boost.Geometry
-// 1.74 rounds points that spread 10^7 or more to integers as they are and
-// multiplies those in 64 bits, which overflows past about 3e9. A power of
-// two scales both ways exactly.
+// 2^23, less beyond, so that the spread is at most 2^23. Boost.Geometry
+// 1.74 puts points that spread less than 10^7 on a grid of about 10^7
+// integers; wider ones it rounds to integers as they are, and its 64-bit
+// determinants of those overflowed from a spread of 10^8 (undefined
+// behaviour). A power of two scales both ways exactly.
 double overlay_scale(double extent);
 
 struct Box2 {

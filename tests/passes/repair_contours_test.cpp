@@ -59,7 +59,7 @@ TEST_CASE("--repair=none keeps the self-intersection error", "[repair]") {
   CHECK_THAT(r.diagnostics, !Catch::Contains("[repaired-contour]"));
 }
 
-TEST_CASE("a trace with a point 1e17 away is repaired without overflowing the overlay's integers", "[repair]") {
+TEST_CASE("traces with points 1e8 and 1e17 away are repaired without overflowing the overlay's integers", "[repair]") {
   // Found by the fuzzer: Boost.Geometry rounds points that spread 1e7 or
   // more to integers as they are, and its determinants of those overflowed
   // 64 bits (undefined behaviour; the sanitizer build stops on it).
@@ -67,11 +67,21 @@ TEST_CASE("a trace with a point 1e17 away is repaired without overflowing the ov
   { CONTOUR C0 { 6.2285 5.7654 0 } { 284 5.7654 0 } { 2 5 7 } { 2.2284 402.63 4 } { 2.8787 3.585 3 }
     { 9.0123 5.65 3 } { 28.5 -.2516 3 } { 7.8 6.3 1 } { 7.8 111111111111111111 3 } { 9.0123 5.611111 3 }
     { 9.0124 4.35 3 } } })";
-  auto r = test::compile_in_process(trace, with_repair(RepairMode::Auto));
-  INFO(r.diagnostics);
-  CHECK_THAT(r.diagnostics, Catch::Contains("[repaired-contour]"));
-  CHECK_THAT(r.diagnostics, Catch::Contains("[nothing-to-mesh]"));  // one section: repaired, then refused
-  CHECK_THAT(r.diagnostics, !Catch::Contains("internal error"));
+  // The second: a spread of 1.1e8, which Boost.Geometry takes as integers unscaled.
+  const char* wide = R"({ SECTION S1 1
+  { CONTOUR C0 { 2.2284 5.7654 0 } { 2 5 7 } { 2 5 7 } { 1.22840 42.63 4 } { 3.8787 3.585 3 } { 9.012 35.65 3 }
+    { 2.5 -1.258 3 } { 7.8 6.3 1 } { 4.8 111111113.7 3 } { 8.5 3.8742 3 } { 1.22840 42.63 4 } { 3.8787 3.585 3 }
+    { 9.012 70.65 3 } { 2.5 -.1258 3 } { 7.8 6.3 1 } { 7.811 1111113.7 3 } { 8.5 4.8742 3 } { 7.0124 4.35 3 } } })";
+  for (const char* text : {trace, wide}) {
+    auto r = test::compile_in_process(text, with_repair(RepairMode::Auto));
+    INFO(r.diagnostics);
+    CHECK_THAT(r.diagnostics, Catch::Contains("[repaired-contour]"));
+    CHECK_THAT(r.diagnostics, !Catch::Contains("internal error"));
+    // Then refused as input: one section, or (the wide one) its pieces cross.
+    CHECK_FALSE(r.ok);
+    CHECK((r.diagnostics.find("[nothing-to-mesh]") != std::string::npos ||
+           r.diagnostics.find("[contours-overlap]") != std::string::npos));
+  }
 }
 
 TEST_CASE("a figure-eight with many points becomes its two lobes, with no point added", "[repair]") {
