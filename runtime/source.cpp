@@ -88,15 +88,11 @@ std::string_view indexed(std::string_view text) {
 
 // Counts the newlines of text[begin, end), given `lines` begun before
 // `begin`, and appends the start of every kLineStride-th line to `starts`;
-// returns the lines begun before `end`. Fast because most 64-byte chunks
-// hold no stride's line start: those are only counted, by a loop the
-// word at a time, and only the rest are walked byte by byte.
-// Counts the newlines of text[begin, end), given `lines` begun before
-// `begin`, and appends the start of every kLineStride-th line to `starts`;
 // returns the lines begun before `end`.
 std::uint32_t scan_lines(const char* text, std::uint32_t begin, std::uint32_t end, std::uint32_t lines,
                          std::vector<std::uint32_t>& starts, std::uint32_t stride) {
-  for (const char* p = text + begin; (p = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(text + end - p)))); ++p)
+  for (const char* p = text + begin;
+       (p = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(text + end - p)))); ++p)
     if (lines++ % stride == 0) starts.push_back(static_cast<std::uint32_t>(p - text + 1));
   return lines;
 }

@@ -242,20 +242,24 @@ void Inference::link_moving_contours() {
   if (runs.empty()) return;
   std::size_t links = 0;
   for (const auto& run : runs) links += run.contours.size() - 1;
+  // A run's contour m: its label, and where a run starts.
   auto where = [&](const MotionRun& run, std::size_t m) {
     const auto& sec = file.sections[run.section + m];
     return label(sec, sec.contours[run.contours[m]].name.text);
   };
+  auto start = [&](const MotionRun& run) {
+    return SourceRange{src, file.sections[run.section].contours[run.contours[0]].name.span};
+  };
   const auto& first = runs.front();
-  auto d = diags.report(DiagKind::InferMotion, {src, file.sections[first.section].contours[first.contours[0]].name.span},
+  auto d = diags.report(DiagKind::InferMotion, start(first),
                         "{} link{} between contours moving clear of themselves from section to section, made by "
                         "their motion: {} run{} of alike steps, the first from {} to {} ({:.3g} a section)",
                         links, links == 1 ? "" : "s", runs.size(), runs.size() == 1 ? "" : "s",
                         where(first, 0), where(first, first.contours.size() - 1), first.step);
   constexpr std::size_t kShown = 8;
   for (std::size_t i = 1; i < runs.size() && i < kShown; ++i)
-    d.note({src, file.sections[runs[i].section].contours[runs[i].contours[0]].name.span}, "from {} to {} ({:.3g} a section)",
-           where(runs[i], 0), where(runs[i], runs[i].contours.size() - 1), runs[i].step);
+    d.note(start(runs[i]), "from {} to {} ({:.3g} a section)", where(runs[i], 0),
+           where(runs[i], runs[i].contours.size() - 1), runs[i].step);
   if (runs.size() > kShown) d.note(SourceRange{}, "and {} more runs", runs.size() - kShown);
 }
 

@@ -236,13 +236,10 @@ BgPolygon to_bg(const Ring& r, double scale) {
 template <class Rings, class Pick>
 double scale_for(const Rings& rings, Pick&& pick) {
   const double inf = std::numeric_limits<double>::infinity();
-  Vec2 lo{inf, inf}, hi{-inf, -inf};
+  Box2 all{{inf, inf}, {-inf, -inf}};
   for (const auto& x : rings)
-    for (const auto& n : pick(x)) {
-      lo = {std::min(lo.x, n.q.x), std::min(lo.y, n.q.y)};
-      hi = {std::max(hi.x, n.q.x), std::max(hi.y, n.q.y)};
-    }
-  return overlay_scale(std::max(hi.x - lo.x, hi.y - lo.y));
+    for (const auto& n : pick(x)) all = all.with({n.q, n.q});
+  return overlay_scale(all.spread());
 }
 
 struct PointIndex {

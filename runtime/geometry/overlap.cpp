@@ -228,8 +228,7 @@ double overlay_intersection_area(std::span<const Vec2> a, std::span<const Vec2> 
   const Box2 ba = bounding_box(a), bb = bounding_box(b);
   if (a.size() < 3 || b.size() < 3 || !ba.overlaps(bb)) return 0;
   const Vec2 o = a[0];
-  const double s = overlay_scale(std::max(std::max(ba.hi.x, bb.hi.x) - std::min(ba.lo.x, bb.lo.x),
-                                          std::max(ba.hi.y, bb.hi.y) - std::min(ba.lo.y, bb.lo.y)));
+  const double s = overlay_scale(ba.with(bb).spread());
   try {
     BgMulti out;
     bg::intersection(to_bg(a, o, s), to_bg(b, o, s), out);
@@ -248,9 +247,7 @@ std::vector<std::vector<Vec2>> clip_left(std::span<const Vec2> ring, Vec2 p, Vec
   const Vec2 n{-d.y, d.x};  // left normal
   const Vec2 half[4] = {p - big * d, p + big * d, p + big * d + big * n, p - big * d + big * n};
   const Vec2 o = ring[0];
-  Box2 all = bounding_box(std::span<const Vec2>(half, 4));
-  all = {{std::min(all.lo.x, box.lo.x), std::min(all.lo.y, box.lo.y)}, {std::max(all.hi.x, box.hi.x), std::max(all.hi.y, box.hi.y)}};
-  const double s = overlay_scale(std::max(all.hi.x - all.lo.x, all.hi.y - all.lo.y));
+  const double s = overlay_scale(bounding_box(std::span<const Vec2>(half, 4)).with(box).spread());
   try {
     BgMulti out;
     bg::intersection(to_bg(ring, o, s), to_bg(std::span<const Vec2>(half, 4), o, s), out);

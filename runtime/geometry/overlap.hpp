@@ -1,6 +1,7 @@
 // Areas of intersection of simple polygons (Boost.Geometry overlay), and
 // half-plane clipping. Rings are closed implicitly, either orientation.
 #pragma once
+#include <algorithm>
 #include <span>
 #include <vector>
 
@@ -36,6 +37,11 @@ struct Box2 {
   bool overlaps(const Box2& o) const {
     return lo.x <= o.hi.x && o.lo.x <= hi.x && lo.y <= o.hi.y && o.lo.y <= hi.y;
   }
+  // The box of both, and the larger of its sides.
+  Box2 with(const Box2& o) const {
+    return {{std::min(lo.x, o.lo.x), std::min(lo.y, o.lo.y)}, {std::max(hi.x, o.hi.x), std::max(hi.y, o.hi.y)}};
+  }
+  double spread() const { return std::max(hi.x - lo.x, hi.y - lo.y); }
 };
 Box2 bounding_box(std::span<const Vec2> ring);
 

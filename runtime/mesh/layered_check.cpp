@@ -985,7 +985,8 @@ LayeredProof prove(const MeshView& mesh, unsigned threads, bool partly) {
 // by at least three vertices (a ring or a flat triangle needs three); into
 // `level`, each vertex's level or kNone. A fitted saddle's points, off the
 // sections, mostly hold values of their own.
-void shared_levels(const MeshView& mesh, const std::vector<std::uint8_t>& used, int k, std::vector<std::uint32_t>& level) {
+void shared_levels(const MeshView& mesh, const std::vector<std::uint8_t>& used, int k,
+                   std::vector<std::uint32_t>& level) {
   std::unordered_map<std::uint64_t, std::uint32_t> count;
   for (std::size_t v = 0; v < used.size(); ++v)
     if (used[v]) ++count[bits_of(coord(mesh.positions[v], k))];

@@ -198,7 +198,8 @@ TEST_CASE("the overlay's area of rings spread far beyond 32-bit integers", "[ove
   // its determinants, unless they are scaled into its range first.
   for (double size : {4.0, 4e9, 4e12, 4e17}) {
     const std::vector<Vec2> a{{0, 0}, {size, 0}, {size, 0}, {size, size}, {0, size}};
-    const std::vector<Vec2> b{{size / 2, size / 2}, {1.5 * size, size / 2}, {1.5 * size, 1.5 * size}, {size / 2, 1.5 * size}};
+    const std::vector<Vec2> b{
+        {size / 2, size / 2}, {1.5 * size, size / 2}, {1.5 * size, 1.5 * size}, {size / 2, 1.5 * size}};
     INFO("size " << size);
     CHECK(intersection_area(a, b) == Approx(size * size / 4).epsilon(1e-6));
     CHECK(overlay_intersection_area(a, b) == Approx(size * size / 4).epsilon(1e-6));
