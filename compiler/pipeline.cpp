@@ -11,7 +11,6 @@
 #include <ostream>
 
 #include "passes/registry.hpp"
-#include "runtime/heap.hpp"
 
 namespace sdl {
 namespace {
@@ -116,10 +115,10 @@ std::string run_pipeline(Unit& unit, const CompileOptions& options, const Pipeli
     if (pipeline.release_front_end && pass.name == "lower-to-ir" && !diags.has_errors()) {
       unit.ast = ast::File{};
       if (unit.source) unit.source->release_text();
-      // The tree's many small blocks, freed on the threads that parsed them,
-      // stay with those threads' arenas, where the main thread's later
-      // allocations cannot reuse them: give their pages back now.
-      give_back_freed_memory();
+      // Not trimmed here: the later passes reuse the tree's blocks (the
+      // callers of parallel_for work too, so half of them are on the main
+      // heap), and verify-mesh trims before the checker's peak. A trim here
+      // cost the tree 20 ms and lowered no workload's peak.
     }
     if (pipeline.times)
       pipeline.times->push_back(

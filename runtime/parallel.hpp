@@ -33,17 +33,21 @@ void parallel_for(std::size_t n, unsigned threads, F&& f) {
   }
   std::atomic<std::size_t> next{0};
   std::vector<std::exception_ptr> errors(threads);
+  auto work = [&](unsigned t) {
+    try {
+      for (std::size_t i; (i = next.fetch_add(1, std::memory_order_relaxed)) < n;) f(i);
+    } catch (...) {
+      errors[t] = std::current_exception();
+      next.store(n);  // stop the others early
+    }
+  };
+  // The caller works too: one thread fewer to start, and its share
+  // allocates on the main heap, which grows in large steps on huge pages
+  // where a thread's arena grows a page at a time.
   std::vector<std::thread> pool;
-  pool.reserve(threads);
-  for (unsigned t = 0; t < threads; ++t)
-    pool.emplace_back([&, t] {
-      try {
-        for (std::size_t i; (i = next.fetch_add(1, std::memory_order_relaxed)) < n;) f(i);
-      } catch (...) {
-        errors[t] = std::current_exception();
-        next.store(n);  // stop the others early
-      }
-    });
+  pool.reserve(threads - 1);
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work, t);
+  work(0);
   for (auto& th : pool) th.join();
   for (auto& e : errors)
     if (e) std::rethrow_exception(e);

@@ -10,7 +10,7 @@
 // contours form tubes, numbered here.
 #include <algorithm>
 #include <cmath>
-#include <map>
+#include <unordered_map>
 #include <numeric>
 #include <string>
 
@@ -26,11 +26,18 @@ std::vector<std::vector<std::uint32_t>> groups_of(const ir::Section& s, ir::Dire
   UnionFind uf(s.contours.size());
   for (const auto& b : s.bridges)
     if (b.direction == dir) uf.unite(b.a, b.b);
-  std::map<std::uint32_t, std::vector<std::uint32_t>> by_root;
-  for (std::uint32_t i = 0; i < s.contours.size(); ++i) by_root[uf.find(i)].push_back(i);
+  // A set's root is its first member, so groups open in order of it.
   std::vector<std::vector<std::uint32_t>> out;
-  for (auto& [root, members] : by_root) out.push_back(std::move(members));
-  std::sort(out.begin(), out.end());
+  std::vector<std::uint32_t> group_of_root(s.contours.size());
+  for (std::uint32_t i = 0; i < s.contours.size(); ++i) {
+    const std::uint32_t root = uf.find(i);
+    if (root == i) {
+      group_of_root[i] = static_cast<std::uint32_t>(out.size());
+      out.push_back({i});
+    } else {
+      out[group_of_root[root]].push_back(i);
+    }
+  }
   return out;
 }
 
@@ -190,7 +197,8 @@ GroupLinks link_groups(ir::Section& lo, ir::Section& hi, const CompileOptions& o
     again = false;
     gl = groups_of(lo, ir::Direction::Next);
     gh = groups_of(hi, ir::Direction::Prev);
-    std::map<std::string_view, std::size_t> hi_group_of_name;
+    std::unordered_map<std::string_view, std::size_t> hi_group_of_name;
+    hi_group_of_name.reserve(hi.contours.size());
     for (std::size_t h = 0; h < gh.size(); ++h)
       for (auto c : gh[h]) hi_group_of_name.emplace(hi.contours[c].name, h);
     // Bipartite edges between groups.
@@ -264,8 +272,9 @@ bool report_ambiguous(const GroupLinks& links, const ir::Section& lo, const ir::
 void number_tubes(ir::Stack& stack, const std::vector<std::uint32_t>& base, const std::vector<std::uint8_t>& linked,
                   UnionFind& tubes, const CompileOptions& options, DiagnosticEngine& diags) {
   const auto nsec = stack.sections.size();
-  std::map<std::uint32_t, std::uint32_t> tube_of_root;
-  std::map<std::string, int> uses;
+  constexpr std::uint32_t kNone = ~0u;
+  std::vector<std::uint32_t> tube_of_root(base[nsec], kNone);
+  std::unordered_map<std::string_view, int> uses;
   auto& tube_names = stack.mesh.tube_names;
   tube_names.clear();
   for (std::uint32_t k = 0; k < nsec; ++k) {
@@ -283,12 +292,13 @@ void number_tubes(ir::Stack& stack, const std::vector<std::uint32_t>& base, cons
         c.tube = ir::kNoTube;
         continue;
       }
-      auto [it, fresh] = tube_of_root.emplace(tubes.find(id), static_cast<std::uint32_t>(tube_names.size()));
-      if (fresh) {
+      std::uint32_t& tube = tube_of_root[tubes.find(id)];
+      if (tube == kNone) {
+        tube = static_cast<std::uint32_t>(tube_names.size());
         int n = ++uses[c.name];
         tube_names.push_back(n == 1 ? c.name : fmt::format("{}#{}", c.name, n));
       }
-      c.tube = it->second;
+      c.tube = tube;
     }
   }
   for (auto& l : stack.links) l.tube = stack.sections[l.lower_section].contours[l.lower.front()].tube;

@@ -113,34 +113,29 @@ PlaneFit fit_plane(std::span<const Vec3> points) {
   fit.extent = norm(hi - lo);
 
   // Centred and scaled to unit size, so 1e-6 and 1e6 data behave alike.
-  // Per axis, then together: the largest of a set, however grouped, without
-  // one chain of three dependent maxima per point.
-  double sx = 0, sy = 0, sz = 0;
-  for (Vec3 p : points) {
-    const Vec3 d = p - centroid;
-    sx = std::max(sx, std::abs(d.x));
-    sy = std::max(sy, std::abs(d.y));
-    sz = std::max(sz, std::abs(d.z));
-  }
-  const double scale = std::max({sx, sy, sz});
+  // The largest |p - centroid| per axis comes from the box: rounded
+  // subtraction is monotone, so it is the same double a pass over the
+  // points would find.
+  // A NaN is passed over, as std::max(m, NaN) keeps m.
+  double scale = 0;
+  for (double d : {hi.x - centroid.x, centroid.x - lo.x, hi.y - centroid.y, centroid.y - lo.y, hi.z - centroid.z,
+                   centroid.z - lo.z})
+    scale = std::max(scale, d);
   Vec3 normal{0, 0, 1};
   if (scale > 0 && std::isfinite(scale)) {
     const double inv = 1 / scale;
     // One pass for the covariance and for the ring's vector area (`area`,
-    // with `bound` to judge it against, summed edge by edge in ring order
-    // for sign rule 1 below).
+    // summed edge by edge in ring order for sign rule 1 below).
     Mat3 c{};
     Vec3 area{};
-    double bound = 0;
-    const Vec3 first = inv * (points[0] - centroid);
-    const double first_norm = norm(first);
+    auto scaled = [&](std::size_t k) { return inv * (points[k] - centroid); };
+    const Vec3 first = scaled(0);
     Vec3 prev = first;
-    double prev_norm = first_norm;
     // Named sums, not c[i][j] through an array of d: that array cost a
     // stalled store-to-load forward per point.
     double xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
     for (std::size_t k = 0; k < points.size(); ++k) {
-      const Vec3 d = k == 0 ? first : inv * (points[k] - centroid);
+      const Vec3 d = k == 0 ? first : scaled(k);
       xx += d.x * d.x;
       xy += d.x * d.y;
       xz += d.x * d.z;
@@ -148,15 +143,25 @@ PlaneFit fit_plane(std::span<const Vec3> points) {
       yz += d.y * d.z;
       zz += d.z * d.z;
       if (k > 0) {
-        const double d_norm = norm(d);
         area += cross(prev, d);
-        bound += prev_norm * d_norm;
         prev = d;
-        prev_norm = d_norm;
       }
     }
     area += cross(prev, first);
-    bound += prev_norm * first_norm;
+    // What `area` is judged against: the sum of |a| |b| over the ring's
+    // edges ab. Its square roots are taken only when a cheaper bound above
+    // it cannot decide, so the verdict is the one that sum gives. That
+    // bound: the sum of |p|^2 (|a| |b| <= (|a|^2 + |b|^2) / 2), widened by
+    // the rounding of both sums.
+    auto ring_bound = [&] {
+      double bound = 0, prev_norm = norm(first);
+      for (std::size_t k = 1; k < points.size(); ++k) {
+        const double d_norm = norm(scaled(k));
+        bound += prev_norm * d_norm;
+        prev_norm = d_norm;
+      }
+      return bound + prev_norm * norm(first);
+    };
     c[0] = {xx, xy, xz};
     c[1][1] = yy;
     c[1][2] = yz;
@@ -185,7 +190,9 @@ PlaneFit fit_plane(std::span<const Vec3> points) {
     // about the normal (their vector area points along it), so a contour
     // projects with the orientation it has in space about its own normal.
     const double along = dot(area, normal);
-    if (std::abs(along) > 1e-12 * bound) {
+    const double squares = xx + yy + zz;
+    const double above = squares * (1 + 1e-15 * (n + 8));
+    if (std::abs(along) > 1e-12 * above || std::abs(along) > 1e-12 * ring_bound()) {
       if (along < 0) normal = -normal;
     } else {
       // Sign rule 2 (no turning sense: collinear points, a figure eight):

@@ -962,9 +962,6 @@ void MeshCheck::keep_first_incident() {
     for (std::size_t v = begin; v < end; ++v) first_incident[v] = start[v] == start[v + 1] ? kNone : incident[start[v]];
   });
   incident = {};
-  // The lists' pages go back: the per-chunk arrays of measure_triangles come
-  // from the worker threads' arenas, which could not reuse them.
-  give_back_freed_memory();
 }
 
 void MeshCheck::measure_triangles() {

@@ -2,6 +2,7 @@
 // plane, exact self-intersection and crossing reports, containment.
 #include "runtime/geometry/polygon.hpp"
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
@@ -133,6 +134,95 @@ TEST_CASE("fit_plane normal sign follows the ring's turning sense", "[polygon][p
   CHECK(signed_area(project(a.plane, ccw)) > 0);
   CHECK(signed_area(project(b.plane, cw)) > 0);
   CHECK(project(a.plane, ccw)[0].x == Approx(1));
+}
+
+// The sign rule as first written: the ring's vector area about the normal,
+// judged against the sum of |a| |b| over its edges, both on the points
+// centred and scaled as fit_plane scales them (rule 1); else the largest
+// component positive (rule 2). fit_plane now takes those square roots only
+// when a cheaper bound, the sum of |p|^2, cannot decide: the verdict must be
+// the same. The sums, for a test to aim between the two bounds.
+struct SignRule {
+  double along = 0, bound = 0, squares = 0;
+  Vec3 normal;
+};
+
+SignRule sign_by_exact_bound(const std::vector<Vec3>& pts, Vec3 normal) {
+  Vec3 c{};
+  for (Vec3 p : pts) c += p;
+  c = (1.0 / static_cast<double>(pts.size())) * c;
+  double scale = 0;
+  for (Vec3 p : pts) scale = std::max({scale, std::abs(p.x - c.x), std::abs(p.y - c.y), std::abs(p.z - c.z)});
+  auto d = [&](std::size_t k) { return (1 / scale) * (pts[k] - c); };
+  SignRule r;
+  Vec3 area{};
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    const Vec3 a = d(k), b = d((k + 1) % pts.size());
+    area += cross(a, b);
+    r.bound += norm(a) * norm(b);
+    r.squares += dot(a, a);
+  }
+  r.along = dot(area, normal);
+  if (std::abs(r.along) > 1e-12 * r.bound) {
+    r.normal = r.along < 0 ? -normal : normal;
+    return r;
+  }
+  const double comp[3] = {normal.x, normal.y, normal.z};
+  int big = 2;
+  for (int i = 1; i >= 0; --i)
+    if (std::abs(comp[i]) > std::abs(comp[big])) big = i;
+  r.normal = comp[big] < 0 ? -normal : normal;
+  return r;
+}
+
+// Two lobes from the origin, the first counter-clockwise, the second
+// clockwise and 1 + delta times the first's area; in a tilted plane.
+std::vector<Vec3> figure_eight(double delta, int half, double tx, double ty) {
+  const double r1 = std::sqrt(1 + delta);
+  std::vector<Vec3> pts;
+  for (int lobe = 0; lobe < 2; ++lobe)
+    for (int i = 0; i < half; ++i) {
+      const double t = 2 * 3.141592653589793 * i / half;
+      const double x = lobe == 0 ? -1 + std::cos(t) : r1 - r1 * std::cos(t);
+      const double y = lobe == 0 ? std::sin(t) : r1 * std::sin(t);
+      pts.push_back({x, y, tx * x + ty * y + 3});
+    }
+  return pts;
+}
+
+TEST_CASE("fit_plane's normal sign is the exact bound's verdict, at the threshold too", "[polygon][plane]") {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> tilt(-0.3, 0.3), where(0.05, 0.95);
+  int between = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const double tx = tilt(rng), ty = tilt(rng);
+    const int half = 8 + trial % 24;
+    // The vector area grows with delta: aim it between 1e-12 of the two
+    // bounds (where the cheap one cannot decide and the exact one can),
+    // below both, and above both.
+    const auto probe = figure_eight(1e-9, half, tx, ty);
+    const SignRule at = sign_by_exact_bound(probe, fit_plane(probe).plane.normal);
+    const double per_delta = std::abs(at.along) / 1e-9;
+    const double lo = 1e-12 * at.bound / per_delta, hi = 1e-12 * at.squares / per_delta;
+    const double w = where(rng);
+    const double delta = trial % 3 == 0 ? lo + w * (hi - lo) : trial % 3 == 1 ? lo / 4 : 4 * hi;
+    const auto pts = figure_eight(trial % 2 ? delta : -delta, half, tx, ty);
+    const PlaneFit fit = fit_plane(pts);
+    const SignRule rule = sign_by_exact_bound(pts, fit.plane.normal);
+    INFO("trial " << trial << " delta " << delta);
+    CHECK(fit.plane.normal == rule.normal);
+    between += std::abs(rule.along) > 1e-12 * rule.bound && std::abs(rule.along) <= 1e-12 * rule.squares;
+  }
+  CHECK(between > 50);  // the exact bound was needed, and agreed
+  // Random stars, tilted, either way round.
+  for (int trial = 0; trial < 100; ++trial) {
+    std::vector<Vec3> pts;
+    for (Vec2 q : random_star(20 + trial, static_cast<std::uint32_t>(trial)))
+      pts.push_back({q.x, q.y, 0.2 * q.x - 0.1 * q.y});
+    if (trial % 2) std::reverse(pts.begin(), pts.end());
+    const PlaneFit fit = fit_plane(pts);
+    CHECK(fit.plane.normal == sign_by_exact_bound(pts, fit.plane.normal).normal);
+  }
 }
 
 TEST_CASE("fit_plane measures deviation and survives degenerate input", "[polygon][plane]") {
