@@ -90,6 +90,10 @@ struct CompileOptions {
 // Whether extrude-lone makes slabs of this unit's lone contours (after link-contours).
 bool slabs_lone(const ir::Stack& stack, const CompileOptions& options);
 
+// Why a contour is in no tube, after "S0/c ": by name, or under --infer,
+// where the names are inference's.
+std::string unlinked_reason(const CompileOptions& options);
+
 struct Unit {
   const SourceFile* source = nullptr;
   ast::File ast;

@@ -78,9 +78,10 @@ void run_extrude_lone(Unit& unit, const CompileOptions& options, DiagnosticEngin
       lone[ci] = around < 0;
       if (around >= 0)
         diags.report(DiagKind::IsolatedContour, c.name_range,
-                     "{}/{} has no same-named contour in a neighbouring section and lies inside {}/{}, which makes a "
-                     "surface: it is left out (a slab would cut through that surface)",
-                     sec.name, c.name, sec.name, sec.contours[static_cast<std::size_t>(around)].name);
+                     "{}/{} {} and lies inside {}/{}, which makes a surface: it is left out (a slab would cut "
+                     "through that surface)",
+                     sec.name, c.name, unlinked_reason(options), sec.name,
+                     sec.contours[static_cast<std::size_t>(around)].name);
     }
     for (std::size_t ci = 0; ci < nc; ++ci) {
       if (!lone[ci] || sec.contours[ci].depth % 2 == 1) continue;  // holes go with their contour

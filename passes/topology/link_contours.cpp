@@ -286,9 +286,8 @@ void number_tubes(ir::Stack& stack, const std::vector<std::uint32_t>& base, cons
         // Under --lone=slab extrude-lone says what becomes of it instead.
         if (!slabs_lone(stack, options))
           diags.report(DiagKind::IsolatedContour, c.name_range,
-                       "{}/{} has no same-named contour in a neighbouring section; it makes no surface (--lone=slab "
-                       "would extrude it)",
-                       sec.name, c.name);
+                       "{}/{} {}; it makes no surface (--lone=slab would extrude it)", sec.name, c.name,
+                       unlinked_reason(options));
         c.tube = ir::kNoTube;
         continue;
       }
@@ -305,6 +304,12 @@ void number_tubes(ir::Stack& stack, const std::vector<std::uint32_t>& base, cons
 }
 
 }  // namespace
+
+std::string unlinked_reason(const CompileOptions& options) {
+  if (options.infer == InferMethod::Name) return "has no same-named contour in a neighbouring section";
+  return fmt::format("is linked to no contour of a neighbouring section by --infer={}",
+                     infer_method_name(options.infer));
+}
 
 void run_link_contours(Unit& unit, const CompileOptions& options, DiagnosticEngine& diags) {
   ir::Stack& stack = unit.stack;
