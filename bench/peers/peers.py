@@ -150,14 +150,14 @@ def run_peer(kind, src, out):
 # ----------------------------------------------------------------- timing
 
 def timed(argv, err_path):
-    """Wall s, CPU s (user + system), peak MB and exit status of one child."""
+    """Wall s, CPU s (user + system), peak MB (10^6 bytes, as the inputs' sizes) and exit status of one child."""
     t0 = time.monotonic()
     with open(err_path, "wb") as err, open(os.devnull, "wb") as null:
         child = subprocess.Popen(argv, stdout=null, stderr=err)
         _, status, use = os.wait4(child.pid, 0)
         child.returncode = os.waitstatus_to_exitcode(status)
     wall = time.monotonic() - t0
-    return wall, use.ru_utime + use.ru_stime, use.ru_maxrss / 1024.0, child.returncode
+    return wall, use.ru_utime + use.ru_stime, use.ru_maxrss * 1024 / 1e6, child.returncode  # ru_maxrss: KiB
 
 
 def main():
