@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "runtime/pool.hpp"
 #include "runtime/source.hpp"
 
 namespace sdl::ast {
@@ -51,7 +52,7 @@ struct Adjacency {
 struct Contour {
   Name name;
   std::optional<Count> count;
-  std::vector<Point> points;
+  PooledVector<Point> points;  // from File::pool when parsed (runtime/pool.hpp)
   std::vector<Adjacency> adjacencies;  // in file order, positions non-decreasing
   Span keyword;  // CONTOUR
   Span span;     // from '{' to '}'
@@ -73,6 +74,8 @@ struct Comment {
 };
 
 struct File {
+  // The parser's pool for the contours' points: first, so that it goes last.
+  std::shared_ptr<BlockPool> pool;
   std::vector<Section> sections;
   std::vector<Comment> comments;  // in file order
 };

@@ -116,7 +116,7 @@ bool parse_in_pieces(const SourceFile& source, const char* base, const char* beg
     // so its comments are the serial scan's from there on.
     collect_comments(base, cut[j], cut[j + 1], comments[j]);
     DiagnosticEngine local;
-    grammar::ParseState state{source, local, base, end};
+    grammar::ParseState state{source, local, base, end, out.pool.get()};
     reached[j] = parse_sections(state, cut[j], cut[j + 1], parts[j]);
     reports[j] = local.diagnostics().size();
   });
@@ -144,11 +144,14 @@ ast::File parse_sdl(const SourceFile& source, DiagnosticEngine& diags, unsigned 
   }
   const char* base = text.data();
   const char* end = base + text.size();
-  grammar::ParseState state{source, diags, base, end};
+  file.pool = std::make_shared<BlockPool>();
+  grammar::ParseState state{source, diags, base, end, file.pool.get()};
   try {
     const char* it = grammar::lex::skip_bom(base, end);
     if (threads != 1 && parse_in_pieces(source, base, it, end, threads, file)) return file;
     file = ast::File{};
+    file.pool = std::make_shared<BlockPool>();
+    state.pool = file.pool.get();
     collect_comments(base, it, end, file.comments);
     parse_sections(state, it, end, file.sections);
   } catch (const std::bad_alloc&) {

@@ -132,8 +132,17 @@ const auto set_contour_count = [](auto& ctx) {
 };
 const auto push_contour = [](auto& ctx) {
   ast::Contour& c = _attr(ctx);
-  // Give back what an overstated count reserved.
-  if (c.points.capacity() > 2 * c.points.size() + 16) c.points.shrink_to_fit();
+  if (BlockPool* pool = state_of(ctx).pool) {
+    // Read on the heap (its buffer freed here, and reused by the next
+    // contour), kept in the pool at its exact size: an overstated count
+    // reserves nothing there.
+    auto kept = pooled_vector<ast::Point>(pool);
+    kept.reserve(c.points.size());
+    kept.assign(c.points.begin(), c.points.end());
+    c.points = std::move(kept);
+  } else if (c.points.capacity() > 2 * c.points.size() + 16) {
+    c.points.shrink_to_fit();  // give back what an overstated count reserved
+  }
   _val(ctx).contours.push_back(std::move(c));
 };
 const auto push_point = [](auto& ctx) { _val(ctx).points.push_back(_attr(ctx)); };

@@ -6,6 +6,7 @@
 #include <string_view>
 
 #include "runtime/diagnostics.hpp"
+#include "runtime/pool.hpp"
 #include "runtime/source.hpp"
 
 namespace sdl::grammar {
@@ -15,6 +16,7 @@ struct ParseState {
   DiagnosticEngine& diags;
   const char* base;  // source.text().data(): spans are offsets from here
   const char* end;
+  BlockPool* pool = nullptr;  // where the contours' points are kept, or the heap
 
   std::uint32_t offset(const char* p) const { return static_cast<std::uint32_t>(p - base); }
   Span span(const char* b, const char* e) const { return {offset(b), offset(e)}; }

@@ -3,7 +3,6 @@
 // off), manifold, outward, data points only. fit-surface, which may follow,
 // checks its fitted mesh the same way (verify_unit_mesh).
 #include "passes/pass.hpp"
-#include "runtime/heap.hpp"
 
 namespace sdl {
 
@@ -41,10 +40,10 @@ void run_verify_mesh(Unit& unit, const CompileOptions& options, DiagnosticEngine
                  unit.source ? unit.source->name() : std::string("the input"));
     return;
   }
-  // The passes before leave many small freed blocks (bands, rings, the
-  // tiling's workspaces) that the checker's large arrays cannot reuse: give
-  // their pages back so that the checker's peak does not stand on them.
-  give_back_freed_memory();
+  // No trim here: the contours' arrays, most of what the passes before
+  // leave freed, went back whole with their pool (ir::release_contour_points,
+  // runtime/pool.hpp). A trim of the rest cost the tree 25 ms of CPU and
+  // lowered no workload's peak by more than 1.2 MB.
   verify_unit_mesh(unit, options, diags, "the mesh");
 }
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "runtime/mesh/mesh.hpp"
+#include "runtime/pool.hpp"
 #include "runtime/source.hpp"
 #include "runtime/geometry/vec.hpp"
 
@@ -30,12 +31,13 @@ struct Plane {
 
 struct Contour {
   std::string name;
-  std::vector<Vec3> points;
+  // The three from Stack::contour_pool when lowered (runtime/pool.hpp).
+  PooledVector<Vec3> points;
   // For each point, its 0-based index as written in the file (points may have
   // been dropped, e.g. a repeated closing point, or reversed by orientation).
-  std::vector<std::uint32_t> file_index;
+  PooledVector<std::uint32_t> file_index;
   // Source offset of each point as written (parallel to points).
-  std::vector<std::uint32_t> point_offsets;
+  PooledVector<std::uint32_t> point_offsets;
   SourceRange range;       // the whole CONTOUR block
   SourceRange name_range;  // the contour's name
   bool reversed = false;   // orientation was flipped by normalisation
@@ -93,6 +95,8 @@ struct Canyon {
 };
 
 struct Stack {
+  // Lowering's pool for the contours' arrays: first, so that it goes last.
+  std::shared_ptr<BlockPool> contour_pool;
   const SourceFile* source = nullptr;
   std::vector<Section> sections;
   // Unit vector from the first section toward the last: contours are
@@ -113,10 +117,11 @@ struct Stack {
 inline void release_contour_points(Stack& s) {
   for (Section& sec : s.sections)
     for (Contour& c : sec.contours) {
-      std::vector<Vec3>().swap(c.points);
-      std::vector<std::uint32_t>().swap(c.file_index);
-      std::vector<std::uint32_t>().swap(c.point_offsets);
+      PooledVector<Vec3>().swap(c.points);
+      PooledVector<std::uint32_t>().swap(c.file_index);
+      PooledVector<std::uint32_t>().swap(c.point_offsets);
     }
+  s.contour_pool.reset();  // one munmap a block
   s.contour_points_released = true;
 }
 

@@ -258,7 +258,7 @@ std::vector<ImportedStructure> StackBuilder::build(Reporter& rep, std::string_vi
       for (auto& [given, pts] : sec.contours) {
         ast::Contour c;
         c.name.text = given.empty() ? fresh(base, 1) : given;
-        c.points = std::move(pts);
+        c.points.assign(pts.begin(), pts.end());
         c.count = ast::Count{c.points.size(), {}};
         r.points += c.points.size();
         as.contours.push_back(std::move(c));

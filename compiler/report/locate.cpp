@@ -1,11 +1,13 @@
 #include "compiler/report/locate.hpp"
 
+#include <span>
+
 namespace sdl {
 namespace {
 
 bool holds(SourceRange r, std::uint32_t offset) { return r.span.begin <= offset && offset < r.span.end; }
 
-Vec3 centre(const std::vector<Vec3>& points) {
+Vec3 centre(std::span<const Vec3> points) {
   Vec3 sum{0, 0, 0};
   for (Vec3 p : points) sum += p;
   return points.empty() ? sum : (1.0 / static_cast<double>(points.size())) * sum;

@@ -15,8 +15,11 @@ namespace {
 
 // For each written point index, the IR index it maps to (a dropped repeat
 // maps to the point it repeats).
-std::vector<std::uint32_t> lower_points(const ast::Contour& c, ir::Contour& out) {
+std::vector<std::uint32_t> lower_points(const ast::Contour& c, ir::Contour& out, BlockPool* pool) {
   std::vector<std::uint32_t> map(c.points.size(), 0);
+  out.points = pooled_vector<Vec3>(pool);
+  out.file_index = pooled_vector<std::uint32_t>(pool);
+  out.point_offsets = pooled_vector<std::uint32_t>(pool);
   out.points.reserve(c.points.size());  // one allocation each, not a doubling series
   out.file_index.reserve(c.points.size());
   out.point_offsets.reserve(c.points.size());
@@ -48,6 +51,7 @@ std::vector<std::uint32_t> lower_points(const ast::Contour& c, ir::Contour& out)
 void run_lower_to_ir(Unit& unit, const CompileOptions& options, DiagnosticEngine&) {
   ir::Stack& stack = unit.stack;
   stack = ir::Stack{};
+  stack.contour_pool = std::make_shared<BlockPool>();
   stack.source = unit.source;
   stack.sections.resize(unit.ast.sections.size());
   const std::size_t n = unit.ast.sections.size();
@@ -59,13 +63,14 @@ void run_lower_to_ir(Unit& unit, const CompileOptions& options, DiagnosticEngine
     sec.name_range = {unit.source, s.name.span};
     std::unordered_map<std::string_view, std::uint32_t> index;
     std::vector<std::vector<std::uint32_t>> maps;
+    sec.contours.reserve(s.contours.size());
     for (auto& c : s.contours) {
       ir::Contour ic;
       ic.name = c.name.text;
       ic.range = {unit.source, c.span};
       ic.name_range = {unit.source, c.name.span};
-      maps.push_back(lower_points(c, ic));
-      if (unit.tree_dropped_after_lowering) std::vector<ast::Point>().swap(c.points);
+      maps.push_back(lower_points(c, ic, stack.contour_pool.get()));
+      if (unit.tree_dropped_after_lowering) PooledVector<ast::Point>().swap(c.points);
       index.emplace(c.name.text, static_cast<std::uint32_t>(sec.contours.size()));
       sec.contours.push_back(std::move(ic));
     }

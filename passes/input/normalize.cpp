@@ -7,6 +7,7 @@
 // Nesting is found by containment in the plane; a hole (odd depth) is then
 // turned clockwise, so the tiler's "outward" for it is into the hole.
 #include <algorithm>
+#include <span>
 
 #include "passes/pass.hpp"
 #include "runtime/parallel.hpp"
@@ -51,7 +52,7 @@ void assign_nesting(ir::Section& sec, const std::vector<std::vector<Vec2>>& ring
 
 // signed_area(project(pl, points)) without the projected copy: the same
 // projections and sums, in the same order.
-double projected_area(const ir::Plane& pl, const std::vector<Vec3>& points) {
+double projected_area(const ir::Plane& pl, std::span<const Vec3> points) {
   const std::size_t n = points.size();
   if (n < 3) return 0;
   const Vec2 o = pl.project(points[0]);

@@ -49,7 +49,7 @@ void add_section(Unit& unit, const std::string& name, const std::vector<std::vec
   for (std::size_t c = 0; c < rings.size(); ++c) {
     ir::Contour contour;
     contour.name = fmt::format("C{}", c);  // not "C" + to_string: GCC 12 -Wrestrict false positive
-    contour.points = rings[c];
+    contour.points.assign(rings[c].begin(), rings[c].end());
     if (signed_area(project(s.plane, contour.points)) < 0)
       std::reverse(contour.points.begin(), contour.points.end());
     contour.first_vertex = static_cast<std::uint32_t>(st.mesh.positions.size());
