@@ -405,7 +405,11 @@ std::vector<MstEdge> merge_runs(std::vector<std::vector<MstEdge>> runs) {
 
 }  // namespace
 
-CorrResult infer_mst(const CorrStack& stack, const CorrGeometry& g, bool explain) {
+namespace {
+
+// infer_mst, and without `rejected` its links alone (what --infer=auto
+// weighs): no absurd edges, no wider tree, no rejected links.
+CorrResult mst(const CorrStack& stack, const CorrGeometry& g, bool explain, bool rejected) {
   const auto& shapes = g.shapes;
   const std::size_t nsec = shapes.size();
   // Vertices numbered in canonical order (section, rank).
@@ -414,18 +418,22 @@ CorrResult infer_mst(const CorrStack& stack, const CorrGeometry& g, bool explain
   std::vector<std::vector<MstEdge>> plausible(nsec ? nsec - 1 : 0), absurd_edges(plausible.size());
   parallel_for(plausible.size(), threads_for(plausible.size(), 16, g.threads), [&](std::size_t k) {
     plausible_edges(shapes[k], shapes[k + 1], base[k], base[k + 1], plausible[k]);
-    cheapest_absurd_edges(shapes[k], shapes[k + 1], base[k], base[k + 1], true, absurd_edges[k]);
-    cheapest_absurd_edges(shapes[k + 1], shapes[k], base[k + 1], base[k], false, absurd_edges[k]);
+    if (rejected) {
+      cheapest_absurd_edges(shapes[k], shapes[k + 1], base[k], base[k + 1], true, absurd_edges[k]);
+      cheapest_absurd_edges(shapes[k + 1], shapes[k], base[k + 1], base[k], false, absurd_edges[k]);
+    }
     std::sort(plausible[k].begin(), plausible[k].end());
   });
   const auto links = spanning_forest(merge_runs(std::move(plausible)), base[nsec]);
-  std::vector<MstEdge> candidates;
-  // The absurd edges a tree over the links and the cheapest absurd edges takes.
-  candidates = links;
-  for (auto& v : absurd_edges) candidates.insert(candidates.end(), v.begin(), v.end());
-  std::sort(candidates.begin(), candidates.end());
-  candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
-  const auto wider = spanning_forest(candidates, base[nsec]);
+  std::vector<MstEdge> wider;
+  if (rejected) {
+    // The absurd edges a tree over the links and the cheapest absurd edges takes.
+    std::vector<MstEdge> candidates = links;
+    for (auto& v : absurd_edges) candidates.insert(candidates.end(), v.begin(), v.end());
+    std::sort(candidates.begin(), candidates.end());
+    candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+    wider = spanning_forest(candidates, base[nsec]);
+  }
 
   // Back from canonical vertex numbers to (section, contour).
   std::vector<std::pair<std::uint32_t, std::uint32_t>> where(base[nsec]);
@@ -463,6 +471,12 @@ CorrResult infer_mst(const CorrStack& stack, const CorrGeometry& g, bool explain
   return r;
 }
 
+}  // namespace
+
+CorrResult infer_mst(const CorrStack& stack, const CorrGeometry& g, bool explain) {
+  return mst(stack, g, explain, true);
+}
+
 CorrResult infer_mst(const CorrStack& stack) { return infer_mst(stack, analyse(stack)); }
 
 void explain_mst(CorrResult& r, const CorrGeometry& geometry) {
@@ -493,13 +507,17 @@ CorrResult infer_overlap(const CorrStack& stack) { return infer_overlap(stack, a
 
 AutoChoice choose_method(const CorrStack& stack, const CorrGeometry& g, bool explain) {
   AutoChoice c;
-  c.mst = infer_mst(stack, g, false);
+  // The links alone decide; their rejected ones only matter when mst is chosen.
+  const CorrResult links = mst(stack, g, false, false);
   std::size_t overlapping = 0;
-  for (const auto& l : c.mst.links) overlapping += l.overlap >= kMinOverlap;
-  c.mst_links = c.mst.links.size();
-  c.share = c.mst.links.empty() ? 0.0 : static_cast<double>(overlapping) / static_cast<double>(c.mst.links.size());
+  for (const auto& l : links.links) overlapping += l.overlap >= kMinOverlap;
+  c.mst_links = links.links.size();
+  c.share = links.links.empty() ? 0.0 : static_cast<double>(overlapping) / static_cast<double>(links.links.size());
   c.overlap = c.share >= kAutoOverlapShare;
-  if (!c.overlap && explain) explain_mst(c.mst, g);
+  if (!c.overlap) {
+    c.mst = infer_mst(stack, g, false);
+    if (explain) explain_mst(c.mst, g);
+  }
   return c;
 }
 

@@ -114,7 +114,7 @@ struct AutoChoice {
   bool overlap = false;
   double share = 0;  // fraction of mst's links whose contours overlap
   std::size_t mst_links = 0;
-  CorrResult mst;  // what mst gave, for the caller that then uses it (explained when chosen, if asked)
+  CorrResult mst;  // what mst gives, when it is chosen (explained, if asked); empty when overlap is
 };
 AutoChoice choose_method(const CorrStack& stack, const CorrGeometry& geometry, bool explain = true);
 AutoChoice choose_method(const CorrStack& stack);
