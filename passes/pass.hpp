@@ -115,6 +115,11 @@ struct Unit {
   // a string per contour and the method's reason per link saved, the
   // diagnostics the same either way.
   bool tree_dropped_after_lowering = false;
+  // Check's least-squares plane of each section whose contours are all
+  // valid (fit_plane over their effective points, in order), for the
+  // passes that fit the same points again (inference, normalize); empty
+  // where unknown. Repair-contours, which moves points, clears it.
+  std::vector<std::optional<ir::Plane>> section_planes;
 };
 
 // The mesh checker on unit.stack.mesh, as verify-mesh runs it: the report

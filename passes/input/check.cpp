@@ -461,7 +461,7 @@ struct Checker {
   }
 
   // Everything about section k alone; reports into this checker's engine.
-  bool check_section(const ast::File& f, std::size_t k, SectionGeom& sg) {
+  bool check_section(const ast::File& f, std::size_t k, SectionGeom& sg, std::optional<ir::Plane>& plane) {
     const auto& s = f.sections[k];
     check_counts(s);
     if (names_decided) check_contour_names(s);
@@ -476,6 +476,7 @@ struct Checker {
     bool ok = false;
     check_section_geometry(s, geoms, sg.fit, ok);
     if (!ok) return false;
+    if (std::all_of(geoms.begin(), geoms.end(), [](const ContourGeom& g) { return g.valid; })) plane = sg.fit.plane;
     sg.centroid = sg.fit.plane.origin;
     for (auto& g : geoms)
       if (g.valid) sg.contours.push_back(g.contour);
@@ -485,8 +486,9 @@ struct Checker {
   // Sections are checked on worker threads, each into an engine of its own,
   // then replayed in file order: the same diagnostics in the same order as
   // one thread would give.
-  void run(const ast::File& f, unsigned threads) {
+  void run(const ast::File& f, unsigned threads, std::vector<std::optional<ir::Plane>>& planes) {
     const std::size_t n = f.sections.size();
+    planes.assign(n, std::nullopt);
     DiagnosticOptions local_options = diags.options();
     local_options.error_limit = 0;
     std::vector<DiagnosticEngine> local(n, DiagnosticEngine(local_options));
@@ -495,7 +497,7 @@ struct Checker {
     std::vector<std::size_t> deferred_in(n, 0);
     parallel_for(n, threads_for(n, 64, threads), [&](std::size_t k) {
       Checker c{file, local[k], names_decided, defer_repairable};
-      ok[k] = c.check_section(f, k, geom[k]);
+      ok[k] = c.check_section(f, k, geom[k], planes[k]);
       deferred_in[k] = c.deferred;
     });
     for (auto d : deferred_in) deferred += d;
@@ -519,7 +521,7 @@ struct Checker {
 
 void run_check(Unit& unit, const CompileOptions& options, DiagnosticEngine& diags) {
   Checker checker{unit.source, diags, options.infer == InferMethod::Name, options.repair == RepairMode::Auto};
-  checker.run(unit.ast, options.threads);
+  checker.run(unit.ast, options.threads, unit.section_planes);
   unit.left_to_repair = checker.deferred;
 }
 

@@ -62,7 +62,7 @@ void section_points(const ast::Section& sec, std::vector<Vec3>& all, std::vector
 // Every contour projected into one plane perpendicular to the mean section
 // normal, heights along that normal. Sections on up to `threads` workers,
 // each with its own buffer of points.
-CorrStack project_stack(const ast::File& file, unsigned threads) {
+CorrStack project_stack(const ast::File& file, unsigned threads, const std::vector<std::optional<ir::Plane>>& known) {
   const std::size_t nsec = file.sections.size();
   const unsigned workers = resolve_threads(threads_for(nsec, 32, threads));
   // Worker w takes sections w, w + workers, ... (sections up a tree hold
@@ -80,11 +80,15 @@ CorrStack project_stack(const ast::File& file, unsigned threads) {
       }
     });
   };
-  // Each section's plane, where it has three points or more.
+  // Each section's plane, where it has three points or more: check's, when
+  // it fitted these points.
   std::vector<std::optional<ir::Plane>> planes(nsec);
-  per_section([&](std::size_t k, const Buffer& b) {
-    if (b.all.size() >= 3) planes[k] = fit_plane(b.all).plane;
-  });
+  if (known.size() == nsec && std::all_of(known.begin(), known.end(), [](const auto& p) { return p.has_value(); }))
+    planes = known;
+  else
+    per_section([&](std::size_t k, const Buffer& b) {
+      if (b.all.size() >= 3) planes[k] = fit_plane(b.all).plane;
+    });
   std::vector<Vec3> normals, centres;
   for (const auto& p : planes)
     if (p) normals.push_back(p->normal), centres.push_back(p->origin);
@@ -137,13 +141,14 @@ struct Pair {
 // each section pair's links into components, name the contours, say why,
 // choose the bridges, and write it all back into the tree.
 struct Inference {
-  Inference(ast::File& f, const SourceFile* s, DiagnosticEngine& d, unsigned threads, bool with_notes)
+  Inference(ast::File& f, const SourceFile* s, DiagnosticEngine& d, unsigned threads, bool with_notes,
+            const std::vector<std::optional<ir::Plane>>& planes)
       : file(f),
         src(s),
         diags(d),
         notes(with_notes),
         nsec(f.sections.size()),
-        stack(project_stack(f, threads)),
+        stack(project_stack(f, threads, planes)),
         geometry(analyse(stack, threads)),
         shapes(geometry.shapes) {}
 
@@ -543,7 +548,7 @@ void run_infer_correspondence(Unit& unit, const CompileOptions& options, Diagnos
   report_written_bridges(unit.ast, unit.source, options.infer, diags);
   if (options.infer == InferMethod::Auto && auto_keeps_names(unit.ast, unit.source, diags)) return;
   const bool notes = !unit.tree_dropped_after_lowering;
-  Inference inf(unit.ast, unit.source, diags, options.threads, notes);
+  Inference inf(unit.ast, unit.source, diags, options.threads, notes, unit.section_planes);
   inf.run_method(options.infer);
   inf.link_moving_contours();
   inf.drop_stranded_holes();

@@ -94,6 +94,11 @@ void run_normalize(Unit& unit, const CompileOptions& options, DiagnosticEngine&)
       return;
     }
     auto& sec = stack.sections[item - 1];
+    // Check fitted the same points (lowering keeps the effective ones, in order).
+    if (item - 1 < unit.section_planes.size() && unit.section_planes[item - 1]) {
+      sec.plane = *unit.section_planes[item - 1];
+      return;
+    }
     if (sec.contours.size() == 1) {  // its points as they are, not a copy
       if (!sec.contours[0].points.empty()) sec.plane = fit_plane(sec.contours[0].points).plane;
       return;
