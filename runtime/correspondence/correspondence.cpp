@@ -441,6 +441,7 @@ CorrResult mst(const CorrStack& stack, const CorrGeometry& g, bool explain, bool
     for (std::uint32_t i = 0; i < shapes[k].size(); ++i) where[base[k] + shapes[k][i].rank] = {k, i};
   CorrResult r;
   auto collect = [&](const std::vector<MstEdge>& tree, bool only_absurd, std::vector<CorrLink>& out) {
+    if (!only_absurd) out.reserve(out.size() + tree.size());
     for (const auto& e : tree) {
       const auto u = where[e.u], v = where[e.v];
       const auto &a = shapes[u.first][u.second], &b = shapes[v.first][v.second];
