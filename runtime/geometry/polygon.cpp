@@ -115,8 +115,7 @@ PlaneFit fit_plane(std::span<const Vec3> points) {
   // Centred and scaled to unit size, so 1e-6 and 1e6 data behave alike.
   // The largest |p - centroid| per axis comes from the box: rounded
   // subtraction is monotone, so it is the same double a pass over the
-  // points would find.
-  // A NaN is passed over, as std::max(m, NaN) keeps m.
+  // points would find (a NaN passed over alike: std::max(m, NaN) is m).
   double scale = 0;
   for (double d : {hi.x - centroid.x, centroid.x - lo.x, hi.y - centroid.y, centroid.y - lo.y, hi.z - centroid.z,
                    centroid.z - lo.z})
