@@ -115,10 +115,9 @@ std::string run_pipeline(Unit& unit, const CompileOptions& options, const Pipeli
     if (pipeline.release_front_end && pass.name == "lower-to-ir" && !diags.has_errors()) {
       unit.ast = ast::File{};
       if (unit.source) unit.source->release_text();
-      // Not trimmed here: the later passes reuse the tree's blocks (the
-      // callers of parallel_for work too, so half of them are on the main
-      // heap), and verify-mesh trims before the checker's peak. A trim here
-      // cost the tree 20 ms and lowered no workload's peak.
+      // Not trimmed here: the tree's points went back with its pool
+      // (runtime/pool.hpp), and the later passes reuse its other blocks. A
+      // trim here cost the tree 20 ms and lowered no workload's peak.
     }
     if (pipeline.times)
       pipeline.times->push_back(

@@ -136,10 +136,7 @@ const auto push_contour = [](auto& ctx) {
     // Read on the heap (its buffer freed here, and reused by the next
     // contour), kept in the pool at its exact size: an overstated count
     // reserves nothing there.
-    auto kept = pooled_vector<ast::Point>(pool);
-    kept.reserve(c.points.size());
-    kept.assign(c.points.begin(), c.points.end());
-    c.points = std::move(kept);
+    c.points = PooledVector<ast::Point>(c.points.begin(), c.points.end(), PoolAllocator<ast::Point>(pool));
   } else if (c.points.capacity() > 2 * c.points.size() + 16) {
     c.points.shrink_to_fit();  // give back what an overstated count reserved
   }

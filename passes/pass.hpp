@@ -108,9 +108,8 @@ struct Unit {
   std::vector<std::uint32_t> crossing_links;
   std::size_t band_points = 0;
   // Nothing reads the syntax tree after lower-to-ir (the pipeline frees it
-  // then, PipelineOptions::release_front_end). So lower-to-ir frees each
-  // contour's points once lowered, and the IR's arrays reuse their pages
-  // instead of faulting in fresh ones; and infer-correspondence writes no
+  // then, PipelineOptions::release_front_end; its points go back whole with
+  // its pool, runtime/pool.hpp). So infer-correspondence writes no
   // comment saying why each contour was linked (what `sdlc infer` prints):
   // a string per contour and the method's reason per link saved, the
   // diagnostics the same either way.
@@ -118,7 +117,7 @@ struct Unit {
   // Check's least-squares plane of each section whose contours are all
   // valid (fit_plane over their effective points, in order), for the
   // passes that fit the same points again (inference, normalize); empty
-  // where unknown. Repair-contours, which moves points, clears it.
+  // where unknown. Repair-contours, which moves points, runs check again.
   std::vector<std::optional<ir::Plane>> section_planes;
 };
 

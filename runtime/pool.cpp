@@ -45,11 +45,8 @@ void* BlockPool::allocate(std::size_t bytes, std::size_t align) {
   heap_blocks_.push_back(p);
   return p;
 #else
-  auto fits = [&] {
-    const auto at = (reinterpret_cast<std::uintptr_t>(next_) + align - 1) & ~(std::uintptr_t{align} - 1);
-    return next_ && at + bytes <= reinterpret_cast<std::uintptr_t>(end_);
-  };
-  if (!fits()) {
+  auto aligned = [&] { return (reinterpret_cast<std::uintptr_t>(next_) + align - 1) & ~(std::uintptr_t{align} - 1); };
+  if (!next_ || aligned() + bytes > reinterpret_cast<std::uintptr_t>(end_)) {
     // A block alone for what is more than a quarter of the largest block.
     if (bytes > kLargestBlock / 4) return map((bytes + 4095) / 4096 * 4096).base;
     block_ = block_ ? std::min(2 * block_, kLargestBlock) : kFirstBlock;
@@ -57,7 +54,7 @@ void* BlockPool::allocate(std::size_t bytes, std::size_t align) {
     next_ = m.base;
     end_ = m.base + m.size;
   }
-  const auto at = (reinterpret_cast<std::uintptr_t>(next_) + align - 1) & ~(std::uintptr_t{align} - 1);
+  const auto at = aligned();
   next_ = reinterpret_cast<char*>(at + bytes);
   return reinterpret_cast<void*>(at);
 #endif

@@ -2,8 +2,8 @@
 // Contours become point arrays that remember where each point was written;
 // repeated points and a repeated closing point are dropped here (the checker
 // warned about them), and bridges become index pairs between contours.
-// Runs only on a tree that passed `check` without errors. With
-// Unit::tree_dropped_after_lowering the tree's points are freed as they are lowered.
+// Runs only on a tree that passed `check` without errors. The IR's
+// contour arrays come from the stack's pool (runtime/pool.hpp).
 #include <algorithm>
 #include <unordered_map>
 
@@ -56,7 +56,7 @@ void run_lower_to_ir(Unit& unit, const CompileOptions& options, DiagnosticEngine
   stack.sections.resize(unit.ast.sections.size());
   const std::size_t n = unit.ast.sections.size();
   parallel_for(n, threads_for(n, 64, options.threads), [&](std::size_t k) {
-    ast::Section& s = unit.ast.sections[k];
+    const ast::Section& s = unit.ast.sections[k];
     ir::Section& sec = stack.sections[k];
     sec.name = s.name.text;
     sec.range = {unit.source, s.span};
@@ -64,13 +64,12 @@ void run_lower_to_ir(Unit& unit, const CompileOptions& options, DiagnosticEngine
     std::unordered_map<std::string_view, std::uint32_t> index;
     std::vector<std::vector<std::uint32_t>> maps;
     sec.contours.reserve(s.contours.size());
-    for (auto& c : s.contours) {
+    for (const auto& c : s.contours) {
       ir::Contour ic;
       ic.name = c.name.text;
       ic.range = {unit.source, c.span};
       ic.name_range = {unit.source, c.name.span};
       maps.push_back(lower_points(c, ic, stack.contour_pool.get()));
-      if (unit.tree_dropped_after_lowering) PooledVector<ast::Point>().swap(c.points);
       index.emplace(c.name.text, static_cast<std::uint32_t>(sec.contours.size()));
       sec.contours.push_back(std::move(ic));
     }

@@ -605,7 +605,6 @@ void recheck(Unit& unit, const CompileOptions& options, DiagnosticEngine& diags)
 
 void run_repair_contours(Unit& unit, const CompileOptions& options, DiagnosticEngine& diags) {
   if (options.repair != RepairMode::Auto || unit.left_to_repair == 0) return;
-  unit.section_planes.clear();  // the points move
   for (auto& s : unit.ast.sections) SectionRepair{unit.source, s, options, diags}.run();
   recheck(unit, options, diags);
 }
