@@ -453,7 +453,10 @@ struct TriangleChunk {
   Tally invalid;
   std::size_t proper = 0, repeated = 0;
   std::uint32_t lo = kNone, hi = 0;  // the vertices of its proper triangles lie in [lo, hi]
-  std::vector<std::uint32_t> count;   // of vertex lo + i: its proper triangles here (parallel incidence)
+  // Of vertex lo + i: its proper triangles here (parallel incidence). 16 bits,
+  // half of what these take at the checker's peak (3.5 MB on the vessel
+  // tree); a vertex in 65,535 triangles or more sends the lists to the serial path.
+  std::vector<std::uint16_t> count;
   bool counted = false;
 };
 
@@ -521,8 +524,10 @@ class ConcurrentSets {
 // .. incident[start[v + 1] - 1], a counting sort. The counts come with the
 // triangles' classification: either in start[v + 1] (serial), or, when each
 // chunk of triangles uses a narrow range of vertices (layered meshes do), in
-// per-chunk counters over that range, and then it runs in parallel.
-void build_incidence(const std::vector<Triangle>& tris, const Array<TriKind>& kind, std::size_t nv,
+// per-chunk counters over that range, and then it runs in parallel. False,
+// with nothing built, when a vertex's list is too long for those counters:
+// then count serially and build with local = false.
+bool build_incidence(const std::vector<Triangle>& tris, const Array<TriKind>& kind, std::size_t nv,
                      std::vector<TriangleChunk>& tc, bool local, unsigned threads, Array<std::uint32_t>& start,
                      Array<std::uint32_t>& incident) {
   const std::size_t nt = tris.size(), chunks = tc.size();
@@ -533,27 +538,35 @@ void build_incidence(const std::vector<Triangle>& tris, const Array<TriKind>& ki
     for (std::size_t t = 0; t < nt; ++t)
       if (kind[t] == TriKind::Proper)
         for (auto v : tris[t]) incident[fill[v]++] = static_cast<std::uint32_t>(t);
-    return;
+    return true;
   }
   // Per vertex: its degree, and each chunk's counter becomes where that
   // chunk's triangles start in the vertex's list (chunk order, so triangle order).
   std::vector<std::uint32_t> chunk_sum(chunk_count(nv));
+  std::atomic<bool> too_long{false};
   for_chunks(nv, threads, [&](std::size_t vc, std::size_t begin, std::size_t end) {
     for (std::size_t v = begin; v < end; ++v) start[v + 1] = 0;
+    bool wide = false;
     for (std::size_t c = 0; c < chunks; ++c) {
       if (!tc[c].counted || tc[c].hi < begin || tc[c].lo >= end) continue;
       const std::size_t lo = std::max<std::size_t>(begin, tc[c].lo), hi = std::min<std::size_t>(end - 1, tc[c].hi);
       for (std::size_t v = lo; v <= hi; ++v) {
-        std::uint32_t& k = tc[c].count[v - tc[c].lo];
+        std::uint16_t& k = tc[c].count[v - tc[c].lo];
         const std::uint32_t x = k;
-        k = start[v + 1];
+        wide |= start[v + 1] + x > 0xFFFF;  // the fill below counts k up to start[v + 1] + x - 1
+        k = static_cast<std::uint16_t>(start[v + 1]);
         start[v + 1] += x;
       }
     }
+    if (wide) too_long = true;
     std::uint32_t sum = 0;
     for (std::size_t v = begin; v < end; ++v) start[v + 1] = sum += start[v + 1];
     chunk_sum[vc] = sum;
   });
+  if (too_long) {
+    for (auto& ch : tc) ch.count = {};
+    return false;
+  }
   std::vector<std::uint32_t> offset(chunk_sum.size(), 0);
   for (std::size_t vc = 1; vc < offset.size(); ++vc) offset[vc] = offset[vc - 1] + chunk_sum[vc - 1];
   for_chunks(nv, threads, [&](std::size_t vc, std::size_t begin, std::size_t end) {
@@ -565,6 +578,7 @@ void build_incidence(const std::vector<Triangle>& tris, const Array<TriKind>& ki
         for (auto v : tris[t]) incident[start[v] + tc[c].count[v - tc[c].lo]++] = static_cast<std::uint32_t>(t);
     tc[c].count = {};
   });
+  return true;
 }
 
 // One vertex's fan: per incident triangle, its corner after the vertex and
@@ -769,10 +783,12 @@ void MeshCheck::classify_triangles() {
     const std::size_t span = ch.proper > 0 ? std::size_t{ch.hi} - ch.lo + 1 : 0;
     if (!serial_counts && span > 0 && counters.fetch_add(span, std::memory_order_relaxed) + span <= 4 * nv) {
       ch.count.assign(span, 0);
+      bool wrapped = false;
       for (std::size_t t = begin; t < end; ++t)  // again, from cache
         if (kind[t] == TriKind::Proper)
-          for (auto v : tris[t]) ++ch.count[v - ch.lo];
-      ch.counted = true;
+          for (auto v : tris[t]) wrapped |= ++ch.count[v - ch.lo] == 0;
+      ch.counted = !wrapped;
+      if (wrapped) ch.count = {};
     }
     tc[c] = std::move(ch);
   });
@@ -791,16 +807,20 @@ void MeshCheck::classify_triangles() {
 }
 
 void MeshCheck::build_incidence_lists() {
-  bool local = !serial_counts;
-  for (const auto& ch : tc) local = local && (ch.counted || ch.proper == 0);
-  if (!serial_counts && !local) {  // too wide a spread of vertices: count here after all
+  auto count_here = [&] {
     for (std::size_t v = 0; v <= nv; ++v) start[v] = 0;
     for (std::size_t t = 0; t < nt; ++t)
       if (kind[t] == TriKind::Proper)
         for (auto v : tris[t]) ++start[v + 1];
-  }
+  };
+  bool local = !serial_counts;
+  for (const auto& ch : tc) local = local && (ch.counted || ch.proper == 0);
+  if (!serial_counts && !local) count_here();  // too wide a spread of vertices, or a chunk's count wrapped
   incident = Array<std::uint32_t>(3 * proper);
-  build_incidence(tris, kind, nv, tc, local, threads, start, incident);
+  if (!build_incidence(tris, kind, nv, tc, local, threads, start, incident)) {  // a list too long for 16 bits
+    count_here();
+    build_incidence(tris, kind, nv, tc, false, threads, start, incident);
+  }
 }
 
 void MeshCheck::walk_fans() {

@@ -252,6 +252,42 @@ TEST_CASE("a clean layered mesh is settled by the layered proof, with the pair s
   CHECK(format_report(folded) == format_report(folded_searched));
 }
 
+namespace {
+
+// Two fans of n triangles around the apexes (0, 0, +-1) over a ring of n points.
+Mesh double_cone(std::uint32_t n) {
+  const double pi = std::acos(-1.0);
+  Mesh m;
+  const std::uint32_t top = m.add_vertex({0, 0, 1}, {});
+  for (std::uint32_t i = 0; i < n; ++i) m.add_vertex({std::cos(2 * pi * i / n), std::sin(2 * pi * i / n), 0}, {});
+  const std::uint32_t bottom = m.add_vertex({0, 0, -1}, {});
+  auto ring = [&](std::uint32_t i) { return 1 + i % n; };
+  for (std::uint32_t i = 0; i < n; ++i) m.add_triangle({ring(i), ring(i + 1), top}, {});
+  for (std::uint32_t i = 0; i < n; ++i) m.add_triangle({ring(i + 1), ring(i), bottom}, {});
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("a vertex in more than 65,535 triangles has the same report on one thread and on two", "[mesh_check]") {
+  // The prism's many vertices let two threads count each chunk's vertices
+  // apart; the apexes' lists are then too long for those counters.
+  Mesh m = join(sdl::test::prism(100, 3000), double_cone(70000));
+  MeshCheckOptions one, two;
+  one.threads = 1, two.threads = 2;
+  one.check_self_intersections = two.check_self_intersections = false;  // the fans' boxes all overlap
+  const MeshReport serial = check_mesh(m, one), parallel = check_mesh(m, two);
+  CHECK(serial.ok());
+  CHECK(serial.components == 2);
+  CHECK(serial.genus == 0);
+  CHECK(format_report(parallel) == format_report(serial));
+  // One triangle of a fan turned over: the same misoriented edges either way.
+  std::swap(m.triangles[m.triangles.size() - 100][0], m.triangles[m.triangles.size() - 100][1]);
+  const MeshReport bad_serial = check_mesh(m, one), bad_parallel = check_mesh(m, two);
+  CHECK(bad_serial.misoriented_edges == 3);
+  CHECK(format_report(bad_parallel) == format_report(bad_serial));
+}
+
 TEST_CASE("interpenetrating tetrahedra self-intersect", "[mesh_check]") {
   Mesh m = join(tetrahedron(), tetrahedron(1, {0.2, 0.2, 0.2}));
   MeshReport r = check_mesh(m);
