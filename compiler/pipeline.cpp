@@ -103,6 +103,10 @@ std::string run_pipeline(Unit& unit, const CompileOptions& options, const Pipeli
                        [&](const std::string& d) { return d == name || d == "all"; });
   };
   unit.tree_dropped_after_lowering = pipeline.release_front_end;
+  // The tree holds copies of what the passes read (names, numbers, spans), so
+  // the text goes once parsed: only the diagnostics read it again, at the end.
+  // Kept to lowering, its mapped pages were a fifth of the tree's peak there.
+  if (pipeline.release_front_end && unit.source) unit.source->release_text();
   for (const auto& pass : all_passes()) {
     const double w0 = pipeline.times ? wall_clock() : 0, c0 = pipeline.times ? process_cpu_clock() : 0;
     const long f0 = pipeline.times ? minor_faults() : 0;
@@ -114,7 +118,6 @@ std::string run_pipeline(Unit& unit, const CompileOptions& options, const Pipeli
     // tree); the peaks of the three workloads are the same without it.
     if (pipeline.release_front_end && pass.name == "lower-to-ir" && !diags.has_errors()) {
       unit.ast = ast::File{};
-      if (unit.source) unit.source->release_text();
       // Not trimmed here: the tree's points went back with its pool
       // (runtime/pool.hpp), and the later passes reuse its other blocks. A
       // trim here cost the tree 20 ms and lowered no workload's peak.

@@ -33,9 +33,9 @@ struct PipelineOptions {
   std::string stop_after;               // empty: run every pass
   std::vector<std::string> dump_after;  // pass names, or "all"
   bool verify_each = false;
-  // After lower-to-ir: free the syntax tree and release the source text
-  // (SourceFile::release_text), which nothing after needs but diagnostics;
-  // with them, the peak holds one copy of the input's points, not three.
+  // Before the first pass, release the source text (SourceFile::release_text),
+  // and after lower-to-ir free the syntax tree: nothing after needs them but
+  // diagnostics; with them, the peak holds one copy of the input's points, not three.
   // Not for what reads the tree later (--emit=sdl, the HTML report).
   bool release_front_end = false;
   // Before verify-mesh: free the contours' points (ir::release_contour_points),

@@ -51,7 +51,7 @@ class SourceFile {
   void read_from(FileStamp file) { file_ = std::move(file); }
   // Frees the text until something asks for it again (a diagnostic's line
   // and caret, at the end), when it is read back from the file: on a large
-  // input the text is as big as the mesh's vertices, and after lowering
+  // input the text is as big as the mesh's vertices, and after parsing
   // nothing but diagnostics needs it. Does nothing for a text from no file.
   // Should the file have changed meanwhile, locations print without line,
   // column and source line. Not while another thread reads the text.
