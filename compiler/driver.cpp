@@ -5,19 +5,18 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
-#include <climits>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <memory>
 #include <ostream>
 #include <sstream>
-#include <malloc.h>
 #include <unistd.h>
 
 #include "compiler/annotate.hpp"
 #include "compiler/batch.hpp"
 #include "compiler/files.hpp"
-#include "compiler/huge_pages.hpp"
+#include "compiler/heap_setup.hpp"
 #include "compiler/import/import.hpp"
 #include "compiler/pipeline.hpp"
 #include "compiler/report.hpp"
@@ -637,17 +636,13 @@ std::uint32_t text_read_back(const DiagnosticEngine& diags) {
   return end;
 }
 
-// For --fit: large arrays from the heap, and freed memory kept. By default
-// glibc maps every block over 32 MB afresh and unmaps it on free, and
-// touching those fresh pages cost more than subdivision's work on them (half
-// of --fit's time on the 2000 x 400 tube). Only there: kept memory raises
-// the peak of the other compiles (the vessel tree's by a quarter).
-void tune_heap_for_fitting() {
-  static const bool tuned = [] {
-    keep_freed_memory();
-    return mallopt(M_MMAP_MAX, 0) && mallopt(M_TRIM_THRESHOLD, INT_MAX);
-  }();
-  (void)tuned;
+// The input's size, for the heap's settings: 0 for standard input, a
+// folder (--all) or what cannot be read (load reports that).
+std::uintmax_t input_size(const std::string& input) {
+  std::error_code ec;
+  if (input == "-" || !std::filesystem::is_regular_file(input, ec)) return 0;
+  const auto n = std::filesystem::file_size(input, ec);
+  return ec ? 0 : n;
 }
 
 // The phases: parse the command line, answer queries or refuse it, pick the
@@ -682,7 +677,7 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
     return 1;
   }
   CompileOptions copt = compile_options(a);
-  if (copt.fit.mode != FitMode::None) tune_heap_for_fitting();
+  set_heap_thresholds(heap_thresholds(input_size(a.input), copt.fit.mode != FitMode::None, std::getenv("SDLC_HEAP")));
   if (a.all) return compile_series(a, copt, common, out, err);
 
   PipelineOptions pipe;

@@ -1,7 +1,7 @@
 #include <iostream>
 
 #include "compiler/driver.hpp"
-#include "compiler/huge_pages.hpp"
+#include "compiler/heap_setup.hpp"
 
 int main(int argc, char** argv) {
   sdl::reexec_with_huge_pages(argc, argv);

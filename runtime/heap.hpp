@@ -33,7 +33,7 @@ inline std::atomic<bool>& freed_memory_kept() {
   return kept;
 }
 
-// Process-wide, as glibc's own settings are (see tune_heap_for_fitting).
+// Process-wide, as glibc's own settings are (compiler/heap_setup.hpp).
 inline void keep_freed_memory() { freed_memory_kept() = true; }
 
 inline void give_back_freed_memory() {

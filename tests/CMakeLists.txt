@@ -66,13 +66,13 @@ add_test(NAME shard_recipe
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/shard_recipe_test.py
           --sdlc $<TARGET_FILE:sdlc> --readme ${PROJECT_SOURCE_DIR}/README.md)
 set_tests_properties(shard_recipe PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
-# sdlc's re-execution with glibc's huge-page heap changes no output byte.
+# sdlc's heap set-up (thresholds, re-execution with the huge-page heap) changes no output byte.
 if(SDLC_SANITIZE)
   set(_heap_args --sanitizer-heap)
 endif()
-add_test(NAME huge_pages
-  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/huge_pages_test.py --sdlc $<TARGET_FILE:sdlc> ${_heap_args})
-set_tests_properties(huge_pages PROPERTIES TIMEOUT 120)
+add_test(NAME heap_setup
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/heap_setup_test.py --sdlc $<TARGET_FILE:sdlc> ${_heap_args})
+set_tests_properties(heap_setup PROPERTIES TIMEOUT 120)
 add_test(NAME dicom_module
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/dicom_module_test.py --sdlc $<TARGET_FILE:sdlc>
           --module $<TARGET_FILE:sdlc_dicom>)

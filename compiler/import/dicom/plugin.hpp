@@ -1,6 +1,6 @@
 // The DICOM module's interface. DCMTK, and what it loads in turn (ICU's
 // data, libxml2, liblzma), took 4 ms of every sdlc start, twice for a large
-// input (compiler/huge_pages.hpp starts sdlc again), while only an RTSTRUCT
+// input (compiler/heap_setup.hpp starts sdlc again), while only an RTSTRUCT
 // import needs them. So the reader lives in a module of its own, sdlc-dicom.so
 // beside the binary, which compiler/import/dicom_loader.cpp opens on the
 // first DICOM file.

@@ -1,8 +1,11 @@
-// When sdlc executes itself again with glibc's huge-page heap: only for a
-// large input, under glibc's allocator with THP on request, and never when
-// the user or another tool has chosen the heap. The end-to-end check (the
-// same bytes either way) is tests/tools/huge_pages_test.py.
-#include "compiler/huge_pages.hpp"
+// How sdlc sets up glibc's heap. It executes itself again with the
+// huge-page heap only for a large input, under glibc's allocator with THP on
+// request, and never when the user or another tool has chosen the heap; it
+// sets glibc's thresholds for large inputs and --fit. The end-to-end check
+// (the same bytes either way) is tests/tools/heap_setup_test.py.
+#include "compiler/heap_setup.hpp"
+
+#include <climits>
 
 #include <catch2/catch.hpp>
 #include <filesystem>
@@ -37,10 +40,14 @@ TEST_CASE("a large input under glibc with THP on request gets glibc.malloc.huget
     c.glibc_tunables = "glibc.malloc.hugetlb=1";
     CHECK_FALSE(sdl::huge_page_tunables(c));
   }
-  SECTION("SDLC_HUGE_PAGES=0 turns it off; other values do not") {
+  SECTION("SDLC_HUGE_PAGES=0 and SDLC_HEAP=glibc turn it off; other values do not") {
     c.sdlc_huge_pages = "0";
     CHECK_FALSE(sdl::huge_page_tunables(c));
     c.sdlc_huge_pages = "1";
+    CHECK(sdl::huge_page_tunables(c));
+    c.sdlc_heap = "glibc";
+    CHECK_FALSE(sdl::huge_page_tunables(c));
+    c.sdlc_heap = "";
     CHECK(sdl::huge_page_tunables(c));
   }
   SECTION("another allocator or valgrind (LD_PRELOAD), or a sanitizer's heap") {
@@ -86,4 +93,34 @@ TEST_CASE("free memory in 2 MB blocks is read from /proc/buddyinfo's orders 9 an
   CHECK(sdl::free_huge_bytes(buddy) == (1 + 2 + 38) * mb2 + (3 + 753 + 372) * mb4);
   CHECK(sdl::free_huge_bytes("") == 0);
   CHECK(sdl::free_huge_bytes("Node 0, zone Normal 5 5 5\n") == 0);
+}
+
+TEST_CASE("a large input takes arrays to 32 MiB from the heap and keeps 8 MiB of its free top", "[heap]") {
+  const auto t = sdl::heap_thresholds(1 << 20, false, nullptr);
+  CHECK(t.mmap_threshold == 32 << 20);
+  CHECK(t.trim_threshold == 8 << 20);
+  CHECK(t.top_pad == 4 << 20);
+  CHECK(t.mmap_max == -1);  // larger arrays are still mapped, and unmapped when freed
+  CHECK_FALSE(t.keep_freed);  // sdlc's own trims still run
+  CHECK(sdl::heap_thresholds(1ull << 34, false, "") == t);
+}
+
+TEST_CASE("small inputs, standard input and folders keep glibc's heap as it comes", "[heap]") {
+  CHECK(sdl::heap_thresholds((1 << 20) - 1, false, nullptr) == sdl::HeapThresholds{});
+  CHECK(sdl::heap_thresholds(0, false, nullptr) == sdl::HeapThresholds{});
+}
+
+TEST_CASE("--fit takes every array from the heap and keeps what is freed, at any size", "[heap]") {
+  for (std::uintmax_t bytes : {0ull, 100ull, 1ull << 30}) {
+    const auto t = sdl::heap_thresholds(bytes, true, nullptr);
+    CHECK(t.mmap_max == 0);
+    CHECK(t.trim_threshold == INT_MAX);
+    CHECK(t.keep_freed);
+  }
+}
+
+TEST_CASE("SDLC_HEAP=glibc leaves the heap as it comes, --fit or not", "[heap]") {
+  CHECK(sdl::heap_thresholds(1ull << 30, false, "glibc") == sdl::HeapThresholds{});
+  CHECK(sdl::heap_thresholds(1ull << 30, true, "glibc") == sdl::HeapThresholds{});
+  CHECK(sdl::heap_thresholds(1ull << 30, false, "other") != sdl::HeapThresholds{});
 }

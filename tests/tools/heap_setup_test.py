@@ -1,13 +1,16 @@
 #!/usr/bin/env python3
-"""sdlc on a large input executes itself again with glibc's huge-page heap
-(compiler/huge_pages.hpp); the mesh and the diagnostics are the same bytes as
-with SDLC_HUGE_PAGES=0, and --time-passes says which heap ran.
+"""sdlc on a large input sets up glibc's heap (compiler/heap_setup.hpp): it
+takes arrays to 32 MiB from the heap and keeps 8 MiB of its free top, and executes
+itself again with glibc's huge-page heap. The mesh and the diagnostics are
+the same bytes as with SDLC_HUGE_PAGES=0 and with SDLC_HEAP=glibc (glibc's
+heap as it comes), and --time-passes says which heap ran.
 
-    huge_pages_test.py --sdlc build/sdlc
+    heap_setup_test.py --sdlc build/sdlc
 
 Where the machine's THP mode is not `madvise`, its free memory is too
 fragmented, or the binary has a sanitizer's heap (--sanitizer-heap), the
-default run must run as started (no glibc.malloc.hugetlb).
+default run must run as started (no glibc.malloc.hugetlb); under a
+sanitizer's heap no thresholds are set either.
 """
 
 import argparse
@@ -18,6 +21,7 @@ import sys
 import tempfile
 
 HUGE = "heap on huge pages (glibc.malloc.hugetlb=1)"
+THRESHOLDS = "; arrays to 32 MiB from the heap, 8 MiB of its free top kept"
 
 
 def wavy_tube(sections=400, points=120):
@@ -44,7 +48,7 @@ def thp_mode():
 
 
 def free_huge_bytes():
-    """Free memory in blocks of 2 MB or more, as compiler/huge_pages.cpp reads it."""
+    """Free memory in blocks of 2 MB or more, as compiler/heap_setup.cpp reads it."""
     total = 0
     try:
         with open("/proc/buddyinfo") as f:
@@ -63,15 +67,15 @@ def main():
     args = ap.parse_args()
     sdlc = os.path.abspath(args.sdlc)
     ok = True
-    with tempfile.TemporaryDirectory(prefix="sdlc-huge-") as tmp:
+    with tempfile.TemporaryDirectory(prefix="sdlc-heap-") as tmp:
         src = os.path.join(tmp, "tube.sdl")
         with open(src, "w") as f:
             f.write(wavy_tube())
         assert os.path.getsize(src) >= 1 << 20, "the input must be large enough to be worth huge pages"
         runs = {}
-        for name, extra in (("default", {}), ("off", {"SDLC_HUGE_PAGES": "0"})):
+        for name, extra in (("default", {}), ("off", {"SDLC_HUGE_PAGES": "0"}), ("glibc", {"SDLC_HEAP": "glibc"})):
             env = {k: v for k, v in os.environ.items() if k not in ("GLIBC_TUNABLES", "LD_PRELOAD",
-                                                                   "SDLC_HUGE_PAGES")}
+                                                                   "SDLC_HUGE_PAGES", "SDLC_HEAP")}
             env.update(extra)
             out = os.path.join(tmp, name + ".ply")
             r = subprocess.run([sdlc, src, "-o", out, "--time-passes"], env=env, capture_output=True, text=True)
@@ -79,22 +83,31 @@ def main():
                 ply = f.read()
             diags = "\n".join(l for l in r.stderr.splitlines() if "time per phase" not in l and not l.startswith("  "))
             runs[name] = (r.returncode, ply, diags, r.stderr)
-        if runs["default"][:3] != runs["off"][:3]:
-            print("huge_pages_test: the outputs differ with and without huge pages")
+        for other in ("off", "glibc"):
+            if runs["default"][:3] != runs[other][:3]:
+                print(f"heap_setup_test: the outputs differ between the default heap and {other}")
+                ok = False
+        for other in ("off", "glibc"):
+            if HUGE in runs[other][3]:
+                print(f"heap_setup_test: {other} still ran on huge pages:\n" + runs[other][3][:400])
+                ok = False
+        if THRESHOLDS in runs["glibc"][3]:
+            print("heap_setup_test: SDLC_HEAP=glibc still set the thresholds:\n" + runs["glibc"][3][:400])
             ok = False
-        if HUGE in runs["off"][3]:
-            print("huge_pages_test: SDLC_HUGE_PAGES=0 still ran on huge pages:\n" + runs["off"][3][:400])
+        if (THRESHOLDS in runs["default"][3]) == args.sanitizer_heap:
+            print(f"heap_setup_test: sanitizer heap {args.sanitizer_heap}; the default run said:\n" +
+                  runs["default"][3][:400])
             ok = False
         expect_huge = thp_mode() == "madvise" and not args.sanitizer_heap and \
             free_huge_bytes() >= 16 * os.path.getsize(src)
         got_huge = HUGE in runs["default"][3]
         if expect_huge != got_huge:
-            print(f"huge_pages_test: THP mode {thp_mode()!r}, sanitizer heap {args.sanitizer_heap}; "
+            print(f"heap_setup_test: THP mode {thp_mode()!r}, sanitizer heap {args.sanitizer_heap}; "
                   "the default run said:\n" + runs["default"][3][:400])
             ok = False
     if ok:
-        print("huge_pages_test: ok: same mesh and diagnostics; default heap " + ("on huge pages" if got_huge else
-                                                                                "as started"))
+        print("heap_setup_test: ok: same mesh and diagnostics; default heap " +
+              ("on huge pages" if got_huge else "as started") + (", thresholds set" if not args.sanitizer_heap else ""))
     return 0 if ok else 1
 
 

@@ -1,9 +1,12 @@
-#include "compiler/huge_pages.hpp"
+#include "compiler/heap_setup.hpp"
 
+#include <malloc.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
+#include <climits>
 #include <cstdlib>
 #include <fstream>
 #include <iterator>
@@ -19,6 +22,18 @@ constexpr std::string_view kTunable = "glibc.malloc.hugetlb";
 constexpr long long kWorthIt = 1 << 20;  // the size at which inputs are mapped, too
 constexpr unsigned long long kHeadroom = 16;  // free 2 MB blocks wanted, in input sizes
 constexpr int kHugeOrder = 9;                 // 2^9 pages of 4 KiB: 2 MB
+// For a large input. 2-16 MiB of free top kept were as fast; keeping all of
+// it raised the anonymous bundle's peak by 6 MB, 8 MiB lowered it by 7.
+constexpr int kFromHeap = 32 << 20;  // glibc's largest allowed threshold (64-bit)
+constexpr int kKeptTop = 8 << 20;
+constexpr int kTopPad = 4 << 20;     // 1 and 2 MiB were no faster; 16 raised the tree's peak by 2 MB
+
+bool heap_left_as_it_comes(const char* sdlc_heap) { return sdlc_heap && std::string_view(sdlc_heap) == "glibc"; }
+
+std::atomic<bool>& thresholds_set() {
+  static std::atomic<bool> set{false};
+  return set;
+}
 
 long long file_size(const std::string& arg) {
   if (arg.empty() || arg[0] == '-') return 0;
@@ -42,6 +57,7 @@ std::string thp_mode() {
 std::optional<std::string> huge_page_tunables(const HugePagesContext& c) {
   if (!c.glibc_heap || c.thp_mode != "madvise") return std::nullopt;
   if (c.sdlc_huge_pages && std::string_view(c.sdlc_huge_pages) == "0") return std::nullopt;
+  if (heap_left_as_it_comes(c.sdlc_heap)) return std::nullopt;
   if (c.ld_preload && *c.ld_preload) return std::nullopt;  // another allocator, or valgrind's
   const std::string_view tunables = c.glibc_tunables ? c.glibc_tunables : "";
   if (tunables.find(kTunable) != std::string_view::npos) return std::nullopt;  // the user's, or ours
@@ -76,6 +92,7 @@ HugePagesContext current_huge_pages_context(int argc, char** argv) {
   c.glibc_tunables = std::getenv("GLIBC_TUNABLES");
   c.ld_preload = std::getenv("LD_PRELOAD");
   c.sdlc_huge_pages = std::getenv("SDLC_HUGE_PAGES");
+  c.sdlc_heap = std::getenv("SDLC_HEAP");
   c.glibc_heap = SDLC_TRIM_HEAP != 0;  // glibc's heap, not a sanitizer's
   c.thp_mode = thp_mode();
   std::ifstream buddy("/proc/buddyinfo");
@@ -99,12 +116,46 @@ void reexec_with_huge_pages(int argc, char** argv) {
     ::unsetenv("GLIBC_TUNABLES");
 }
 
+HeapThresholds heap_thresholds(std::uintmax_t input_bytes, bool fitting, const char* sdlc_heap) {
+  HeapThresholds t;
+  if (heap_left_as_it_comes(sdlc_heap)) return t;
+  if (fitting) {
+    // Subdivision's arrays, several times the mesh, come right after the
+    // checker's: fresh mappings cost more than its work on them.
+    t.mmap_max = 0;
+    t.trim_threshold = INT_MAX;
+    t.keep_freed = true;
+  } else if (input_bytes >= static_cast<std::uintmax_t>(kWorthIt)) {
+    t.mmap_threshold = kFromHeap;
+    t.trim_threshold = kKeptTop;
+    t.top_pad = kTopPad;
+  }
+  return t;
+}
+
+void set_heap_thresholds(const HeapThresholds& t) {
+#if SDLC_TRIM_HEAP
+  if (t == HeapThresholds{} || thresholds_set().exchange(true)) return;
+  if (t.keep_freed) keep_freed_memory();
+  if (t.mmap_max >= 0) mallopt(M_MMAP_MAX, t.mmap_max);
+  if (t.mmap_threshold >= 0) mallopt(M_MMAP_THRESHOLD, t.mmap_threshold);
+  if (t.trim_threshold >= 0) mallopt(M_TRIM_THRESHOLD, t.trim_threshold);
+  if (t.top_pad >= 0) mallopt(M_TOP_PAD, t.top_pad);
+#else
+  (void)t;  // a sanitizer's heap: glibc's settings do not reach it
+#endif
+}
+
 std::string heap_page_note() {
   const char* t = std::getenv("GLIBC_TUNABLES");
+  std::string note = "4 KiB pages";
   if (SDLC_TRIM_HEAP && t && std::string_view(t).find(std::string(kTunable) + "=1") != std::string_view::npos)
-    return "huge pages (glibc.malloc.hugetlb=1)";
-  if (thp_mode() == "always") return "the kernel's pages (THP always)";
-  return "4 KiB pages";
+    note = "huge pages (glibc.malloc.hugetlb=1)";
+  else if (thp_mode() == "always")
+    note = "the kernel's pages (THP always)";
+  if (thresholds_set()) note += freed_memory_kept() ? "; every array from the heap, freed memory kept"
+                                                    : "; arrays to 32 MiB from the heap, 8 MiB of its free top kept";
+  return note;
 }
 
 }  // namespace sdl
