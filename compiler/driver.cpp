@@ -677,7 +677,8 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
     return 1;
   }
   CompileOptions copt = compile_options(a);
-  set_heap_thresholds(heap_thresholds(input_size(a.input), copt.fit.mode != FitMode::None, std::getenv("SDLC_HEAP")));
+  set_heap_thresholds(heap_thresholds(input_size(a.input), copt.fit.mode != FitMode::None, std::getenv("SDLC_HEAP"),
+                                      std::getenv("GLIBC_TUNABLES")));
   if (a.all) return compile_series(a, copt, common, out, err);
 
   PipelineOptions pipe;

@@ -35,6 +35,22 @@ std::atomic<bool>& thresholds_set() {
   return set;
 }
 
+HeapThresholds& thresholds_applied() {
+  static HeapThresholds applied;
+  return applied;
+}
+
+// "arrays to 32 MiB from the heap, 8 MiB of its free top kept": for --time-passes.
+std::string describe(const HeapThresholds& t) {
+  std::string s;
+  auto add = [&](const std::string& part) { s += (s.empty() ? "" : ", ") + part; };
+  if (t.mmap_max == 0) add("every array from the heap");
+  else if (t.mmap_threshold >= 0) add(std::to_string(t.mmap_threshold >> 20) + " MiB arrays and less from the heap");
+  if (t.trim_threshold == INT_MAX) add("freed memory kept");
+  else if (t.trim_threshold >= 0) add(std::to_string(t.trim_threshold >> 20) + " MiB of its free top kept");
+  return s;
+}
+
 long long file_size(const std::string& arg) {
   if (arg.empty() || arg[0] == '-') return 0;
   struct stat st {};
@@ -116,7 +132,8 @@ void reexec_with_huge_pages(int argc, char** argv) {
     ::unsetenv("GLIBC_TUNABLES");
 }
 
-HeapThresholds heap_thresholds(std::uintmax_t input_bytes, bool fitting, const char* sdlc_heap) {
+HeapThresholds heap_thresholds(std::uintmax_t input_bytes, bool fitting, const char* sdlc_heap,
+                               const char* glibc_tunables) {
   HeapThresholds t;
   if (heap_left_as_it_comes(sdlc_heap)) return t;
   if (fitting) {
@@ -130,12 +147,20 @@ HeapThresholds heap_thresholds(std::uintmax_t input_bytes, bool fitting, const c
     t.trim_threshold = kKeptTop;
     t.top_pad = kTopPad;
   }
+  // What the user set in GLIBC_TUNABLES stays theirs.
+  const std::string_view user = glibc_tunables ? glibc_tunables : "";
+  auto chosen = [&](std::string_view name) { return user.find(name) != std::string_view::npos; };
+  if (chosen("glibc.malloc.mmap_threshold")) t.mmap_threshold = -1;
+  if (chosen("glibc.malloc.trim_threshold")) t.trim_threshold = -1;
+  if (chosen("glibc.malloc.top_pad")) t.top_pad = -1;
+  if (chosen("glibc.malloc.mmap_max")) t.mmap_max = -1;
   return t;
 }
 
 void set_heap_thresholds(const HeapThresholds& t) {
 #if SDLC_TRIM_HEAP
   if (t == HeapThresholds{} || thresholds_set().exchange(true)) return;
+  thresholds_applied() = t;
   if (t.keep_freed) keep_freed_memory();
   if (t.mmap_max >= 0) mallopt(M_MMAP_MAX, t.mmap_max);
   if (t.mmap_threshold >= 0) mallopt(M_MMAP_THRESHOLD, t.mmap_threshold);
@@ -153,8 +178,7 @@ std::string heap_page_note() {
     note = "huge pages (glibc.malloc.hugetlb=1)";
   else if (thp_mode() == "always")
     note = "the kernel's pages (THP always)";
-  if (thresholds_set()) note += freed_memory_kept() ? "; every array from the heap, freed memory kept"
-                                                    : "; arrays to 32 MiB from the heap, 8 MiB of its free top kept";
+  if (thresholds_set() && !describe(thresholds_applied()).empty()) note += "; " + describe(thresholds_applied());
   return note;
 }
 

@@ -77,9 +77,11 @@ struct HeapThresholds {
 };
 
 // The settings for a compile of an input of `input_bytes` (0 when unknown:
-// standard input, a folder), with or without --fit; `sdlc_heap` is
-// getenv("SDLC_HEAP"). Pure: tests call it directly.
-HeapThresholds heap_thresholds(std::uintmax_t input_bytes, bool fitting, const char* sdlc_heap);
+// standard input, a folder), with or without --fit; `sdlc_heap` and
+// `glibc_tunables` are getenv("SDLC_HEAP") and getenv("GLIBC_TUNABLES"),
+// whose settings sdlc leaves as the user chose them. Pure: tests call it.
+HeapThresholds heap_thresholds(std::uintmax_t input_bytes, bool fitting, const char* sdlc_heap,
+                               const char* glibc_tunables = nullptr);
 
 // Applies them (mallopt; nothing under a sanitizer's heap). Process-wide and
 // once: a later call with other settings is ignored, so a series compile
@@ -88,7 +90,7 @@ void set_heap_thresholds(const HeapThresholds& t);
 
 // For --time-passes: "huge pages (glibc.malloc.hugetlb=1)", "the kernel's
 // pages (THP always)" or "4 KiB pages", then the thresholds when they were
-// set ("; arrays to 32 MiB from the heap, 8 MiB of its free top kept").
+// set ("; 32 MiB arrays and less from the heap, 8 MiB of its free top kept").
 std::string heap_page_note();
 
 }  // namespace sdl

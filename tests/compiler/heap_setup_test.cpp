@@ -124,3 +124,15 @@ TEST_CASE("SDLC_HEAP=glibc leaves the heap as it comes, --fit or not", "[heap]")
   CHECK(sdl::heap_thresholds(1ull << 30, true, "glibc") == sdl::HeapThresholds{});
   CHECK(sdl::heap_thresholds(1ull << 30, false, "other") != sdl::HeapThresholds{});
 }
+
+TEST_CASE("a setting the user chose in GLIBC_TUNABLES stays theirs", "[heap]") {
+  const auto t = sdl::heap_thresholds(1 << 20, false, nullptr, "glibc.malloc.hugetlb=1:glibc.malloc.top_pad=0");
+  CHECK(t.top_pad == -1);
+  CHECK(t.mmap_threshold == 32 << 20);
+  const auto f = sdl::heap_thresholds(0, true, nullptr, "glibc.malloc.mmap_max=8");
+  CHECK(f.mmap_max == -1);
+  CHECK(f.trim_threshold == INT_MAX);
+  // Only ours: huge pages alone leave every threshold to sdlc.
+  CHECK(sdl::heap_thresholds(1 << 20, false, nullptr, "glibc.malloc.hugetlb=1") ==
+        sdl::heap_thresholds(1 << 20, false, nullptr));
+}

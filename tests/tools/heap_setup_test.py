@@ -21,7 +21,7 @@ import sys
 import tempfile
 
 HUGE = "heap on huge pages (glibc.malloc.hugetlb=1)"
-THRESHOLDS = "; arrays to 32 MiB from the heap, 8 MiB of its free top kept"
+THRESHOLDS = "; 32 MiB arrays and less from the heap, 8 MiB of its free top kept"
 
 
 def wavy_tube(sections=400, points=120):
