@@ -40,7 +40,7 @@ HeapThresholds& thresholds_applied() {
   return applied;
 }
 
-// "arrays to 32 MiB from the heap, 8 MiB of its free top kept": for --time-passes.
+// "32 MiB arrays and less from the heap, 8 MiB of its free top kept": for --time-passes.
 std::string describe(const HeapThresholds& t) {
   std::string s;
   auto add = [&](const std::string& part) { s += (s.empty() ? "" : ", ") + part; };
