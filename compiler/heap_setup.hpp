@@ -11,10 +11,11 @@
 //   in pages the phase before just gave back. For an input of 1 MiB or more
 //   sdlc takes arrays up to 32 MiB from the heap, keeps 8 MiB of its free
 //   top, and grows it 4 MiB at a time. The anonymous vessel tree's faults go
-//   from 8,200 to 3,000 and its wall time down by a sixth; the peaks stay
-//   (the tree's) or fall (the bundle's, by 8 MB). --fit takes every array
-//   from the heap and keeps all freed memory (subdivision allocates several
-//   times the mesh right after the checker).
+//   from 8,200 to 3,000 and its wall time down by a sixth; the bundle's peak
+//   falls by 8 MB, the tree's stays within its 2 MB spread from run to run
+//   (README, session 11). --fit takes every array from the heap and keeps
+//   all freed memory (subdivision allocates several times the mesh right
+//   after the checker).
 //
 // - Huge pages (reexec_with_huge_pages): glibc backs its heap with them when
 //   the tunable glibc.malloc.hugetlb=1 is set, which halves the faults again.
