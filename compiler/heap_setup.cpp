@@ -78,7 +78,10 @@ std::optional<std::string> huge_page_tunables(const HugePagesContext& c) {
   const std::string_view tunables = c.glibc_tunables ? c.glibc_tunables : "";
   if (tunables.find(kTunable) != std::string_view::npos) return std::nullopt;  // the user's, or ours
   long long largest = 0;
-  for (const auto& a : c.args) largest = std::max(largest, file_size(a));
+  // The files read: not an output that exists already (-o OUT).
+  for (std::size_t i = 0; i < c.args.size(); ++i)
+    if (c.args[i] == "-o" || c.args[i] == "--output") ++i;
+    else largest = std::max(largest, file_size(c.args[i]));
   if (largest < kWorthIt) return std::nullopt;
   if (c.free_huge_bytes < kHeadroom * static_cast<unsigned long long>(largest)) return std::nullopt;
   std::string value(tunables);

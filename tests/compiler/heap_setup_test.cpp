@@ -82,6 +82,14 @@ TEST_CASE("small inputs, standard input and missing files run as started", "[hug
   CHECK_FALSE(sdl::huge_page_tunables(c));
   c.args = {std::filesystem::temp_directory_path().string()};  // a folder (sdlc DIR --all)
   CHECK_FALSE(sdl::huge_page_tunables(c));
+  // A large file that is only written over is not read.
+  const std::string big = file_of(1 << 20, "sdlc_huge_pages_big_output.ply");
+  c.args = {file_of(100, "sdlc_huge_pages_tiny.sdl"), "-o", big};
+  CHECK_FALSE(sdl::huge_page_tunables(c));
+  c.args = {file_of(100, "sdlc_huge_pages_tiny.sdl"), "--output", big};
+  CHECK_FALSE(sdl::huge_page_tunables(c));
+  c.args = {big, "-o", file_of(100, "sdlc_huge_pages_tiny.ply")};
+  CHECK(sdl::huge_page_tunables(c));
 }
 
 TEST_CASE("free memory in 2 MB blocks is read from /proc/buddyinfo's orders 9 and 10", "[huge-pages]") {
