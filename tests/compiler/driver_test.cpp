@@ -149,9 +149,35 @@ TEST_CASE("a warning of a pass after lowering still shows its source line, thoug
   CHECK_THAT(piped.err, Catch::Contains("<stdin>:6:13: warning: ") && Catch::Contains("\n            ^~~~\n"));
 }
 
-// With nothing reading the syntax tree after lower-to-ir, that pass frees
-// the tree's points as it lowers them: the IR, the mesh and the diagnostics
-// are what they are with the tree kept.
+TEST_CASE("a warning of check, the first pass, shows its source line: the text released before it is read back",
+          "[driver]") {
+  TempDir dir;
+  const std::string sdl =
+      "{ SECTION S0 1\n  { CONTOUR C0 4\n    { 0 0 0 }\n    { 1 0 0 }\n    { 1 0 0 }\n    { 0 1 0 }\n  }\n}\n"
+      "{ SECTION S1 1\n  { CONTOUR C0 3 { 0 0 1 } { 1 0 1 } { 0 1 1 } }\n}\n";
+  auto in = dir.write("repeat.sdl", sdl);
+  auto r = run_sdlc({in, "-o", (dir.path / "t.ply").string()});
+  CHECK(r.code == 0);
+  CHECK_THAT(r.err, Catch::Contains(in + ":5:5: warning: ") && Catch::Contains("[repeated-point]") &&
+                        Catch::Contains("\n    { 1 0 0 }\n    ^~~~~~~~~\n"));
+  // Released before the passes, not only after lowering.
+  PipelineOptions release;
+  release.release_front_end = true;
+  release.stop_after = "check";
+  SourceFile source(in, sdl);
+  source.read_from(*SourceFile::stamp(in));
+  DiagnosticEngine diags;
+  Unit unit;
+  unit.source = &source;
+  unit.ast = parse_sdl(source, diags);
+  std::ostringstream dump;
+  run_pipeline(unit, CompileOptions{}, release, diags, dump);
+  CHECK(source.text_released());
+}
+
+// With nothing reading the syntax tree after lower-to-ir, the pipeline drops
+// it there: the IR, the mesh and the diagnostics are what they are with the
+// tree kept.
 TEST_CASE("lowering that consumes the tree's points builds the same IR and mesh", "[driver]") {
   const std::string text = test::read_file(test::example("bifurcation.sdl"));
   PipelineOptions consume;
