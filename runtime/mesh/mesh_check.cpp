@@ -1203,16 +1203,19 @@ void MeshCheck::check_orientability() {
   // misoriented edge, flipping nothing is consistent: no search.
   if (r.misoriented_edges > 0) {
     // The other triangle of edge k of t when the edge is in exactly two, and
-    // whether it runs the edge the same way.
+    // whether it runs the edge the same way. From the shorter of the two
+    // ends' lists: at a fan's apex (a cap of 70,000 triangles) every edge has
+    // an end of a few, and the apex's own list made the walk quadratic.
     auto across = [&](std::uint32_t t, int k) {
       const std::uint32_t a = tris[t][k], b = tris[t][(k + 1) % 3];
+      const std::uint32_t x = start[a + 1] - start[a] <= start[b + 1] - start[b] ? a : b;
       std::uint32_t other = kNone, n = 0;
       bool same = false;
-      for (std::uint32_t i = start[a]; i < start[a + 1]; ++i) {
+      for (std::uint32_t i = start[x]; i < start[x + 1]; ++i) {
         const std::uint32_t o = incident[i];
         const Triangle& tr = tris[o];
-        const int c = tr[0] == a ? 0 : tr[1] == a ? 1 : 2;
-        if (o == t || (tr[(c + 1) % 3] != b && tr[(c + 2) % 3] != b)) continue;
+        const int c = tr[0] == a ? 0 : tr[1] == a ? 1 : tr[2] == a ? 2 : -1;
+        if (o == t || c < 0 || (tr[(c + 1) % 3] != b && tr[(c + 2) % 3] != b)) continue;
         ++n;
         other = o;
         same = tr[(c + 1) % 3] == b;

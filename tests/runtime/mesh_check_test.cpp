@@ -207,6 +207,39 @@ TEST_CASE("a flipped triangle gives misoriented edges", "[mesh_check]") {
   CHECK(has_problem(r, "3 misoriented edges"));
 }
 
+TEST_CASE("a Klein bottle is closed and manifold but not orientable: no genus", "[mesh_check]") {
+  // A torus's grid glued to itself with a turn at one seam: (i, m) is (n - i, 0).
+  const std::uint32_t n = 12, m = 9;
+  Mesh k;
+  for (std::uint32_t j = 0; j < m; ++j)
+    for (std::uint32_t i = 0; i < n; ++i) k.add_vertex({double(i), double(j), double((i * 7 + j * 3) % 5)}, {});
+  auto v = [&](std::uint32_t i, std::uint32_t j) {
+    i %= n;
+    return j == m ? (n - i) % n : j * n + i;
+  };
+  for (std::uint32_t j = 0; j < m; ++j)
+    for (std::uint32_t i = 0; i < n; ++i) {
+      k.add_triangle({v(i, j), v(i + 1, j), v(i + 1, j + 1)}, {});
+      k.add_triangle({v(i, j), v(i + 1, j + 1), v(i, j + 1)}, {});
+    }
+  MeshCheckOptions topology;
+  topology.check_self_intersections = false;  // it cannot be built in space without crossing itself
+  const MeshReport r = check_mesh(k, topology);
+  INFO(format_report(r));
+  CHECK(r.boundary_edges == 0);
+  CHECK(r.nonmanifold_edges == 0);
+  CHECK(r.nonmanifold_vertices == 0);
+  CHECK(r.misoriented_edges > 0);
+  CHECK(r.euler == 0);
+  CHECK(r.genus == -1);
+  // Flipping one triangle of a torus leaves it orientable.
+  Mesh t = torus(12, 9);
+  std::swap(t.triangles[5][1], t.triangles[5][2]);
+  const MeshReport f = check_mesh(t, topology);
+  CHECK(f.misoriented_edges == 3);
+  CHECK(f.genus == 1);
+}
+
 TEST_CASE("degenerate triangles: repeated index and exactly collinear", "[mesh_check]") {
   // A tetrahedron whose edge 0-1 is split at 4, with the zero-area triangle 0-1-4 closing it.
   Mesh m = make_mesh({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0.5, 0, 0}},
