@@ -85,8 +85,8 @@ HeapThresholds heap_thresholds(std::uintmax_t input_bytes, bool fitting, const c
                                const char* glibc_tunables = nullptr);
 
 // Applies them (mallopt; nothing under a sanitizer's heap). Process-wide and
-// once: a later call with other settings is ignored, so a series compile
-// keeps its first file's.
+// once: a later call is ignored. The driver calls it once a compile; under
+// --all the input is a folder, so glibc keeps its own unless --fit.
 void set_heap_thresholds(const HeapThresholds& t);
 
 // For --time-passes: "huge pages (glibc.malloc.hugetlb=1)", "the kernel's
