@@ -636,15 +636,6 @@ std::uint32_t text_read_back(const DiagnosticEngine& diags) {
   return end;
 }
 
-// The input's size, for the heap's settings: 0 for standard input, a
-// folder (--all) or what cannot be read (load reports that).
-std::uintmax_t input_size(const std::string& input) {
-  std::error_code ec;
-  if (input == "-" || !std::filesystem::is_regular_file(input, ec)) return 0;
-  const auto n = std::filesystem::file_size(input, ec);
-  return ec ? 0 : n;
-}
-
 // The phases: parse the command line, answer queries or refuse it, pick the
 // output kind, then read, run the pipeline, write, report.
 int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& out, std::ostream& err) {
@@ -677,7 +668,7 @@ int run_compile(std::vector<std::string> args, std::istream& in, std::ostream& o
     return 1;
   }
   CompileOptions copt = compile_options(a);
-  set_heap_thresholds(heap_thresholds(input_size(a.input), copt.fit.mode != FitMode::None, std::getenv("SDLC_HEAP"),
+  set_heap_thresholds(heap_thresholds(input_file_size(a.input), copt.fit.mode != FitMode::None, std::getenv("SDLC_HEAP"),
                                       std::getenv("GLIBC_TUNABLES")));
   if (a.all) return compile_series(a, copt, common, out, err);
 

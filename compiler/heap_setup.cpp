@@ -5,7 +5,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <climits>
 #include <cstdlib>
 #include <fstream>
@@ -19,7 +18,7 @@ namespace sdl {
 namespace {
 
 constexpr std::string_view kTunable = "glibc.malloc.hugetlb";
-constexpr long long kWorthIt = 1 << 20;  // the size at which inputs are mapped, too
+constexpr unsigned long long kWorthIt = 1 << 20;  // the size at which inputs are mapped, too
 constexpr unsigned long long kHeadroom = 16;  // free 2 MB blocks wanted, in input sizes
 constexpr int kHugeOrder = 9;                 // 2^9 pages of 4 KiB: 2 MB
 // For a large input. 2-16 MiB of free top kept were as fast; keeping all of
@@ -30,11 +29,7 @@ constexpr int kTopPad = 4 << 20;     // 1 and 2 MiB were no faster; 16 raised th
 
 bool heap_left_as_it_comes(const char* sdlc_heap) { return sdlc_heap && std::string_view(sdlc_heap) == "glibc"; }
 
-std::atomic<bool>& thresholds_set() {
-  static std::atomic<bool> set{false};
-  return set;
-}
-
+// What set_heap_thresholds applied; glibc's own (all -1) until then.
 HeapThresholds& thresholds_applied() {
   static HeapThresholds applied;
   return applied;
@@ -51,11 +46,6 @@ std::string describe(const HeapThresholds& t) {
   return s;
 }
 
-long long file_size(const std::string& arg) {
-  if (arg.empty() || arg[0] == '-') return 0;
-  struct stat st {};
-  return ::stat(arg.c_str(), &st) == 0 && S_ISREG(st.st_mode) ? st.st_size : 0;
-}
 
 // The kernel's THP mode: the bracketed word of its `enabled` file
 // ("always [madvise] never"), or nothing.
@@ -70,6 +60,12 @@ std::string thp_mode() {
 
 }  // namespace
 
+unsigned long long input_file_size(const std::string& arg) {
+  if (arg.empty() || arg[0] == '-') return 0;
+  struct stat st {};
+  return ::stat(arg.c_str(), &st) == 0 && S_ISREG(st.st_mode) ? static_cast<unsigned long long>(st.st_size) : 0;
+}
+
 std::optional<std::string> huge_page_tunables(const HugePagesContext& c) {
   if (!c.glibc_heap || c.thp_mode != "madvise") return std::nullopt;
   if (c.sdlc_huge_pages && std::string_view(c.sdlc_huge_pages) == "0") return std::nullopt;
@@ -77,13 +73,13 @@ std::optional<std::string> huge_page_tunables(const HugePagesContext& c) {
   if (c.ld_preload && *c.ld_preload) return std::nullopt;  // another allocator, or valgrind's
   const std::string_view tunables = c.glibc_tunables ? c.glibc_tunables : "";
   if (tunables.find(kTunable) != std::string_view::npos) return std::nullopt;  // the user's, or ours
-  long long largest = 0;
+  unsigned long long largest = 0;
   // The files read: not an output that exists already (-o OUT).
   for (std::size_t i = 0; i < c.args.size(); ++i)
     if (c.args[i] == "-o" || c.args[i] == "--output") ++i;
-    else largest = std::max(largest, file_size(c.args[i]));
+    else largest = std::max(largest, input_file_size(c.args[i]));
   if (largest < kWorthIt) return std::nullopt;
-  if (c.free_huge_bytes < kHeadroom * static_cast<unsigned long long>(largest)) return std::nullopt;
+  if (c.free_huge_bytes < kHeadroom * largest) return std::nullopt;
   std::string value(tunables);
   if (!value.empty()) value += ':';
   return value + std::string(kTunable) + "=1";
@@ -145,7 +141,7 @@ HeapThresholds heap_thresholds(std::uintmax_t input_bytes, bool fitting, const c
     t.mmap_max = 0;
     t.trim_threshold = INT_MAX;
     t.keep_freed = true;
-  } else if (input_bytes >= static_cast<std::uintmax_t>(kWorthIt)) {
+  } else if (input_bytes >= kWorthIt) {
     t.mmap_threshold = kFromHeap;
     t.trim_threshold = kKeptTop;
     t.top_pad = kTopPad;
@@ -162,7 +158,7 @@ HeapThresholds heap_thresholds(std::uintmax_t input_bytes, bool fitting, const c
 
 void set_heap_thresholds(const HeapThresholds& t) {
 #if SDLC_TRIM_HEAP
-  if (t == HeapThresholds{} || thresholds_set().exchange(true)) return;
+  if (t == HeapThresholds{} || thresholds_applied() != HeapThresholds{}) return;  // once
   thresholds_applied() = t;
   if (t.keep_freed) keep_freed_memory();
   if (t.mmap_max >= 0) mallopt(M_MMAP_MAX, t.mmap_max);
@@ -181,7 +177,7 @@ std::string heap_page_note() {
     note = "huge pages (glibc.malloc.hugetlb=1)";
   else if (thp_mode() == "always")
     note = "the kernel's pages (THP always)";
-  if (thresholds_set() && !describe(thresholds_applied()).empty()) note += "; " + describe(thresholds_applied());
+  if (const std::string set = describe(thresholds_applied()); !set.empty()) note += "; " + set;
   return note;
 }
 

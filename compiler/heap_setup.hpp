@@ -56,6 +56,10 @@ struct HugePagesContext {
 // files the arguments name: tests call it directly.
 std::optional<std::string> huge_page_tunables(const HugePagesContext& context);
 
+// The size of the regular file an argument names, else 0 (an option, "-"
+// for standard input, a folder, a missing file): what both settings go by.
+unsigned long long input_file_size(const std::string& arg);
+
 // Free memory in blocks of at least 2 MB, from /proc/buddyinfo's text.
 unsigned long long free_huge_bytes(const std::string& buddyinfo);
 

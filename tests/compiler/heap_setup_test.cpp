@@ -116,6 +116,11 @@ TEST_CASE("a large input takes arrays to 32 MiB from the heap and keeps 8 MiB of
 TEST_CASE("small inputs, standard input and folders keep glibc's heap as it comes", "[heap]") {
   CHECK(sdl::heap_thresholds((1 << 20) - 1, false, nullptr) == sdl::HeapThresholds{});
   CHECK(sdl::heap_thresholds(0, false, nullptr) == sdl::HeapThresholds{});
+  // What the driver passes for them.
+  CHECK(sdl::input_file_size("-") == 0);
+  CHECK(sdl::input_file_size(std::filesystem::temp_directory_path().string()) == 0);
+  CHECK(sdl::input_file_size("/nonexistent/sdlc/input.sdl") == 0);
+  CHECK(sdl::input_file_size(file_of(1 << 20, "sdlc_heap_big.sdl")) == 1u << 20);
 }
 
 TEST_CASE("--fit takes every array from the heap and keeps what is freed, at any size", "[heap]") {
