@@ -116,11 +116,12 @@ std::string run_pipeline(Unit& unit, const CompileOptions& options, const Pipeli
     // and what it frees lower-to-ir reuses. Trimming there only made
     // lowering fault the pages in again (1.8k faults on the anonymous
     // tree); the peaks of the three workloads are the same without it.
-    if (pipeline.release_front_end && pass.name == "lower-to-ir" && !diags.has_errors()) {
+    // Dropped even after an error: lowering may have written over its points.
+    if (pipeline.release_front_end && pass.name == "lower-to-ir") {
       unit.ast = ast::File{};
-      // Not trimmed here: the tree's points went back with its pool
-      // (runtime/pool.hpp), and the later passes reuse its other blocks. A
-      // trim here cost the tree 20 ms and lowered no workload's peak.
+      // Not trimmed here: the tree's points are the IR's now (lowering wrote
+      // over them, in its pool), and the later passes reuse its other
+      // blocks. A trim here cost the tree 20 ms and lowered no workload's peak.
     }
     if (pipeline.times)
       pipeline.times->push_back(

@@ -3,6 +3,7 @@
 #include <sys/mman.h>
 
 #include <algorithm>
+#include <cassert>
 #include <cstdint>
 #include <cstdlib>
 
@@ -17,7 +18,22 @@ constexpr std::size_t kFirstBlock = 64 << 10;
 constexpr std::size_t kLargestBlock = 4 << 20;
 constexpr std::size_t kHugePage = 2 << 20;
 
+// The storage a Reuse hands out on this thread.
+struct Region {
+  const BlockPool* pool = nullptr;
+  std::uintptr_t next = 0, end = 0;
+};
+thread_local Region region;
+
 }  // namespace
+
+BlockPool::Reuse::Reuse(BlockPool& pool, void* base, std::size_t bytes) noexcept {
+  assert(!region.pool);
+  const auto at = reinterpret_cast<std::uintptr_t>(base);
+  region = {&pool, at, at + bytes};
+}
+
+BlockPool::Reuse::~Reuse() { region = {}; }
 
 BlockPool::~BlockPool() {
   for (const Mapping& m : mappings_) ::munmap(m.base, m.size);
@@ -36,6 +52,13 @@ BlockPool::Mapping BlockPool::map(std::size_t size) {
 
 void* BlockPool::allocate(std::size_t bytes, std::size_t align) {
   bytes = std::max<std::size_t>(bytes, 1);
+  if (region.pool == this) {
+    const std::uintptr_t at = (region.next + align - 1) & ~(std::uintptr_t{align} - 1);
+    if (at + bytes <= region.end) {
+      region.next = at + bytes;
+      return reinterpret_cast<void*>(at);
+    }
+  }
   std::lock_guard<std::mutex> lock(mutex_);
 #if !SDLC_TRIM_HEAP
   // Under a sanitizer: the heap's, block by block, so overruns are caught.

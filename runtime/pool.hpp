@@ -40,6 +40,21 @@ class BlockPool {
   // The bytes of the system's memory the pool holds: its mappings.
   std::size_t mapped_bytes() const;
 
+  // Storage this pool gave out, whose objects are done with, given out
+  // again: while a Reuse lives, this thread's allocations from the pool are
+  // carved from [base, base + bytes) while they fit, and from the pool's
+  // blocks after that. Lowering writes a contour's IR arrays over its
+  // syntax tree's points so (passes/input/lower_to_ir.cpp): the pages are
+  // already resident, and the tree is dropped right after. One at a time
+  // on a thread.
+  class Reuse {
+   public:
+    Reuse(BlockPool& pool, void* base, std::size_t bytes) noexcept;
+    ~Reuse();
+    Reuse(const Reuse&) = delete;
+    Reuse& operator=(const Reuse&) = delete;
+  };
+
  private:
   struct Mapping {
     char* base = nullptr;
