@@ -5,8 +5,14 @@
 // --runs, and the median run's --time-passes table with --phases. MB are
 // 10^6 bytes, for the peak as for the file, so that the ratio is of bytes.
 //
+// --pause S sleeps S seconds before each run: a compile as a user meets it,
+// alone. Back to back, each run gets the pages the run before gave back,
+// already backed by the host; after a pause (1 s is enough on the 2-core VM
+// of the README) the guest has given them back, and a first touch costs about
+// 1 ms a MB of huge pages instead of 0.1.
+//
 //   workload_driver [--sdlc PATH] [--runs N] [--only tube|tree|bundle] [--phases]
-//                   [--write DIR]   (only write the six SDL files)
+//                   [--pause S] [--write DIR]   (--write: only write the six SDL files)
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -20,6 +26,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <fmt/format.h>
@@ -77,6 +84,7 @@ std::string default_sdlc(const char* argv0) {
 int main(int argc, char** argv) {
   std::string sdlc = default_sdlc(argv[0]), only, write_dir;
   int runs = 3;
+  double pause = 0;
   bool phases = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -84,11 +92,12 @@ int main(int argc, char** argv) {
     else if (i + 1 < argc && a == "--sdlc") sdlc = argv[++i];
     else if (i + 1 < argc && a == "--runs") runs = std::max(1, std::atoi(argv[++i]));
     else if (i + 1 < argc && a == "--only") only = argv[++i];
+    else if (i + 1 < argc && a == "--pause") pause = std::max(0.0, std::atof(argv[++i]));
     else if (i + 1 < argc && a == "--write") write_dir = argv[++i];
     else {
       std::fprintf(stderr,
                    "usage: workload_driver [--sdlc PATH] [--runs N] [--only tube|tree|bundle] [--phases] "
-                   "[--write DIR]\n");
+                   "[--pause S] [--write DIR]\n");
       return 2;
     }
   }
@@ -105,7 +114,8 @@ int main(int argc, char** argv) {
                                          : fs::path(write_dir);
   fs::create_directories(dir);
   if (write_dir.empty())
-    fmt::print("{}; whole process, median of {} runs: wall s, CPU s, peak MB (x the file)\n", sdlc, runs);
+    fmt::print("{}; whole process, median of {} runs{}: wall s, CPU s, peak MB (x the file)\n", sdlc, runs,
+               pause > 0 ? fmt::format(", each after {} s idle", pause) : std::string());
   bool failed = false;
   for (const auto& w : workloads) {
     if (!only.empty() && only != w.name) continue;
@@ -118,7 +128,10 @@ int main(int argc, char** argv) {
                                     "-Wno-isolated-contour"};
       if (anon) args.push_back("--infer=auto");
       std::vector<Run> got;
-      for (int r = 0; r < runs; ++r) got.push_back(run_child(args, dir / "err.txt"));
+      for (int r = 0; r < runs; ++r) {
+        if (pause > 0) std::this_thread::sleep_for(std::chrono::duration<double>(pause));
+        got.push_back(run_child(args, dir / "err.txt"));
+      }
       std::sort(got.begin(), got.end(), [](const Run& a, const Run& b) { return a.wall < b.wall; });
       const Run& med = got[got.size() / 2];
       const double mb = static_cast<double>(text.size()) / 1e6;

@@ -10,6 +10,7 @@
 #include <span>
 
 #include "passes/pass.hpp"
+#include "runtime/first_touch.hpp"
 #include "runtime/parallel.hpp"
 #include "runtime/geometry/box_pairs.hpp"
 #include "runtime/geometry/polygon.hpp"
@@ -76,8 +77,8 @@ void run_normalize(Unit& unit, const CompileOptions& options, DiagnosticEngine&)
   const unsigned threads = threads_for(n, 64, options.threads);
   // Vertices are numbered in section order now and filled per section by
   // the workers once the section's contours face their way: the same mesh as
-  // adding them one by one. Item 0 allocates the mesh's arrays (first touch
-  // of tens of MB) while the other workers fit planes.
+  // adding them one by one. The mesh's arrays (tens of MB) are first touched
+  // by all the workers (runtime/first_touch.hpp).
   std::size_t points = 0;
   for (auto& sec : stack.sections)
     for (auto& c : sec.contours) {
@@ -85,18 +86,15 @@ void run_normalize(Unit& unit, const CompileOptions& options, DiagnosticEngine&)
       points += c.points.size();
     }
   Mesh& mesh = stack.mesh;
-  parallel_for(n + 1, threads, [&](std::size_t item) {
-    if (item == 0) {
-      mesh = Mesh{};
-      mesh.positions.resize(points);
-      mesh.origins.resize(points);
-      mesh.added.assign(points, 0);
-      return;
-    }
-    auto& sec = stack.sections[item - 1];
+  mesh = Mesh{};
+  resize_touched(mesh.positions, points, threads);
+  resize_touched(mesh.origins, points, threads);
+  resize_touched(mesh.added, points, threads);
+  parallel_for(n, threads, [&](std::size_t k) {
+    auto& sec = stack.sections[k];
     // Check fitted the same points (lowering keeps the effective ones, in order).
-    if (item - 1 < unit.section_planes.size() && unit.section_planes[item - 1]) {
-      sec.plane = *unit.section_planes[item - 1];
+    if (k < unit.section_planes.size() && unit.section_planes[k]) {
+      sec.plane = *unit.section_planes[k];
       return;
     }
     if (sec.contours.size() == 1) {  // its points as they are, not a copy

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "passes/pass.hpp"
+#include "runtime/first_touch.hpp"
 #include "runtime/parallel.hpp"
 #include "runtime/tiling/composite_band.hpp"
 
@@ -77,8 +78,8 @@ void run_tile_contours(Unit& unit, const CompileOptions& options, DiagnosticEngi
   const std::size_t bands = at.back() - at.front(), total = bands + later_triangles(stack);
   mesh.triangles.reserve(mesh.triangles.size() + total);
   mesh.triangle_origins.reserve(mesh.triangle_origins.size() + total);
-  mesh.triangles.resize(at.back());
-  mesh.triangle_origins.resize(at.back());
+  resize_touched(mesh.triangles, at.back(), options.threads);
+  resize_touched(mesh.triangle_origins, at.back(), options.threads);
   // A tiling of another size than its slot (none is known) waits here.
   std::vector<std::optional<Tiling>> odd(work.size());
   std::atomic<bool> any_odd{false};
