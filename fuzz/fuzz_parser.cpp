@@ -63,6 +63,9 @@ int test_one_input(const std::uint8_t* data, std::size_t size) {
   }
   sdl::DiagnosticEngine diags3(sdl::DiagnosticOptions{.error_limit = 0});
   sdl::PipelineOptions pipeline;
+  // Half drop the tree after lowering, as the driver does: lowering then
+  // writes the IR over the tree's points (passes/input/lower_to_ir.cpp).
+  pipeline.release_front_end = (size / 2) % 2 == 0;
   if (size > 4096) pipeline.stop_after = "check";  // keep each run fast
   std::ostringstream dump;
   sdl::run_pipeline(unit, options, pipeline, diags3, dump);
