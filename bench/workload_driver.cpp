@@ -7,9 +7,9 @@
 //
 // --pause S sleeps S seconds before each run: a compile as a user meets it,
 // alone. Back to back, each run gets the pages the run before gave back,
-// already backed by the host; after a pause (1 s is enough on the 2-core VM
-// of the README) the guest has given them back, and a first touch costs about
-// 1 ms a MB of huge pages instead of 0.1.
+// still backed by the host; after a pause (4 s on the 2-core VM of the
+// README; after 1-2 s only some runs) the guest has given them back, and a
+// first touch costs about 1.6 ms a MB of huge pages instead of 0.1.
 //
 //   workload_driver [--sdlc PATH] [--runs N] [--only tube|tree|bundle] [--phases]
 //                   [--pause S] [--write DIR]   (--write: only write the six SDL files)

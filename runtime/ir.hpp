@@ -95,7 +95,9 @@ struct Canyon {
 };
 
 struct Stack {
-  // Lowering's pool for the contours' arrays: first, so that it goes last.
+  // The pool of the contours' arrays: the tree's when lowering wrote over
+  // its points (lower_in_place), else lowering's own. First, so that it
+  // goes last.
   std::shared_ptr<BlockPool> contour_pool;
   const SourceFile* source = nullptr;
   std::vector<Section> sections;

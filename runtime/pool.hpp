@@ -1,6 +1,7 @@
 // A pool for the per-contour arrays that are made together and freed
-// together: the syntax tree's points (freed after lowering) and the IR's
-// points, file indices and source offsets (freed before verify-mesh).
+// together: the syntax tree's points and the IR's points, file indices and
+// source offsets (freed before verify-mesh; lowering writes them over the
+// tree's points when the tree is dropped after it, see Reuse).
 //
 // Why: from the heap, those are tens of thousands of blocks of about a
 // kilobyte, made by several threads between longer-lived ones. Freed, they
