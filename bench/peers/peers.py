@@ -17,7 +17,7 @@ standard error. IMOD and SlicerRT are not installable here (not in Debian),
 so they are absent; no reimplementation of either is offered as a peer.
 
   /usr/bin/python3 bench/peers/peers.py --sdlc build/sdlc --driver build/bench/workload_driver \
-      [--real DIR_OF_SDL] [--runs N] [--only NAME,...]
+      [--real DIR_OF_SDL] [--runs N] [--only NAME,...] [--pause S]
 
 The system Python is the one with VTK (python3-vtk9).
 """
@@ -160,6 +160,12 @@ def timed(argv, err_path):
     return wall, use.ru_utime + use.ru_stime, use.ru_maxrss * 1024 / 1e6, child.returncode  # ru_maxrss: KiB
 
 
+def paused(seconds, run):
+    if seconds > 0:
+        time.sleep(seconds)
+    return run()
+
+
 def main():
     if len(sys.argv) > 1 and sys.argv[1] == "--peer":
         run_peer(sys.argv[2], sys.argv[3], sys.argv[4])
@@ -170,6 +176,9 @@ def main():
     ap.add_argument("--real", help="a folder of SDL files (e.g. from sdlc import) to compare on as well")
     ap.add_argument("--runs", type=int, default=1, help="runs per tool and input; the median is shown")
     ap.add_argument("--only", help="comma-separated input names (tube, tree, bundle, or a real file's stem)")
+    ap.add_argument("--pause", type=float, default=0,
+                    help="seconds idle before each run: every tool meets memory the host has taken back, as a "
+                         "lone run does (see bench/workload_driver.cpp)")
     a = ap.parse_args()
     tmp = tempfile.mkdtemp(prefix="sdlc_peers_")
     subprocess.run([a.driver, "--write", tmp], check=True, stdout=subprocess.DEVNULL)
@@ -191,7 +200,8 @@ def main():
         ("VTK ruled", lambda named, anon: me + ["ruled", named, out]),
         ("VTK voxel", lambda named, anon: me + ["voxel", named, out]),
     ]
-    print(f"whole process, median of {a.runs}: wall s / CPU s / peak MB; load average {os.getloadavg()[0]:.1f}")
+    idle = f", each after {a.pause:g} s idle" if a.pause > 0 else ""
+    print(f"whole process, median of {a.runs}{idle}: wall s / CPU s / peak MB; load average {os.getloadavg()[0]:.1f}")
     print("| input | MB | " + " | ".join(t for t, _ in tools) + " |")
     print("|---|---|" + "---|" * len(tools))
     for name, named, anon in inputs:
@@ -201,7 +211,7 @@ def main():
             if not argv:
                 cells.append("-")
                 continue
-            got = sorted((timed(argv, err) for _ in range(a.runs)), key=lambda r: r[0])
+            got = sorted((paused(a.pause, lambda: timed(argv, err)) for _ in range(a.runs)), key=lambda r: r[0])
             wall, cpu, peak, status = got[len(got) // 2]
             note = open(err, encoding="utf-8", errors="replace").read().strip().splitlines()
             if status != 0:
