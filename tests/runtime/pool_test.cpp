@@ -135,3 +135,28 @@ TEST_CASE("the parser's points come from the tree's pool, lowering's from the st
   CHECK(!released.unit.stack.contour_pool);  // gone with the points, before the checker
   CHECK(released.unit.stack.mesh.triangles.size() > 0);
 }
+
+TEST_CASE("a Reuse gives its storage out again on its thread, then the pool's blocks", "[pool]") {
+  BlockPool pool, other;
+  auto* storage = static_cast<unsigned char*>(pool.allocate(100, 8));
+  const auto in_storage = [&](const void* p, std::size_t bytes) {
+    const auto* c = static_cast<const unsigned char*>(p);
+    return c >= storage && c + bytes <= storage + 100;
+  };
+  void* elsewhere = nullptr;
+  {
+    BlockPool::Reuse reuse(pool, storage, 100);
+    void* a = pool.allocate(60, 8);
+    CHECK(a == storage);
+    void* b = pool.allocate(30, 4);
+    CHECK(b == storage + 60);
+    CHECK(other.allocate(8, 8) != nullptr);  // another pool's allocations go on as before
+    void* c = pool.allocate(20, 8);          // does not fit in what is left
+    CHECK(!in_storage(c, 20));
+    std::thread([&] { elsewhere = pool.allocate(4, 4); }).join();  // another thread: the pool's blocks
+    CHECK(!in_storage(elsewhere, 4));
+    void* d = pool.allocate(4, 4);  // what is left still serves what fits: 92..96, aligned
+    CHECK(d == storage + 92);
+  }
+  CHECK(!in_storage(pool.allocate(1, 1), 1));  // the Reuse over, its storage is not given out again
+}
