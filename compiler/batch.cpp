@@ -78,8 +78,13 @@ void compile_object(const ImportedStructure& s, const std::string& path, const B
     CompileOptions copt = o.compile;
     copt.threads = threads;
     copt.import_thickness = s.section_thickness.value_or(0);
+    // As the driver runs it for a mesh: nothing reads the tree after
+    // lowering, or the contours' points after the mesh holds them.
+    PipelineOptions pipeline;
+    pipeline.release_front_end = true;
+    pipeline.release_contour_points = true;
     std::ostringstream dump;
-    run_pipeline(unit, copt, PipelineOptions{}, diags, dump);
+    run_pipeline(unit, copt, pipeline, diags, dump);
   }
   if (!diags.has_errors() && o.emit != "none") write_mesh(unit, path, o, diags);
 
