@@ -78,13 +78,8 @@ void compile_object(const ImportedStructure& s, const std::string& path, const B
     CompileOptions copt = o.compile;
     copt.threads = threads;
     copt.import_thickness = s.section_thickness.value_or(0);
-    // As the driver runs it for a mesh: nothing reads the tree after
-    // lowering, or the contours' points after the mesh holds them.
-    PipelineOptions pipeline;
-    pipeline.release_front_end = true;
-    pipeline.release_contour_points = true;
     std::ostringstream dump;
-    run_pipeline(unit, copt, pipeline, diags, dump);
+    run_pipeline(unit, copt, mesh_pipeline(), diags, dump);
   }
   if (!diags.has_errors() && o.emit != "none") write_mesh(unit, path, o, diags);
 

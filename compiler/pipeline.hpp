@@ -45,6 +45,16 @@ struct PipelineOptions {
   std::vector<PhaseTime>* times = nullptr;  // when set, one entry per pass run is appended
 };
 
+// The pipeline as the driver runs it for a compile to a mesh, for the
+// others that only want the mesh (--all, sdlc.compile): nothing reads the
+// tree after lowering, or the contours' points once the mesh holds them.
+inline PipelineOptions mesh_pipeline() {
+  PipelineOptions p;
+  p.release_front_end = true;
+  p.release_contour_points = true;
+  return p;
+}
+
 // Runs the passes after parsing. Stops at the first pass that leaves errors.
 // Returns the name of the last pass that ran.
 std::string run_pipeline(Unit& unit, const CompileOptions& options, const PipelineOptions& pipeline,

@@ -306,13 +306,8 @@ CompiledMesh py_compile(const py::object& input, const std::string& infer, const
     Unit unit;
     unit.source = parsed.source.get();
     unit.ast = std::move(parsed.file);
-    // As the driver runs it for a mesh: nothing reads the tree after
-    // lowering, or the contours' points after the mesh holds them.
-    PipelineOptions pipeline;
-    pipeline.release_front_end = true;
-    pipeline.release_contour_points = true;
     std::ostringstream dump;
-    run_pipeline(unit, copt, pipeline, diags, dump);
+    run_pipeline(unit, copt, mesh_pipeline(), diags, dump);
     if (!diags.has_errors()) {
       Mesh storage;
       const Mesh& m = compacted(unit.stack.mesh, storage);

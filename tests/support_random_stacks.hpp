@@ -157,9 +157,7 @@ inline RandomStack random_stack(std::uint32_t seed) {
   return {text, fmt::format("seed {} scale {:g}, {} sections; {}", seed, scale, nsec, events)};
 }
 
-// What compiling a case gives, as a user sees it: the pipeline as the
-// driver runs it for a mesh, the tree dropped after lowering and the
-// contours' points before the checker.
+// What compiling a case gives, as a user sees it (mesh_pipeline).
 enum class Outcome { Compiled, InputError, MeshInvalid, InternalError };
 
 struct Classified {
@@ -171,10 +169,7 @@ struct Classified {
 inline Classified classify(const std::string& sdl, const CompileOptions& options) {
   Classified c;
   try {
-    PipelineOptions as_driver;
-    as_driver.release_front_end = true;
-    as_driver.release_contour_points = true;
-    auto r = compile_in_process(sdl, options, as_driver);
+    auto r = compile_in_process(sdl, options, mesh_pipeline());
     c.diagnostics = r.diagnostics;
     if (r.ok) return c;
     auto at = r.diagnostics.find("error: ");
