@@ -46,7 +46,6 @@ std::string describe(const HeapThresholds& t) {
   return s;
 }
 
-
 // The kernel's THP mode: the bracketed word of its `enabled` file
 // ("always [madvise] never"), or nothing.
 std::string thp_mode() {

@@ -16,6 +16,7 @@ struct Compiled {
   Unit unit;
   std::string diagnostics;  // as sdlc prints them
   bool ok = false;          // no errors
+  std::shared_ptr<BlockPool> tree_pool;  // the parser's, still there when the pipeline dropped the tree
 };
 
 // Parses `text` and, when that succeeds, runs the pipeline on it.
@@ -26,6 +27,7 @@ inline Compiled compile_in_process(const std::string& text, const CompileOptions
   DiagnosticEngine diags;
   c.unit.source = c.source.get();
   c.unit.ast = parse_sdl(*c.source, diags);
+  c.tree_pool = c.unit.ast.pool;
   std::ostringstream dump;
   if (!diags.has_errors()) run_pipeline(c.unit, options, pipeline, diags, dump);
   std::ostringstream ss;

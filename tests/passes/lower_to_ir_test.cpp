@@ -4,42 +4,22 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
-#include <sstream>
 #include <string>
 
 #include <fmt/format.h>
 
-#include "compiler/pipeline.hpp"
-#include "grammar/parser.hpp"
 #include "tests/support_random_stacks.hpp"
 
 using namespace sdl;
 
 namespace {
 
-struct Lowered {
-  std::unique_ptr<SourceFile> source;
-  Unit unit;
-  std::shared_ptr<BlockPool> tree_pool;  // the parser's, kept to compare
-  bool ok = false;
-};
-
 // Front end and lowering, the tree dropped after lowering or kept.
-Lowered lower(const std::string& text, bool drop_tree, const CompileOptions& options = {}) {
-  Lowered l;
-  l.source = std::make_unique<SourceFile>("gen.sdl", text);
-  DiagnosticEngine diags;
-  l.unit.source = l.source.get();
-  l.unit.ast = parse_sdl(*l.source, diags);
-  l.tree_pool = l.unit.ast.pool;
-  if (diags.has_errors()) return l;
+test::Compiled lower(const std::string& text, bool drop_tree, const CompileOptions& options = {}) {
   PipelineOptions pipeline;
   pipeline.stop_after = "lower-to-ir";
   pipeline.release_front_end = drop_tree;
-  std::ostringstream dump;
-  run_pipeline(l.unit, options, pipeline, diags, dump);
-  l.ok = !diags.has_errors();
-  return l;
+  return test::compile_in_process(text, options, pipeline);
 }
 
 void same_ir(const ir::Stack& a, const ir::Stack& b) {
@@ -111,7 +91,7 @@ TEST_CASE("lowering over the dropped tree's points gives the IR lowering by copy
   for (std::uint32_t seed = 0; seed < 150; ++seed) {
     INFO("seed " << seed);
     for (const std::string& text : {repeats_stack(seed), test::random_stack(seed).sdl}) {
-      const Lowered copied = lower(text, false), in_place = lower(text, true);
+      const test::Compiled copied = lower(text, false), in_place = lower(text, true);
       REQUIRE(copied.ok == in_place.ok);
       if (!copied.ok) continue;
       ++compiled;
@@ -132,7 +112,7 @@ TEST_CASE("a repaired contour, whose points left the tree's pool, is lowered by 
       "{ 5 0 2 } }\n}\n";
   CompileOptions repair;
   repair.repair = RepairMode::Auto;
-  const Lowered copied = lower(text, false, repair), in_place = lower(text, true, repair);
+  const test::Compiled copied = lower(text, false, repair), in_place = lower(text, true, repair);
   REQUIRE(copied.ok);
   REQUIRE(in_place.ok);
   CHECK(copied.unit.ast.sections[1].contours[0].points.get_allocator().pool() != copied.tree_pool.get());
